@@ -1,0 +1,25 @@
+cmake_minimum_required(VERSION 3.20)
+project(graspopt VERSION 0.1.0 DESCRIPTION "Optimal grasps under required acceleration and equilibrium-force sets" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GRASPOPT_BUILD_TESTS "Build the C++ tests (ctest)" OFF)
+option(GRASPOPT_BUILD_PYTHON "Build the pybind11 module (set by scikit-build-core)" OFF)
+set(GRASPOPT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+
+include(cmake/dependencies.cmake)
+
+if(GRASPOPT_BUILD_TESTS)
+  enable_testing()
+endif()
+add_subdirectory(cpp)
+
+if(GRASPOPT_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -1,0 +1,6 @@
+# The four Debian libraries of the design card. Each ships a CMake config.
+# The same calls are repeated by graspoptConfig.cmake for downstream users.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(orocos_kdl REQUIRED)   # no imported target: orocos_kdl_LIBRARIES names the library
+find_package(fcl REQUIRED)
+find_package(NLopt REQUIRED)        # link ${NLOPT_LIBRARIES}: the target's name differs between configs

@@ -1,0 +1,54 @@
+# The graspopt C++ library: one source per idea on the data path of
+# shared/design/architecture.md.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set(GRASPOPT_SOURCES
+  src/types.cpp
+  src/finger.cpp
+  src/inverse_kinematics.cpp
+  src/object.cpp
+  src/contact.cpp
+  src/lp.cpp
+  src/subproblem2.cpp
+  src/geometry.cpp
+  src/scenario.cpp
+  src/candidates.cpp
+  src/subproblem1.cpp
+  src/search.cpp
+)
+
+add_library(graspopt ${GRASPOPT_SOURCES})
+add_library(graspopt::graspopt ALIAS graspopt)
+target_include_directories(graspopt PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(graspopt PUBLIC Eigen3::Eigen ${orocos_kdl_LIBRARIES} fcl ${NLOPT_LIBRARIES})
+target_compile_features(graspopt PUBLIC cxx_std_17)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(graspopt PRIVATE -Wall -Wextra -Wpedantic)
+endif()
+
+if(GRASPOPT_SANITIZE)
+  target_compile_options(graspopt PUBLIC -fsanitize=${GRASPOPT_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(graspopt PUBLIC -fsanitize=${GRASPOPT_SANITIZE})
+endif()
+
+install(TARGETS graspopt EXPORT graspoptTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/graspopt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT graspoptTargets NAMESPACE graspopt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/graspopt)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/graspoptConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/graspoptConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/graspopt)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/graspoptConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/graspoptConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/graspoptConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/graspopt)
+
+if(GRASPOPT_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

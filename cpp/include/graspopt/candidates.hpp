@@ -1,0 +1,82 @@
+// graspopt: step 1 of the search (paper §4.1): which candidate grasps are
+// feasible at every pose. Rules: shared/design/paper-examples.md ("Candidate
+// grasps"). Per-finger work depends only on (base, that finger's point,
+// pose), so it is done once per finger and shared by every pair.
+#pragma once
+
+#include "graspopt/geometry.hpp"
+#include "graspopt/scenario.hpp"
+#include "graspopt/subproblem2.hpp"
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace graspopt {
+
+/// Why step 1 rejects a candidate (the first rule that fails).
+enum class Rejection {
+  None,
+  BaseObject,     ///< the base touches the object
+  Unreachable,    ///< no inverse kinematics for a fingertip
+  JointLimits,    ///< reachable only outside the joint limits
+  LinkObject,     ///< a link crosses or touches the object other than as allowed
+  ContactChange,  ///< a finger's contacts differ from those at B_r
+  FingerFinger,   ///< two fingers touch
+};
+const char* to_string(Rejection rejection);
+
+/// \brief One finger at one pose.
+struct FingerPose {
+  Eigen::VectorXd q;
+  std::vector<Eigen::Vector3d> points;  ///< joint origins, then the fingertip (hand frame)
+  std::vector<int> enveloping;          ///< per link: the object vertex it envelops, or −1
+  FingerState state;                    ///< mechanics with its contacts (fingertip first)
+};
+
+/// \brief One finger with its fingertip at one candidate point, over all poses.
+struct FingerTrack {
+  Rejection rejection = Rejection::None;
+  int failed_pose = -1;        ///< −1: at B_r
+  FingerPose reference;        ///< at B_r
+  std::vector<FingerPose> poses;  ///< at each pose of S_B (empty when rejected)
+  bool feasible() const { return rejection == Rejection::None; }
+  bool enveloping() const;
+};
+
+/// \brief The object placed at B_r and at every pose, ready for step 1's tests.
+struct PlacedObject {
+  Pose pose;
+  std::vector<Eigen::Vector3d> vertices;
+  geometry::ConvexPolygon polygon;
+};
+
+/// \brief Step 1's shared geometry: the object at B_r and every pose.
+struct Step1Context {
+  PlacedObject reference;
+  std::vector<PlacedObject> poses;
+  explicit Step1Context(const Scenario& scenario);
+};
+
+/// \brief Track finger `finger` from `base` with its fingertip at candidate `point`.
+FingerTrack track_finger(const Scenario& scenario, const Step1Context& context, int finger,
+                         const Eigen::Vector3d& base, int point, FingerWorkspace& ws);
+
+/// \brief Does the hand base at `base` stay clear of the object at every pose?
+bool base_clear(const Scenario& scenario, const Step1Context& context, const Eigen::Vector3d& base);
+
+/// \brief Do the fingers stay clear of each other at B_r and every pose?
+bool fingers_clear(const Scenario& scenario, const std::vector<const FingerTrack*>& fingers);
+
+/// \brief The first step-1 rule a candidate breaks (Rejection::None if feasible),
+/// given its fingers' tracks.
+Rejection check_candidate(const Scenario& scenario, bool base_is_clear, const std::vector<const FingerTrack*>& fingers);
+
+/// \brief Every candidate in the search space, in its fixed order: bases in
+/// order, then finger 1's point, finger 2's point, … (all distinct).
+/// Counts P!/(P−N)! per base for P candidate points and N fingers.
+long count_candidates(const Scenario& scenario);
+/// The points of the `k`-th point tuple (0 ≤ k < P!/(P−N)!) in that order.
+std::vector<int> point_tuple(int points, int fingers, long k);
+
+}  // namespace graspopt

@@ -1,0 +1,115 @@
+// graspopt: a finger is a serial chain of revolute joints on the hand base,
+// held as an Orocos KDL chain. Kinematics, point Jacobians, joint-space
+// inertia and gravity torques of any chain (any number of links, planar or
+// spatial) come from KDL's solvers.
+//
+// Model/Data split: `Finger` is an immutable description that owns its KDL
+// chain (shared, so copies are cheap and solvers never outlive it);
+// `FingerWorkspace` owns the KDL solvers, which keep scratch memory and
+// must not be shared between threads.
+#pragma once
+
+#include "graspopt/types.hpp"
+
+#include <Eigen/Dense>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace KDL {
+class Chain;
+}
+
+namespace graspopt {
+
+/// \brief One link of a finger and the revolute joint at its start.
+/// Vectors are in the link frame: the frame of the link's parent end,
+/// rotated by the joint angle about `axis`.
+struct Link {
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< joint axis (unit after construction)
+  Eigen::Vector3d tip = Eigen::Vector3d::Zero();    ///< from the joint to the link's end
+  double mass = 0.0;                                ///< kg, > 0
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();    ///< centre of mass, from the joint
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< about the centre of mass
+  double lower = -3.141592653589793;                ///< joint limit (rad)
+  double upper = 3.141592653589793;                 ///< joint limit (rad), >= lower
+  double radius = 0.0;  ///< link geometry: a capsule of this radius around joint→tip (0: a segment)
+};
+
+/// \brief A uniform thin rod of `length` along the link's x axis, rotating
+/// about z: the links of the paper's planar fingers.
+Link rod_link(double length, double mass, double lower, double upper);
+
+/// \brief A finger: links from the base outwards, mounted on the hand base.
+class Finger {
+ public:
+  /// \param[in] links at least one; lengths and masses positive, limits ordered.
+  /// \param[in] mount placement of the first joint relative to the hand base.
+  /// \throws std::invalid_argument naming the link and field that is wrong.
+  explicit Finger(std::vector<Link> links, const Pose& mount = Pose::Identity(), std::string name = "");
+
+  int joints() const { return static_cast<int>(links_.size()); }
+  const std::vector<Link>& links() const { return links_; }
+  const Pose& mount() const { return mount_; }
+  const std::string& name() const { return name_; }
+  Eigen::VectorXd lower_limits() const;
+  Eigen::VectorXd upper_limits() const;
+  /// All joint angles within their limits, up to `tolerance` (rad).
+  bool within_limits(const Eigen::VectorXd& q, double tolerance) const;
+  /// True when every axis is z and every link lies in the x-y plane.
+  bool planar() const { return planar_; }
+  const KDL::Chain& chain() const { return *chain_; }
+  /// The chain, shared with every workspace built from this finger.
+  const std::shared_ptr<const KDL::Chain>& shared_chain() const { return chain_; }
+
+ private:
+  std::vector<Link> links_;
+  Pose mount_;
+  std::string name_;
+  bool planar_ = false;
+  std::shared_ptr<const KDL::Chain> chain_;
+};
+
+/// \brief KDL solvers for one finger; one per thread.
+class FingerWorkspace {
+ public:
+  explicit FingerWorkspace(const Finger& finger);
+  ~FingerWorkspace();
+  FingerWorkspace(FingerWorkspace&&) noexcept;
+  FingerWorkspace& operator=(FingerWorkspace&&) noexcept;
+  FingerWorkspace(const FingerWorkspace&) = delete;
+  FingerWorkspace& operator=(const FingerWorkspace&) = delete;
+
+  struct Impl;
+  Impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// \brief Joint origins and the fingertip, in the hand frame of a base at `base`.
+/// \return joints() + 1 points: point k is link k's joint; the last is the fingertip.
+std::vector<Eigen::Vector3d> link_points(const Finger& finger, FingerWorkspace& ws, const Pose& base,
+                                         const Eigen::VectorXd& q);
+
+/// \brief Linear-velocity Jacobian (3 × joints) of the point `point` (hand
+/// frame) attached to link `link` (0 = the link at the base): ṗ = J q̇.
+/// Columns of joints after `link` are zero.
+Eigen::MatrixXd point_jacobian(const Finger& finger, FingerWorkspace& ws, const Pose& base,
+                               const Eigen::VectorXd& q, int link, const Eigen::Vector3d& point);
+
+/// \brief Joint-space inertia M_r(q) (joints × joints), symmetric positive definite.
+Eigen::MatrixXd joint_inertia(const Finger& finger, FingerWorkspace& ws, const Eigen::VectorXd& q);
+
+/// \brief Gravity torques are linear in the gravity vector: g_r(q, g) = B(q) g.
+/// \return B(q) (joints × 3), g in the hand frame of a base at `base`.
+Eigen::MatrixXd gravity_basis(const Finger& finger, FingerWorkspace& ws, const Pose& base,
+                              const Eigen::VectorXd& q);
+
+/// \brief g_r(q, g): the torques that hold the finger still against gravity g
+/// (m/s², hand frame), the g_r of eq. (7).
+Eigen::VectorXd gravity_torques(const Finger& finger, FingerWorkspace& ws, const Pose& base,
+                                const Eigen::VectorXd& q, const Eigen::Vector3d& gravity);
+
+}  // namespace graspopt

@@ -1,0 +1,41 @@
+// graspopt: the grasped object: a convex polygon (planar) with its mass,
+// inertia, friction and candidate contact points, all in the object frame
+// Σ_O (origin at the centre of mass).
+#pragma once
+
+#include "graspopt/types.hpp"
+
+#include <vector>
+
+namespace graspopt {
+
+/// \brief A candidate contact point on the object surface.
+struct CandidatePoint {
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< object frame
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< unit, pointing into the object
+};
+
+/// \brief A rigid object. Planar objects have z = 0 everywhere.
+struct Object {
+  std::vector<Eigen::Vector3d> vertices;            ///< convex polygon, counter-clockwise about z
+  double mass = 0.0;                                ///< kg
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< about the centre of mass (kg m²)
+  double friction = 0.0;                            ///< μ at every contact
+  std::vector<CandidatePoint> candidates;
+};
+
+/// \brief A uniform rectangle of `width` (x) × `height` (y) centred on Σ_O,
+/// with no candidate points yet.
+Object rectangle_object(double width, double height, double mass, double friction);
+
+/// \brief Check an object; normalises candidate normals.
+/// \throws std::invalid_argument naming the field that is wrong.
+void validate(Object& object);
+
+/// \brief M_B of eq. (6) (D × D): diag(m, m, m, I) restricted to `space`.
+Eigen::MatrixXd object_mass_matrix(const Object& object, Space space);
+
+/// \brief The polygon's vertices placed at `pose`.
+std::vector<Eigen::Vector3d> placed_vertices(const Object& object, const Pose& pose);
+
+}  // namespace graspopt

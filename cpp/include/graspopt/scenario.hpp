@@ -1,0 +1,73 @@
+// graspopt: a scenario is everything a search needs: the hand, the object,
+// the workspace poses S_B, the required sets (RAS and REFS, per pose) and
+// the search space S_C. Plain descriptions, no behaviour.
+#pragma once
+
+#include "graspopt/finger.hpp"
+#include "graspopt/object.hpp"
+#include "graspopt/subproblem2.hpp"
+#include "graspopt/types.hpp"
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace graspopt {
+
+/// \brief The hand: fingers mounted on one rigid base. Mounts and base
+/// geometry are relative to the base's reference point, which the search
+/// places at each candidate base position.
+struct Hand {
+  std::vector<Finger> fingers;
+  /// Segments (start, end) of the base's geometry; it must never touch the object.
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> base_segments;
+};
+
+/// \brief A vertex of the REFS and the gravity it counteracts: the fingers'
+/// gravity torques at this vertex use `gravity` (paper §4, assumption 5).
+struct WrenchVertex {
+  Eigen::VectorXd wrench;   ///< w_d (D)
+  Eigen::Vector3d gravity;  ///< g̃ (m/s², hand frame)
+};
+
+/// \brief The required sets at every pose: vertex lists of convex polytopes.
+struct RequiredSets {
+  std::vector<std::vector<Eigen::VectorXd>> accelerations;  ///< [pose][j]: RAS vertex r̈_d (D)
+  std::vector<std::vector<WrenchVertex>> wrenches;          ///< [pose][ξ]: REFS vertex
+};
+
+/// \brief The candidate grasps S_C: every base position × one candidate
+/// point per finger (distinct points), and step 1's tolerances.
+struct SearchSpace {
+  std::vector<Eigen::Vector3d> bases;  ///< candidate base positions, hand frame
+  /// Base grid shape (for figures): bases[ix * grid_ny + iy]; 0 when not a grid.
+  int grid_nx = 0, grid_ny = 0;
+  double enveloping_tolerance = 0.001;  ///< δ: a vertex this near a link is an enveloping contact
+  double touch_tolerance = 1e-9;        ///< distances at most this are touching
+};
+
+/// \brief One candidate grasp C_r: a base position and a candidate point per finger.
+struct Candidate {
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();
+  std::vector<int> points;
+};
+
+/// \brief Everything a search needs.
+struct Scenario {
+  std::string name;
+  Space space = Space::Planar;
+  Hand hand;
+  Object object;
+  Pose reference_pose = Pose::Identity();  ///< B_r
+  std::vector<Pose> poses;                 ///< S_B
+  RequiredSets sets;
+  SearchSpace search;
+  ConeModel cones;
+  std::optional<Candidate> reference;  ///< a grasp to compare the optimum with
+};
+
+/// \brief Check a scenario; throws std::invalid_argument naming the field.
+void validate(Scenario& scenario);
+
+}  // namespace graspopt

@@ -1,0 +1,82 @@
+// graspopt: the answer to eq. (13): which candidate grasp, and how good,
+// proved optimal over the candidate set by the paper's branch and bound
+// (§4.1, steps 1-7), or by exhaustive search; and the evaluation of one
+// candidate (Subproblem 1 with the value of every pose × vertex).
+#pragma once
+
+#include "graspopt/candidates.hpp"
+#include "graspopt/scenario.hpp"
+#include "graspopt/subproblem1.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace graspopt {
+
+/// \brief Where a solve stands, for progress bars.
+struct Progress {
+  long done = 0;                    ///< feasible candidates settled (solved or eliminated)
+  long total = 0;                   ///< feasible candidates
+  double incumbent = lp::kInfinity;  ///< ρ̂, the best value proved so far
+};
+
+struct SearchOptions {
+  int threads = 0;         ///< 0: every core
+  bool exhaustive = false;  ///< Subproblem 1 of every feasible candidate instead of branch and bound
+  double epsilon = 1e-9;    ///< values within ε of the best are ties, broken by candidate index
+  long subsample = 0;       ///< > 0: search only this many candidates drawn at random
+  std::uint64_t seed = 0;   ///< of the subsample
+  /// Called now and then from the calling thread; return false to stop
+  /// (the result's status is then "interrupted").
+  std::function<bool(const Progress&)> progress;
+};
+
+struct SearchStats {
+  long candidates = 0;   ///< in the search space (after the subsample)
+  long feasible = 0;     ///< passing step 1 at every pose
+  long enveloping = 0;   ///< feasible with an enveloping contact
+  std::map<std::string, long> rejected;  ///< by step 1, per reason
+  long lp_solves = 0;
+  long eliminated = 0;     ///< feasible candidates ruled out by the bound
+  long lp_infeasible = 0;  ///< feasible candidates with a vertex LP that has no solution
+  double seconds = 0.0;
+  double step1_seconds = 0.0;
+  int threads = 1;
+  std::string method;  ///< "branch-and-bound" or "exhaustive"
+};
+
+/// \brief One candidate, evaluated: step 1 and Subproblem 1.
+struct Evaluation {
+  Candidate candidate;
+  bool feasible = false;
+  std::string reason;                   ///< why not, when not feasible
+  Rejection rejection = Rejection::None;  ///< step 1's verdict
+  Subproblem1Result result;              ///< ρ_C, the worst vertex, τ and f there
+  std::vector<double> values;            ///< φ of every [pose][j][ξ], flattened (NaN: infeasible)
+  std::vector<FingerTrack> fingers;      ///< configuration and contacts at B_r and every pose
+  bool enveloping() const;
+};
+
+/// \brief The search's answer.
+struct SearchResult {
+  std::string status;  ///< "optimal", "infeasible" or "interrupted"
+  std::string reason;  ///< why, when not optimal
+  double rho = lp::kInfinity;
+  long optimum_index = -1;  ///< in the fixed candidate order (candidates.hpp)
+  Evaluation optimum;       ///< the optimal candidate, evaluated
+  SearchStats stats;
+};
+
+/// \brief The candidate with the given index in the search space's order.
+Candidate candidate_at(const Scenario& scenario, long index);
+
+/// \brief Step 1 and Subproblem 1 of one candidate (any base position).
+Evaluation evaluate(const Scenario& scenario, const Candidate& candidate);
+
+/// \brief Solve eq. (13) over the scenario's search space.
+SearchResult solve(const Scenario& scenario, const SearchOptions& options = {});
+
+}  // namespace graspopt

@@ -1,0 +1,55 @@
+// graspopt: Subproblem 1 of the paper (§4): one candidate's value, the
+// largest Subproblem 2 over every pose × RAS vertex × REFS vertex. The worst
+// case over a polytope is at a vertex because Subproblem 2's value is convex
+// in its right-hand side.
+#pragma once
+
+#include "graspopt/candidates.hpp"
+#include "graspopt/scenario.hpp"
+#include "graspopt/subproblem2.hpp"
+
+#include <vector>
+
+namespace graspopt {
+
+/// \brief One vertex of the combined set W_cB at one pose: x_{Ijξ}.
+struct VertexRef {
+  int pose = 0;
+  int acceleration = 0;  ///< j: RAS vertex
+  int wrench = 0;        ///< ξ: REFS vertex
+  bool operator==(const VertexRef& o) const {
+    return pose == o.pose && acceleration == o.acceleration && wrench == o.wrench;
+  }
+};
+
+/// \brief The grasp of `fingers` (their tracks) at pose `pose` of S_B.
+GraspInstance grasp_at_pose(const Scenario& scenario, const std::vector<const FingerTrack*>& fingers, int pose);
+
+/// \brief Subproblem 2 of a candidate at one vertex, on the LP of its pose.
+/// `lp` must have been prepared with grasp_at_pose(…, vertex.pose).
+VertexResult solve_at(const Scenario& scenario, VertexLp& lp, const VertexRef& vertex, double cutoff = lp::kInfinity);
+
+enum class Subproblem1Status { Optimal, Infeasible, CutOff };
+
+/// \brief Subproblem 1's answer.
+struct Subproblem1Result {
+  Subproblem1Status status = Subproblem1Status::Infeasible;
+  double rho = lp::kInfinity;   ///< max over vertices (a lower bound when CutOff)
+  VertexRef worst;              ///< where rho is attained (where it failed when Infeasible)
+  VertexStatus failure = VertexStatus::Optimal;  ///< why the vertex `worst` failed
+  VertexResult at_worst;        ///< τ, f there
+  long lp_solves = 0;
+};
+
+/// \brief Subproblem 1 of a candidate given its fingers' tracks.
+/// \param[in] cutoff stop as soon as one vertex is proved above it (status CutOff).
+/// \param[out] values when given, filled with φ of every [pose][j][ξ]
+///   flattened (NaN where infeasible or not solved).
+Subproblem1Result solve_subproblem1(const Scenario& scenario, const std::vector<const FingerTrack*>& fingers,
+                                    VertexLp& lp, double cutoff = lp::kInfinity,
+                                    std::vector<double>* values = nullptr);
+
+/// Number of vertices of W_cB at a pose: l_a · l_e.
+int vertices_at(const Scenario& scenario, int pose);
+
+}  // namespace graspopt

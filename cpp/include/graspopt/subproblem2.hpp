@@ -1,0 +1,121 @@
+// graspopt: Subproblem 2 of the paper (§4): for one candidate grasp at one
+// object pose and one pair of vertices (a required acceleration r̈_d and a
+// required wrench w_d with its gravity g̃), the least φ = max_k |τ_k| subject
+// to eq. (8)-(10) in the stationary state (h_B = h_r = 0).
+//
+// Held in the equivalent form without M_r⁻¹ (architecture.md): with
+// q̈ = M_r⁻¹ (τ − Jᵀ f − g_r), eq. (8) is J q̈ = Gᵀ r̈_d and
+// τ = M_r q̈ + g_r + Jᵀ f; the map (τ, f) ↔ (q̈, f) is one to one, so both
+// forms have the same φ and the same feasibility (tests/test_subproblem2.py
+// checks it against the paper's form solved by HiGHS). The LP is
+//   min φ  over q̈ (free), λ ≥ 0 (f = E λ, E the cone generators), φ ≥ 0
+//   J q̈ = Gᵀ r̈_d,   G E λ = M_B r̈_d + w_d,
+//   ±(M_r q̈ + Jᵀ E λ) − φ ≤ ∓ g_r.
+// Only the right-hand side depends on the vertex, so all vertex LPs of one
+// (candidate, pose) share one matrix and warm-start from each other.
+#pragma once
+
+#include "graspopt/contact.hpp"
+#include "graspopt/finger.hpp"
+#include "graspopt/lp.hpp"
+#include "graspopt/object.hpp"
+
+#include <vector>
+
+namespace graspopt {
+
+/// \brief One finger in one configuration: what Subproblem 2 needs of it.
+struct FingerState {
+  Eigen::VectorXd q;              ///< joint angles
+  Eigen::MatrixXd inertia;        ///< M_r,i (M_i × M_i)
+  Eigen::MatrixXd gravity_basis;  ///< g_r,i = B_i g̃ (M_i × 3)
+  std::vector<Contact> contacts;  ///< this finger's contacts, fingertip first
+  Eigen::MatrixXd jacobian;       ///< J_i (L_i d × M_i)
+};
+
+/// \brief The mechanics of `finger` at q with `contacts` (hand frame).
+FingerState finger_state(Space space, const Finger& finger, FingerWorkspace& ws, const Pose& base,
+                         const Eigen::VectorXd& q, const std::vector<Contact>& contacts);
+
+/// \brief A grasp at one pose: the matrices of eq. (8)-(9).
+struct GraspInstance {
+  Space space = Space::Planar;
+  std::vector<int> joints;          ///< M_i per finger
+  std::vector<Contact> contacts;    ///< grouped by finger, in finger order
+  Eigen::Vector3d object_origin = Eigen::Vector3d::Zero();
+  Eigen::MatrixXd G;                ///< D × L d
+  Eigen::MatrixXd J;                ///< L d × M, block diagonal
+  Eigen::MatrixXd inertia;          ///< M_r, M × M, block diagonal
+  Eigen::MatrixXd gravity_basis;    ///< g_r = B g̃, M × 3
+  Eigen::MatrixXd object_inertia;   ///< M_B, D × D
+  int total_joints() const { return static_cast<int>(inertia.rows()); }
+};
+
+/// \brief Assemble the grasp of `fingers` (their states, in finger order)
+/// holding `object` at `object_pose`. Contact finger indices are set to the
+/// position in `fingers`.
+GraspInstance assemble_grasp(Space space, const std::vector<const FingerState*>& fingers, const Object& object,
+                             const Pose& object_pose);
+
+/// \brief How spatial friction cones are linearised (planar cones are exact).
+struct ConeModel {
+  int sides = 8;
+  ConeApproximation approximation = ConeApproximation::Inscribed;
+};
+
+enum class VertexStatus {
+  Optimal,
+  KinematicallyIncompatible,  ///< no q̈ with J q̈ = Gᵀ r̈_d: the fingers cannot follow the acceleration
+  NoEquilibrium,              ///< no forces in the friction cones give M_B r̈_d + w_d
+  CutOff,                     ///< φ proved larger than the cut-off; phi is a lower bound
+};
+const char* to_string(VertexStatus status);
+
+/// \brief Subproblem 2's answer at one vertex.
+struct VertexResult {
+  VertexStatus status = VertexStatus::NoEquilibrium;
+  double phi = lp::kInfinity;  ///< max_k |τ_k| (N m)
+  Eigen::VectorXd tau;         ///< joint torques, fingers in order (Optimal only)
+  Eigen::VectorXd force;       ///< contact forces f (L d), hand frame (Optimal only)
+  Eigen::VectorXd qdd;         ///< joint accelerations q̈ (Optimal only)
+  int iterations = 0;          ///< simplex pivots
+  bool feasible() const { return status == VertexStatus::Optimal || status == VertexStatus::CutOff; }
+};
+
+/// \brief The LP of one grasp instance, built once; per-thread.
+class VertexLp {
+ public:
+  VertexLp() = default;
+  /// Build the constraint matrix of `instance` (keeps a copy of what it needs).
+  void prepare(const GraspInstance& instance, const ConeModel& cones = {});
+  /// \brief Solve at one vertex. Warm-starts from the previous solve.
+  /// \param[in] acceleration r̈_d (D)
+  /// \param[in] wrench w_d (D)
+  /// \param[in] gravity g̃ acting on the fingers (d or 3 components, hand frame)
+  /// \param[in] cutoff stop as soon as φ is proved above it
+  VertexResult solve(const Eigen::VectorXd& acceleration, const Eigen::VectorXd& wrench,
+                     const Eigen::VectorXd& gravity, double cutoff = lp::kInfinity);
+  bool prepared() const { return prepared_; }
+  const lp::Problem& problem() const { return problem_; }
+
+ private:
+  bool prepared_ = false;
+  Space space_ = Space::Planar;
+  int joints_ = 0, rows_kin_ = 0, wrench_ = 0, generators_ = 0;
+  Eigen::MatrixXd G_t_;            // Gᵀ
+  Eigen::MatrixXd object_inertia_;  // M_B
+  Eigen::MatrixXd gravity_basis_;   // B
+  Eigen::MatrixXd generators_E_;    // E (L d × K)
+  Eigen::MatrixXd J_;               // for the kinematic diagnosis
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> J_cod_;
+  Eigen::MatrixXd inertia_;
+  lp::Problem problem_;
+  lp::Workspace workspace_;
+};
+
+/// \brief Convenience: Subproblem 2 of `instance` at one vertex, cold.
+VertexResult solve_vertex(const GraspInstance& instance, const Eigen::VectorXd& acceleration,
+                          const Eigen::VectorXd& wrench, const Eigen::VectorXd& gravity, const ConeModel& cones = {},
+                          double cutoff = lp::kInfinity);
+
+}  // namespace graspopt

@@ -1,0 +1,221 @@
+#include "graspopt/finger.hpp"
+
+#include <kdl/chain.hpp>
+#include <kdl/chaindynparam.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
+#include <kdl/jacobian.hpp>
+#include <kdl/jntarray.hpp>
+#include <kdl/jntspaceinertiamatrix.hpp>
+
+#include <array>
+#include <sstream>
+#include <stdexcept>
+
+namespace graspopt {
+namespace {
+
+KDL::Vector to_kdl(const Eigen::Vector3d& v) { return KDL::Vector(v.x(), v.y(), v.z()); }
+Eigen::Vector3d from_kdl(const KDL::Vector& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+
+std::string link_name(int k, const std::string& field) {
+  std::ostringstream s;
+  s << "links[" << k << "]." << field;
+  return s.str();
+}
+
+void validate_link(Link& link, int k) {
+  check::finite(link.axis, link_name(k, "axis"));
+  check::finite(link.tip, link_name(k, "tip"));
+  check::finite(link.com, link_name(k, "com"));
+  check::finite(link.inertia, link_name(k, "inertia"));
+  check::finite(link.lower, link_name(k, "lower"));
+  check::finite(link.upper, link_name(k, "upper"));
+  check::non_negative(link.radius, link_name(k, "radius"));
+  if (link.axis.norm() < 1e-12) throw std::invalid_argument(link_name(k, "axis") + ": must not be zero");
+  link.axis.normalize();
+  if (!(link.tip.norm() > 0.0))
+    throw std::invalid_argument(link_name(k, "tip") + ": link length must be positive");
+  check::positive(link.mass, link_name(k, "mass"));
+  if (link.lower > link.upper) {
+    std::ostringstream msg;
+    msg << link_name(k, "lower") << ": joint limits inverted (lower " << link.lower << " > upper " << link.upper
+        << ")";
+    throw std::invalid_argument(msg.str());
+  }
+  if ((link.inertia - link.inertia.transpose()).norm() > 1e-12 * (1.0 + link.inertia.norm()))
+    throw std::invalid_argument(link_name(k, "inertia") + ": must be symmetric");
+  if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(link.inertia).eigenvalues().minCoeff() < -1e-15)
+    throw std::invalid_argument(link_name(k, "inertia") + ": must be positive semi-definite");
+}
+
+bool is_planar(const std::vector<Link>& links, const Pose& mount) {
+  const double tol = 1e-12;
+  if (std::abs(mount.translation().z()) > tol) return false;
+  if ((mount.linear() * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()).norm() > tol) return false;
+  for (const Link& l : links) {
+    if ((l.axis - Eigen::Vector3d::UnitZ()).norm() > tol) return false;
+    if (std::abs(l.tip.z()) > tol) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Link rod_link(double length, double mass, double lower, double upper) {
+  check::positive(length, "length");
+  check::positive(mass, "mass");
+  Link link;
+  link.tip = Eigen::Vector3d(length, 0.0, 0.0);
+  link.mass = mass;
+  link.com = Eigen::Vector3d(length / 2.0, 0.0, 0.0);
+  const double i = mass * length * length / 12.0;  // thin rod about its centre
+  link.inertia = Eigen::Vector3d(0.0, i, i).asDiagonal();
+  link.lower = lower;
+  link.upper = upper;
+  return link;
+}
+
+Finger::Finger(std::vector<Link> links, const Pose& mount, std::string name)
+    : links_(std::move(links)), mount_(mount), name_(std::move(name)) {
+  if (links_.empty()) throw std::invalid_argument("links: a finger needs at least one link");
+  check::finite(Eigen::MatrixXd(mount_.matrix()), "mount");
+  for (int k = 0; k < joints(); ++k) validate_link(links_[k], k);
+  planar_ = is_planar(links_, mount_);
+
+  auto chain = std::make_shared<KDL::Chain>();
+  for (const Link& l : links_) {
+    const KDL::Joint joint("joint", KDL::Vector::Zero(), to_kdl(l.axis), KDL::Joint::RotAxis);
+    const KDL::Frame f_tip(to_kdl(l.tip));
+    // KDL expresses a segment's inertia in its tip frame (after f_tip), so the
+    // centre of mass is taken relative to the tip (shared/design/style.md).
+    const Eigen::Matrix3d& I = l.inertia;
+    const KDL::RotationalInertia rot(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2));
+    const KDL::RigidBodyInertia inertia(l.mass, to_kdl(l.com - l.tip), rot);
+    chain->addSegment(KDL::Segment(joint, f_tip, inertia));
+  }
+  chain_ = std::move(chain);
+}
+
+Eigen::VectorXd Finger::lower_limits() const {
+  Eigen::VectorXd v(joints());
+  for (int k = 0; k < joints(); ++k) v[k] = links_[k].lower;
+  return v;
+}
+
+Eigen::VectorXd Finger::upper_limits() const {
+  Eigen::VectorXd v(joints());
+  for (int k = 0; k < joints(); ++k) v[k] = links_[k].upper;
+  return v;
+}
+
+bool Finger::within_limits(const Eigen::VectorXd& q, double tolerance) const {
+  if (q.size() != joints()) return false;
+  for (int k = 0; k < joints(); ++k)
+    if (q[k] < links_[k].lower - tolerance || q[k] > links_[k].upper + tolerance) return false;
+  return true;
+}
+
+struct FingerWorkspace::Impl {
+  std::shared_ptr<const KDL::Chain> chain;  // keeps the chain alive as long as the solvers
+  KDL::ChainFkSolverPos_recursive fk;
+  KDL::ChainJntToJacSolver jac;
+  // Gravity torque is linear in g: one solver per unit axis gives B(q).
+  std::array<KDL::ChainDynParam, 3> dyn;
+  KDL::JntArray q;
+  KDL::JntArray torque;
+  KDL::Jacobian jacobian;
+  KDL::JntSpaceInertiaMatrix mass;
+
+  explicit Impl(std::shared_ptr<const KDL::Chain> c)
+      : chain(std::move(c)),
+        fk(*chain),
+        jac(*chain),
+        dyn{KDL::ChainDynParam(*chain, KDL::Vector(1, 0, 0)), KDL::ChainDynParam(*chain, KDL::Vector(0, 1, 0)),
+            KDL::ChainDynParam(*chain, KDL::Vector(0, 0, 1))},
+        q(chain->getNrOfJoints()),
+        torque(chain->getNrOfJoints()),
+        jacobian(chain->getNrOfJoints()),
+        mass(chain->getNrOfJoints()) {}
+
+  void set_q(const Finger& finger, const Eigen::VectorXd& qv) {
+    check::size(qv, finger.joints(), "q");
+    check::finite(qv, "q");
+    q.data = qv;
+  }
+};
+
+FingerWorkspace::FingerWorkspace(const Finger& finger) : impl_(std::make_unique<Impl>(finger.shared_chain())) {}
+FingerWorkspace::~FingerWorkspace() = default;
+FingerWorkspace::FingerWorkspace(FingerWorkspace&&) noexcept = default;
+FingerWorkspace& FingerWorkspace::operator=(FingerWorkspace&&) noexcept = default;
+
+std::vector<Eigen::Vector3d> link_points(const Finger& finger, FingerWorkspace& ws, const Pose& base,
+                                         const Eigen::VectorXd& q) {
+  auto& w = ws.impl();
+  w.set_q(finger, q);
+  const Pose to_hand = base * finger.mount();
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(finger.joints() + 1);
+  points.push_back(to_hand.translation());
+  KDL::Frame frame;
+  for (int k = 1; k <= finger.joints(); ++k) {
+    w.fk.JntToCart(w.q, frame, k);
+    points.push_back(to_hand * from_kdl(frame.p));
+  }
+  return points;
+}
+
+Eigen::MatrixXd point_jacobian(const Finger& finger, FingerWorkspace& ws, const Pose& base,
+                               const Eigen::VectorXd& q, int link, const Eigen::Vector3d& point) {
+  if (link < 0 || link >= finger.joints()) {
+    std::ostringstream msg;
+    msg << "link: expected 0.." << finger.joints() - 1 << ", got " << link;
+    throw std::invalid_argument(msg.str());
+  }
+  check::finite(point, "point");
+  auto& w = ws.impl();
+  w.set_q(finger, q);
+  const Pose to_hand = base * finger.mount();
+  // KDL gives the Jacobian of the tip frame of segment `link`, with its
+  // reference point at that tip, in the chain base frame; move the reference
+  // point to `point` expressed in the chain base frame.
+  w.jacobian.resize(finger.joints());
+  w.jac.JntToJac(w.q, w.jacobian, link + 1);
+  KDL::Frame tip;
+  w.fk.JntToCart(w.q, tip, link + 1);
+  const Eigen::Vector3d point_chain = to_hand.inverse() * point;
+  w.jacobian.changeRefPoint(to_kdl(point_chain) - tip.p);
+  Eigen::MatrixXd J = to_hand.linear() * w.jacobian.data.topRows<3>();
+  for (int k = link + 1; k < finger.joints(); ++k) J.col(k).setZero();
+  return J;
+}
+
+Eigen::MatrixXd joint_inertia(const Finger& finger, FingerWorkspace& ws, const Eigen::VectorXd& q) {
+  auto& w = ws.impl();
+  w.set_q(finger, q);
+  w.dyn[0].JntToMass(w.q, w.mass);
+  return w.mass.data;
+}
+
+Eigen::MatrixXd gravity_basis(const Finger& finger, FingerWorkspace& ws, const Pose& base,
+                              const Eigen::VectorXd& q) {
+  auto& w = ws.impl();
+  w.set_q(finger, q);
+  Eigen::MatrixXd chain_basis(finger.joints(), 3);
+  for (int axis = 0; axis < 3; ++axis) {
+    w.dyn[axis].JntToGravity(w.q, w.torque);
+    chain_basis.col(axis) = w.torque.data;
+  }
+  // g_hand = R g_chain, so g_r = B_chain Rᵀ g_hand.
+  const Eigen::Matrix3d R = (base * finger.mount()).linear();
+  return chain_basis * R.transpose();
+}
+
+Eigen::VectorXd gravity_torques(const Finger& finger, FingerWorkspace& ws, const Pose& base,
+                                const Eigen::VectorXd& q, const Eigen::Vector3d& gravity) {
+  check::finite(gravity, "gravity");
+  return gravity_basis(finger, ws, base, q) * gravity;
+}
+
+}  // namespace graspopt

@@ -1,0 +1,80 @@
+#include "graspopt/inverse_kinematics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace graspopt {
+namespace {
+
+constexpr double kPi = 3.141592653589793238462643383279502884;
+// |cos| of the elbow beyond 1 by this much is still reachable (rounding).
+constexpr double kReachTolerance = 1e-12;
+
+// The angle a + 2πk within [lower, upper] (with tolerance), nearest to the
+// middle of the range when several fit; false if none does.
+bool wrap_into(double a, double lower, double upper, double& out) {
+  const double mid = 0.5 * (lower + upper);
+  const double k = std::round((mid - a) / (2.0 * kPi));
+  bool found = false;
+  double best = 0.0;
+  for (double dk = -1.0; dk <= 1.0; dk += 1.0) {
+    const double v = a + 2.0 * kPi * (k + dk);
+    if (v >= lower - kJointLimitTolerance && v <= upper + kJointLimitTolerance) {
+      if (!found || std::abs(v - mid) < std::abs(best - mid)) best = v;
+      found = true;
+    }
+  }
+  out = best;
+  return found;
+}
+
+}  // namespace
+
+const char* to_string(IkStatus status) {
+  switch (status) {
+    case IkStatus::Ok: return "ok";
+    case IkStatus::Unreachable: return "unreachable";
+    case IkStatus::OutsideLimits: return "outside_limits";
+  }
+  return "?";
+}
+
+IkResult inverse_kinematics_planar(const Finger& finger, const Pose& base, const Eigen::Vector3d& target) {
+  if (finger.joints() != 2 || !finger.planar())
+    throw std::invalid_argument("finger: planar inverse kinematics needs a planar finger of two links");
+  check::finite(target, "target");
+  const Eigen::Vector3d p = (base * finger.mount()).inverse() * target;
+  const Link& a = finger.links()[0];
+  const Link& b = finger.links()[1];
+  const double l1 = a.tip.head<2>().norm(), l2 = b.tip.head<2>().norm();
+  const double beta1 = std::atan2(a.tip.y(), a.tip.x()), beta2 = std::atan2(b.tip.y(), b.tip.x());
+
+  // Tip = l1 e(u) + l2 e(u + c), u = q1 + β1, c = q2 + β2 - β1.
+  const double r2 = p.head<2>().squaredNorm();
+  double cos_c = (r2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+  IkResult result;
+  if (std::abs(cos_c) > 1.0 + kReachTolerance) return result;  // Unreachable
+  cos_c = std::clamp(cos_c, -1.0, 1.0);
+  const double c0 = std::acos(cos_c);
+  const double elbows[2] = {-c0, c0};
+  for (int s = 0; s < (c0 == 0.0 ? 1 : 2); ++s) {
+    const double c = elbows[s];
+    const double u = std::atan2(p.y(), p.x()) - std::atan2(l2 * std::sin(c), l1 + l2 * std::cos(c));
+    Eigen::Vector2d q;
+    if (!wrap_into(u - beta1, a.lower, a.upper, q[0])) continue;
+    if (!wrap_into(c - beta2 + beta1, b.lower, b.upper, q[1])) continue;
+    result.solutions.push_back(q);
+  }
+  if (result.solutions.empty()) {
+    result.status = IkStatus::OutsideLimits;
+    return result;
+  }
+  std::sort(result.solutions.begin(), result.solutions.end(),
+            [](const Eigen::VectorXd& x, const Eigen::VectorXd& y) { return x[1] < y[1]; });
+  result.status = IkStatus::Ok;
+  result.q = result.solutions.front();
+  return result;
+}
+
+}  // namespace graspopt

@@ -1,0 +1,65 @@
+#include "graspopt/object.hpp"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace graspopt {
+
+Object rectangle_object(double width, double height, double mass, double friction) {
+  check::positive(width, "width");
+  check::positive(height, "height");
+  check::positive(mass, "mass");
+  check::non_negative(friction, "friction");
+  Object o;
+  const double w = width / 2.0, h = height / 2.0;
+  o.vertices = {{-w, -h, 0.0}, {w, -h, 0.0}, {w, h, 0.0}, {-w, h, 0.0}};
+  o.mass = mass;
+  const double iz = mass * (width * width + height * height) / 12.0;
+  o.inertia = Eigen::Vector3d(mass * height * height / 12.0, mass * width * width / 12.0, iz).asDiagonal();
+  o.friction = friction;
+  return o;
+}
+
+void validate(Object& object) {
+  if (object.vertices.size() < 3) throw std::invalid_argument("object.vertices: a polygon needs at least 3 vertices");
+  for (size_t i = 0; i < object.vertices.size(); ++i)
+    check::finite(object.vertices[i], "object.vertices[" + std::to_string(i) + "]");
+  const size_t n = object.vertices.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d e1 = object.vertices[(i + 1) % n] - object.vertices[i];
+    const Eigen::Vector3d e2 = object.vertices[(i + 2) % n] - object.vertices[(i + 1) % n];
+    if (e1.cross(e2).z() <= 0.0)
+      throw std::invalid_argument("object.vertices: must be a convex polygon, counter-clockwise (fails at vertex " +
+                                  std::to_string((i + 1) % n) + ")");
+  }
+  check::positive(object.mass, "object.mass");
+  check::finite(object.inertia, "object.inertia");
+  if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(object.inertia).eigenvalues().minCoeff() <= 0.0)
+    throw std::invalid_argument("object.inertia: must be symmetric positive definite");
+  check::non_negative(object.friction, "object.friction");
+  for (size_t i = 0; i < object.candidates.size(); ++i) {
+    CandidatePoint& c = object.candidates[i];
+    const std::string name = "object.candidates[" + std::to_string(i) + "]";
+    check::finite(c.point, name + ".point");
+    check::finite(c.normal, name + ".normal");
+    if (c.normal.norm() < 1e-12) throw std::invalid_argument(name + ".normal: must not be zero");
+    c.normal.normalize();
+  }
+}
+
+Eigen::MatrixXd object_mass_matrix(const Object& object, Space space) {
+  Eigen::MatrixXd spatial = Eigen::MatrixXd::Zero(6, 6);
+  spatial.topLeftCorner<3, 3>() = object.mass * Eigen::Matrix3d::Identity();
+  spatial.bottomRightCorner<3, 3>() = object.inertia;
+  const auto& rows = wrench_rows(space);
+  return select_columns(select_rows(spatial, rows), rows);
+}
+
+std::vector<Eigen::Vector3d> placed_vertices(const Object& object, const Pose& pose) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(object.vertices.size());
+  for (const auto& v : object.vertices) out.push_back(pose * v);
+  return out;
+}
+
+}  // namespace graspopt

@@ -1,0 +1,228 @@
+// Python bindings of the scenario, step 1, Subproblem 1 and the search.
+#include "graspopt/search.hpp"
+#include "pose_cast.hpp"
+
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+namespace py = pybind11;
+using namespace graspopt;
+
+namespace graspopt_python {
+namespace {
+
+py::dict stats_dict(const SearchStats& s) {
+  py::dict d;
+  d["candidates"] = s.candidates;
+  d["feasible"] = s.feasible;
+  d["enveloping"] = s.enveloping;
+  d["rejected"] = s.rejected;
+  d["lp_solves"] = s.lp_solves;
+  d["eliminated"] = s.eliminated;
+  d["lp_infeasible"] = s.lp_infeasible;
+  d["seconds"] = s.seconds;
+  d["step1_seconds"] = s.step1_seconds;
+  d["threads"] = s.threads;
+  d["method"] = s.method;
+  return d;
+}
+
+}  // namespace
+
+void wrap_search(py::module_& m) {
+  py::class_<Hand>(m, "Hand", "Fingers on one rigid base; mounts and base segments relative to the base point.")
+      .def(py::init([](std::vector<Finger> fingers, std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> segs) {
+             Hand h;
+             h.fingers = std::move(fingers);
+             for (const auto& s : segs)
+               h.base_segments.emplace_back(lift_point(s.first, "base_segments"), lift_point(s.second, "base_segments"));
+             return h;
+           }),
+           py::arg("fingers"), py::arg("base_segments") = std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>>{})
+      .def_readonly("fingers", &Hand::fingers)
+      .def_readonly("base_segments", &Hand::base_segments);
+
+  py::class_<WrenchVertex>(m, "WrenchVertex", "A REFS vertex w_d and the gravity g̃ it counteracts.")
+      .def(py::init([](const Eigen::VectorXd& w, const Eigen::VectorXd& g) {
+             return WrenchVertex{w, lift_point(g, "gravity")};
+           }),
+           py::arg("wrench"), py::arg("gravity"))
+      .def_readonly("wrench", &WrenchVertex::wrench)
+      .def_readonly("gravity", &WrenchVertex::gravity);
+
+  py::class_<RequiredSets>(m, "RequiredSets", "RAS and REFS vertex lists, one list per pose.")
+      .def(py::init([](std::vector<std::vector<Eigen::VectorXd>> a, std::vector<std::vector<WrenchVertex>> w) {
+             return RequiredSets{std::move(a), std::move(w)};
+           }),
+           py::arg("accelerations"), py::arg("wrenches"))
+      .def_readonly("accelerations", &RequiredSets::accelerations)
+      .def_readonly("wrenches", &RequiredSets::wrenches);
+
+  py::class_<SearchSpace>(m, "SearchSpace", "Candidate base positions and step 1's tolerances.")
+      .def(py::init([](const Eigen::MatrixXd& bases, int nx, int ny, double delta, double touch) {
+             SearchSpace s;
+             for (Eigen::Index i = 0; i < bases.rows(); ++i)
+               s.bases.push_back(lift_point(bases.row(i).transpose(), "bases"));
+             s.grid_nx = nx;
+             s.grid_ny = ny;
+             s.enveloping_tolerance = delta;
+             s.touch_tolerance = touch;
+             return s;
+           }),
+           py::arg("bases"), py::arg("grid_nx") = 0, py::arg("grid_ny") = 0, py::arg("enveloping_tolerance") = 0.001,
+           py::arg("touch_tolerance") = 1e-9)
+      .def_property_readonly("bases",
+                             [](const SearchSpace& s) {
+                               Eigen::MatrixXd b(static_cast<Eigen::Index>(s.bases.size()), 3);
+                               for (size_t i = 0; i < s.bases.size(); ++i) b.row(static_cast<Eigen::Index>(i)) = s.bases[i];
+                               return b;
+                             })
+      .def_readonly("grid_nx", &SearchSpace::grid_nx)
+      .def_readonly("grid_ny", &SearchSpace::grid_ny)
+      .def_readonly("enveloping_tolerance", &SearchSpace::enveloping_tolerance)
+      .def_readonly("touch_tolerance", &SearchSpace::touch_tolerance);
+
+  py::class_<Candidate>(m, "Candidate", "A candidate grasp: base position and one candidate point per finger.")
+      .def(py::init([](const Eigen::VectorXd& base, std::vector<int> points) {
+             return Candidate{lift_point(base, "base"), std::move(points)};
+           }),
+           py::arg("base"), py::arg("points"))
+      .def_readonly("base", &Candidate::base)
+      .def_readonly("points", &Candidate::points)
+      .def("__repr__", [](const Candidate& c) {
+        std::string p;
+        for (int i : c.points) p += (p.empty() ? "" : ", ") + std::to_string(i);
+        return "Candidate(base=(" + std::to_string(c.base.x()) + ", " + std::to_string(c.base.y()) + "), points=[" + p + "])";
+      });
+
+  py::class_<Scenario>(m, "Scenario", "Everything a search needs (validated on construction).")
+      .def(py::init([](std::string name, Space space, Hand hand, Object object, std::vector<Eigen::Matrix4d> poses,
+                       RequiredSets sets, SearchSpace search, ConeModel cones, const Eigen::Matrix4d& reference_pose,
+                       std::optional<Candidate> reference) {
+             Scenario s;
+             s.name = std::move(name);
+             s.space = space;
+             s.hand = std::move(hand);
+             s.object = std::move(object);
+             for (const auto& p : poses) s.poses.push_back(to_pose(p));
+             s.sets = std::move(sets);
+             s.search = std::move(search);
+             s.cones = cones;
+             s.reference_pose = to_pose(reference_pose);
+             s.reference = std::move(reference);
+             validate(s);
+             return s;
+           }),
+           py::arg("name"), py::arg("space"), py::arg("hand"), py::arg("object"), py::arg("poses"), py::arg("sets"),
+           py::arg("search"), py::arg("cones") = ConeModel{}, py::arg("reference_pose") = Eigen::Matrix4d::Identity(),
+           py::arg("reference") = std::nullopt)
+      .def_readonly("name", &Scenario::name)
+      .def_readonly("space", &Scenario::space)
+      .def_readonly("hand", &Scenario::hand)
+      .def_readonly("object", &Scenario::object)
+      .def_property_readonly("poses",
+                             [](const Scenario& s) {
+                               std::vector<Eigen::Matrix4d> out;
+                               for (const auto& p : s.poses) out.push_back(p.matrix());
+                               return out;
+                             })
+      .def_property_readonly("reference_pose", [](const Scenario& s) { return from_pose(s.reference_pose); })
+      .def_readonly("sets", &Scenario::sets)
+      .def_readonly("search", &Scenario::search)
+      .def_readonly("cones", &Scenario::cones)
+      .def_readonly("reference", &Scenario::reference)
+      .def_property_readonly("candidate_count", &count_candidates)
+      .def("candidate_at", &candidate_at, py::arg("index"), "The candidate with this index in the fixed order.");
+
+  py::class_<FingerPose>(m, "FingerPose", "One finger at one pose: joints, link points, contacts, mechanics.")
+      .def_readonly("q", &FingerPose::q)
+      .def_property_readonly("points",
+                             [](const FingerPose& f) {
+                               Eigen::MatrixXd p(static_cast<Eigen::Index>(f.points.size()), 3);
+                               for (size_t i = 0; i < f.points.size(); ++i) p.row(static_cast<Eigen::Index>(i)) = f.points[i];
+                               return p;
+                             })
+      .def_readonly("enveloping", &FingerPose::enveloping)
+      .def_property_readonly("contacts", [](const FingerPose& f) { return f.state.contacts; })
+      .def_readonly("state", &FingerPose::state);
+  py::class_<FingerTrack>(m, "FingerTrack", "One finger at B_r and at every pose.")
+      .def_property_readonly("rejection", [](const FingerTrack& t) { return std::string(to_string(t.rejection)); })
+      .def_readonly("failed_pose", &FingerTrack::failed_pose)
+      .def_readonly("reference", &FingerTrack::reference)
+      .def_readonly("poses", &FingerTrack::poses)
+      .def_property_readonly("feasible", &FingerTrack::feasible)
+      .def_property_readonly("enveloping", &FingerTrack::enveloping);
+
+  py::class_<Evaluation>(m, "Evaluation", "Step 1 and Subproblem 1 of one candidate.")
+      .def_readonly("candidate", &Evaluation::candidate)
+      .def_readonly("feasible", &Evaluation::feasible)
+      .def_readonly("reason", &Evaluation::reason)
+      .def_property_readonly("rejection", [](const Evaluation& e) { return std::string(to_string(e.rejection)); })
+      .def_property_readonly("rho", [](const Evaluation& e) { return e.feasible ? py::object(py::float_(e.result.rho)) : py::none(); })
+      .def_property_readonly("worst", [](const Evaluation& e) {
+        return py::make_tuple(e.result.worst.pose, e.result.worst.acceleration, e.result.worst.wrench);
+      })
+      .def_property_readonly("torques", [](const Evaluation& e) { return e.result.at_worst.tau; })
+      .def_property_readonly("forces", [](const Evaluation& e) { return e.result.at_worst.force; })
+      .def_property_readonly("lp_solves", [](const Evaluation& e) { return e.result.lp_solves; })
+      .def_readonly("values", &Evaluation::values)
+      .def_readonly("fingers", &Evaluation::fingers)
+      .def_property_readonly("enveloping", &Evaluation::enveloping);
+
+  py::class_<SearchResult>(m, "SearchResult", "The answer to eq. (13).")
+      .def_readonly("status", &SearchResult::status)
+      .def_readonly("reason", &SearchResult::reason)
+      .def_property_readonly("rho", [](const SearchResult& r) {
+        return r.status == "optimal" ? py::object(py::float_(r.rho)) : py::none();
+      })
+      .def_readonly("optimum_index", &SearchResult::optimum_index)
+      .def_readonly("optimum", &SearchResult::optimum)
+      .def_property_readonly("stats", [](const SearchResult& r) { return stats_dict(r.stats); });
+
+  m.def("evaluate", &evaluate, py::arg("scenario"), py::arg("candidate"), py::call_guard<py::gil_scoped_release>(),
+        "Step 1 and Subproblem 1 of one candidate.");
+  m.def(
+      "solve",
+      [](const Scenario& s, int threads, bool exhaustive, double epsilon, long subsample, std::uint64_t seed,
+         std::optional<py::function> progress) {
+        SearchOptions o;
+        o.threads = threads;
+        o.exhaustive = exhaustive;
+        o.epsilon = epsilon;
+        o.subsample = subsample;
+        o.seed = seed;
+        // Ctrl-C: the progress hook checks Python's signals and stops the
+        // search cleanly; the KeyboardInterrupt is raised once it returned.
+        bool python_error = false;
+        py::object saved_type, saved_value, saved_trace;
+        o.progress = [&](const Progress& p) {
+          py::gil_scoped_acquire gil;
+          try {
+            if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+            if (progress) {
+              py::object keep = (*progress)(p.done, p.total, p.incumbent);
+              if (!keep.is_none() && !keep.cast<bool>()) return false;
+            }
+          } catch (py::error_already_set& e) {
+            python_error = true;
+            e.restore();
+            return false;
+          }
+          return true;
+        };
+        SearchResult r;
+        {
+          py::gil_scoped_release release;
+          r = solve(s, o);
+        }
+        if (python_error) throw py::error_already_set();
+        return r;
+      },
+      py::arg("scenario"), py::arg("threads") = 0, py::arg("exhaustive") = false, py::arg("epsilon") = 1e-9,
+      py::arg("subsample") = 0, py::arg("seed") = 0, py::arg("progress") = std::nullopt,
+      "Solve eq. (13): the branch and bound (or exhaustive search) over the candidates.");
+}
+
+}  // namespace graspopt_python

@@ -1,0 +1,109 @@
+"""The paper's two numerical examples (Watanabe & Yoshikawa 2003, §5), built in
+code exactly as ``shared/design/paper-examples.md`` fixes them.
+
+Orders that the spec leaves to us (they decide candidate indices and ties):
+- candidate points: the left side (x = -0.025) bottom to top, indices 0-19,
+  then the right side (x = 0.025) bottom to top, indices 20-39;
+- base grid: ``bases[ix * 21 + iy]``, b_x ascending outer, b_y ascending inner;
+- Case II poses: Δx ascending outer, Δy ascending inner;
+- RAS vertices in the paper's order (Case I: α = +0.5, then -0.5).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import _core
+
+G = 9.8
+WEIGHT = 4.0
+MASS = WEIGHT / G
+WIDTH, HEIGHT = 0.05, 0.10
+FRICTION = 0.5
+LINK_LENGTH, LINK_MASS = 0.05, 0.025
+JOINT_SPACING = 0.03
+PIVOT = np.array([-0.005, -0.065])
+DELTA = 0.001
+
+
+def grid(lo: float, hi: float, step: float) -> list[float]:
+    """lo, lo + step, …, hi, each rounded to the nearest double of its decimal value."""
+    n = int(round((hi - lo) / step))
+    return [round(lo + i * step, 12) for i in range(n + 1)]
+
+
+def hand() -> _core.Hand:
+    pi = math.pi
+    half = JOINT_SPACING / 2
+    f1 = _core.Finger([_core.rod_link(LINK_LENGTH, LINK_MASS, pi / 2, pi),
+                       _core.rod_link(LINK_LENGTH, LINK_MASS, -pi, 0.0)],
+                      _core.planar_pose(-half, 0.0, 0.0), "finger 1")
+    f2 = _core.Finger([_core.rod_link(LINK_LENGTH, LINK_MASS, 0.0, pi / 2),
+                       _core.rod_link(LINK_LENGTH, LINK_MASS, 0.0, pi)],
+                      _core.planar_pose(half, 0.0, 0.0), "finger 2")
+    return _core.Hand([f1, f2], [(np.array([-half, 0.0]), np.array([half, 0.0]))])
+
+
+def candidate_points() -> list[_core.CandidatePoint]:
+    ys = [round(-0.0475 + 0.005 * k, 12) for k in range(20)]
+    left = [_core.CandidatePoint(np.array([-WIDTH / 2, y]), np.array([1.0, 0.0])) for y in ys]
+    right = [_core.CandidatePoint(np.array([WIDTH / 2, y]), np.array([-1.0, 0.0])) for y in ys]
+    return left + right
+
+
+def rectangle() -> _core.Object:
+    return _core.rectangle_object(WIDTH, HEIGHT, MASS, FRICTION, candidate_points())
+
+
+def refs_vertices() -> list[_core.WrenchVertex]:
+    """The 33 vertices of the upward half circle of radius 4 N, with g̃_i = -w_i / m_b."""
+    out = []
+    for i in range(33):
+        w = np.array([WEIGHT * math.cos(i * math.pi / 32), WEIGHT * math.sin(i * math.pi / 32), 0.0])
+        out.append(_core.WrenchVertex(w, -w[:2] / MASS))
+    return out
+
+
+def search_space() -> _core.SearchSpace:
+    bx = grid(-0.05, 0.05, 0.005)
+    by = grid(-0.155, -0.055, 0.005)
+    bases = np.array([[x, y] for x in bx for y in by])
+    return _core.SearchSpace(bases, len(bx), len(by), DELTA, 1e-9)
+
+
+def reference_grasp() -> _core.Candidate:
+    return _core.Candidate(np.array([0.0, -0.08]), [10, 30])
+
+
+def rotation_about(point: np.ndarray, theta: float) -> np.ndarray:
+    """The object pose rotated by theta about a point of the reference frame."""
+    c, s = math.cos(theta), math.sin(theta)
+    origin = point + np.array([[c, -s], [s, c]]) @ (-point)
+    return _core.planar_pose(origin[0], origin[1], theta)
+
+
+def case1() -> _core.Scenario:
+    thetas = [-0.2, -0.1, 0.0, 0.1, 0.2]
+    poses = [rotation_about(PIVOT, t) for t in thetas]
+    accelerations = []
+    for pose in poses:
+        o = pose[:2, 3]
+        verts = []
+        for alpha in (0.5, -0.5):
+            r = o - PIVOT
+            verts.append(np.array([-alpha * r[1], alpha * r[0], alpha]))
+        accelerations.append(verts)
+    sets = _core.RequiredSets(accelerations, [refs_vertices() for _ in poses])
+    return _core.Scenario("paper-case1", _core.Space.PLANAR, hand(), rectangle(), poses, sets, search_space(),
+                          reference=reference_grasp())
+
+
+def case2() -> _core.Scenario:
+    shifts = grid(-0.01, 0.01, 0.005)
+    poses = [_core.planar_pose(dx, dy, 0.0) for dx in shifts for dy in shifts]
+    ras = [np.array(v, dtype=float) for v in ((0.5, -0.5, 0), (-0.5, -0.5, 0), (0.5, 0.5, 0), (-0.5, 0.5, 0))]
+    sets = _core.RequiredSets([list(ras) for _ in poses], [refs_vertices() for _ in poses])
+    return _core.Scenario("paper-case2", _core.Space.PLANAR, hand(), rectangle(), poses, sets, search_space(),
+                          reference=reference_grasp())

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Every test: the C++ tests under ctest (a normal build and one with
+# AddressSanitizer + UndefinedBehaviorSanitizer), then pytest.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+JOBS=${JOBS:-$(nproc)}
+
+echo "== C++ tests (Release) =="
+cmake -S . -B build/cpp -DGRASPOPT_BUILD_TESTS=ON -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build/cpp -j "$JOBS"
+ctest --test-dir build/cpp --output-on-failure -j "$JOBS"
+
+echo "== C++ tests (AddressSanitizer + UndefinedBehaviorSanitizer) =="
+cmake -S . -B build/asan -DGRASPOPT_BUILD_TESTS=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DGRASPOPT_SANITIZE=address,undefined >/dev/null
+cmake --build build/asan -j "$JOBS"
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build/asan --output-on-failure -j "$JOBS"
+
+echo "== Python tests =="
+python3 -m pytest -q "$@"
