@@ -117,7 +117,11 @@ bool Finger::within_limits(const Eigen::VectorXd& q, double tolerance) const {
 }
 
 struct FingerWorkspace::Impl {
-  std::shared_ptr<const KDL::Chain> chain;  // keeps the chain alive as long as the solvers
+  // A copy of its own: KDL::Joint caches its last pose in mutable members,
+  // so two threads must never evaluate the same chain (a data race that made
+  // step 1's results depend on the thread count). The solvers keep a
+  // reference to it, and Impl lives on the heap, so it never moves.
+  std::unique_ptr<const KDL::Chain> chain;
   KDL::ChainFkSolverPos_recursive fk;
   KDL::ChainJntToJacSolver jac;
   // Gravity torque is linear in g: one solver per unit axis gives B(q).
@@ -127,8 +131,8 @@ struct FingerWorkspace::Impl {
   KDL::Jacobian jacobian;
   KDL::JntSpaceInertiaMatrix mass;
 
-  explicit Impl(std::shared_ptr<const KDL::Chain> c)
-      : chain(std::move(c)),
+  explicit Impl(const KDL::Chain& c)
+      : chain(std::make_unique<const KDL::Chain>(c)),
         fk(*chain),
         jac(*chain),
         dyn{KDL::ChainDynParam(*chain, KDL::Vector(1, 0, 0)), KDL::ChainDynParam(*chain, KDL::Vector(0, 1, 0)),
@@ -145,7 +149,7 @@ struct FingerWorkspace::Impl {
   }
 };
 
-FingerWorkspace::FingerWorkspace(const Finger& finger) : impl_(std::make_unique<Impl>(finger.shared_chain())) {}
+FingerWorkspace::FingerWorkspace(const Finger& finger) : impl_(std::make_unique<Impl>(finger.chain())) {}
 FingerWorkspace::~FingerWorkspace() = default;
 FingerWorkspace::FingerWorkspace(FingerWorkspace&&) noexcept = default;
 FingerWorkspace& FingerWorkspace::operator=(FingerWorkspace&&) noexcept = default;

@@ -4,8 +4,8 @@
 // spatial) come from KDL's solvers.
 //
 // Model/Data split: `Finger` is an immutable description that owns its KDL
-// chain (shared, so copies are cheap and solvers never outlive it);
-// `FingerWorkspace` owns the KDL solvers, which keep scratch memory and
+// chain (shared, so copies are cheap); `FingerWorkspace` owns a copy of the
+// chain and the KDL solvers on it (solvers never outlive their chain), and
 // must not be shared between threads.
 #pragma once
 
@@ -59,9 +59,9 @@ class Finger {
   bool within_limits(const Eigen::VectorXd& q, double tolerance) const;
   /// True when every axis is z and every link lies in the x-y plane.
   bool planar() const { return planar_; }
+  /// The KDL chain. Not for evaluation from several threads: KDL joints
+  /// cache their last pose; each FingerWorkspace evaluates a copy of its own.
   const KDL::Chain& chain() const { return *chain_; }
-  /// The chain, shared with every workspace built from this finger.
-  const std::shared_ptr<const KDL::Chain>& shared_chain() const { return chain_; }
 
  private:
   std::vector<Link> links_;
