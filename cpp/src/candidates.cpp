@@ -32,6 +32,8 @@ Eigen::Vector3d normal_toward(const Eigen::Vector3d& a, const Eigen::Vector3d& b
 // One finger at one pose; Rejection::None and `out` filled when it is allowed.
 Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, int finger_index, const Eigen::Vector3d& base,
                          int point, FingerWorkspace& ws, FingerPose& out) {
+  // Geometry only: the mechanics (FingerState) are added by add_mechanics,
+  // for the few tracks that a feasible candidate uses.
   const Finger& finger = s.hand.fingers[finger_index];
   const CandidatePoint& cp = s.object.candidates[point];
   const Eigen::Vector3d target = obj.pose * cp.point;
@@ -80,18 +82,25 @@ Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, int finger_
   }
   if (!on_side || !(outside > touch)) return Rejection::LinkObject;
 
+  return Rejection::None;
+}
+
+// The contacts of an allowed finger pose: the fingertip first, then one per enveloping link.
+std::vector<Contact> contacts_of(const Scenario& s, const PlacedObject& obj, int finger_index, int point,
+                                 const FingerPose& fp) {
+  const int links = static_cast<int>(fp.enveloping.size());
+  const CandidatePoint& cp = s.object.candidates[point];
   std::vector<Contact> contacts;
-  contacts.push_back(Contact{finger_index, links - 1, target, obj.pose.linear() * cp.normal, s.object.friction,
-                             ContactKind::Fingertip});
+  contacts.push_back(Contact{finger_index, links - 1, obj.pose * cp.point, obj.pose.linear() * cp.normal,
+                             s.object.friction, ContactKind::Fingertip});
   for (int k = 0; k + 1 < links; ++k) {
-    if (out.enveloping[k] < 0) continue;
-    const Eigen::Vector3d& v = obj.vertices[out.enveloping[k]];
+    if (fp.enveloping[k] < 0) continue;
+    const Eigen::Vector3d& v = obj.vertices[fp.enveloping[k]];
     contacts.push_back(Contact{finger_index, k, v,
-                               normal_toward(out.points[k], out.points[k + 1], obj.pose.translation(), v),
+                               normal_toward(fp.points[k], fp.points[k + 1], obj.pose.translation(), v),
                                s.object.friction, ContactKind::Enveloping});
   }
-  out.state = finger_state(s.space, finger, ws, base_pose, out.q, contacts);
-  return Rejection::None;
+  return contacts;
 }
 
 bool boxes_apart(const Eigen::Vector3d& a0, const Eigen::Vector3d& a1, const Eigen::Vector3d& b0,
@@ -165,6 +174,17 @@ FingerTrack track_finger(const Scenario& s, const Step1Context& c, int finger, c
     }
   }
   return t;
+}
+
+void add_mechanics(const Scenario& s, const Step1Context& c, int finger, const Eigen::Vector3d& base, int point,
+                   FingerWorkspace& ws, FingerTrack& track) {
+  if (!track.feasible()) return;
+  const Pose base_pose = translation(base);
+  auto fill = [&](const PlacedObject& obj, FingerPose& fp) {
+    fp.state = finger_state(s.space, s.hand.fingers[finger], ws, base_pose, fp.q, contacts_of(s, obj, finger, point, fp));
+  };
+  fill(c.reference, track.reference);
+  for (size_t i = 0; i < c.poses.size(); ++i) fill(c.poses[i], track.poses[i]);
 }
 
 bool base_clear(const Scenario& s, const Step1Context& c, const Eigen::Vector3d& base) {

@@ -112,7 +112,7 @@ Eigen::VectorXd Finger::upper_limits() const {
 bool Finger::within_limits(const Eigen::VectorXd& q, double tolerance) const {
   if (q.size() != joints()) return false;
   for (int k = 0; k < joints(); ++k)
-    if (q[k] < links_[k].lower - tolerance || q[k] > links_[k].upper + tolerance) return false;
+    if (!(q[k] >= links_[k].lower - tolerance && q[k] <= links_[k].upper + tolerance)) return false;  // NaN: outside
   return true;
 }
 

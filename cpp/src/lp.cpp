@@ -103,7 +103,8 @@ struct Workspace::Impl {
   Eigen::MatrixXd A_eq, A_ub;
   Eigen::VectorXd row_scale;
   Eigen::MatrixXd Ahat;  // m x n, scaled rows
-  Eigen::MatrixXd T;     // m x N tableau B^-1 [Ahat I]
+  // m x N tableau B^-1 [Ahat I], row-major: the dual simplex reads rows.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> T;
 
   // Per-solve data (scaled space), all length N unless noted.
   Eigen::VectorXd bhat;  // m
@@ -532,8 +533,8 @@ struct Workspace::Impl {
       };
       int r = -1;
       signed char r_bound = kLower;
-      double exact, relaxed;
-      signed char bnd;
+      double exact = 0.0, relaxed = 0.0;
+      signed char bnd = kLower;
       if (bland) {
         double best_ratio = kInfinity;
         for (int i = 0; i < m; ++i) {

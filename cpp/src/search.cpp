@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -108,10 +109,34 @@ Step1 run_step1(const Scenario& s, const std::vector<long>& list, int threads) {
     for (int k = 0; k < st.fingers; ++k) f[k] = st.track(static_cast<int>(b), k, pts[k]);
     st.verdict[i] = check_candidate(s, true, f);
   }, 256);
+
+  // Mechanics only for the tracks a feasible candidate uses.
+  std::fill(needed.begin(), needed.end(), 0);
+  for (size_t i = 0; i < list.size(); ++i) {
+    if (st.verdict[i] != Rejection::None) continue;
+    const long b = list[i] / per_base;
+    const auto pts = point_tuple(st.points, st.fingers, list[i] % per_base);
+    for (int k = 0; k < st.fingers; ++k) needed[(static_cast<size_t>(b) * st.fingers + k) * st.points + pts[k]] = 1;
+  }
+  track_list.clear();
+  for (size_t t = 0; t < needed.size(); ++t)
+    if (needed[t]) track_list.push_back(static_cast<long>(t));
+  parallel_for(static_cast<long>(track_list.size()), threads, [&](long i, int thread) {
+    const long t = track_list[i];
+    const int point = static_cast<int>(t % st.points);
+    const int finger = static_cast<int>((t / st.points) % st.fingers);
+    const long base = t / (static_cast<long>(st.points) * st.fingers);
+    add_mechanics(s, context, finger, s.search.bases[base], point, ws[thread][finger], *st.tracks[t]);
+  }, 16);
   return st;
 }
 
 // What the branch and bound knows of one feasible candidate.
+// The vertex order follows the leading candidate once it has this many values.
+constexpr long kLeaderMinimum = 8;
+// How many vertices at the head of the shared order every candidate tries first.
+constexpr size_t kOrderHead = 8;
+
 struct Node {
   long index = 0;                       // candidate index
   std::vector<const FingerTrack*> fingers;
@@ -165,6 +190,7 @@ Evaluation evaluate(const Scenario& s, const Candidate& candidate) {
   for (int i = 0; i < F; ++i) {
     FingerWorkspace ws(s.hand.fingers[i]);
     e.fingers.push_back(track_finger(s, context, i, candidate.base, candidate.points[i], ws));
+    add_mechanics(s, context, i, candidate.base, candidate.points[i], ws, e.fingers.back());
   }
   std::vector<const FingerTrack*> f;
   for (const FingerTrack& t : e.fingers) f.push_back(&t);
@@ -173,8 +199,8 @@ Evaluation evaluate(const Scenario& s, const Candidate& candidate) {
     e.reason = std::string("step 1: ") + to_string(e.rejection);
     return e;
   }
-  VertexLp lp;
-  e.result = solve_subproblem1(s, f, lp, lp::kInfinity, &e.values);
+  Subproblem1Workspace ws;
+  e.result = solve_subproblem1(s, f, ws, lp::kInfinity, &e.values);
   if (e.result.status != Subproblem1Status::Optimal) {
     e.reason = std::string("vertex LP: ") + to_string(e.result.failure) + " at pose " +
                std::to_string(e.result.worst.pose) + ", acceleration vertex " +
@@ -227,7 +253,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   out.stats.step1_seconds = since(t0);
 
   const double eps = options.epsilon;
-  std::vector<VertexLp> lps(static_cast<size_t>(threads));
+  std::vector<Subproblem1Workspace> sp1(static_cast<size_t>(threads));
   std::vector<long> solves(static_cast<size_t>(threads), 0);
   bool interrupted = false;
   long settled = 0;
@@ -237,116 +263,231 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       interrupted = !options.progress(Progress{settled, static_cast<long>(nodes.size()), incumbent});
     return !interrupted;
   };
-  auto full_solve = [&](Node& n, double cutoff, int thread) {
-    const Subproblem1Result r = solve_subproblem1(s, n.fingers, lps[thread], cutoff);
-    solves[thread] += r.lp_solves;
-    return r;
+  auto drop = [&](Node& n, bool infeasible) {
+    n.alive = false;
+    ++settled;
+    ++(infeasible ? out.stats.lp_infeasible : out.stats.eliminated);
   };
 
   if (options.exhaustive) {
     std::vector<Subproblem1Result> results(nodes.size());
-    std::atomic<long> done{0};
+    std::vector<char> ran(nodes.size(), 0);
     const long block = 256;
     for (long begin = 0; begin < static_cast<long>(nodes.size()) && report(); begin += block) {
       const long end = std::min<long>(begin + block, static_cast<long>(nodes.size()));
       parallel_for(end - begin, threads, [&](long i, int thread) {
-        results[begin + i] = full_solve(nodes[begin + i], lp::kInfinity, thread);
-        ++done;
+        results[begin + i] = solve_subproblem1(s, nodes[begin + i].fingers, sp1[thread]);
+        solves[thread] += results[begin + i].lp_solves;
+        ran[begin + i] = 1;
       }, 1);
-      settled = done.load();
+      for (long i = begin; i < end; ++i)
+        if (results[i].status == Subproblem1Status::Optimal) incumbent = std::min(incumbent, results[i].rho);
+      settled = end;
     }
     for (size_t i = 0; i < nodes.size(); ++i) {
-      if (i < results.size() && results[i].status == Subproblem1Status::Optimal) {
+      if (ran[i] && results[i].status == Subproblem1Status::Optimal) {
         nodes[i].solved = true;
         nodes[i].rho = results[i].rho;
       } else {
         nodes[i].alive = false;
-        if (!interrupted) ++out.stats.lp_infeasible;
+        if (ran[i]) ++out.stats.lp_infeasible;
       }
     }
   } else {
-    // Step 2: the first candidate (in index order) whose Subproblem 1 is
-    // solvable gives the incumbent ρ̂ and the vertex x̂ that attains it.
-    VertexRef probe;
-    size_t first = 0;
-    for (; first < nodes.size(); ++first) {
-      const Subproblem1Result r = full_solve(nodes[first], lp::kInfinity, 0);
-      ++settled;
-      if (r.status == Subproblem1Status::Optimal) {
-        nodes[first].solved = true;
-        nodes[first].rho = nodes[first].lower = incumbent = r.rho;
-        probe = r.worst;
-        break;
+    // The paper's branch and bound (§4.1), its open choices made to solve
+    // few LPs (docs/decisions.md): steps 2-4 become one probe of every
+    // candidate at a likely worst vertex; steps 5-7 become best-first
+    // refinement: the candidate with the least lower bound ρ̂_C gets its
+    // next vertex solved, until it is complete (then it is optimal) or its
+    // bound passes the next candidate's. A candidate is never solved at more
+    // vertices than it takes to lift its bound above the optimum.
+    std::vector<VertexRef> all;  // every vertex of W_cB over S_B, in (pose, j, ξ) order
+    for (int p = 0; p < static_cast<int>(s.poses.size()); ++p)
+      for (int j = 0; j < static_cast<int>(s.sets.accelerations[p].size()); ++j)
+        for (int xi = 0; xi < static_cast<int>(s.sets.wrenches[p].size()); ++xi) all.push_back(VertexRef{p, j, xi});
+    std::vector<size_t> slot_offset(s.poses.size() + 1, 0);  // first slot of each pose
+    for (size_t p = 0; p < s.poses.size(); ++p)
+      slot_offset[p + 1] = slot_offset[p] + static_cast<size_t>(vertices_at(s, static_cast<int>(p)));
+    auto slot_of = [&](const VertexRef& v) {
+      return static_cast<size_t>(std::find(all.begin(), all.end(), v) - all.begin());
+    };
+
+    // A likely worst vertex x₀, by a coordinate search on the first
+    // candidate (in index order) whose LPs are solvable: every RAS × REFS
+    // vertex at the first pose, then the best of them at every pose.
+    VertexRef seed;
+    bool seeded = false;
+    for (size_t k = 0; k < nodes.size() && !seeded; ++k) {
+      Node& n = nodes[k];
+      Subproblem1Workspace& ws = sp1[0];
+      ws.begin(s, n.fingers);
+      double best = -lp::kInfinity;
+      bool ok = true;
+      auto try_vertex = [&](const VertexRef& v) {
+        const VertexResult r = solve_at(s, ws.at(v.pose), v, lp::kInfinity);
+        ++solves[0];
+        ok = r.feasible();
+        if (ok && r.phi > best) best = r.phi, seed = v;
+      };
+      for (int j = 0; j < static_cast<int>(s.sets.accelerations[0].size()) && ok; ++j)
+        for (int xi = 0; xi < static_cast<int>(s.sets.wrenches[0].size()) && ok; ++xi) try_vertex(VertexRef{0, j, xi});
+      const VertexRef pair = seed;
+      for (int p = 1; p < static_cast<int>(s.poses.size()) && ok; ++p)
+        if (pair.acceleration < static_cast<int>(s.sets.accelerations[p].size()) &&
+            pair.wrench < static_cast<int>(s.sets.wrenches[p].size()))
+          try_vertex(VertexRef{p, pair.acceleration, pair.wrench});
+      if (!ok) {
+        drop(n, true);
+        continue;
       }
-      nodes[first].alive = false;
-      ++out.stats.lp_infeasible;
-      if (!report()) break;
+      seeded = true;
     }
-    std::vector<VertexRef> probed;
-    while (first < nodes.size() && !interrupted) {
-      // Step 4: Subproblem 2 at x̂ for every candidate still in the LIST,
-      // stopping each LP as soon as it is proved above ρ̂ + ε.
-      if (std::find(probed.begin(), probed.end(), probe) == probed.end()) {
-        probed.push_back(probe);
-        const double cutoff = incumbent + eps;
-        std::vector<signed char> outcome(nodes.size(), 0);  // 1: bound, 2: infeasible
-        parallel_for(static_cast<long>(nodes.size()), threads, [&](long i, int thread) {
-          Node& n = nodes[i];
-          if (!n.alive || n.solved) return;
-          VertexLp& lp = lps[thread];
-          lp.prepare(grasp_at_pose(s, n.fingers, probe.pose), s.cones);
-          const VertexResult v = solve_at(s, lp, probe, cutoff);
-          ++solves[thread];
-          if (!v.feasible()) {
-            outcome[i] = 2;
-          } else {
-            n.lower = std::max(n.lower, v.phi);
-            if (v.status == VertexStatus::CutOff || n.lower > cutoff) outcome[i] = 1;
-          }
-        }, 32);
-        for (size_t i = 0; i < nodes.size(); ++i) {
-          if (outcome[i] == 0) continue;
-          nodes[i].alive = false;
-          ++settled;
-          ++(outcome[i] == 1 ? out.stats.eliminated : out.stats.lp_infeasible);
+
+    // The order in which a candidate's vertices are tried: x₀, x₀'s (j, ξ)
+    // at every pose, then the rest; a vertex that lifts a candidate's bound
+    // past its rival moves to the front (it is likely binding for others).
+    std::vector<size_t> order;
+    if (seeded) {
+      order.push_back(slot_of(seed));
+      for (size_t v = 0; v < all.size(); ++v)
+        if (all[v].acceleration == seed.acceleration && all[v].wrench == seed.wrench && v != order[0]) order.push_back(v);
+      std::vector<char> listed(all.size(), 0);
+      for (size_t v : order) listed[v] = 1;
+      for (size_t v = 0; v < all.size(); ++v)
+        if (!listed[v]) order.push_back(v);
+    }
+
+    // Step 4 at x₀ for every candidate (in parallel): its first lower bound.
+    std::vector<std::vector<char>> done(nodes.size());  // per candidate, per vertex slot: solved
+    std::vector<long> solved_count(nodes.size(), 0);
+    std::vector<size_t> worst_slot(nodes.size(), 0);  // per candidate: its worst vertex so far
+    std::vector<std::vector<std::pair<size_t, double>>> solved_values(nodes.size());  // (slot, φ) solved so far
+    if (seeded) {
+      const size_t x0 = order[0];
+      std::vector<char> infeasible(nodes.size(), 0);
+      parallel_for(static_cast<long>(nodes.size()), threads, [&](long i, int thread) {
+        Node& n = nodes[i];
+        if (!n.alive) return;
+        sp1[thread].begin(s, n.fingers);
+        const VertexResult r = solve_at(s, sp1[thread].at(all[x0].pose), all[x0], lp::kInfinity);
+        ++solves[thread];
+        if (!r.feasible()) {
+          infeasible[i] = 1;
+          return;
         }
-        if (!report()) break;
+        n.lower = r.phi;
+        done[i].assign(all.size(), 0);
+        done[i][x0] = 1;
+        solved_count[i] = 1;
+        worst_slot[i] = x0;
+        solved_values[i].emplace_back(x0, r.phi);
+      }, 32);
+      for (size_t i = 0; i < nodes.size(); ++i)
+        if (infeasible[i]) drop(nodes[i], true);
+    }
+    report();
+
+    // Steps 5-7, best first.
+    auto worse = [&](size_t a, size_t b) {  // heap order: least bound, then least index, on top
+      return nodes[a].lower > nodes[b].lower || (nodes[a].lower == nodes[b].lower && nodes[a].index > nodes[b].index);
+    };
+    std::vector<size_t> heap;
+    for (size_t i = 0; i < nodes.size(); ++i)
+      if (nodes[i].alive) heap.push_back(i);
+    std::make_heap(heap.begin(), heap.end(), worse);
+    long leader_count = 0;
+
+    // The next vertex to solve for candidate c: the head of the shared
+    // order (where the leader peaks, and what beat rivals lately); then a
+    // coordinate search around c's own worst vertex (its (j, ξ) at every
+    // pose, then every (j, ξ) at its pose); then the rest of the order.
+    auto next_vertex = [&](size_t c, size_t& cursor, long& order_pos) {
+      for (size_t k = 0; k < std::min(kOrderHead, order.size()); ++k) {
+        if (!done[c][order[k]]) {
+          order_pos = static_cast<long>(k);
+          return order[k];
+        }
       }
-      // Steps 5-6: fully solve the unsolved candidate with the least bound
-      // (ties: lowest index), until one holds its own against ρ̂.
-      bool advanced = false;
-      for (;;) {
-        long pick = -1;
-        for (size_t i = 0; i < nodes.size(); ++i) {
-          const Node& n = nodes[i];
-          if (n.alive && !n.solved && (pick < 0 || n.lower < nodes[pick].lower)) pick = static_cast<long>(i);
-        }
-        if (pick < 0) break;  // Step 7: every candidate left is solved
-        Node& n = nodes[pick];
-        const Subproblem1Result r = full_solve(n, incumbent + eps, 0);
-        ++settled;
-        if (r.status != Subproblem1Status::Optimal || r.rho > incumbent + eps) {
-          n.alive = false;
-          ++(r.status == Subproblem1Status::Infeasible ? out.stats.lp_infeasible : out.stats.eliminated);
-          if (!report()) break;
-          continue;
-        }
-        n.solved = true;
-        n.rho = n.lower = r.rho;
-        if (r.rho < incumbent) {
-          incumbent = r.rho;
-          probe = r.worst;
-        }
-        advanced = true;
+      const VertexRef w = all[worst_slot[c]];
+      for (size_t p = 0; p < s.poses.size(); ++p) {
+        const int le = static_cast<int>(s.sets.wrenches[p].size());
+        if (w.acceleration >= static_cast<int>(s.sets.accelerations[p].size()) || w.wrench >= le) continue;
+        const size_t slot = slot_offset[p] + static_cast<size_t>(w.acceleration * le + w.wrench);
+        if (!done[c][slot]) return slot;
+      }
+      for (size_t slot = slot_offset[w.pose]; slot < slot_offset[w.pose + 1]; ++slot)
+        if (!done[c][slot]) return slot;
+      while (done[c][order[cursor]]) ++cursor;
+      order_pos = static_cast<long>(cursor);
+      return order[cursor];
+    };
+    while (!heap.empty() && !interrupted) {
+      std::pop_heap(heap.begin(), heap.end(), worse);
+      const size_t c = heap.back();
+      heap.pop_back();
+      Node& n = nodes[c];
+      if (n.lower > incumbent + eps) {  // everyone left is worse than the best
+        heap.push_back(c);
         break;
       }
-      if (!advanced || interrupted) break;
-      // Candidates solved earlier may now be beyond the new incumbent.
-      for (Node& n : nodes) {
-        if (n.alive && n.solved && n.rho > incumbent + eps) {
-          n.alive = false;
-          ++out.stats.eliminated;
+      const double rival = heap.empty() ? lp::kInfinity : nodes[heap.front()].lower;
+      const double stop = std::min(rival, incumbent + eps);
+      Subproblem1Workspace& ws = sp1[0];
+      ws.begin(s, n.fingers);
+      bool infeasible = false;
+      size_t cursor = 0;
+      while (solved_count[c] < static_cast<long>(all.size()) && n.lower <= stop) {
+        long order_pos = -1;
+        const size_t v = next_vertex(c, cursor, order_pos);
+        const VertexResult r = solve_at(s, ws.at(all[v].pose), all[v], lp::kInfinity);
+        ++solves[0];
+        done[c][v] = 1;
+        ++solved_count[c];
+        if (!r.feasible()) {
+          infeasible = true;
+          break;
         }
+        solved_values[c].emplace_back(v, r.phi);
+        if (r.phi > n.lower) {
+          n.lower = r.phi;
+          worst_slot[c] = v;
+          if (n.lower > stop && order_pos > 0) {  // move to front: it beat a rival
+            order.erase(order.begin() + order_pos);
+            order.insert(order.begin(), v);
+          }
+        }
+      }
+      // The leader (the candidate solved at the most vertices) is the best
+      // guess of the optimum: whenever its count doubles, its largest
+      // values go first in the order, since a rival close to it most
+      // likely exceeds it where it peaks.
+      if (!infeasible && solved_count[c] >= 2 * leader_count && solved_count[c] >= kLeaderMinimum) {
+        leader_count = solved_count[c];
+        std::vector<double> value(all.size(), -lp::kInfinity);
+        for (const auto& sv : solved_values[c]) value[sv.first] = sv.second;
+        std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return value[a] > value[b]; });
+      }
+      if (infeasible) {
+        drop(n, true);
+      } else if (solved_count[c] == static_cast<long>(all.size())) {
+        n.solved = true;
+        n.rho = n.lower;
+        ++settled;
+        incumbent = std::min(incumbent, n.rho);
+      } else if (n.lower > incumbent + eps) {
+        drop(n, false);
+      } else {
+        heap.push_back(c);
+        std::push_heap(heap.begin(), heap.end(), worse);
+      }
+      if (settled % 256 == 0) report();
+    }
+    // What is left unsolved was ruled out by the bound.
+    for (size_t c : heap) {
+      if (nodes[c].alive && !nodes[c].solved) {
+        nodes[c].alive = false;
+        ++out.stats.eliminated;
+        ++settled;
       }
     }
   }

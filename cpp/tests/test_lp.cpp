@@ -178,7 +178,7 @@ void test_cycling() {
 }
 
 void test_redundant() {
-  // x1 + x2 + x3 = 1 twice (scaled) plus their sum; min -x1 - 2 x2 with x1 - x2 <= 0.5.
+  // x1 + x2 + x3 = 1, twice and three times; min -x1 - 2 x2 with x1 - x2 <= 0.5: x2 = 1, -2.
   MatrixXd E(3, 3);
   E << 1, 1, 1, 2, 2, 2, 3, 3, 3;
   MatrixXd U(1, 3);
@@ -191,11 +191,10 @@ void test_redundant() {
   F << 1, 2, 0, 1, 0, 1, 1, 1, 1, 2, 0, 1, 1, 3, 1, 2;
   const Problem q = make(vec({1, 1, 1, 1}), F, vec({4, 3, 4, 7}), none(4), VectorXd(0), VectorXd::Zero(4),
                          VectorXd::Constant(4, kInfinity));
-  // min sum x: x4 = 3, x1 = 1 gives 4 ... solve by enumeration: the answer is 3.5 (x2 = 0.5, x4 = 2.5... checked below).
+  // sum x = 7 - 2 x2 - x4 on the equality set; 2 x2 + x4 <= 4 (x1 >= 0): min 3 at x = (0, 2, 1, 0).
   const Solution s = graspopt::lp::solve(q);
   CHECK(s.status == Status::Optimal);
   if (s.status == Status::Optimal) CHECK(violation(q, s.x) <= 1e-9);
-  // Optimum: x = (0, 1, 2, 0)? 0+2+0+0 = 2 != 4. Take x2 = 2, x3 = 1: rows 4, 3, 4, 7 -> sum 3.
   CHECK_NEAR(s.objective, 3.0, 1e-9);
   // Inconsistent redundant rows: infeasible.
   MatrixXd G(2, 2);

@@ -289,7 +289,7 @@ void test_two_rod_closed_forms() {
 void test_mount_and_base_consistency() {
   for (int trial = 0; trial < 20; ++trial) {
     const bool planar = trial % 2 == 0;
-    const Finger bare = random_finger(planar, uniform_int(1, 5));
+    const Finger bare(random_finger(planar, uniform_int(1, 5)).links());  // mount = identity
     const Pose mount = random_pose(planar), base = random_pose(planar);
     const Finger mounted(bare.links(), mount);
     CHECK(mounted.planar() == planar);
@@ -339,6 +339,8 @@ void test_limits() {
   CHECK(!f.within_limits(Eigen::Vector2d(kPi / 2 - 1e-8, -1.0), 1e-9));
   CHECK(!f.within_limits(Eigen::Vector2d(2.0, 0.1), 1e-9));
   CHECK(!f.within_limits(Eigen::Vector3d(2.0, -1.0, 0.0), 1e-9));
+  CHECK(!f.within_limits(Eigen::Vector2d(kNaN, -1.0), 1e-9));  // NaN is within no limits
+  CHECK(!f.within_limits(Eigen::Vector2d(2.0, kNaN), 1e-9));
 }
 
 // ------------------------------------------------------ inverse kinematics

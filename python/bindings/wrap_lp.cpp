@@ -5,8 +5,12 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace py = pybind11;
 
@@ -140,6 +144,65 @@ void wrap_lp(py::module_& m) {
               .c_str(),
           py::arg("c"), py::arg("A_eq") = py::none(), py::arg("b_eq") = py::none(), py::arg("A_ub") = py::none(),
           py::arg("b_ub") = py::none(), py::arg("lower") = py::none(), py::arg("upper") = py::none(),
+          py::arg("cutoff") = kInfinity, py::arg("warm_start") = true, py::arg("max_iterations") = 5000)
+      .def(
+          "solve_batch",
+          [](graspopt::lp::Workspace& ws, const py::object& c, const py::object& A_eq, const py::object& B_eq,
+             const py::object& A_ub, const py::object& B_ub, const py::object& lower, const py::object& upper,
+             double cutoff, bool warm_start, int max_iterations) {
+            graspopt::lp::Problem p = make_problem(c, A_eq, py::none(), A_ub, py::none(), lower, upper);
+            const Eigen::Index n = p.c.size();
+            const Eigen::MatrixXd rhs_eq = as_matrix(B_eq, p.A_eq.rows(), "B_eq");
+            const Eigen::MatrixXd rhs_ub = as_matrix(B_ub, p.A_ub.rows(), "B_ub");
+            Eigen::Index k = std::max(rhs_eq.rows(), rhs_ub.rows());
+            if (p.A_eq.rows() > 0 && rhs_eq.rows() != k)
+              throw std::invalid_argument("B_eq: expected one row per right-hand side");
+            if (p.A_ub.rows() > 0 && rhs_ub.rows() != k)
+              throw std::invalid_argument("B_ub: expected one row per right-hand side");
+            if (rhs_eq.cols() != p.A_eq.rows() && rhs_eq.rows() > 0)
+              throw std::invalid_argument("B_eq: expected " + std::to_string(p.A_eq.rows()) + " columns");
+            if (rhs_ub.cols() != p.A_ub.rows() && rhs_ub.rows() > 0)
+              throw std::invalid_argument("B_ub: expected " + std::to_string(p.A_ub.rows()) + " columns");
+            graspopt::lp::Options o;
+            o.cutoff = cutoff;
+            o.warm_start = warm_start;
+            o.max_iterations = max_iterations;
+            Eigen::VectorXd objective(k), seconds(k);
+            Eigen::VectorXi iterations(k);
+            Eigen::MatrixXd x = Eigen::MatrixXd::Constant(k, n, std::nan(""));
+            std::vector<graspopt::lp::Status> status(static_cast<size_t>(k));
+            p.b_eq.resize(p.A_eq.rows());
+            p.b_ub.resize(p.A_ub.rows());
+            {
+              py::gil_scoped_release release;
+              for (Eigen::Index i = 0; i < k; ++i) {
+                if (p.A_eq.rows() > 0) p.b_eq = rhs_eq.row(i).transpose();
+                if (p.A_ub.rows() > 0) p.b_ub = rhs_ub.row(i).transpose();
+                const auto start = std::chrono::steady_clock::now();
+                const graspopt::lp::Solution s = graspopt::lp::solve(p, ws, o);
+                const auto stop = std::chrono::steady_clock::now();
+                seconds[i] = std::chrono::duration<double>(stop - start).count();
+                objective[i] = s.objective;
+                iterations[i] = s.iterations;
+                status[static_cast<size_t>(i)] = s.status;
+                if (s.x.size() == n) x.row(i) = s.x.transpose();
+              }
+            }
+            py::list names;
+            for (auto st : status) names.append(graspopt::lp::to_string(st));
+            py::dict out;
+            out["status"] = names;
+            out["objective"] = objective;
+            out["x"] = x;
+            out["iterations"] = iterations;
+            out["seconds"] = seconds;
+            return out;
+          },
+          "Solve one matrix for many right-hand sides (rows of B_eq, B_ub) in C++, timing each solve.\n"
+          "Returns a dict of per-solve arrays: status (list), objective, x (k x n, NaN unless optimal),\n"
+          "iterations, seconds. With warm_start each solve starts from the previous basis.",
+          py::arg("c"), py::arg("A_eq") = py::none(), py::arg("B_eq") = py::none(), py::arg("A_ub") = py::none(),
+          py::arg("B_ub") = py::none(), py::arg("lower") = py::none(), py::arg("upper") = py::none(),
           py::arg("cutoff") = kInfinity, py::arg("warm_start") = true, py::arg("max_iterations") = 5000)
       .def("clear", &graspopt::lp::Workspace::clear, "Forget the stored basis: the next solve starts cold.")
       .def_property_readonly(

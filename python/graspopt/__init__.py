@@ -3,8 +3,11 @@ required wrench and give every required acceleration, over a workspace of poses
 (Watanabe & Yoshikawa 2003).
 
 The compiled core (``graspopt._core``) holds the mechanics, the vertex LP and the
-search; this package re-exports it and adds what is easier in Python.
+search; this package re-exports it and adds what is easier in Python: scenario
+files (``load``, ``loads``, ``dump``, ``ScenarioError``), result.json, figures
+and the ``graspopt`` command line.
 """
 
 from ._core import *  # noqa: F401,F403
-from ._core import __version__  # noqa: F401
+from ._core import __version__, evaluate, solve  # noqa: F401
+from .scenario_file import ScenarioError, build, dump, load, load_file, loads  # noqa: F401

@@ -31,7 +31,7 @@ struct FingerPose {
   Eigen::VectorXd q;
   std::vector<Eigen::Vector3d> points;  ///< joint origins, then the fingertip (hand frame)
   std::vector<int> enveloping;          ///< per link: the object vertex it envelops, or −1
-  FingerState state;                    ///< mechanics with its contacts (fingertip first)
+  FingerState state;                    ///< mechanics with its contacts (fingertip first), from add_mechanics
 };
 
 /// \brief One finger with its fingertip at one candidate point, over all poses.
@@ -58,9 +58,15 @@ struct Step1Context {
   explicit Step1Context(const Scenario& scenario);
 };
 
-/// \brief Track finger `finger` from `base` with its fingertip at candidate `point`.
+/// \brief Track finger `finger` from `base` with its fingertip at candidate
+/// `point`: its geometry and contacts at B_r and every pose (no mechanics yet).
 FingerTrack track_finger(const Scenario& scenario, const Step1Context& context, int finger,
                          const Eigen::Vector3d& base, int point, FingerWorkspace& ws);
+
+/// \brief Add the mechanics (FingerState: M_r, g_r basis, contacts, J) at
+/// B_r and every pose to a feasible track made by track_finger.
+void add_mechanics(const Scenario& scenario, const Step1Context& context, int finger, const Eigen::Vector3d& base,
+                   int point, FingerWorkspace& ws, FingerTrack& track);
 
 /// \brief Does the hand base at `base` stay clear of the object at every pose?
 bool base_clear(const Scenario& scenario, const Step1Context& context, const Eigen::Vector3d& base);

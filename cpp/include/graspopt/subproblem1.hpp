@@ -41,12 +41,29 @@ struct Subproblem1Result {
   long lp_solves = 0;
 };
 
+/// \brief Per-thread scratch of Subproblem 1: one vertex LP per pose, each
+/// built once per candidate and warm-started across that pose's vertices.
+class Subproblem1Workspace {
+ public:
+  /// Start a new candidate: every pose's LP must be built again.
+  void begin(const Scenario& scenario, const std::vector<const FingerTrack*>& fingers);
+  /// The LP of pose `pose` for the current candidate, built on first use.
+  VertexLp& at(int pose);
+
+ private:
+  const Scenario* scenario_ = nullptr;
+  const std::vector<const FingerTrack*>* fingers_ = nullptr;
+  std::vector<VertexLp> lps_;
+  std::vector<char> built_;
+};
+
 /// \brief Subproblem 1 of a candidate given its fingers' tracks.
 /// \param[in] cutoff stop as soon as one vertex is proved above it (status CutOff).
 /// \param[out] values when given, filled with φ of every [pose][j][ξ]
 ///   flattened (NaN where infeasible or not solved).
+/// `worst` is the first vertex in (pose, j, ξ) order that attains the value.
 Subproblem1Result solve_subproblem1(const Scenario& scenario, const std::vector<const FingerTrack*>& fingers,
-                                    VertexLp& lp, double cutoff = lp::kInfinity,
+                                    Subproblem1Workspace& ws, double cutoff = lp::kInfinity,
                                     std::vector<double>* values = nullptr);
 
 /// Number of vertices of W_cB at a pose: l_a · l_e.

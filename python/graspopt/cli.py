@@ -1,0 +1,301 @@
+"""The ``graspopt`` command line.
+
+    graspopt solve FILE [--out DIR] [--threads N] [--exhaustive] [--subsample N --seed S] [--quiet] [--no-figures]
+    graspopt evaluate FILE --base X Y --points I J ... [--out DIR]
+
+Exit status: 0 success, 1 no candidate feasible (result.json still written),
+2 a bad scenario file or option, 130 interrupted (Ctrl-C).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from pathlib import Path
+from typing import Optional, Sequence
+
+import numpy as np
+
+from . import _core
+from .result_json import (evaluation_dict, point_dim, reference_json, result_dict, split_per_finger,
+                          write_json_atomic)
+from .scenario_file import ScenarioError, load_file
+
+EXIT_OK, EXIT_INFEASIBLE, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # argparse's own exit status is 2 too; keep its format
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
+
+
+def _non_negative_int(text: str) -> int:
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}") from None
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {v}")
+    return v
+
+
+def _finite_float(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not math.isfinite(v):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return v
+
+
+def make_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="graspopt", description="Optimal grasps under required acceleration and equilibrium-force "
+                                             "sets (Watanabe & Yoshikawa 2003).")
+    p.add_argument("--version", action="version", version=f"graspopt {_core.__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub.required = True
+
+    s = sub.add_parser("solve", help="solve a scenario file: write DIR/result.json and figures")
+    s.add_argument("file", metavar="FILE", help="scenario file (TOML, see docs/scenario-format.md)")
+    s.add_argument("--out", metavar="DIR", help="output folder (default: results/<scenario name>)")
+    s.add_argument("--threads", type=_non_negative_int, metavar="N", help="threads (0: every core; default: the file's solver.threads)")
+    s.add_argument("--exhaustive", action="store_true", default=None, help="solve every feasible candidate instead of branch and bound")
+    s.add_argument("--subsample", type=_non_negative_int, metavar="N", help="search only N candidates drawn at random")
+    s.add_argument("--seed", type=_non_negative_int, metavar="S", help="seed of the subsample")
+    s.add_argument("--epsilon", type=_finite_float, metavar="E", help="tie tolerance of the bound (default 1e-9)")
+    s.add_argument("--quiet", action="store_true", help="no progress bar and no summary (errors still go to stderr)")
+    s.add_argument("--no-figures", action="store_true", help="write result.json only")
+
+    e = sub.add_parser("evaluate", help="evaluate one candidate grasp (step 1 and Subproblem 1)")
+    e.add_argument("file", metavar="FILE")
+    e.add_argument("--base", type=_finite_float, nargs=2, metavar=("X", "Y"), required=True, help="base position")
+    e.add_argument("--points", type=_non_negative_int, nargs="+", metavar="I", required=True,
+                   help="candidate point index per finger")
+    e.add_argument("--out", metavar="DIR", help="write DIR/result.json (default: none)")
+    e.add_argument("--quiet", action="store_true")
+    return p
+
+
+# ----------------------------------------------------------------------------------------------- progress
+class _ProgressBar:
+    """A progress bar on stderr, shown only once a solve has run for a second and stderr is a terminal."""
+
+    def __init__(self, enabled: bool, stream=None):
+        self.stream = stream or sys.stderr
+        self.enabled = enabled and hasattr(self.stream, "isatty") and self.stream.isatty()
+        self.start = time.monotonic()
+        self.shown = False
+        self.last = 0.0
+
+    def __call__(self, done: int, total: int, incumbent: float) -> bool:
+        if not self.enabled:
+            return True
+        now = time.monotonic()
+        if now - self.start < 1.0 or now - self.last < 0.1:
+            return True
+        self.last = now
+        frac = done / total if total > 0 else 0.0
+        width = 30
+        fill = int(round(frac * width))
+        inc = f"  ρ̂ = {incumbent:.4f} N·m" if math.isfinite(incumbent) else ""
+        self.stream.write(f"\r[{'#' * fill}{'.' * (width - fill)}] {done}/{total} feasible candidates settled{inc}  ")
+        self.stream.flush()
+        self.shown = True
+        return True
+
+    def close(self):
+        if self.shown:
+            self.stream.write("\r" + " " * 100 + "\r")
+            self.stream.flush()
+
+
+# ----------------------------------------------------------------------------------------------- summary
+def _fmt_vec(v) -> str:
+    return "(" + ", ".join(f"{x:.4g}" for x in v) + ")"
+
+
+def describe_grasp(scenario, ev, indent: str = "  ") -> list[str]:
+    d = point_dim(scenario)
+    lines = [f"{indent}base at {_fmt_vec(np.asarray(ev.candidate.base)[:d])}"]
+    for i, (finger, track) in enumerate(zip(scenario.hand.fingers, ev.fingers)):
+        k = ev.candidate.points[i]
+        p = np.asarray(scenario.object.candidates[k].point)[:d]
+        name = finger.name or f"finger {i + 1}"
+        text = f"{indent}{name}: fingertip on point {k} at {_fmt_vec(p)}"
+        env = [(link, v) for link, v in enumerate(track.reference.enveloping) if v >= 0]
+        if env:
+            text += "; " + ", ".join(
+                f"link {link + 1} envelops object vertex {v} at {_fmt_vec(np.asarray(scenario.object.vertices[v])[:d])}"
+                for link, v in env)
+        lines.append(text)
+    return lines
+
+
+def _worst_lines(scenario, ev) -> list[str]:
+    pose, a, w = ev.worst
+    torques, _, _ = split_per_finger(scenario, ev)
+    acc = np.asarray(scenario.sets.accelerations[pose][a])
+    wr = np.asarray(scenario.sets.wrenches[pose][w].wrench)
+    tau = "; ".join(f"{f.name or i + 1}: " + ", ".join(f"{t:+.4f}" for t in ts)
+                    for i, (f, ts) in enumerate(zip(scenario.hand.fingers, torques)))
+    return [f"  worst case: pose {pose}, acceleration vertex {a} {_fmt_vec(acc)}, wrench vertex {w} {_fmt_vec(wr)}",
+            f"  torques there (N·m): {tau}"]
+
+
+def _stats_line(st: dict) -> str:
+    rej = ", ".join(f"{k} {v}" for k, v in sorted(st["rejected"].items()))
+    return (f"  {st['candidates']} candidates, {st['feasible']} feasible ({st['enveloping']} enveloping), "
+            f"rejected: {rej or 'none'}; {st['lp_solves']} LPs, {st['eliminated']} eliminated by the bound; "
+            f"{st['method']}, {st['threads']} threads, {st['seconds']:.2f} s")
+
+
+def _say(quiet: bool, text: str = ""):
+    if not quiet:
+        print(text)
+
+
+# ----------------------------------------------------------------------------------------------- commands
+def _load(path: str):
+    return load_file(path)
+
+
+def _default_out(scenario) -> Path:
+    safe = "".join(c if c.isalnum() or c in "-_." else "_" for c in scenario.name) or "scenario"
+    return Path("results") / safe
+
+
+def _cmd_solve(args) -> int:
+    loaded = _load(args.file)
+    sc = loaded.scenario
+    opts = dict(loaded.solver)
+    if args.threads is not None:
+        opts["threads"] = args.threads
+    if args.exhaustive:
+        opts["exhaustive"] = True
+    if args.subsample is not None:
+        opts["subsample"] = args.subsample
+    if args.seed is not None:
+        if not opts.get("subsample"):
+            raise _OptionError("--seed: only meaningful with --subsample N (N > 0)")
+        opts["seed"] = args.seed
+    if args.epsilon is not None:
+        if args.epsilon < 0:
+            raise _OptionError("--epsilon: expected a non-negative number")
+        opts["epsilon"] = args.epsilon
+    out_dir = Path(args.out) if args.out else _default_out(sc)
+    if out_dir.exists() and not out_dir.is_dir():
+        raise _OptionError(f"--out: {out_dir} exists and is not a folder")
+
+    bar = _ProgressBar(enabled=not args.quiet)
+    try:
+        result = _core.solve(sc, threads=opts["threads"], exhaustive=opts["exhaustive"], epsilon=opts["epsilon"],
+                             subsample=opts["subsample"], seed=opts["seed"], progress=bar)
+    finally:
+        bar.close()
+    if result.status == "interrupted":
+        print(f"graspopt: {args.file}: interrupted: {result.reason}", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    ref = reference_json(sc)
+    data = result_dict(sc, result, source=str(args.file), reference=ref, options=opts)
+    path = write_json_atomic(out_dir / "result.json", data)
+
+    figures = []
+    if not args.no_figures:
+        try:
+            from . import figures as figs  # matplotlib only when drawing
+        except ImportError as e:  # matplotlib is an optional dependency (graspopt[figures])
+            print(f"graspopt: warning: no figures ({e}); install matplotlib or pass --no-figures", file=sys.stderr)
+        else:
+            figures = figs.write_all(loaded, result, out_dir, threads=opts["threads"])
+
+    q = args.quiet
+    if result.status == "optimal":
+        ev = result.optimum
+        kind = "enveloping grasp" if ev.enveloping else "fingertip grasp (one contact per finger)"
+        _say(q, f"{sc.name}: ρ = {result.rho:.6f} N·m, optimum: candidate {result.optimum_index}, {kind}")
+        for line in describe_grasp(sc, ev):
+            _say(q, line)
+        for line in _worst_lines(sc, ev):
+            _say(q, line)
+    else:
+        _say(q, f"{sc.name}: infeasible: {result.reason or 'no candidate is feasible'}")
+    ref_json, _ = ref
+    if ref_json is not None:
+        if ref_json["feasible"]:
+            _say(q, f"  reference grasp: ρ = {ref_json['rho']:.6f} N·m")
+        else:
+            _say(q, f"  reference grasp: infeasible ({ref_json.get('reason', '')})")
+    _say(q, _stats_line(data["stats"]))
+    _say(q, f"  wrote {path}" + (", " + ", ".join(str(f.name) for f in figures) if figures else ""))
+    return EXIT_OK if result.status == "optimal" else EXIT_INFEASIBLE
+
+
+def _cmd_evaluate(args) -> int:
+    loaded = _load(args.file)
+    sc = loaded.scenario
+    n = len(sc.hand.fingers)
+    if len(args.points) != n:
+        raise _OptionError(f"--points: expected one candidate point index per finger ({n}), got {len(args.points)}")
+    m = len(sc.object.candidates)
+    for k in args.points:
+        if k >= m:
+            raise _OptionError(f"--points: expected indices below {m} (the object has {m} candidate points), got {k}")
+    if len(set(args.points)) != len(args.points):
+        raise _OptionError("--points: expected distinct candidate points (one per finger)")
+    t0 = time.perf_counter()
+    cand = _core.Candidate(np.array(args.base, dtype=float), list(args.points))
+    ev = _core.evaluate(sc, cand)
+    seconds = time.perf_counter() - t0
+    data = evaluation_dict(sc, ev, source=str(args.file), seconds=seconds)
+    q = args.quiet
+    if data["status"] == "optimal":
+        kind = "enveloping grasp" if ev.enveloping else "fingertip grasp"
+        _say(q, f"{sc.name}: candidate feasible, φ = {ev.rho:.6f} N·m ({kind})")
+        for line in describe_grasp(sc, ev):
+            _say(q, line)
+        for line in _worst_lines(sc, ev):
+            _say(q, line)
+    else:
+        _say(q, f"{sc.name}: candidate infeasible: {data['reason']}")
+    ref_json = data["reference"]
+    if ref_json is not None:
+        _say(q, f"  reference grasp: ρ = {ref_json['rho']:.6f} N·m" if ref_json["feasible"]
+             else f"  reference grasp: infeasible ({ref_json.get('reason', '')})")
+    if args.out:
+        path = write_json_atomic(Path(args.out) / "result.json", data)
+        _say(q, f"  wrote {path}")
+    return EXIT_OK if data["status"] == "optimal" else EXIT_INFEASIBLE
+
+
+class _OptionError(Exception):
+    pass
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    parser = make_parser()
+    args = parser.parse_args(argv)
+    try:
+        if args.command == "solve":
+            return _cmd_solve(args)
+        return _cmd_evaluate(args)
+    except ScenarioError as e:
+        print(f"graspopt: error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except _OptionError as e:
+        parser.print_usage(sys.stderr)
+        print(f"graspopt: error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except ValueError as e:  # the core's own checks (e.g. evaluate's candidate)
+        print(f"graspopt: error: {args.file}: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("graspopt: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,216 @@
+"""result.json: the answer of a solve as plain JSON, per ``docs/result.schema.json``
+(format ``graspopt-result/1``). Points and vectors are in the hand frame;
+planar points and vectors have 2 entries (x, y)."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from pathlib import Path
+from typing import Any, Optional
+
+import numpy as np
+
+from . import _core
+
+FORMAT = "graspopt-result/1"
+
+
+def _num(x: float) -> Optional[float]:
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def _vec(v, dim: Optional[int] = None) -> list[float]:
+    a = np.asarray(v, dtype=float).ravel()
+    if dim is not None:
+        a = a[:dim]
+    return [float(x) for x in a]
+
+
+def point_dim(scenario) -> int:
+    return _core.point_dim(scenario.space)
+
+
+def _kind(k) -> str:
+    return "enveloping" if k == _core.ContactKind.ENVELOPING else "fingertip"
+
+
+def contacts_json(scenario, finger_pose) -> list[dict]:
+    d = point_dim(scenario)
+    out = []
+    for c in finger_pose.contacts:
+        out.append({"link": int(c.link), "point": _vec(c.point, d), "normal": _vec(c.normal, d), "kind": _kind(c.kind)})
+    return out
+
+
+def split_per_finger(scenario, evaluation):
+    """(torques per finger, forces per finger per contact) at the worst vertex, and the worst pose's contacts."""
+    d = point_dim(scenario)
+    pose = evaluation.worst[0]
+    tau = np.asarray(evaluation.torques, dtype=float)
+    force = np.asarray(evaluation.forces, dtype=float)
+    torques, forces, contacts = [], [], []
+    j = f = 0
+    for finger, track in zip(scenario.hand.fingers, evaluation.fingers):
+        n = finger.joints
+        torques.append(tau[j:j + n])
+        j += n
+        fp = track.poses[pose] if 0 <= pose < len(track.poses) else track.reference
+        per = []
+        for _ in fp.contacts:
+            per.append(force[f:f + d])
+            f += d
+        forces.append(per)
+        contacts.append(fp.contacts)
+    return torques, forces, contacts
+
+
+def optimum_json(scenario, ev) -> dict:
+    d = point_dim(scenario)
+    fingertips, angles, contacts, envelops = [], [], [], []
+    for i, track in enumerate(ev.fingers):
+        ref = track.reference
+        fingertips.append(_vec(scenario.object.candidates[ev.candidate.points[i]].point, d))
+        angles.append(_vec(ref.q))
+        contacts.append(contacts_json(scenario, ref))
+        envelops.append([int(v) for v in ref.enveloping])
+    return {
+        "base": _vec(ev.candidate.base, d),
+        "points": [int(p) for p in ev.candidate.points],
+        "fingertips": fingertips,
+        "joint_angles": angles,
+        "contacts": contacts,
+        "enveloping": bool(ev.enveloping),
+        "enveloped_vertices": envelops,
+    }
+
+
+def worst_json(scenario, ev) -> dict:
+    pose, a, w = (int(x) for x in ev.worst)
+    torques, forces, _ = split_per_finger(scenario, ev)
+    return {
+        "pose": pose,
+        "acceleration_vertex": a,
+        "wrench_vertex": w,
+        "torques": [_vec(t) for t in torques],
+        "forces": [[_vec(f) for f in per] for per in forces],
+        "acceleration": _vec(scenario.sets.accelerations[pose][a]),
+        "wrench": _vec(scenario.sets.wrenches[pose][w].wrench),
+    }
+
+
+def values_summary(scenario, ev) -> dict:
+    """The largest φ per pose (over its RAS × REFS vertices), from Evaluation.values."""
+    vals = np.asarray(ev.values, dtype=float)
+    out, k = [], 0
+    for p in range(len(scenario.poses)):
+        n = len(scenario.sets.accelerations[p]) * len(scenario.sets.wrenches[p])
+        chunk = vals[k:k + n]
+        k += n
+        out.append(_num(np.nanmax(chunk)) if chunk.size and not np.all(np.isnan(chunk)) else None)
+    return {"max_per_pose": out}
+
+
+def reference_json(scenario) -> tuple[Optional[dict], Any]:
+    if scenario.reference is None:
+        return None, None
+    ev = _core.evaluate(scenario, scenario.reference)
+    rho = None if ev.rho is None else _num(ev.rho)
+    out = {"rho": rho, "feasible": bool(ev.feasible) and rho is not None,
+           "base": _vec(ev.candidate.base, point_dim(scenario)), "points": [int(p) for p in ev.candidate.points]}
+    if not ev.feasible:
+        out["reason"] = ev.reason or ev.rejection
+    elif rho is None:
+        out["reason"] = "a required vertex has no solution (the vertex LP is infeasible)"
+    return out, ev
+
+
+def stats_json(stats: dict) -> dict:
+    out = dict(stats)
+    out["rejected"] = {str(k): int(v) for k, v in stats.get("rejected", {}).items()}
+    out["threads"] = max(1, int(out.get("threads", 1)))
+    out["seconds"] = max(0.0, float(out.get("seconds", 0.0)))
+    return out
+
+
+def result_dict(scenario, result, *, source: Optional[str] = None, reference: Any = "compute",
+                options: Optional[dict] = None) -> dict:
+    """result.json for a SearchResult. ``reference``: a precomputed reference_json() pair, or "compute"."""
+    ref_json, _ = reference_json(scenario) if reference == "compute" else reference
+    optimal = result.status == "optimal"
+    out: dict[str, Any] = {
+        "format": FORMAT,
+        "scenario": source if source is not None else scenario.name,
+        "name": scenario.name,
+        "status": result.status,
+    }
+    if not optimal:
+        out["reason"] = result.reason or "no candidate is feasible"
+    out["rho"] = result.rho if optimal else None
+    if optimal:
+        ev = result.optimum
+        out["optimum_index"] = int(result.optimum_index)
+        out["optimum"] = optimum_json(scenario, ev)
+        out["worst"] = worst_json(scenario, ev)
+        out["values"] = values_summary(scenario, ev)
+    else:
+        out["optimum"] = None
+        out["worst"] = None
+    out["reference"] = ref_json
+    out["stats"] = stats_json(result.stats)
+    if options:
+        out["options"] = options
+    return out
+
+
+def evaluation_dict(scenario, ev, *, source: Optional[str] = None, seconds: float = 0.0) -> dict:
+    """result.json for one evaluated candidate (``graspopt evaluate``): a search space of that one candidate."""
+    ref_json, _ = reference_json(scenario)
+    out: dict[str, Any] = {"format": FORMAT, "scenario": source or scenario.name, "name": scenario.name,
+                           "command": "evaluate", "status": "optimal" if ev.feasible else "infeasible"}
+    if ev.feasible:
+        out["rho"] = ev.rho
+        out["optimum"] = optimum_json(scenario, ev)
+        out["worst"] = worst_json(scenario, ev)
+        out["values"] = values_summary(scenario, ev)
+    else:
+        out["reason"] = ev.reason or ev.rejection
+        out["rho"] = None
+        out["optimum"] = None
+        out["worst"] = None
+        out["candidate"] = {"base": _vec(ev.candidate.base, point_dim(scenario)), "points": [int(p) for p in ev.candidate.points]}
+    out["reference"] = ref_json
+    step1 = ev.rejection == "none"  # infeasible after step 1: a vertex LP has no solution
+    rejected = {} if step1 else {ev.rejection: 1}
+    out["stats"] = {"candidates": 1, "feasible": int(step1), "enveloping": int(step1 and ev.enveloping),
+                    "rejected": rejected, "lp_solves": int(ev.lp_solves), "eliminated": 0,
+                    "lp_infeasible": int(step1 and not ev.feasible),
+                    "seconds": max(0.0, float(seconds)), "threads": 1, "method": "exhaustive"}
+    return out
+
+
+def write_json_atomic(path, data: dict) -> Path:
+    """Write JSON to path through a temporary file in the same folder and os.replace: never half-written."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            json.dump(data, f, indent=2, allow_nan=False)
+            f.write("\n")
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+    return path

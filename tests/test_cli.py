@@ -1,0 +1,209 @@
+"""The graspopt command line on small scenarios: result.json valid against the
+schema and equal to graspopt.solve, figures written, evaluate, exit statuses."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+graspopt = pytest.importorskip("graspopt")
+jsonschema = pytest.importorskip("jsonschema")
+from graspopt import cli  # noqa: E402
+from graspopt.scenario_file import dump, load  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[1]
+SCHEMA = REPO / "docs" / "result.schema.json"
+SHARED_SCHEMA = REPO.parent / "shared" / "design" / "result.schema.json"
+
+
+def validate(data: dict):
+    schema = json.loads(SCHEMA.read_text())
+    jsonschema.Draft202012Validator.check_schema(schema)
+    jsonschema.Draft202012Validator(schema).validate(data)
+
+
+def small_toml(tmp_path, name="small", **search) -> Path:
+    d = tomllib.loads((REPO / "examples" / "paper-case1.toml").read_text())
+    d["name"] = name
+    d["search"]["base_x"] = search.get("base_x", {"min": 0.005, "max": 0.015, "step": 0.005})
+    d["search"]["base_y"] = search.get("base_y", {"min": -0.07, "max": -0.06, "step": 0.005})
+    p = tmp_path / f"{name}.toml"
+    p.write_text(dump(d))
+    return p
+
+
+def test_schema_copy_matches_shared():
+    if not SHARED_SCHEMA.exists():
+        pytest.skip("no ../shared/design beside the repository")
+    assert json.loads(SCHEMA.read_text()) == json.loads(SHARED_SCHEMA.read_text())
+
+
+@pytest.fixture(scope="module")
+def solved(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("solve")
+    path = small_toml(tmp)
+    out = tmp / "out"
+    code = cli.main(["solve", str(path), "--out", str(out), "--threads", "2"])
+    return path, out, code
+
+
+def test_solve_writes_valid_result_matching_python(solved, capsys):
+    path, out, code = solved
+    assert code == 0
+    data = json.loads((out / "result.json").read_text())
+    validate(data)
+    sc = load(path)
+    r = graspopt.solve(sc, threads=1)
+    assert data["status"] == r.status == "optimal"
+    assert data["rho"] == pytest.approx(r.rho, rel=1e-12, abs=1e-15)
+    assert data["optimum_index"] == r.optimum_index
+    assert data["optimum"]["points"] == list(r.optimum.candidate.points)
+    np.testing.assert_allclose(data["optimum"]["base"], np.asarray(r.optimum.candidate.base)[:2])
+    assert data["worst"]["pose"] == r.optimum.worst[0]
+    assert max(abs(t) for ts in data["worst"]["torques"] for t in ts) == pytest.approx(r.rho)
+    # the optimum of this small grid is the full problem's: the enveloping grasp of Case I
+    assert data["optimum"]["base"] == [0.01, -0.065]
+    kinds = [[c["kind"] for c in cs] for cs in data["optimum"]["contacts"]]
+    assert "enveloping" in kinds[0]
+    assert len(data["worst"]["forces"][0]) == len(data["optimum"]["contacts"][0])
+    ev = graspopt.evaluate(sc, sc.reference)
+    assert data["reference"]["rho"] == pytest.approx(ev.rho)
+    assert data["stats"]["candidates"] == 9 * 40 * 39
+
+
+def test_solve_writes_figures(solved):
+    _, out, _ = solved
+    for name in ("grasp.png", "base_map.png", "worst_case.png"):
+        p = out / name
+        assert p.exists() and p.stat().st_size > 10_000, name
+        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_solve_summary_and_default_out(tmp_path, capsys, monkeypatch):
+    path = small_toml(tmp_path, name="tiny", base_x=[0.01], base_y=[-0.065, -0.07])
+    monkeypatch.chdir(tmp_path)
+    code = cli.main(["solve", str(path), "--no-figures", "--exhaustive", "--threads", "1"])
+    assert code == 0
+    text = capsys.readouterr().out
+    assert "ρ = " in text and "base at (0.01, -0.065)" in text and "envelops object vertex 0" in text
+    assert "reference grasp: ρ = " in text and "exhaustive" in text
+    data = json.loads((tmp_path / "results" / "tiny" / "result.json").read_text())
+    validate(data)
+    assert data["stats"]["method"] == "exhaustive"
+    assert not (tmp_path / "results" / "tiny" / "grasp.png").exists()
+    assert [p.name for p in (tmp_path / "results" / "tiny").iterdir()] == ["result.json"]  # no temp file left
+
+
+def test_subsample(tmp_path):
+    path = small_toml(tmp_path)
+    out = tmp_path / "o"
+    assert cli.main(["solve", str(path), "--out", str(out), "--subsample", "500", "--seed", "3", "--quiet",
+                     "--no-figures"]) in (0, 1)
+    data = json.loads((out / "result.json").read_text())
+    validate(data)
+    assert data["stats"]["candidates"] == 500
+    r = graspopt.solve(load(path), subsample=500, seed=3)
+    assert data["rho"] == r.rho
+
+
+def test_infeasible_exit_1_with_result(tmp_path, capsys):
+    # bases far below the object: no finger reaches it
+    path = small_toml(tmp_path, name="far", base_x=[0.0], base_y=[-1.0, -0.9])
+    out = tmp_path / "out"
+    code = cli.main(["solve", str(path), "--out", str(out)])
+    assert code == 1
+    data = json.loads((out / "result.json").read_text())
+    validate(data)
+    assert data["status"] == "infeasible" and data["rho"] is None and data["optimum"] is None
+    assert data["reason"]
+    assert "infeasible" in capsys.readouterr().out
+    assert (out / "base_map.png").exists()
+
+
+def test_evaluate(tmp_path, capsys):
+    path = small_toml(tmp_path)
+    out = tmp_path / "ev"
+    code = cli.main(["evaluate", str(path), "--base", "0.01", "-0.065", "--points", "12", "29", "--out", str(out)])
+    assert code == 0
+    data = json.loads((out / "result.json").read_text())
+    validate(data)
+    sc = load(path)
+    ev = graspopt.evaluate(sc, graspopt.Candidate(np.array([0.01, -0.065]), [12, 29]))
+    assert data["rho"] == ev.rho and data["command"] == "evaluate"
+    assert "φ = " in capsys.readouterr().out
+    # an infeasible candidate: exit 1, reason given
+    code = cli.main(["evaluate", str(path), "--base", "0.0", "-1.0", "--points", "0", "20", "--out", str(out)])
+    assert code == 1
+    data = json.loads((out / "result.json").read_text())
+    validate(data)
+    assert data["status"] == "infeasible" and data["reason"]
+
+
+@pytest.mark.parametrize("argv,words", [
+    (["solve", "{f}", "--threads", "-1"], "--threads"),
+    (["solve", "{f}", "--threads", "two"], "--threads"),
+    (["solve", "{f}", "--bogus"], "unrecognized arguments"),
+    (["solve", "{f}", "--seed", "3"], "--seed"),
+    (["solve"], "FILE"),
+    (["evaluate", "{f}", "--base", "0.0", "--points", "1", "2"], "--base"),
+    (["evaluate", "{f}", "--base", "0.0", "-0.08", "--points", "1"], "--points: expected one candidate point index per finger"),
+    (["evaluate", "{f}", "--base", "0.0", "-0.08", "--points", "1", "40"], "--points: expected indices below 40"),
+    (["evaluate", "{f}", "--base", "0.0", "-0.08", "--points", "3", "3"], "distinct"),
+    (["evaluate", "{f}", "--base", "nan", "-0.08", "--points", "1", "2"], "--base"),
+    (["frobnicate"], "invalid choice"),
+    (["solve", "{missing}"], "no such file"),
+])
+def test_bad_options_exit_2(tmp_path, capsys, argv, words):
+    path = small_toml(tmp_path)
+    argv = [a.format(f=path, missing=tmp_path / "missing.toml") for a in argv]
+    with_exit = None
+    try:
+        code = cli.main(argv)
+    except SystemExit as e:  # argparse
+        with_exit = e.code
+        code = e.code
+    assert code == 2, (argv, with_exit)
+    err = capsys.readouterr().err
+    assert words in err, err
+
+
+def test_python_m_graspopt(tmp_path):
+    path = small_toml(tmp_path, name="sub", base_x=[0.01], base_y=[-0.065])
+    env = dict(os.environ)
+    r = subprocess.run([sys.executable, "-m", "graspopt", "solve", str(path), "--out", str(tmp_path / "o"), "--quiet",
+                        "--no-figures"], capture_output=True, text=True, env=env, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout == ""
+    validate(json.loads((tmp_path / "o" / "result.json").read_text()))
+    bad = tmp_path / "bad.toml"
+    bad.write_text(path.read_text().replace("mass = 0.025", "mass = -0.025", 1))
+    r = subprocess.run([sys.executable, "-m", "graspopt", "solve", str(bad)], capture_output=True, text=True, env=env,
+                       timeout=120)
+    assert r.returncode == 2
+    assert "bad.toml: hand.fingers[0].links[0].mass: expected a positive number" in r.stderr
+
+
+@pytest.mark.parametrize("case", ["case1", "case2"])
+def test_paper_files_through_cli(tmp_path, case):
+    out = tmp_path / case
+    assert cli.main(["solve", str(REPO / "examples" / f"paper-{case}.toml"), "--out", str(out), "--quiet",
+                     "--no-figures"]) == 0
+    data = json.loads((out / "result.json").read_text())
+    validate(data)
+    from graspopt import paper
+    r = graspopt.solve(getattr(paper, case)())
+    assert data["rho"] == r.rho and data["optimum_index"] == r.optimum_index
+    # the structure the paper reports: enveloping in Case I, one contact per finger in Case II
+    assert data["optimum"]["enveloping"] == (case == "case1")
+
+
+def test_docs_show_the_case1_file():
+    doc = (REPO / "docs" / "scenario-format.md").read_text()
+    assert (REPO / "examples" / "paper-case1.toml").read_text().strip() in doc
