@@ -227,29 +227,29 @@ long count_candidates(const Scenario& s) {
   return static_cast<long>(s.search.bases.size()) * tuples;
 }
 
-std::vector<int> point_tuple(int points, int fingers, long k) {
+void point_tuple(int points, int fingers, long k, int* out) {
   // Lexicographic order of tuples of distinct points: a mixed-radix number
-  // whose i-th digit chooses among the points not yet taken.
-  std::vector<long> radix(fingers);
-  for (int i = 0; i < fingers; ++i) radix[i] = points - i;
-  std::vector<int> digits(fingers);
+  // whose i-th digit d chooses the d-th point not taken by fingers before i.
   for (int i = fingers - 1; i >= 0; --i) {
-    digits[i] = static_cast<int>(k % radix[i]);
-    k /= radix[i];
+    out[i] = static_cast<int>(k % (points - i));
+    k /= points - i;
   }
-  std::vector<int> out(fingers);
-  std::vector<bool> taken(points, false);
-  for (int i = 0; i < fingers; ++i) {
-    int d = digits[i];
-    for (int p = 0; p < points; ++p) {
-      if (taken[p]) continue;
-      if (d-- == 0) {
-        out[i] = p;
-        taken[p] = true;
-        break;
-      }
+  for (int i = 1; i < fingers; ++i) {
+    const int d = out[i];
+    int p = d;
+    for (;;) {  // p = d + (earlier points ≤ p), found by fixed-point iteration
+      int below = 0;
+      for (int j = 0; j < i; ++j) below += out[j] <= p ? 1 : 0;
+      if (d + below == p) break;
+      p = d + below;
     }
+    out[i] = p;
   }
+}
+
+std::vector<int> point_tuple(int points, int fingers, long k) {
+  std::vector<int> out(static_cast<size_t>(fingers));
+  point_tuple(points, fingers, k, out.data());
   return out;
 }
 

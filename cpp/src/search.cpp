@@ -65,11 +65,15 @@ Step1 run_step1(const Scenario& s, const std::vector<long>& list, int threads) {
   st.tracks.resize(bases * st.fingers * st.points);
   st.base_ok.assign(bases, -1);
   std::vector<char> needed(st.tracks.size(), 0);
-  for (long c : list) {
+  std::vector<int> pts(st.fingers);
+  auto mark_needed = [&](long c) {
     const long b = c / per_base;
-    st.base_ok[b] = 0;
-    const auto pts = point_tuple(st.points, st.fingers, c % per_base);
+    point_tuple(st.points, st.fingers, c % per_base, pts.data());
     for (int i = 0; i < st.fingers; ++i) needed[(static_cast<size_t>(b) * st.fingers + i) * st.points + pts[i]] = 1;
+  };
+  for (long c : list) {
+    st.base_ok[c / per_base] = 0;
+    mark_needed(c);
   }
   const Step1Context context(s);
   std::vector<long> base_list;
@@ -97,27 +101,27 @@ Step1 run_step1(const Scenario& s, const std::vector<long>& list, int threads) {
   }, 16);
 
   st.verdict.assign(list.size(), Rejection::None);
-  parallel_for(static_cast<long>(list.size()), threads, [&](long i, int) {
-    const long c = list[i];
-    const long b = c / per_base;
-    if (st.base_ok[b] != 1) {
-      st.verdict[i] = Rejection::BaseObject;
-      return;
-    }
-    const auto pts = point_tuple(st.points, st.fingers, c % per_base);
+  const long chunk = 1024;
+  parallel_for((static_cast<long>(list.size()) + chunk - 1) / chunk, threads, [&](long block, int) {
+    std::vector<int> p(st.fingers);
     std::vector<const FingerTrack*> f(st.fingers);
-    for (int k = 0; k < st.fingers; ++k) f[k] = st.track(static_cast<int>(b), k, pts[k]);
-    st.verdict[i] = check_candidate(s, true, f);
-  }, 256);
+    const long end = std::min<long>(static_cast<long>(list.size()), (block + 1) * chunk);
+    for (long i = block * chunk; i < end; ++i) {
+      const long b = list[i] / per_base;
+      if (st.base_ok[b] != 1) {
+        st.verdict[i] = Rejection::BaseObject;
+        continue;
+      }
+      point_tuple(st.points, st.fingers, list[i] % per_base, p.data());
+      for (int k = 0; k < st.fingers; ++k) f[k] = st.track(static_cast<int>(b), k, p[k]);
+      st.verdict[i] = check_candidate(s, true, f);
+    }
+  }, 1);
 
   // Mechanics only for the tracks a feasible candidate uses.
   std::fill(needed.begin(), needed.end(), 0);
-  for (size_t i = 0; i < list.size(); ++i) {
-    if (st.verdict[i] != Rejection::None) continue;
-    const long b = list[i] / per_base;
-    const auto pts = point_tuple(st.points, st.fingers, list[i] % per_base);
-    for (int k = 0; k < st.fingers; ++k) needed[(static_cast<size_t>(b) * st.fingers + k) * st.points + pts[k]] = 1;
-  }
+  for (size_t i = 0; i < list.size(); ++i)
+    if (st.verdict[i] == Rejection::None) mark_needed(list[i]);
   track_list.clear();
   for (size_t t = 0; t < needed.size(); ++t)
     if (needed[t]) track_list.push_back(static_cast<long>(t));
@@ -136,6 +140,9 @@ Step1 run_step1(const Scenario& s, const std::vector<long>& list, int threads) {
 constexpr long kLeaderMinimum = 8;
 // How many vertices at the head of the shared order every candidate tries first.
 constexpr size_t kOrderHead = 8;
+// What the search knows of one vertex of one candidate.
+constexpr char kUnsolved = 0, kExact = 1, kBounded = 2;  // kBounded: only "above the cut-off"
+
 
 struct Node {
   long index = 0;                       // candidate index
@@ -358,7 +365,8 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     }
 
     // Step 4 at x₀ for every candidate (in parallel): its first lower bound.
-    std::vector<std::vector<char>> done(nodes.size());  // per candidate, per vertex slot: solved
+    std::vector<std::vector<char>> done(nodes.size());  // per candidate, per vertex slot: kUnsolved, kExact, kBounded
+    std::vector<std::vector<size_t>> bounded(nodes.size());  // per candidate: slots the cut-off left inexact
     std::vector<long> solved_count(nodes.size(), 0);
     std::vector<size_t> worst_slot(nodes.size(), 0);  // per candidate: its worst vertex so far
     std::vector<std::vector<std::pair<size_t, double>>> solved_values(nodes.size());  // (slot, φ) solved so far
@@ -376,8 +384,8 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
           return;
         }
         n.lower = r.phi;
-        done[i].assign(all.size(), 0);
-        done[i][x0] = 1;
+        done[i].assign(all.size(), kUnsolved);
+        done[i][x0] = kExact;
         solved_count[i] = 1;
         worst_slot[i] = x0;
         solved_values[i].emplace_back(x0, r.phi);
@@ -397,13 +405,16 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     std::make_heap(heap.begin(), heap.end(), worse);
     long leader_count = 0;
 
-    // The next vertex to solve for candidate c: the head of the shared
-    // order (where the leader peaks, and what beat rivals lately); then a
-    // coordinate search around c's own worst vertex (its (j, ξ) at every
-    // pose, then every (j, ξ) at its pose); then the rest of the order.
+    // The next vertex to solve for candidate c: one the cut-off left
+    // inexact (it bounds c from below, so its exact value comes first);
+    // then the head of the shared order (where the leader peaks, and what
+    // beat rivals lately); then a coordinate search around c's own worst
+    // vertex (its (j, ξ) at every pose, then every (j, ξ) at its pose);
+    // then the rest of the order.
     auto next_vertex = [&](size_t c, size_t& cursor, long& order_pos) {
+      if (!bounded[c].empty()) return bounded[c].back();
       for (size_t k = 0; k < std::min(kOrderHead, order.size()); ++k) {
-        if (!done[c][order[k]]) {
+        if (done[c][order[k]] == kUnsolved) {
           order_pos = static_cast<long>(k);
           return order[k];
         }
@@ -413,11 +424,11 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
         const int le = static_cast<int>(s.sets.wrenches[p].size());
         if (w.acceleration >= static_cast<int>(s.sets.accelerations[p].size()) || w.wrench >= le) continue;
         const size_t slot = slot_offset[p] + static_cast<size_t>(w.acceleration * le + w.wrench);
-        if (!done[c][slot]) return slot;
+        if (done[c][slot] == kUnsolved) return slot;
       }
       for (size_t slot = slot_offset[w.pose]; slot < slot_offset[w.pose + 1]; ++slot)
-        if (!done[c][slot]) return slot;
-      while (done[c][order[cursor]]) ++cursor;
+        if (done[c][slot] == kUnsolved) return slot;
+      while (done[c][order[cursor]] != kUnsolved) ++cursor;
       order_pos = static_cast<long>(cursor);
       return order[cursor];
     };
@@ -439,13 +450,22 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       while (solved_count[c] < static_cast<long>(all.size()) && n.lower <= stop) {
         long order_pos = -1;
         const size_t v = next_vertex(c, cursor, order_pos);
-        const VertexResult r = solve_at(s, ws.at(all[v].pose), all[v], lp::kInfinity);
+        // A new vertex only needs to be known above `stop`: the LP may stop
+        // there (cut-off). A vertex left inexact that way is solved exactly.
+        const bool again = done[c][v] == kBounded;
+        const VertexResult r = solve_at(s, ws.at(all[v].pose), all[v], again ? lp::kInfinity : stop);
         ++solves[0];
-        done[c][v] = 1;
-        ++solved_count[c];
         if (!r.feasible()) {
           infeasible = true;
           break;
+        }
+        if (r.status == VertexStatus::CutOff) {
+          done[c][v] = kBounded;
+          bounded[c].push_back(v);
+        } else {
+          if (again) bounded[c].pop_back();
+          done[c][v] = kExact;
+          ++solved_count[c];
         }
         solved_values[c].emplace_back(v, r.phi);
         if (r.phi > n.lower) {

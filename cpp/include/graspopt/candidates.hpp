@@ -84,5 +84,7 @@ Rejection check_candidate(const Scenario& scenario, bool base_is_clear, const st
 long count_candidates(const Scenario& scenario);
 /// The points of the `k`-th point tuple (0 ≤ k < P!/(P−N)!) in that order.
 std::vector<int> point_tuple(int points, int fingers, long k);
+/// The same, written to out[0 … fingers − 1] without allocating.
+void point_tuple(int points, int fingers, long k, int* out);
 
 }  // namespace graspopt
