@@ -512,6 +512,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     }
   }
 
+  out.stats.search_seconds = since(t0) - out.stats.step1_seconds;
   for (long v : solves) out.stats.lp_solves += v;
   // The optimum: the lowest-index candidate within ε of the best value.
   double best = lp::kInfinity;

@@ -24,6 +24,7 @@ py::dict stats_dict(const SearchStats& s) {
   d["lp_infeasible"] = s.lp_infeasible;
   d["seconds"] = s.seconds;
   d["step1_seconds"] = s.step1_seconds;
+  d["search_seconds"] = s.search_seconds;
   d["threads"] = s.threads;
   d["method"] = s.method;
   return d;

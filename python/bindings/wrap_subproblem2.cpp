@@ -74,7 +74,22 @@ void wrap_subproblem2(py::module_& m) {
       .def(py::init<>())
       .def("prepare", &VertexLp::prepare, py::arg("instance"), py::arg("cones") = ConeModel{})
       .def("solve", &VertexLp::solve, py::arg("acceleration"), py::arg("wrench"), py::arg("gravity"),
-           py::arg("cutoff") = lp::kInfinity);
+           py::arg("cutoff") = lp::kInfinity)
+      .def_property_readonly(
+          "problem",
+          [](const VertexLp& v) {
+            const lp::Problem& p = v.problem();
+            py::dict d;
+            d["c"] = p.c;
+            d["A_eq"] = p.A_eq;
+            d["b_eq"] = p.b_eq;
+            d["A_ub"] = p.A_ub;
+            d["b_ub"] = p.b_ub;
+            d["lower"] = p.lower;
+            d["upper"] = p.upper;
+            return d;
+          },
+          "The LP as last solved (its right-hand side is the last vertex's), as numpy arrays.");
   m.def("solve_vertex", &solve_vertex, py::arg("instance"), py::arg("acceleration"), py::arg("wrench"),
         py::arg("gravity"), py::arg("cones") = ConeModel{}, py::arg("cutoff") = lp::kInfinity,
         "Subproblem 2 of one grasp instance at one vertex (cold).");

@@ -43,7 +43,8 @@ struct SearchStats {
   long eliminated = 0;     ///< feasible candidates ruled out by the bound
   long lp_infeasible = 0;  ///< feasible candidates with a vertex LP that has no solution
   double seconds = 0.0;
-  double step1_seconds = 0.0;
+  double step1_seconds = 0.0;   ///< of `seconds`: step 1 (feasibility and finger mechanics)
+  double search_seconds = 0.0;  ///< of `seconds`: the vertex LPs of the branch and bound (or exhaustive search)
   int threads = 1;
   std::string method;  ///< "branch-and-bound" or "exhaustive"
 };
