@@ -26,7 +26,7 @@ highspy = pytest.importorskip("highspy")
 
 PI = math.pi
 INF = math.inf
-TIMING = ("seconds", "step1_seconds")
+TIMING = ("seconds", "step1_seconds", "search_seconds")
 
 
 def same_answer(a, b):

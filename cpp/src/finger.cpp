@@ -206,8 +206,11 @@ Eigen::MatrixXd gravity_basis(const Finger& finger, FingerWorkspace& ws, const P
                               const Eigen::VectorXd& q) {
   auto& w = ws.impl();
   w.set_q(finger, q);
-  Eigen::MatrixXd chain_basis(finger.joints(), 3);
-  for (int axis = 0; axis < 3; ++axis) {
+  Eigen::MatrixXd chain_basis = Eigen::MatrixXd::Zero(finger.joints(), 3);
+  // A planar finger (z axes, mounted in the plane) feels no torque from
+  // gravity along z: its third column is zero and needs no solve.
+  const int axes = finger.planar() && (base.linear().col(2) - Eigen::Vector3d::UnitZ()).norm() < 1e-12 ? 2 : 3;
+  for (int axis = 0; axis < axes; ++axis) {
     w.dyn[axis].JntToGravity(w.q, w.torque);
     chain_basis.col(axis) = w.torque.data;
   }

@@ -82,6 +82,14 @@ void validate(const Problem& p) {
   }
 }
 
+// Only the right-hand side of a problem whose matrix the workspace already holds.
+void validate_rhs(const Problem& p) {
+  if (p.b_eq.size() != p.A_eq.rows()) check::size(p.b_eq, p.A_eq.rows(), "lp::Problem.b_eq");
+  if (p.b_ub.size() != p.A_ub.rows()) check::size(p.b_ub, p.A_ub.rows(), "lp::Problem.b_ub");
+  if (!p.b_eq.allFinite()) fail("lp::Problem.b_eq: must contain only finite numbers");
+  if (!p.b_ub.allFinite()) fail("lp::Problem.b_ub: must contain only finite numbers");
+}
+
 }  // namespace
 
 const char* to_string(Status status) {
@@ -653,15 +661,22 @@ void Workspace::clear() {
 }
 
 Solution solve(const Problem& problem, Workspace& workspace, const Options& options) {
-  validate(problem);
+  Workspace::Impl& S = workspace.impl();
+  // With the caller's promise that only b changed, the matrix is neither
+  // checked nor compared again (the search solves many vertices per matrix).
+  const bool rhs_only = options.rhs_only && S.same_shape(problem);
+  if (rhs_only) {
+    validate_rhs(problem);
+  } else {
+    validate(problem);
+  }
   Solution sol;
   for (Eigen::Index j = 0; j < problem.c.size(); ++j)
     if (problem.lower[j] > problem.upper[j]) {
       sol.status = Status::Infeasible;
       return sol;
     }
-  Workspace::Impl& S = workspace.impl();
-  const bool same_matrix = S.same_matrix(problem);
+  const bool same_matrix = rhs_only || S.same_matrix(problem);
   const bool warm = options.warm_start && S.same_shape(problem);
   if (warm && !same_matrix) S.target.assign(S.basis.begin(), S.basis.end());
   if (!same_matrix) {

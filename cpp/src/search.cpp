@@ -56,6 +56,47 @@ struct Step1 {
   }
 };
 
+// Step 1's verdicts for every candidate of one base, in candidate order:
+// fingers choose distinct points in turn, and the completions of a prefix
+// are a contiguous range of candidates.
+struct TupleVisitor {
+  const Scenario& s;
+  const Step1& st;
+  int base;
+  Rejection* verdict;  // this base's first candidate
+  std::vector<const FingerTrack*> tracks = std::vector<const FingerTrack*>(st.fingers);
+  std::vector<char> taken = std::vector<char>(st.points, 0);
+  long next = 0;
+
+  // Candidates that share the points of fingers 0 … i.
+  long completions(int i) const {
+    long n = 1;
+    for (int r = i + 1; r < st.fingers; ++r) n *= st.points - r;
+    return n;
+  }
+  void run() { visit(0); }
+  void visit(int i) {
+    const long span = completions(i);
+    for (int p = 0; p < st.points; ++p) {
+      if (taken[p]) continue;
+      const FingerTrack* t = st.track(base, i, p);
+      if (!t->feasible()) {  // every completion fails on this finger's rule
+        std::fill(verdict + next, verdict + next + span, t->rejection);
+        next += span;
+        continue;
+      }
+      tracks[i] = t;
+      if (i + 1 == st.fingers) {
+        verdict[next++] = fingers_clear(s, tracks) ? Rejection::None : Rejection::FingerFinger;
+      } else {
+        taken[p] = 1;
+        visit(i + 1);
+        taken[p] = 0;
+      }
+    }
+  }
+};
+
 Step1 run_step1(const Scenario& s, const std::vector<long>& list, int threads) {
   Step1 st;
   st.fingers = static_cast<int>(s.hand.fingers.size());
@@ -71,9 +112,15 @@ Step1 run_step1(const Scenario& s, const std::vector<long>& list, int threads) {
     point_tuple(st.points, st.fingers, c % per_base, pts.data());
     for (int i = 0; i < st.fingers; ++i) needed[(static_cast<size_t>(b) * st.fingers + i) * st.points + pts[i]] = 1;
   };
-  for (long c : list) {
-    st.base_ok[c / per_base] = 0;
-    mark_needed(c);
+  const bool full = static_cast<long>(list.size()) == count_candidates(s);  // list = 0, 1, 2, …
+  if (full) {
+    std::fill(st.base_ok.begin(), st.base_ok.end(), 0);
+    std::fill(needed.begin(), needed.end(), 1);
+  } else {
+    for (long c : list) {
+      st.base_ok[c / per_base] = 0;
+      mark_needed(c);
+    }
   }
   const Step1Context context(s);
   std::vector<long> base_list;
@@ -101,22 +148,37 @@ Step1 run_step1(const Scenario& s, const std::vector<long>& list, int threads) {
   }, 16);
 
   st.verdict.assign(list.size(), Rejection::None);
-  const long chunk = 1024;
-  parallel_for((static_cast<long>(list.size()) + chunk - 1) / chunk, threads, [&](long block, int) {
-    std::vector<int> p(st.fingers);
-    std::vector<const FingerTrack*> f(st.fingers);
-    const long end = std::min<long>(static_cast<long>(list.size()), (block + 1) * chunk);
-    for (long i = block * chunk; i < end; ++i) {
-      const long b = list[i] / per_base;
+  if (full) {
+    // Every candidate of every base, in order: the completions of a prefix
+    // of points are contiguous, so a finger whose track fails settles all
+    // of them at once.
+    parallel_for(static_cast<long>(bases), threads, [&](long b, int) {
+      Rejection* verdict = st.verdict.data() + b * per_base;
       if (st.base_ok[b] != 1) {
-        st.verdict[i] = Rejection::BaseObject;
-        continue;
+        std::fill(verdict, verdict + per_base, Rejection::BaseObject);
+        return;
       }
-      point_tuple(st.points, st.fingers, list[i] % per_base, p.data());
-      for (int k = 0; k < st.fingers; ++k) f[k] = st.track(static_cast<int>(b), k, p[k]);
-      st.verdict[i] = check_candidate(s, true, f);
-    }
-  }, 1);
+      TupleVisitor visit{s, st, static_cast<int>(b), verdict};
+      visit.run();
+    }, 4);
+  } else {
+    const long chunk = 1024;
+    parallel_for((static_cast<long>(list.size()) + chunk - 1) / chunk, threads, [&](long block, int) {
+      std::vector<int> p(st.fingers);
+      std::vector<const FingerTrack*> f(st.fingers);
+      const long end = std::min<long>(static_cast<long>(list.size()), (block + 1) * chunk);
+      for (long i = block * chunk; i < end; ++i) {
+        const long b = list[i] / per_base;
+        if (st.base_ok[b] != 1) {
+          st.verdict[i] = Rejection::BaseObject;
+          continue;
+        }
+        point_tuple(st.points, st.fingers, list[i] % per_base, p.data());
+        for (int k = 0; k < st.fingers; ++k) f[k] = st.track(static_cast<int>(b), k, p[k]);
+        st.verdict[i] = check_candidate(s, true, f);
+      }
+    }, 1);
+  }
 
   // Mechanics only for the tracks a feasible candidate uses.
   std::fill(needed.begin(), needed.end(), 0);

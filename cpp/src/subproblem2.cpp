@@ -107,6 +107,7 @@ void VertexLp::prepare(const GraspInstance& instance, const ConeModel& cones) {
   problem_.upper = Eigen::VectorXd::Constant(n, lp::kInfinity);
   workspace_.clear();
   prepared_ = true;
+  matrix_solved_ = false;
 }
 
 VertexResult VertexLp::solve(const Eigen::VectorXd& acceleration, const Eigen::VectorXd& wrench,
@@ -127,7 +128,9 @@ VertexResult VertexLp::solve(const Eigen::VectorXd& acceleration, const Eigen::V
 
   lp::Options options;
   options.cutoff = cutoff;
+  options.rhs_only = matrix_solved_;  // only the right-hand side changed since the last solve
   const lp::Solution s = lp::solve(problem_, workspace_, options);
+  matrix_solved_ = true;
   VertexResult r;
   r.iterations = s.iterations;
   switch (s.status) {

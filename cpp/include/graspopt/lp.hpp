@@ -49,6 +49,10 @@ struct Options {
   /// Start from the basis stored in the workspace, when it fits the problem.
   bool warm_start = true;
   int max_iterations = 5000;
+  /// The caller's promise that c, the matrices and the bounds are those of
+  /// the last solve on this workspace and only b_eq, b_ub changed: the
+  /// matrix is then neither checked nor compared again.
+  bool rhs_only = false;
 };
 
 /// \brief A basis, opaque to callers: enough to warm-start a solve.

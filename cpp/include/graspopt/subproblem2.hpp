@@ -100,6 +100,7 @@ class VertexLp {
 
  private:
   bool prepared_ = false;
+  bool matrix_solved_ = false;  // the LP workspace already holds this matrix
   Space space_ = Space::Planar;
   int joints_ = 0, rows_kin_ = 0, wrench_ = 0, generators_ = 0;
   Eigen::MatrixXd G_t_;            // Gᵀ

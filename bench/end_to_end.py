@@ -1,0 +1,176 @@
+#!/usr/bin/env python3
+"""The paper's Case I and Case II end to end, LP counts, peak memory and the
+command line's whole-process cost.
+
+Timing (in process): t_load = graspopt.load(file) (TOML -> Scenario),
+then graspopt.solve(scenario, threads=N); its stats split it into step 1
+(step1_seconds: feasibility and finger mechanics of every candidate), LP work
+(search_seconds: the branch and bound — vertex LPs, their matrices, bounds)
+and the rest (the solve's wall time in Python minus both: the optimum's
+evaluation, building the result, the binding).
+
+LPs: lp_solves against the floor F + V (F feasible candidates each need at
+least one LP; the optimum needs all V = sum over poses of l_a * l_e vertex
+LPs) and against exhaustive search (solve(exhaustive=True): every feasible
+candidate at every vertex, bar those stopped by an infeasible LP).
+
+Memory and start-up: child processes of the real interpreter
+(common.PYTHON), wall time around Popen..wait4 and the child's ru_maxrss.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from common import CASE1, CASE2, PYTHON, Table, retry_import, rss_method, run_children, spread, verdict  # noqa: E402
+
+TARGET_SOLVE_MS = {"I": 50.0, "II": 200.0}
+
+
+def vertex_count(s):
+    return sum(len(s.sets.accelerations[p]) * len(s.sets.wrenches[p]) for p in range(len(s.poses)))
+
+
+def time_case(path, threads, repeats):
+    g = retry_import()
+    rows = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        s = g.load(str(path))
+        t1 = time.perf_counter()
+        r = g.solve(s, threads=threads)
+        t2 = time.perf_counter()
+        st = r.stats
+        rows.append(dict(load=t1 - t0, solve=t2 - t1, total=t2 - t0, step1=st["step1_seconds"],
+                         lp=st["search_seconds"], rest=(t2 - t1) - st["step1_seconds"] - st["search_seconds"],
+                         stats=st, index=r.optimum_index, rho=r.rho, status=r.status))
+    return s, rows
+
+
+def run(quick=False):
+    g = retry_import()
+    repeats = 3 if quick else 9
+    tables, data = [], {}
+    timing = Table("End to end: scenario file -> result (in process)")
+    lps = Table("LPs solved (branch and bound) vs the floor F + V and exhaustive search")
+    for name, path in (("I", CASE1), ("II", CASE2)):
+        per_thread = {}
+        for threads in (1, 2):
+            s, rows = time_case(path, threads, repeats)
+            per_thread[threads] = rows
+            ms = lambda k: spread([r[k] * 1e3 for r in rows])  # noqa: E731
+            tag = f"Case {name}, {threads} thread{'s' if threads > 1 else ''}"
+            timing.row(f"{tag}: file -> result", *ms("total"), "ms")
+            timing.row(f"{tag}:   load (TOML -> Scenario)", *ms("load"), "ms")
+            m = ms("solve")
+            if threads == 1:
+                timing.row(f"{tag}:   solve (loaded -> result)", *m, "ms", f"<= {TARGET_SOLVE_MS[name]:.0f} ms",
+                           verdict(m[0], TARGET_SOLVE_MS[name]))
+            else:
+                timing.row(f"{tag}:   solve (loaded -> result)", *m, "ms")
+            timing.row(f"{tag}:     step 1", *ms("step1"), "ms")
+            timing.row(f"{tag}:     LP work (branch and bound)", *ms("lp"), "ms")
+            timing.row(f"{tag}:     rest (optimum, result, binding)", *ms("rest"), "ms")
+        one, two = per_thread[1], per_thread[2]
+        same = all((r["index"], r["rho"], r["status"]) == (one[0]["index"], one[0]["rho"], one[0]["status"])
+                   for r in one + two)
+        lp_counts = {r["stats"]["lp_solves"] for r in one + two}
+        speed = [a["solve"] / b["solve"] for a, b in zip(one, two)]
+        med_speed = spread([r["solve"] for r in one])[0] / spread([r["solve"] for r in two])[0]
+        target = ">= 1.8x" if name == "II" else ""
+        timing.row(f"Case {name}: speed-up 2 threads vs 1 (solve)", med_speed, min(speed), max(speed), "x",
+                   target, verdict(med_speed, 1.8, smaller_is_better=False) if name == "II" else "")
+        timing.note(f"Case {name}: optimum index {one[0]['index']}, rho {one[0]['rho']:.6f}, "
+                    f"identical over all runs and thread counts: {'yes' if same else 'NO'}; "
+                    f"lp_solves over runs: {sorted(lp_counts)}.")
+
+        st = one[0]["stats"]
+        F, V = st["feasible"], vertex_count(s)
+        floor = F + V
+        lps.row(f"Case {name}: candidates", st["candidates"])
+        lps.row(f"Case {name}: feasible after step 1 (F)", F)
+        lps.row(f"Case {name}: vertices V = n_b l_a l_e", V)
+        lps.row(f"Case {name}: LPs solved", st["lp_solves"], unit="LPs", target=f"<= 1.5 (F+V) = {1.5 * floor:,.0f}",
+                verdict=verdict(st["lp_solves"], 1.5 * floor))
+        lps.row(f"Case {name}:   LPs / (F + V)", st["lp_solves"] / floor, unit="x")
+        lps.row(f"Case {name}:   LPs / F", st["lp_solves"] / F, unit="x")
+        lps.row(f"Case {name}: eliminated by the bound / LP-infeasible", f"{st['eliminated']:,} / {st['lp_infeasible']:,}")
+        ex = None
+        if not quick:
+            t0 = time.perf_counter()
+            r = g.solve(s, threads=2, exhaustive=True)
+            t_ex = time.perf_counter() - t0
+            ex = r.stats["lp_solves"]
+            lps.row(f"Case {name}: exhaustive search LPs", ex, unit="LPs")
+            lps.row(f"Case {name}:   exhaustive / branch and bound", ex / st["lp_solves"], unit="x")
+            lps.row(f"Case {name}:   exhaustive wall time (2 threads)", t_ex * 1e3, unit="ms")
+            lps.note(f"Case {name}: exhaustive optimum index {r.optimum_index} "
+                     f"({'same' if r.optimum_index == one[0]['index'] else 'DIFFERENT'}), rho {r.rho:.6f}.")
+        data[name] = dict(rows=per_thread, F=F, V=V, exhaustive=ex)
+    if quick:
+        lps.note("exhaustive search skipped (--quick).")
+    timing.note(f"{repeats} repeats per row; threads as given to solve(); 'rest' = solve's wall time in Python "
+                "minus step1_seconds and search_seconds.")
+    tables += [timing, lps]
+
+    # Peak memory of a Case II solve, next to the bare import.
+    mem = Table("Peak memory (child process ru_maxrss)")
+    mrep = 2 if quick else 5
+    _, base = run_children([PYTHON, "-c", "import graspopt"], mrep)
+    code = "import graspopt, sys; s = graspopt.load(sys.argv[1]); graspopt.solve(s, threads=int(sys.argv[2]))"
+    m0 = spread(base)
+    mem.row("python3 -c 'import graspopt'", *m0, "MB")
+    for threads in (1, 2):
+        _, rss = run_children([PYTHON, "-c", code, str(CASE2), str(threads)], mrep)
+        m = spread(rss)
+        mem.row(f"Case II load + solve, {threads} thread{'s' if threads > 1 else ''}", *m, "MB", "<= 200 MB",
+                verdict(m[0], 200))
+        mem.row(f"  of which the solve (minus the import)", m[0] - m0[0], unit="MB")
+    _, rss = run_children([PYTHON, "-c", code, str(CASE1), "1"], mrep)
+    m = spread(rss)
+    mem.row("Case I load + solve, 1 thread", *m, "MB")
+    mem.note(f"{mrep} runs each; {rss_method()}.")
+    tables.append(mem)
+
+    # The command line from process start.
+    cli = Table("Whole process: `graspopt solve` from process start (wall, child processes)")
+    rep = 3 if quick else 15
+    cmds = [
+        ("python3 -c pass", [PYTHON, "-c", "pass"]),
+        ("python3 -c 'import numpy'", [PYTHON, "-c", "import numpy"]),
+        ("python3 -c 'import graspopt'", [PYTHON, "-c", "import graspopt"]),
+        ("python3 -m graspopt solve paper-case1.toml --quiet --no-figures",
+         [PYTHON, "-m", "graspopt", "solve", str(CASE1), "--out", "/tmp/graspopt-bench-cli", "--quiet", "--no-figures"]),
+    ]
+    res = {}
+    for label, argv in cmds:
+        walls, rss = run_children(argv, rep, cwd="/tmp")
+        res[label] = (spread([w * 1e3 for w in walls]), spread(rss))
+    (pw, pr), (nw, nr), (iw, ir), (cw, cr) = res.values()
+    cli.row("python3 -c pass", *pw, "ms")
+    cli.row("python3 -c 'import numpy'", *nw, "ms")
+    cli.row("python3 -c 'import graspopt'", *iw, "ms")
+    cli.row("graspopt solve Case I (CLI, whole process)", *cw, "ms")
+    solve1 = spread([r["solve"] * 1e3 for r in data["I"]["rows"][2]])[0]
+    cli.row("  CLI - python3 -c pass (what the command adds)", cw[0] - pw[0], unit="ms",
+            target=f"<= {TARGET_SOLVE_MS['I']:.0f} ms (the solve target)", verdict=verdict(cw[0] - pw[0], TARGET_SOLVE_MS["I"]))
+    cli.row("  of which: import graspopt (import - pass)", iw[0] - pw[0], unit="ms")
+    cli.row("    of which: numpy (import numpy - pass)", nw[0] - pw[0], unit="ms")
+    cli.row("  of which: load, solve, write result.json (CLI - import)", cw[0] - iw[0], unit="ms")
+    cli.row(f"  (in-process Case I solve, 2 threads, for comparison)", solve1, unit="ms")
+    cli.row("peak RSS: python3 -c pass", *pr, "MB")
+    cli.row("peak RSS: import numpy", *nr, "MB")
+    cli.row("peak RSS: import graspopt", *ir, "MB")
+    cli.row("peak RSS: graspopt solve Case I", *cr, "MB")
+    cli.note(f"{rep} runs each, cwd /tmp, interpreter {PYTHON} (the real binary, not a shim); the CLI runs with "
+             "the file's [solver] threads = 0, i.e. every core (2 here).")
+    tables.append(cli)
+    return tables, data
+
+
+if __name__ == "__main__":
+    for t in run("--quick" in sys.argv)[0]:
+        print(t.render())
