@@ -81,8 +81,10 @@ def run(quick=False):
         speed = [a["solve"] / b["solve"] for a, b in zip(one, two)]
         med_speed = spread([r["solve"] for r in one])[0] / spread([r["solve"] for r in two])[0]
         target = ">= 1.8x" if name == "II" else ""
+        v = verdict(med_speed, 1.8, smaller_is_better=False) if name == "II" else ""
         timing.row(f"Case {name}: speed-up 2 threads vs 1 (solve)", med_speed, min(speed), max(speed), "x",
-                   target, verdict(med_speed, 1.8, smaller_is_better=False) if name == "II" else "")
+                   target + (" same result" if target else ""),
+                   f"{v}; result {'identical' if same else 'DIFFERS'}" if v else "")
         timing.note(f"Case {name}: optimum index {one[0]['index']}, rho {one[0]['rho']:.6f}, "
                     f"identical over all runs and thread counts: {'yes' if same else 'NO'}; "
                     f"lp_solves over runs: {sorted(lp_counts)}.")
@@ -113,7 +115,8 @@ def run(quick=False):
     if quick:
         lps.note("exhaustive search skipped (--quick).")
     timing.note(f"{repeats} repeats per row; threads as given to solve(); 'rest' = solve's wall time in Python "
-                "minus step1_seconds and search_seconds.")
+                "minus step1_seconds and search_seconds (mostly evaluate() of the optimum, which solves its V "
+                "vertex LPs again: 330 for Case I, 3,300 for Case II).")
     tables += [timing, lps]
 
     # Peak memory of a Case II solve, next to the bare import.

@@ -62,7 +62,8 @@ def run(quick=False):
             s1.append(r.stats["step1_seconds"])
             lp.append(r.stats["search_seconds"])
         st = r.stats
-        rows.append(dict(step=step, n=n, candidates=st["candidates"], feasible=st["feasible"], lps=st["lp_solves"],
+        V = sum(len(s.sets.accelerations[p]) * len(s.sets.wrenches[p]) for p in range(len(s.poses)))
+        rows.append(dict(step=step, n=n, V=V, candidates=st["candidates"], feasible=st["feasible"], lps=st["lp_solves"],
                          seconds=spread(sec), step1=spread(s1), search=spread(lp), rho=r.rho))
 
     cand = [r["candidates"] for r in rows]
@@ -92,6 +93,14 @@ def run(quick=False):
     t.note(f"{repeats} repeat(s) per size; exponent k in figure ~ candidates^k, a least-squares fit of the "
            f"log-log points (medians); {'first 3 sizes only (--quick); ' if quick else ''}figure: bench/out/growth.png.")
     t.note("optimum rho per size: " + ", ".join(f"{r['rho']:.4f}" if r["rho"] is not None else "-" for r in rows))
+    ns = [r["seconds"][0] / r["candidates"] * 1e9 for r in rows]
+    t.note(f"How the cost grows: time ~ candidates^{k_time:.2f} (step 1 ^{k_step1:.2f}, LP work ^{k_search:.2f}); "
+           f"time per candidate {ns[0]:.0f} ns at 1x, {ns[-1]:.0f} ns at {cand[-1] / cand[0]:.1f}x. "
+           f"F grows ^{k_feas:.2f} (in proportion), LPs only ^{k_lps:.2f}: LPs per feasible candidate fall from "
+           f"{rows[0]['lps'] / rows[0]['feasible']:.2f} to {rows[-1]['lps'] / rows[-1]['feasible']:.2f} as the fixed "
+           f"V = {rows[0]['V']:,} vertex LPs of the optimum are spread over more candidates; "
+           f"LPs / (F + V) = {rows[0]['lps'] / (rows[0]['feasible'] + rows[0]['V']):.2f} ... "
+           f"{rows[-1]['lps'] / (rows[-1]['feasible'] + rows[-1]['V']):.2f}.")
     png = plot(rows, k_time, k_lps)
     t.note(f"wrote {png}")
     return t, dict(rows=rows, k_time=k_time, k_lps=k_lps)
@@ -117,6 +126,7 @@ def plot(rows, k_time, k_lps):
               title="Case II refined: time")
     ax[1].plot(cand, [r["lps"] for r in rows], "o-", label=f"LPs solved (slope {k_lps:.2f})")
     ax[1].plot(cand, [r["feasible"] for r in rows], "s--", label="feasible candidates F")
+    ax[1].plot(cand, [r["feasible"] + r["V"] for r in rows], "k:", label="floor F + V")
     ax[1].set(xscale="log", yscale="log", xlabel="candidates", ylabel="count", title="Case II refined: LPs")
     for a in ax:
         a.grid(True, which="both", alpha=0.3)

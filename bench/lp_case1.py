@@ -69,6 +69,23 @@ def collect_cases(scenario, sample):
     return cases
 
 
+def quiet_highs_banner():
+    """HiGHS prints its banner on stdout when the first Highs() is made: make it here, stdout muted."""
+    import os
+
+    import highspy
+
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 1)
+            highspy.Highs()
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
 def run(quick=False):
     g = retry_import()
     import bench_lp
@@ -79,6 +96,7 @@ def run(quick=False):
     cases = collect_cases(s, sample)
     t_collect = time.perf_counter() - t0
     repeats = 2 if quick else 5
+    quiet_highs_banner()
     runs = [bench_lp.time_cases(cases, repeat=1) for _ in range(repeats)]
     cold, warm, highs = ([r[k] for r in runs] for k in ("cold_us", "warm_us", "highs_us"))
     r_cold = [h / c for h, c in zip(highs, cold)]

@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-graspopt = pytest.importorskip("graspopt")
-jsonschema = pytest.importorskip("jsonschema")
+import graspopt  # noqa: E402
+import jsonschema  # noqa: E402
 from graspopt import cli  # noqa: E402
 from graspopt.scenario_file import dump, load  # noqa: E402
 

@@ -13,9 +13,9 @@ import math
 
 import numpy as np
 import pytest
+from highs_reference import solve_lp
 
-highspy = pytest.importorskip("highspy")
-_core = pytest.importorskip("graspopt._core")
+from graspopt import _core  # noqa: E402
 
 INF = math.inf
 OBJ_RTOL = 1e-7
@@ -23,53 +23,10 @@ FEAS_TOL = 1e-7
 
 
 # --------------------------------------------------------------------- HiGHS
-def _highs():
-    h = highspy.Highs()
-    h.setOptionValue("output_flag", False)
-    h.setOptionValue("random_seed", 0)
-    return h
-
-
 def highs_solve(c, A_eq, b_eq, A_ub, b_ub, lower, upper):
     """Status string (ours) and objective from HiGHS."""
-    n = len(c)
-    A = np.vstack([A_eq, A_ub]) if len(A_ub) else np.asarray(A_eq, dtype=float).reshape(-1, n)
-    row_lo = np.concatenate([b_eq, np.full(len(b_ub), -INF)])
-    row_hi = np.concatenate([b_eq, b_ub])
-    lp = highspy.HighsLp()
-    lp.num_col_ = n
-    lp.num_row_ = A.shape[0]
-    lp.col_cost_ = np.asarray(c, dtype=float)
-    lp.col_lower_ = np.asarray(lower, dtype=float)
-    lp.col_upper_ = np.asarray(upper, dtype=float)
-    lp.row_lower_ = row_lo
-    lp.row_upper_ = row_hi
-    start, index, value = [0], [], []
-    for j in range(n):
-        nz = np.nonzero(A[:, j])[0]
-        index.extend(nz.tolist())
-        value.extend(A[nz, j].tolist())
-        start.append(len(index))
-    lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
-    lp.a_matrix_.start_ = np.array(start, dtype=np.int32)
-    lp.a_matrix_.index_ = np.array(index, dtype=np.int32)
-    lp.a_matrix_.value_ = np.array(value, dtype=float)
-    h = _highs()
-    h.passModel(lp)
-    h.run()
-    status = h.getModelStatus()
-    S = highspy.HighsModelStatus
-    if status == S.kOptimal:
-        return "optimal", h.getInfo().objective_function_value
-    if status == S.kInfeasible:
-        return "infeasible", None
-    if status == S.kUnbounded:
-        return "unbounded", None
-    if status == S.kUnboundedOrInfeasible:
-        # Decide with a zero objective: feasible means unbounded.
-        zero, _ = highs_solve(np.zeros(n), A_eq, b_eq, A_ub, b_ub, lower, upper)
-        return ("unbounded" if zero == "optimal" else "infeasible"), None
-    raise AssertionError(f"HiGHS status {h.modelStatusToString(status)}")
+    status, objective, _ = solve_lp(c, A_eq, b_eq, A_ub, b_ub, lower, upper)
+    return status, objective
 
 
 # ---------------------------------------------------------------- generators

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-graspopt = pytest.importorskip("graspopt")
+import graspopt  # noqa: E402
 from graspopt import ScenarioError, cli, paper  # noqa: E402
 from graspopt.scenario_file import build, dump, load, loads  # noqa: E402
 

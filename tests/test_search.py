@@ -18,11 +18,12 @@ import math
 
 import numpy as np
 import pytest
+from highs_reference import highs_model
 
 import graspopt as go
 from graspopt import paper
 
-highspy = pytest.importorskip("highspy")
+import highspy  # noqa: E402
 
 PI = math.pi
 INF = math.inf
@@ -477,29 +478,11 @@ class PaperFormLp:
                 lo.append(-INF)
                 hi.append(0.0)
         A = np.array(rows)
-        lp = highspy.HighsLp()
-        lp.num_col_, lp.num_row_ = n, A.shape[0]
         cost = np.zeros(n)
         cost[-1] = 1.0
-        lp.col_cost_ = cost
         col_lo = np.full(n, -INF)
         col_lo[-1] = 0.0
-        lp.col_lower_, lp.col_upper_ = col_lo, np.full(n, INF)
-        lp.row_lower_, lp.row_upper_ = np.array(lo), np.array(hi)
-        start, index, value = [0], [], []
-        for j in range(n):
-            nz = np.nonzero(A[:, j])[0]
-            index += nz.tolist()
-            value += A[nz, j].tolist()
-            start.append(len(index))
-        lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
-        lp.a_matrix_.start_ = np.array(start, dtype=np.int32)
-        lp.a_matrix_.index_ = np.array(index, dtype=np.int32)
-        lp.a_matrix_.value_ = np.array(value, dtype=float)
-        self.h = highspy.Highs()
-        self.h.setOptionValue("output_flag", False)
-        self.h.setOptionValue("random_seed", 0)
-        self.h.passModel(lp)
+        self.h = highs_model(cost, A, np.array(lo), np.array(hi), col_lo, np.full(n, INF))
         self.eq = np.arange(nf + 3, dtype=np.int32)
         self.nq, self.nf = nq, nf
 

@@ -22,9 +22,9 @@ import math
 
 import numpy as np
 import pytest
+from highs_reference import solve_lp
 
-highspy = pytest.importorskip("highspy")
-graspopt = pytest.importorskip("graspopt")
+import graspopt  # noqa: E402
 from graspopt import paper  # noqa: E402
 
 S = graspopt.VertexStatus
@@ -39,42 +39,11 @@ G_ACC = paper.G  # 9.8
 
 # ===================================================================== HiGHS
 def highs_solve(c, A_eq, b_eq, A_ub, b_ub, lower, upper):
-    """("optimal", objective, x) or ("infeasible", None, None) from HiGHS."""
-    A_eq = np.asarray(A_eq, dtype=float).reshape(-1, len(c))
-    A_ub = np.asarray(A_ub, dtype=float).reshape(-1, len(c))
-    n = len(c)
-    A = np.vstack([A_eq, A_ub])
-    lp = highspy.HighsLp()
-    lp.num_col_ = n
-    lp.num_row_ = A.shape[0]
-    lp.col_cost_ = np.asarray(c, dtype=float)
-    lp.col_lower_ = np.asarray(lower, dtype=float)
-    lp.col_upper_ = np.asarray(upper, dtype=float)
-    lp.row_lower_ = np.concatenate([b_eq, np.full(len(b_ub), -INF)])
-    lp.row_upper_ = np.concatenate([b_eq, b_ub])
-    start, index, value = [0], [], []
-    for j in range(n):
-        nz = np.nonzero(A[:, j])[0]
-        index.extend(nz.tolist())
-        value.extend(A[nz, j].tolist())
-        start.append(len(index))
-    lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
-    lp.a_matrix_.start_ = np.array(start, dtype=np.int32)
-    lp.a_matrix_.index_ = np.array(index, dtype=np.int32)
-    lp.a_matrix_.value_ = np.array(value, dtype=float)
-    h = highspy.Highs()
-    h.setOptionValue("output_flag", False)
-    h.setOptionValue("random_seed", 0)
-    h.passModel(lp)
-    h.run()
-    st = h.getModelStatus()
-    M = highspy.HighsModelStatus
-    if st == M.kOptimal:
-        return "optimal", h.getInfo().objective_function_value, np.array(h.getSolution().col_value)
-    if st in (M.kInfeasible, M.kUnboundedOrInfeasible):
-        # φ ≥ 0 bounds the objective, so "unbounded or infeasible" is infeasible.
-        return "infeasible", None, None
-    raise AssertionError(f"HiGHS status {h.modelStatusToString(st)}")
+    """("optimal", objective, x) or ("infeasible", None, None) from HiGHS
+    (φ ≥ 0 bounds the objective, so it is never unbounded)."""
+    status, objective, x = solve_lp(c, A_eq, b_eq, A_ub, b_ub, lower, upper)
+    assert status != "unbounded"
+    return status, objective, x
 
 
 # ============================================== independent model of eq. (8)-(10)

@@ -349,6 +349,25 @@ struct Workspace::Impl {
   }
 
   // ---------------------------------------------------------- dual simplex
+  /// Can nonbasic column j enter when row r's basic variable leaves toward
+  /// its violated bound (`below`: its lower one)? If so, |T(r, j)| and the
+  /// reduced cost signed for the ratio test.
+  bool entering_candidate(int r, int j, bool below, double& aa, double& dj) const {
+    const signed char s = state[j];
+    if (s == kBasic || lo[j] == up[j]) return false;
+    const double a = T(r, j);
+    aa = std::abs(a);
+    if (aa <= kPivotTolerance) return false;
+    if (s == kFree) {
+      dj = 0.0;
+      return true;
+    }
+    const bool ok = below ? ((s == kLower && a < 0.0) || (s == kUpper && a > 0.0))
+                          : ((s == kLower && a > 0.0) || (s == kUpper && a < 0.0));
+    dj = s == kLower ? d[j] : -d[j];
+    return ok;
+  }
+
   Phase dual_simplex(const Options& o, int& iterations, double& bound) {
     int degenerate = 0;
     bool bland = false;
@@ -388,21 +407,9 @@ struct Workspace::Impl {
       // Ratio test over the nonbasic columns (Harris two-pass, or Bland).
       int q = -1;
       double theta_max = kInfinity;
+      double aa, dj;
       for (int j = 0; j < N; ++j) {
-        const signed char s = state[j];
-        if (s == kBasic || lo[j] == up[j]) continue;
-        const double a = T(r, j);
-        const double aa = std::abs(a);
-        if (aa <= kPivotTolerance) continue;
-        double dj;
-        if (s == kFree)
-          dj = 0.0;
-        else {
-          const bool ok = below ? ((s == kLower && a < 0.0) || (s == kUpper && a > 0.0))
-                                : ((s == kLower && a > 0.0) || (s == kUpper && a < 0.0));
-          if (!ok) continue;
-          dj = s == kLower ? d[j] : -d[j];
-        }
+        if (!entering_candidate(r, j, below, aa, dj)) continue;
         if (bland) {
           const double ratio = std::max(dj, 0.0) / aa;
           if (q < 0 || ratio < theta_max - kDegenerateStep) {
@@ -420,20 +427,7 @@ struct Workspace::Impl {
         q = -1;
         double big = 0.0;
         for (int j = 0; j < N; ++j) {
-          const signed char s = state[j];
-          if (s == kBasic || lo[j] == up[j]) continue;
-          const double a = T(r, j);
-          const double aa = std::abs(a);
-          if (aa <= kPivotTolerance) continue;
-          double dj;
-          if (s == kFree)
-            dj = 0.0;
-          else {
-            const bool ok = below ? ((s == kLower && a < 0.0) || (s == kUpper && a > 0.0))
-                                  : ((s == kLower && a > 0.0) || (s == kUpper && a < 0.0));
-            if (!ok) continue;
-            dj = s == kLower ? d[j] : -d[j];
-          }
+          if (!entering_candidate(r, j, below, aa, dj)) continue;
           if (std::max(dj, 0.0) / aa <= theta_max && aa > big) {
             big = aa;
             q = j;
