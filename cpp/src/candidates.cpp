@@ -160,6 +160,9 @@ Step1Context::Step1Context(const Scenario& scenario) : reference(place(scenario.
 FingerTrack track_finger(const Scenario& s, const Step1Context& c, int finger, const Eigen::Vector3d& base,
                          int point, FingerWorkspace& ws) {
   FingerTrack t;
+  t.finger = finger;
+  t.point = point;
+  t.base = base;
   t.rejection = finger_at_pose(s, c.reference, finger, base, point, ws, t.reference);
   if (!t.feasible()) return t;
   t.poses.resize(c.poses.size());
@@ -176,15 +179,23 @@ FingerTrack track_finger(const Scenario& s, const Step1Context& c, int finger, c
   return t;
 }
 
-void add_mechanics(const Scenario& s, const Step1Context& c, int finger, const Eigen::Vector3d& base, int point,
-                   FingerWorkspace& ws, FingerTrack& track) {
+namespace {
+void fill_mechanics(const Scenario& s, const PlacedObject& obj, FingerWorkspace& ws, const FingerTrack& t,
+                    FingerPose& fp) {
+  fp.state = finger_state(s.space, s.hand.fingers[t.finger], ws, translation(t.base), fp.q,
+                          contacts_of(s, obj, t.finger, t.point, fp));
+}
+}  // namespace
+
+void add_mechanics(const Scenario& s, const Step1Context& c, FingerWorkspace& ws, FingerTrack& track) {
   if (!track.feasible()) return;
-  const Pose base_pose = translation(base);
-  auto fill = [&](const PlacedObject& obj, FingerPose& fp) {
-    fp.state = finger_state(s.space, s.hand.fingers[finger], ws, base_pose, fp.q, contacts_of(s, obj, finger, point, fp));
-  };
-  fill(c.reference, track.reference);
-  for (size_t i = 0; i < c.poses.size(); ++i) fill(c.poses[i], track.poses[i]);
+  fill_mechanics(s, c.reference, ws, track, track.reference);
+  for (size_t i = 0; i < c.poses.size(); ++i) add_mechanics_at(s, c, ws, track, static_cast<int>(i));
+}
+
+void add_mechanics_at(const Scenario& s, const Step1Context& c, FingerWorkspace& ws, FingerTrack& track, int pose) {
+  if (!track.feasible() || track.poses[pose].has_mechanics()) return;
+  fill_mechanics(s, c.poses[pose], ws, track, track.poses[pose]);
 }
 
 bool base_clear(const Scenario& s, const Step1Context& c, const Eigen::Vector3d& base) {

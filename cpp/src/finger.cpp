@@ -130,6 +130,7 @@ struct FingerWorkspace::Impl {
   KDL::JntArray torque;
   KDL::Jacobian jacobian;
   KDL::JntSpaceInertiaMatrix mass;
+  std::vector<KDL::Frame> frames;
 
   explicit Impl(const KDL::Chain& c)
       : chain(std::make_unique<const KDL::Chain>(c)),
@@ -162,11 +163,9 @@ std::vector<Eigen::Vector3d> link_points(const Finger& finger, FingerWorkspace& 
   std::vector<Eigen::Vector3d> points;
   points.reserve(finger.joints() + 1);
   points.push_back(to_hand.translation());
-  KDL::Frame frame;
-  for (int k = 1; k <= finger.joints(); ++k) {
-    w.fk.JntToCart(w.q, frame, k);
-    points.push_back(to_hand * from_kdl(frame.p));
-  }
+  w.frames.resize(finger.joints());
+  w.fk.JntToCart(w.q, w.frames);  // every segment's tip frame in one pass
+  for (const KDL::Frame& frame : w.frames) points.push_back(to_hand * from_kdl(frame.p));
   return points;
 }
 

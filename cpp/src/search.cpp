@@ -47,6 +47,8 @@ std::vector<long> subsample(long n, long k, std::uint64_t seed) {
 // Step 1 over a list of candidates: the finger tracks they need (each
 // computed once), the bases' clearance, and each candidate's verdict.
 struct Step1 {
+  std::unique_ptr<Step1Context> context;             // the object placed at every pose
+  std::vector<std::vector<FingerWorkspace>> ws;      // [thread][finger]: KDL solvers
   std::vector<std::unique_ptr<FingerTrack>> tracks;  // [(base · F + finger) · P + point]
   std::vector<signed char> base_ok;                  // per base: -1 unknown, 0 no, 1 yes
   std::vector<Rejection> verdict;                    // per listed candidate
@@ -122,7 +124,8 @@ Step1 run_step1(const Scenario& s, const std::vector<long>& list, int threads) {
       mark_needed(c);
     }
   }
-  const Step1Context context(s);
+  st.context = std::make_unique<Step1Context>(s);
+  const Step1Context& context = *st.context;
   std::vector<long> base_list;
   for (size_t b = 0; b < bases; ++b)
     if (st.base_ok[b] == 0) base_list.push_back(static_cast<long>(b));
@@ -135,9 +138,10 @@ Step1 run_step1(const Scenario& s, const std::vector<long>& list, int threads) {
   for (size_t t = 0; t < needed.size(); ++t)
     if (needed[t] && st.base_ok[t / (st.fingers * st.points)] == 1) track_list.push_back(static_cast<long>(t));
   // One workspace per thread per finger: KDL solvers keep scratch memory.
-  std::vector<std::vector<FingerWorkspace>> ws(static_cast<size_t>(threads));
-  for (auto& w : ws)
+  st.ws.resize(static_cast<size_t>(threads));
+  for (auto& w : st.ws)
     for (const Finger& f : s.hand.fingers) w.emplace_back(f);
+  auto& ws = st.ws;
   parallel_for(static_cast<long>(track_list.size()), threads, [&](long i, int thread) {
     const long t = track_list[i];
     const int point = static_cast<int>(t % st.points);
@@ -180,20 +184,8 @@ Step1 run_step1(const Scenario& s, const std::vector<long>& list, int threads) {
     }, 1);
   }
 
-  // Mechanics only for the tracks a feasible candidate uses.
-  std::fill(needed.begin(), needed.end(), 0);
-  for (size_t i = 0; i < list.size(); ++i)
-    if (st.verdict[i] == Rejection::None) mark_needed(list[i]);
-  track_list.clear();
-  for (size_t t = 0; t < needed.size(); ++t)
-    if (needed[t]) track_list.push_back(static_cast<long>(t));
-  parallel_for(static_cast<long>(track_list.size()), threads, [&](long i, int thread) {
-    const long t = track_list[i];
-    const int point = static_cast<int>(t % st.points);
-    const int finger = static_cast<int>((t / st.points) % st.fingers);
-    const long base = t / (static_cast<long>(st.points) * st.fingers);
-    add_mechanics(s, context, finger, s.search.bases[base], point, ws[thread][finger], *st.tracks[t]);
-  }, 16);
+  // The mechanics (FingerStates) come later, per pose, for the tracks and
+  // poses the search needs (add_mechanics_at).
   return st;
 }
 
@@ -209,6 +201,7 @@ constexpr char kUnsolved = 0, kExact = 1, kBounded = 2;  // kBounded: only "abov
 struct Node {
   long index = 0;                       // candidate index
   std::vector<const FingerTrack*> fingers;
+  std::vector<FingerTrack*> tracks;     // the same, to add mechanics to
   double lower = -lp::kInfinity;        // ρ̂_C: the largest vertex value solved so far
   double rho = lp::kInfinity;           // ρ_C once fully solved
   bool solved = false;
@@ -259,7 +252,7 @@ Evaluation evaluate(const Scenario& s, const Candidate& candidate) {
   for (int i = 0; i < F; ++i) {
     FingerWorkspace ws(s.hand.fingers[i]);
     e.fingers.push_back(track_finger(s, context, i, candidate.base, candidate.points[i], ws));
-    add_mechanics(s, context, i, candidate.base, candidate.points[i], ws, e.fingers.back());
+    add_mechanics(s, context, ws, e.fingers.back());
   }
   std::vector<const FingerTrack*> f;
   for (const FingerTrack& t : e.fingers) f.push_back(&t);
@@ -301,7 +294,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   out.stats.candidates = static_cast<long>(list.size());
 
   // Step 1: the LIST of feasible candidates, in index order.
-  const Step1 st = run_step1(s, list, threads);
+  Step1 st = run_step1(s, list, threads);
   std::vector<Node> nodes;
   const long per_base = tuples_per_base(s);
   for (size_t i = 0; i < list.size(); ++i) {
@@ -312,12 +305,31 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     Node n;
     n.index = list[i];
     const auto pts = point_tuple(st.points, st.fingers, n.index % per_base);
-    for (int k = 0; k < st.fingers; ++k) n.fingers.push_back(st.track(static_cast<int>(n.index / per_base), k, pts[k]));
+    for (int k = 0; k < st.fingers; ++k) {
+      n.tracks.push_back(st.tracks[(static_cast<size_t>(n.index / per_base) * st.fingers + k) * st.points + pts[k]].get());
+      n.fingers.push_back(n.tracks.back());
+    }
     bool env = false;
     for (const FingerTrack* t : n.fingers) env = env || t->enveloping();
     out.stats.enveloping += env ? 1 : 0;
     nodes.push_back(std::move(n));
   }
+  // The finger tracks of feasible candidates, each once, and their mechanics
+  // at one pose for all of them (in parallel: tracks are shared by candidates).
+  std::vector<FingerTrack*> used;
+  for (const Node& n : nodes)
+    for (FingerTrack* t : n.tracks) used.push_back(t);
+  std::sort(used.begin(), used.end());
+  used.erase(std::unique(used.begin(), used.end()), used.end());
+  auto mechanics_for_all = [&](int pose) {
+    parallel_for(static_cast<long>(used.size()), threads, [&](long i, int thread) {
+      FingerTrack& t = *used[i];
+      add_mechanics_at(s, *st.context, st.ws[thread][t.finger], t, pose);
+    }, 16);
+  };
+  auto mechanics_for = [&](const Node& n, int pose) {  // one candidate, on the calling thread
+    for (FingerTrack* t : n.tracks) add_mechanics_at(s, *st.context, st.ws[0][t->finger], *t, pose);
+  };
   out.stats.feasible = static_cast<long>(nodes.size());
   out.stats.step1_seconds = since(t0);
 
@@ -339,6 +351,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   };
 
   if (options.exhaustive) {
+    for (int p = 0; p < static_cast<int>(s.poses.size()); ++p) mechanics_for_all(p);
     std::vector<Subproblem1Result> results(nodes.size());
     std::vector<char> ran(nodes.size(), 0);
     const long block = 256;
@@ -388,6 +401,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     bool seeded = false;
     for (size_t k = 0; k < nodes.size() && !seeded; ++k) {
       Node& n = nodes[k];
+      for (int p = 0; p < static_cast<int>(s.poses.size()); ++p) mechanics_for(n, p);
       Subproblem1Workspace& ws = sp1[0];
       ws.begin(s, n.fingers);
       double best = -lp::kInfinity;
@@ -434,6 +448,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     std::vector<std::vector<std::pair<size_t, double>>> solved_values(nodes.size());  // (slot, φ) solved so far
     if (seeded) {
       const size_t x0 = order[0];
+      mechanics_for_all(all[x0].pose);
       std::vector<char> infeasible(nodes.size(), 0);
       parallel_for(static_cast<long>(nodes.size()), threads, [&](long i, int thread) {
         Node& n = nodes[i];
@@ -515,6 +530,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
         // A new vertex only needs to be known above `stop`: the LP may stop
         // there (cut-off). A vertex left inexact that way is solved exactly.
         const bool again = done[c][v] == kBounded;
+        mechanics_for(n, all[v].pose);
         const VertexResult r = solve_at(s, ws.at(all[v].pose), all[v], again ? lp::kInfinity : stop);
         ++solves[0];
         if (!r.feasible()) {

@@ -32,10 +32,14 @@ struct FingerPose {
   std::vector<Eigen::Vector3d> points;  ///< joint origins, then the fingertip (hand frame)
   std::vector<int> enveloping;          ///< per link: the object vertex it envelops, or −1
   FingerState state;                    ///< mechanics with its contacts (fingertip first), from add_mechanics
+  bool has_mechanics() const { return state.q.size() > 0; }
 };
 
 /// \brief One finger with its fingertip at one candidate point, over all poses.
 struct FingerTrack {
+  int finger = 0;                                  ///< which finger
+  int point = 0;                                   ///< its candidate point
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();  ///< the hand base's position
   Rejection rejection = Rejection::None;
   int failed_pose = -1;        ///< −1: at B_r
   FingerPose reference;        ///< at B_r
@@ -65,8 +69,12 @@ FingerTrack track_finger(const Scenario& scenario, const Step1Context& context, 
 
 /// \brief Add the mechanics (FingerState: M_r, g_r basis, contacts, J) at
 /// B_r and every pose to a feasible track made by track_finger.
-void add_mechanics(const Scenario& scenario, const Step1Context& context, int finger, const Eigen::Vector3d& base,
-                   int point, FingerWorkspace& ws, FingerTrack& track);
+void add_mechanics(const Scenario& scenario, const Step1Context& context, FingerWorkspace& ws, FingerTrack& track);
+
+/// \brief The same at one pose of S_B only, unless it is there already
+/// (the search needs most candidates at a few poses only).
+void add_mechanics_at(const Scenario& scenario, const Step1Context& context, FingerWorkspace& ws, FingerTrack& track,
+                      int pose);
 
 /// \brief Does the hand base at `base` stay clear of the object at every pose?
 bool base_clear(const Scenario& scenario, const Step1Context& context, const Eigen::Vector3d& base);
