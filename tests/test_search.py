@@ -632,3 +632,13 @@ def test_infeasible_subproblem1_agrees_with_highs(case1, case2):
                 seen[reason] = seen.get(reason, 0) + 1
     assert seen.get("vertex LP: kinematically_incompatible", 0) >= 2
     assert seen.get("vertex LP: no_equilibrium", 0) >= 2
+
+
+def test_evaluate_sweeps_poses_in_parallel_with_the_same_result(case1, case2, full1, full2):
+    for s, full in ((case1, full1), (case2, full2)):
+        c = s.candidate_at(full.optimum_index)
+        one, two = go.evaluate(s, c, threads=1), go.evaluate(s, c, threads=2)
+        assert one.rho == two.rho and one.worst == two.worst
+        np.testing.assert_array_equal(np.array(one.values), np.array(two.values))
+        np.testing.assert_array_equal(one.torques, two.torques)
+        assert one.lp_solves == two.lp_solves == len(one.values)

@@ -3,6 +3,7 @@
 #include "graspopt/parallel.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
@@ -228,7 +229,7 @@ Candidate candidate_at(const Scenario& s, long index) {
   return c;
 }
 
-Evaluation evaluate(const Scenario& s, const Candidate& candidate) {
+Evaluation evaluate(const Scenario& s, const Candidate& candidate, int threads) {
   const int F = static_cast<int>(s.hand.fingers.size());
   const int P = static_cast<int>(s.object.candidates.size());
   if (static_cast<int>(candidate.points.size()) != F)
@@ -262,7 +263,7 @@ Evaluation evaluate(const Scenario& s, const Candidate& candidate) {
     return e;
   }
   Subproblem1Workspace ws;
-  e.result = solve_subproblem1(s, f, ws, lp::kInfinity, &e.values);
+  e.result = solve_subproblem1(s, f, ws, lp::kInfinity, &e.values, resolve_threads(threads));
   if (e.result.status != Subproblem1Status::Optimal) {
     e.reason = std::string("vertex LP: ") + to_string(e.result.failure) + " at pose " +
                std::to_string(e.result.worst.pose) + ", acceleration vertex " +
@@ -297,9 +298,10 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   Step1 st = run_step1(s, list, threads);
   std::vector<Node> nodes;
   const long per_base = tuples_per_base(s);
+  std::array<long, kRejectionKinds> rejected{};  // counted by reason, named once at the end
   for (size_t i = 0; i < list.size(); ++i) {
     if (st.verdict[i] != Rejection::None) {
-      ++out.stats.rejected[to_string(st.verdict[i])];
+      ++rejected[static_cast<size_t>(st.verdict[i])];
       continue;
     }
     Node n;
@@ -330,6 +332,8 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   auto mechanics_for = [&](const Node& n, int pose) {  // one candidate, on the calling thread
     for (FingerTrack* t : n.tracks) add_mechanics_at(s, *st.context, st.ws[0][t->finger], *t, pose);
   };
+  for (size_t r = 1; r < rejected.size(); ++r)
+    if (rejected[r] > 0) out.stats.rejected[to_string(static_cast<Rejection>(r))] = rejected[r];
   out.stats.feasible = static_cast<long>(nodes.size());
   out.stats.step1_seconds = since(t0);
 
@@ -590,6 +594,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     }
   }
 
+  report();  // the last word: every candidate settled, the incumbent is ρ
   out.stats.search_seconds = since(t0) - out.stats.step1_seconds;
   for (long v : solves) out.stats.lp_solves += v;
   // The optimum: the lowest-index candidate within ε of the best value.
@@ -613,7 +618,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   } else {
     out.status = "optimal";
     out.optimum_index = chosen->index;
-    out.optimum = evaluate(s, candidate_at(s, chosen->index));
+    out.optimum = evaluate(s, candidate_at(s, chosen->index), threads);
     out.rho = out.optimum.result.rho;
   }
   out.stats.seconds = since(t0);

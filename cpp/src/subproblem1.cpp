@@ -1,5 +1,7 @@
 #include "graspopt/subproblem1.hpp"
 
+#include "graspopt/parallel.hpp"
+
 #include <cmath>
 #include <limits>
 
@@ -36,50 +38,77 @@ VertexLp& Subproblem1Workspace::at(int pose) {
   return lps_[pose];
 }
 
-Subproblem1Result solve_subproblem1(const Scenario& s, const std::vector<const FingerTrack*>& fingers,
-                                    Subproblem1Workspace& ws, double cutoff, std::vector<double>* values) {
+namespace {
+
+// One pose's vertices in (j, ξ) order on that pose's LP; stops at the first
+// vertex that is infeasible or cut off. φ go to values[slot…] when given.
+Subproblem1Result sweep_pose(const Scenario& s, VertexLp& lp, int p, double cutoff, double* values) {
   Subproblem1Result r;
   r.rho = -std::numeric_limits<double>::infinity();
-  ws.begin(s, fingers);
-  std::vector<size_t> offset(s.poses.size() + 1, 0);
-  for (size_t p = 0; p < s.poses.size(); ++p) offset[p + 1] = offset[p] + static_cast<size_t>(vertices_at(s, static_cast<int>(p)));
-  if (values) values->assign(offset.back(), std::numeric_limits<double>::quiet_NaN());
+  r.status = Subproblem1Status::Optimal;
+  const int la = static_cast<int>(s.sets.accelerations[p].size());
+  const int le = static_cast<int>(s.sets.wrenches[p].size());
+  for (int j = 0; j < la; ++j) {
+    for (int xi = 0; xi < le; ++xi) {
+      const VertexRef v{p, j, xi};
+      VertexResult vr = solve_at(s, lp, v, cutoff);
+      ++r.lp_solves;
+      if (!vr.feasible() || vr.status == VertexStatus::CutOff) {
+        r.status = vr.feasible() ? Subproblem1Status::CutOff : Subproblem1Status::Infeasible;
+        if (r.status == Subproblem1Status::CutOff) r.rho = vr.phi;
+        r.failure = vr.status;
+        r.worst = v;
+        r.at_worst = std::move(vr);
+        return r;
+      }
+      if (values) values[j * le + xi] = vr.phi;
+      if (vr.phi > r.rho) {  // strict: the first vertex attaining the maximum is the worst
+        r.rho = vr.phi;
+        r.worst = v;
+        r.at_worst = std::move(vr);
+      }
+    }
+  }
+  return r;
+}
 
-  // Solve one vertex; false when the candidate is settled (infeasible or cut off).
-  auto visit = [&](const VertexRef& v) {
-    const int le = static_cast<int>(s.sets.wrenches[v.pose].size());
-    const size_t slot = offset[v.pose] + static_cast<size_t>(v.acceleration * le + v.wrench);
-    VertexResult vr = solve_at(s, ws.at(v.pose), v, cutoff);
-    ++r.lp_solves;
-    if (!vr.feasible()) {
-      r.status = Subproblem1Status::Infeasible;
-      r.worst = v;
-      r.failure = vr.status;
-      r.at_worst = std::move(vr);
-      return false;
-    }
-    if (vr.status == VertexStatus::CutOff) {
-      r.status = Subproblem1Status::CutOff;
-      r.rho = vr.phi;
-      r.worst = v;
-      r.at_worst = std::move(vr);
-      return false;
-    }
-    if (values) (*values)[slot] = vr.phi;
-    if (vr.phi > r.rho) {  // strict: the first vertex attaining the maximum is the worst
-      r.rho = vr.phi;
-      r.worst = v;
-      r.at_worst = std::move(vr);
-    }
-    return true;
+}  // namespace
+
+Subproblem1Result solve_subproblem1(const Scenario& s, const std::vector<const FingerTrack*>& fingers,
+                                    Subproblem1Workspace& ws, double cutoff, std::vector<double>* values,
+                                    int threads) {
+  ws.begin(s, fingers);
+  const int poses = static_cast<int>(s.poses.size());
+  std::vector<size_t> offset(s.poses.size() + 1, 0);
+  for (int p = 0; p < poses; ++p) offset[p + 1] = offset[p] + static_cast<size_t>(vertices_at(s, p));
+  if (values) values->assign(offset.back(), std::numeric_limits<double>::quiet_NaN());
+  auto sweep = [&](int p) {
+    return sweep_pose(s, ws.at(p), p, cutoff, values ? values->data() + offset[p] : nullptr);
   };
 
-  for (int p = 0; p < static_cast<int>(s.poses.size()); ++p) {
-    const int la = static_cast<int>(s.sets.accelerations[p].size());
-    const int le = static_cast<int>(s.sets.wrenches[p].size());
-    for (int j = 0; j < la; ++j)
-      for (int xi = 0; xi < le; ++xi)
-        if (!visit(VertexRef{p, j, xi})) return r;
+  // Poses are independent LPs, so they may be swept in parallel; either way
+  // they are combined in pose order, so the result is the same.
+  std::vector<Subproblem1Result> per_pose;
+  if (threads > 1 && poses > 1) {
+    per_pose.resize(s.poses.size());
+    // Build every pose's LP first: the workspace's bookkeeping is not shared-safe.
+    for (int p = 0; p < poses; ++p) ws.at(p);
+    parallel_for(poses, threads, [&](long p, int) { per_pose[p] = sweep(static_cast<int>(p)); }, 1);
+  }
+  Subproblem1Result r;
+  r.rho = -std::numeric_limits<double>::infinity();
+  for (int p = 0; p < poses; ++p) {
+    Subproblem1Result at = per_pose.empty() ? sweep(p) : std::move(per_pose[p]);
+    r.lp_solves += at.lp_solves;
+    if (at.status != Subproblem1Status::Optimal) {
+      at.lp_solves = r.lp_solves;
+      return at;
+    }
+    if (at.rho > r.rho) {
+      r.rho = at.rho;
+      r.worst = at.worst;
+      r.at_worst = std::move(at.at_worst);
+    }
   }
   r.status = Subproblem1Status::Optimal;
   return r;

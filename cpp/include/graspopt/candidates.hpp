@@ -22,8 +22,9 @@ enum class Rejection {
   JointLimits,    ///< reachable only outside the joint limits
   LinkObject,     ///< a link crosses or touches the object other than as allowed
   ContactChange,  ///< a finger's contacts differ from those at B_r
-  FingerFinger,   ///< two fingers touch
+  FingerFinger,   ///< two fingers touch (keep last: kRejectionKinds counts up to it)
 };
+constexpr size_t kRejectionKinds = static_cast<size_t>(Rejection::FingerFinger) + 1;
 const char* to_string(Rejection rejection);
 
 /// \brief One finger at one pose.

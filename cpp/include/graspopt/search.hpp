@@ -75,7 +75,8 @@ struct SearchResult {
 Candidate candidate_at(const Scenario& scenario, long index);
 
 /// \brief Step 1 and Subproblem 1 of one candidate (any base position).
-Evaluation evaluate(const Scenario& scenario, const Candidate& candidate);
+/// \param[in] threads sweep the poses in parallel on this many threads (0: every core); same result.
+Evaluation evaluate(const Scenario& scenario, const Candidate& candidate, int threads = 1);
 
 /// \brief Solve eq. (13) over the scenario's search space.
 SearchResult solve(const Scenario& scenario, const SearchOptions& options = {});

@@ -62,9 +62,10 @@ class Subproblem1Workspace {
 /// \param[out] values when given, filled with φ of every [pose][j][ξ]
 ///   flattened (NaN where infeasible or not solved).
 /// `worst` is the first vertex in (pose, j, ξ) order that attains the value.
+/// \param[in] threads sweep the poses on this many threads (same result).
 Subproblem1Result solve_subproblem1(const Scenario& scenario, const std::vector<const FingerTrack*>& fingers,
                                     Subproblem1Workspace& ws, double cutoff = lp::kInfinity,
-                                    std::vector<double>* values = nullptr);
+                                    std::vector<double>* values = nullptr, int threads = 1);
 
 /// Number of vertices of W_cB at a pose: l_a · l_e.
 int vertices_at(const Scenario& scenario, int pose);
