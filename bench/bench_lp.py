@@ -21,7 +21,10 @@ matrices = dict(c, A_eq, A_ub, lower, upper) and rhs_list = list of
 import argparse
 import math
 import statistics
+import sys
 import time
+
+from pathlib import Path
 
 import numpy as np
 
@@ -68,33 +71,15 @@ def subproblem2_case(rng, n_rhs):
 
 # ----------------------------------------------------------------- timing
 def _highs_model(mat):
+    """HiGHS holding the case's matrix (row bounds set per right-hand side later)."""
     import highspy
 
-    c, A_eq, A_ub = mat["c"], mat["A_eq"], mat["A_ub"]
-    n = len(c)
-    A = np.vstack([A_eq, A_ub])
-    h = highspy.Highs()
-    h.setOptionValue("output_flag", False)
-    lp = highspy.HighsLp()
-    lp.num_col_ = n
-    lp.num_row_ = A.shape[0]
-    lp.col_cost_ = c
-    lp.col_lower_ = mat["lower"]
-    lp.col_upper_ = mat["upper"]
-    lp.row_lower_ = np.zeros(A.shape[0])
-    lp.row_upper_ = np.zeros(A.shape[0])
-    start, index, value = [0], [], []
-    for j in range(n):
-        nz = np.nonzero(A[:, j])[0]
-        index.extend(nz.tolist())
-        value.extend(A[nz, j].tolist())
-        start.append(len(index))
-    lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
-    lp.a_matrix_.start_ = np.array(start, dtype=np.int32)
-    lp.a_matrix_.index_ = np.array(index, dtype=np.int32)
-    lp.a_matrix_.value_ = np.array(value, dtype=float)
-    h.passModel(lp)
-    return h, highspy
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+    from highs_reference import highs_model  # the tests' one way of building a HiGHS model
+
+    A = np.vstack([mat["A_eq"], mat["A_ub"]])
+    zeros = np.zeros(A.shape[0])
+    return highs_model(mat["c"], A, zeros, zeros, mat["lower"], mat["upper"]), highspy
 
 
 def time_highs(mat, rhs_list):

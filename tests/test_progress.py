@@ -6,12 +6,6 @@ import signal
 import pytest
 
 import graspopt
-from graspopt import paper
-
-
-@pytest.fixture(scope="module")
-def case1():
-    return paper.case1()
 
 
 @pytest.mark.parametrize("exhaustive", [False, True])

@@ -225,15 +225,6 @@ def test_threads_change_nothing_random():
 # ---------------------------------------------------------------- the paper's cases
 
 
-@pytest.fixture(scope="module")
-def case1():
-    return paper.case1()
-
-
-@pytest.fixture(scope="module")
-def case2():
-    return paper.case2()
-
 
 @pytest.fixture(scope="module")
 def full1(case1):

@@ -607,15 +607,6 @@ def _scenario_instances(scenario, n_random, seed, extra=()):
     return out
 
 
-@pytest.fixture(scope="module")
-def case1():
-    return paper.case1()
-
-
-@pytest.fixture(scope="module")
-def case2():
-    return paper.case2()
-
 
 ENV_BASE_INDEX = 12 * 21 + 18  # b = (0.01, −0.065)
 

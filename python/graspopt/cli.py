@@ -217,10 +217,7 @@ def _cmd_solve(args) -> int:
         ev = result.optimum
         kind = "enveloping grasp" if ev.enveloping else "fingertip grasp (one contact per finger)"
         _say(q, f"{sc.name}: ρ = {result.rho:.6f} N·m, optimum: candidate {result.optimum_index}, {kind}")
-        for line in describe_grasp(sc, ev):
-            _say(q, line)
-        for line in _worst_lines(sc, ev):
-            _say(q, line)
+        _say_grasp(q, sc, ev)
     else:
         _say(q, f"{sc.name}: infeasible: {result.reason or 'no candidate is feasible'}")
     ref_json, _ = ref
@@ -232,6 +229,12 @@ def _cmd_solve(args) -> int:
     _say(q, _stats_line(data["stats"]))
     _say(q, f"  wrote {path}" + (", " + ", ".join(str(f.name) for f in figures) if figures else ""))
     return EXIT_OK if result.status == "optimal" else EXIT_INFEASIBLE
+
+
+def _say_grasp(quiet: bool, sc, ev) -> None:
+    """The grasp in words, then where its worst case is."""
+    for line in describe_grasp(sc, ev) + _worst_lines(sc, ev):
+        _say(quiet, line)
 
 
 def _cmd_evaluate(args) -> int:
@@ -255,10 +258,7 @@ def _cmd_evaluate(args) -> int:
     if data["status"] == "optimal":
         kind = "enveloping grasp" if ev.enveloping else "fingertip grasp"
         _say(q, f"{sc.name}: candidate feasible, φ = {ev.rho:.6f} N·m ({kind})")
-        for line in describe_grasp(sc, ev):
-            _say(q, line)
-        for line in _worst_lines(sc, ev):
-            _say(q, line)
+        _say_grasp(q, sc, ev)
     else:
         _say(q, f"{sc.name}: candidate infeasible: {data['reason']}")
     ref_json = data["reference"]
