@@ -132,8 +132,11 @@ struct FingerWorkspace::Impl {
   KDL::JntSpaceInertiaMatrix mass;
   std::vector<KDL::Frame> frames;
 
+  const KDL::Chain* source;  // the finger's own chain: a workspace serves that finger (and its copies) only
+
   explicit Impl(const KDL::Chain& c)
-      : chain(std::make_unique<const KDL::Chain>(c)),
+      : source(&c),
+        chain(std::make_unique<const KDL::Chain>(c)),
         fk(*chain),
         jac(*chain),
         dyn{KDL::ChainDynParam(*chain, KDL::Vector(1, 0, 0)), KDL::ChainDynParam(*chain, KDL::Vector(0, 1, 0)),
@@ -144,6 +147,8 @@ struct FingerWorkspace::Impl {
         mass(chain->getNrOfJoints()) {}
 
   void set_q(const Finger& finger, const Eigen::VectorXd& qv) {
+    if (&finger.chain() != source)
+      throw std::invalid_argument("ws: this FingerWorkspace was built for another finger");
     check::size(qv, finger.joints(), "q");
     check::finite(qv, "q");
     q.data = qv;

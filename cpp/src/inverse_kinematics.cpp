@@ -10,6 +10,8 @@ namespace {
 constexpr double kPi = 3.141592653589793238462643383279502884;
 // |cos| of the elbow beyond 1 by this much is still reachable (rounding).
 constexpr double kReachTolerance = 1e-12;
+// A target farther than this from the finger's plane is unreachable (m).
+constexpr double kPlaneTolerance = 1e-9;
 
 // The angle a + 2πk within [lower, upper] (with tolerance), nearest to the
 // middle of the range when several fit; false if none does.
@@ -45,6 +47,8 @@ IkResult inverse_kinematics_planar(const Finger& finger, const Pose& base, const
     throw std::invalid_argument("finger: planar inverse kinematics needs a planar finger of two links");
   check::finite(target, "target");
   const Eigen::Vector3d p = (base * finger.mount()).inverse() * target;
+  IkResult result;
+  if (std::abs(p.z()) > kPlaneTolerance) return result;  // off the finger's plane: Unreachable
   const Link& a = finger.links()[0];
   const Link& b = finger.links()[1];
   const double l1 = a.tip.head<2>().norm(), l2 = b.tip.head<2>().norm();
@@ -53,7 +57,6 @@ IkResult inverse_kinematics_planar(const Finger& finger, const Pose& base, const
   // Tip = l1 e(u) + l2 e(u + c), u = q1 + β1, c = q2 + β2 - β1.
   const double r2 = p.head<2>().squaredNorm();
   double cos_c = (r2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
-  IkResult result;
   if (std::abs(cos_c) > 1.0 + kReachTolerance) return result;  // Unreachable
   cos_c = std::clamp(cos_c, -1.0, 1.0);
   const double c0 = std::acos(cos_c);

@@ -779,7 +779,24 @@ void test_bad_input() {
 
 }  // namespace
 
+// A workspace serves the finger it was built for (and copies of it), and
+// says so instead of computing with another finger's chain; planar inverse
+// kinematics rejects a target off the finger's plane.
+void test_workspace_belongs_to_its_finger_and_ik_stays_in_plane() {
+  Finger a({rod_link(0.05, 0.025, -kPi, kPi), rod_link(0.05, 0.025, -kPi, kPi)});
+  Finger b({rod_link(0.04, 0.02, -kPi, kPi)});
+  const Finger a_copy = a;
+  FingerWorkspace ws(a);
+  const VectorXd q2 = VectorXd::Zero(2), q1 = VectorXd::Zero(1);
+  CHECK_INVALID(link_points(b, ws, Pose::Identity(), q1), "ws:");
+  CHECK_INVALID(joint_inertia(b, ws, q1), "ws:");
+  CHECK(link_points(a_copy, ws, Pose::Identity(), q2).size() == 3);  // a copy shares its chain
+  CHECK(inverse_kinematics_planar(a, Pose::Identity(), Vector3d(0.05, 0.05, 0.0)).status == IkStatus::Ok);
+  CHECK(inverse_kinematics_planar(a, Pose::Identity(), Vector3d(0.05, 0.05, 0.3)).status == IkStatus::Unreachable);
+}
+
 int main() {
+  test_workspace_belongs_to_its_finger_and_ik_stays_in_plane();
   test_link_points_match_forward_kinematics();
   test_point_jacobian_finite_differences();
   test_fingertip_jacobian_vs_link_points();
