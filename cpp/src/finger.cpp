@@ -121,6 +121,7 @@ struct FingerWorkspace::Impl {
   // so two threads must never evaluate the same chain (a data race that made
   // step 1's results depend on the thread count). The solvers keep a
   // reference to it, and Impl lives on the heap, so it never moves.
+  const KDL::Chain* source;  // the finger's own chain: a workspace serves that finger (and its copies) only
   std::unique_ptr<const KDL::Chain> chain;
   KDL::ChainFkSolverPos_recursive fk;
   KDL::ChainJntToJacSolver jac;
@@ -131,8 +132,6 @@ struct FingerWorkspace::Impl {
   KDL::Jacobian jacobian;
   KDL::JntSpaceInertiaMatrix mass;
   std::vector<KDL::Frame> frames;
-
-  const KDL::Chain* source;  // the finger's own chain: a workspace serves that finger (and its copies) only
 
   explicit Impl(const KDL::Chain& c)
       : source(&c),

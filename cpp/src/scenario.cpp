@@ -1,5 +1,7 @@
 #include "graspopt/scenario.hpp"
 
+#include "graspopt/geometry.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -47,6 +49,26 @@ void validate(Scenario& s) {
     throw std::invalid_argument("search.grid: nx · ny must equal the number of bases");
   check::non_negative(s.search.enveloping_tolerance, "search.enveloping_tolerance");
   check::non_negative(s.search.touch_tolerance, "search.touch_tolerance");
+  if (s.space == Space::Planar) {
+    // A fingertip contact is a point of a side with the side's inward normal.
+    const geometry::ConvexPolygon polygon(s.object.vertices);
+    for (size_t i = 0; i < s.object.candidates.size(); ++i) {
+      const CandidatePoint& c = s.object.candidates[i];
+      const std::string name = "object.candidates[" + std::to_string(i) + "]";
+      bool on_side = false, inward = false;
+      for (size_t e = 0; e < polygon.normals.size(); ++e) {
+        const Eigen::Vector2d a = polygon.vertices[e], b = polygon.vertices[(e + 1) % polygon.vertices.size()];
+        const double t = (c.point.head<2>() - a).dot(b - a) / (b - a).squaredNorm();
+        if (std::abs(polygon.edge_distance(static_cast<int>(e), c.point.head<2>())) <= s.search.touch_tolerance &&
+            t >= -1e-12 && t <= 1.0 + 1e-12) {
+          on_side = true;
+          inward = inward || c.normal.head<2>().dot(-polygon.normals[e]) > 0.0;
+        }
+      }
+      if (!on_side) throw std::invalid_argument(name + ".point: must lie on a side of the object's polygon");
+      if (!inward) throw std::invalid_argument(name + ".normal: must point into the object");
+    }
+  }
   if (s.space == Space::Spatial && s.cones.sides < 3)
     throw std::invalid_argument("cones.sides: a friction pyramid needs at least 3 sides");
   if (s.reference) {

@@ -395,7 +395,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     for (size_t p = 0; p < s.poses.size(); ++p)
       slot_offset[p + 1] = slot_offset[p] + static_cast<size_t>(vertices_at(s, static_cast<int>(p)));
     auto slot_of = [&](const VertexRef& v) {
-      return static_cast<size_t>(std::find(all.begin(), all.end(), v) - all.begin());
+      return slot_offset[v.pose] + static_cast<size_t>(v.acceleration * s.sets.wrenches[v.pose].size() + v.wrench);
     };
 
     // A likely worst vertex x₀, by a coordinate search on the first
