@@ -558,3 +558,13 @@ BAD = [
 def test_bad_input_raises_value_error_naming_argument(needle, call):
     with pytest.raises(ValueError, match=needle):
         call()
+
+
+def test_planar_rotation_about_keeps_the_point_and_turns_by_theta():
+    for point, theta in (((-0.005, -0.065), 0.2), ((0.3, -1.0), -2.5), ((0.0, 0.0), 1.0)):
+        m = np.asarray(go.planar_rotation_about(np.array(point), theta))
+        p = np.array([*point, 0.0, 1.0])
+        np.testing.assert_allclose(m @ p, p, atol=1e-15)  # the point stays
+        np.testing.assert_allclose(m[:2, :2], [[math.cos(theta), -math.sin(theta)], [math.sin(theta), math.cos(theta)]],
+                                   atol=1e-15)
+        assert m[2, 3] == 0.0 and m[2, 2] == 1.0

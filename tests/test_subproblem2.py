@@ -934,3 +934,45 @@ def test_bad_input():
     lp = graspopt.VertexLp()
     with pytest.raises(ValueError, match="prepare"):
         lp.solve(np.zeros(3), w, np.zeros(2))
+
+
+# ============================================= redundant fingers (q̈ kept in the LP)
+def test_redundant_fingers_against_paper_form():
+    """Three-link planar fingers with one fingertip contact each: J_i is 2 × 3,
+    so q̈_i is not fixed by the acceleration and stays an LP variable (a
+    two-link finger beside it has its q̈ fixed). φ and feasibility against the
+    paper's form in HiGHS, on many vertices."""
+    rng = np.random.default_rng(11)
+    pi = math.pi
+    checked = optimal = 0
+    for trial in range(6):
+        links3 = [graspopt.rod_link(0.04, 0.02, -pi, pi) for _ in range(3)]
+        left = graspopt.Finger(links3, graspopt.planar_pose(-0.06, -0.08, 0.0), "three links")
+        right_links = links3 if trial % 2 == 0 else [graspopt.rod_link(0.05, 0.025, -pi, pi) for _ in range(2)]
+        right = graspopt.Finger(right_links, graspopt.planar_pose(0.06, -0.08, 0.0), "right")
+        q_left = np.array([1.2, -0.3, -0.4]) + rng.normal(scale=0.05, size=3)
+        q_right = (np.array([1.9, 0.3, 0.4])[: right.joints] + rng.normal(scale=0.05, size=right.joints))
+        tip_l = left.link_points(q_left)[-1][:2]
+        tip_r = right.link_points(q_right)[-1][:2]
+        origin = 0.5 * (tip_l + tip_r)
+        axis = (tip_r - tip_l) / np.linalg.norm(tip_r - tip_l)
+        contacts = [graspopt.Contact(0, left.joints - 1, tip_l, axis, 0.6),
+                    graspopt.Contact(1, right.joints - 1, tip_r, -axis, 0.6)]
+        states = [graspopt.finger_state(PLANAR, left, q_left, [contacts[0]]),
+                  graspopt.finger_state(PLANAR, right, q_right, [contacts[1]])]
+        obj = paper.rectangle()
+        inst = graspopt.assemble_grasp(PLANAR, states, obj, graspopt.planar_pose(origin[0], origin[1], 0.0))
+        assert np.asarray(inst.J).shape == (4, left.joints + right.joints)
+        model = instance_model(inst)
+        for _ in range(12):
+            acc = rng.normal(scale=0.5, size=3)
+            w = np.array([*rng.normal(scale=2.0, size=2), rng.normal(scale=0.02)])
+            gravity = -w[:2] / paper.MASS
+            ours = graspopt.solve_vertex(inst, acc, w, gravity)
+            status, phi, _, _ = paper_form(model, acc, w, gravity)
+            assert_same_phi(ours, status, phi, f"trial {trial}")
+            if ours.status == S.OPTIMAL:
+                check_solution(model, ours, acc, w, gravity)
+                optimal += 1
+            checked += 1
+    assert checked == 72 and optimal >= 20, optimal

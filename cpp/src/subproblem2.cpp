@@ -8,6 +8,12 @@ namespace {
 // Kinematic compatibility: the least-squares residual of J q̈ = Gᵀ r̈_d
 // above this (relative to 1 + |Gᵀ r̈_d|) names the reason of an infeasible LP.
 constexpr double kKinematicResidual = 1e-7;
+// A determined finger's residual (I − J_i J_i⁺) b_i above this, relative to
+// 1 + |b_i|, makes the vertex kinematically incompatible: the LP's own
+// feasibility tolerance (1e-9 on its scaled rows) in the same terms.
+constexpr double kCompatibility = 1e-9;
+// Relative pivot threshold of the rank decision for J_i.
+constexpr double kRankThreshold = 1e-10;
 
 }  // namespace
 
@@ -84,26 +90,57 @@ void VertexLp::prepare(const GraspInstance& instance, const ConeModel& cones) {
   gravity_basis_ = instance.gravity_basis;
   inertia_ = instance.inertia;
   J_ = instance.J;
-  J_cod_.compute(J_);
+  J_decomposed_ = false;  // decomposed only to name why an LP is infeasible
 
-  const int n = joints_ + generators_ + 1;  // q̈, λ, φ
+  // Fingers whose q̈ the acceleration fixes, and what the LP keeps.
+  determined_.clear();
+  free_joints_.clear();
+  free_rows_.clear();
+  const int d_point = point_dim(space_);
+  int row = 0, joint = 0;
+  std::vector<int> contacts_of(instance.joints.size(), 0);
+  for (const Contact& c : instance.contacts) ++contacts_of[c.finger];
+  for (size_t i = 0; i < instance.joints.size(); ++i) {
+    const int rows = d_point * contacts_of[i], joints = instance.joints[i];
+    const Eigen::MatrixXd Ji = instance.J.block(row, joint, rows, joints);
+    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
+    if (rows >= joints && joints > 0) {
+      cod.setThreshold(kRankThreshold);
+      cod.compute(Ji);
+    }
+    if (rows >= joints && joints > 0 && cod.rank() == joints) {
+      Determined f{row, rows, joint, joints, cod.pseudoInverse(), {}};
+      if (rows > joints) f.residual = Eigen::MatrixXd::Identity(rows, rows) - Ji * f.pseudo_inverse;
+      determined_.push_back(std::move(f));
+    } else {
+      for (int k = 0; k < joints; ++k) free_joints_.push_back(joint + k);
+      for (int k = 0; k < rows; ++k) free_rows_.push_back(row + k);
+    }
+    row += rows;
+    joint += joints;
+  }
+  const Eigen::MatrixXd J_free = select_columns(select_rows(instance.J, free_rows_), free_joints_);
+  const Eigen::MatrixXd M_free = select_columns(instance.inertia, free_joints_);
+  const int nq = static_cast<int>(free_joints_.size()), nk = static_cast<int>(free_rows_.size());
+
+  const int n = nq + generators_ + 1;  // free q̈, λ, φ
   const int phi = n - 1;
   problem_.c = Eigen::VectorXd::Zero(n);
   problem_.c[phi] = 1.0;
-  problem_.A_eq = Eigen::MatrixXd::Zero(rows_kin_ + wrench_, n);
-  problem_.A_eq.topLeftCorner(rows_kin_, joints_) = instance.J;
-  problem_.A_eq.block(rows_kin_, joints_, wrench_, generators_) = instance.G * generators_E_;
-  problem_.b_eq = Eigen::VectorXd::Zero(rows_kin_ + wrench_);
+  problem_.A_eq = Eigen::MatrixXd::Zero(nk + wrench_, n);
+  problem_.A_eq.topLeftCorner(nk, nq) = J_free;
+  problem_.A_eq.block(nk, nq, wrench_, generators_) = instance.G * generators_E_;
+  problem_.b_eq = Eigen::VectorXd::Zero(nk + wrench_);
   const Eigen::MatrixXd JtE = instance.J.transpose() * generators_E_;
   problem_.A_ub = Eigen::MatrixXd::Zero(2 * joints_, n);
-  problem_.A_ub.topLeftCorner(joints_, joints_) = instance.inertia;
-  problem_.A_ub.block(0, joints_, joints_, generators_) = JtE;
-  problem_.A_ub.bottomLeftCorner(joints_, joints_) = -instance.inertia;
-  problem_.A_ub.block(joints_, joints_, joints_, generators_) = -JtE;
+  problem_.A_ub.topLeftCorner(joints_, nq) = M_free;
+  problem_.A_ub.block(0, nq, joints_, generators_) = JtE;
+  problem_.A_ub.bottomLeftCorner(joints_, nq) = -M_free;
+  problem_.A_ub.block(joints_, nq, joints_, generators_) = -JtE;
   problem_.A_ub.col(phi).setConstant(-1.0);
   problem_.b_ub = Eigen::VectorXd::Zero(2 * joints_);
   problem_.lower = Eigen::VectorXd::Zero(n);
-  problem_.lower.head(joints_).setConstant(-lp::kInfinity);
+  problem_.lower.head(nq).setConstant(-lp::kInfinity);
   problem_.upper = Eigen::VectorXd::Constant(n, lp::kInfinity);
   workspace_.clear();
   prepared_ = true;
@@ -121,24 +158,37 @@ VertexResult VertexLp::solve(const Eigen::VectorXd& acceleration, const Eigen::V
 
   const Eigen::VectorXd kinematic = G_t_ * acceleration;
   const Eigen::VectorXd g_r = gravity_basis_ * g;
-  problem_.b_eq.head(rows_kin_) = kinematic;
+  VertexResult r;
+  // The determined fingers' q̈, and the torque M_i q̈_i it takes (moved to the right-hand side).
+  Eigen::VectorXd qdd = Eigen::VectorXd::Zero(joints_), held = g_r;
+  for (const Determined& f : determined_) {
+    const auto b = kinematic.segment(f.row, f.rows);
+    if (f.residual.size() > 0 && (f.residual * b).norm() > kCompatibility * (1.0 + b.norm())) {
+      r.status = VertexStatus::KinematicallyIncompatible;
+      return r;
+    }
+    qdd.segment(f.joint, f.joints) = f.pseudo_inverse * b;
+    held.segment(f.joint, f.joints) += inertia_.block(f.joint, f.joint, f.joints, f.joints) * qdd.segment(f.joint, f.joints);
+  }
+  const int nk = static_cast<int>(free_rows_.size()), nq = static_cast<int>(free_joints_.size());
+  for (int k = 0; k < nk; ++k) problem_.b_eq[k] = kinematic[free_rows_[k]];
   problem_.b_eq.tail(wrench_) = object_inertia_ * acceleration + wrench;
-  problem_.b_ub.head(joints_) = -g_r;
-  problem_.b_ub.tail(joints_) = g_r;
+  problem_.b_ub.head(joints_) = -held;
+  problem_.b_ub.tail(joints_) = held;
 
   lp::Options options;
   options.cutoff = cutoff;
   options.rhs_only = matrix_solved_;  // only the right-hand side changed since the last solve
   const lp::Solution s = lp::solve(problem_, workspace_, options);
   matrix_solved_ = true;
-  VertexResult r;
   r.iterations = s.iterations;
   switch (s.status) {
     case lp::Status::Optimal: {
       r.status = VertexStatus::Optimal;
       r.phi = s.objective;
-      r.qdd = s.x.head(joints_);
-      r.force = generators_E_ * s.x.segment(joints_, generators_);
+      for (int k = 0; k < nq; ++k) qdd[free_joints_[k]] = s.x[k];
+      r.qdd = qdd;
+      r.force = generators_E_ * s.x.segment(nq, generators_);
       r.tau = inertia_ * r.qdd + g_r + J_.transpose() * r.force;
       return r;
     }
@@ -147,6 +197,10 @@ VertexResult VertexLp::solve(const Eigen::VectorXd& acceleration, const Eigen::V
       r.phi = s.objective;
       return r;
     case lp::Status::Infeasible: {
+      if (!J_decomposed_) {
+        J_cod_.compute(J_);
+        J_decomposed_ = true;
+      }
       const Eigen::VectorXd residual = J_ * J_cod_.solve(kinematic) - kinematic;
       r.status = residual.norm() > kKinematicResidual * (1.0 + kinematic.norm())
                      ? VertexStatus::KinematicallyIncompatible

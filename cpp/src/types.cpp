@@ -52,6 +52,14 @@ Pose planar_pose(double x, double y, double theta) {
   return pose;
 }
 
+Pose planar_rotation_about(const Eigen::Vector3d& point, double theta) {
+  check::finite(point, "point");
+  Pose pose = planar_pose(0.0, 0.0, theta);
+  pose.translation() = point - pose.linear() * point;
+  pose.translation().z() = 0.0;
+  return pose;
+}
+
 Eigen::Matrix3d skew(const Eigen::Vector3d& a) {
   Eigen::Matrix3d s;
   s << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;

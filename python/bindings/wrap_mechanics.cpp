@@ -21,6 +21,12 @@ void wrap_mechanics(py::module_& m) {
   m.def("point_dim", &point_dim, "d: 2 planar, 3 spatial");
   m.def("planar_pose", [](double x, double y, double theta) { return from_pose(planar_pose(x, y, theta)); },
         py::arg("x"), py::arg("y"), py::arg("theta"), "The 4x4 pose of a planar placement (x, y, θ).");
+  m.def(
+      "planar_rotation_about",
+      [](const Eigen::VectorXd& point, double theta) {
+        return from_pose(planar_rotation_about(lift_point(point, "point"), theta));
+      },
+      py::arg("point"), py::arg("theta"), "The 4x4 pose of the object turned by θ about a point (hand frame).");
 
   py::class_<Link>(m, "Link", "One link of a finger and the revolute joint at its start (link-frame vectors).")
       .def(py::init([](const Eigen::Vector3d& tip, double mass, const Eigen::Vector3d& com,

@@ -79,9 +79,7 @@ def reference_grasp() -> _core.Candidate:
 
 def rotation_about(point: np.ndarray, theta: float) -> np.ndarray:
     """The object pose rotated by theta about a point of the reference frame."""
-    c, s = math.cos(theta), math.sin(theta)
-    origin = point + np.array([[c, -s], [s, c]]) @ (-point)
-    return _core.planar_pose(origin[0], origin[1], theta)
+    return _core.planar_rotation_about(point, theta)
 
 
 def case1() -> _core.Scenario:

@@ -295,7 +295,7 @@ def _pose(r: _Reader, value: Any, path: str) -> np.ndarray:
         if np.abs(m[3] - np.array([0.0, 0.0, 0.0, 1.0])).max() > 1e-12:
             r.fail(f"{path}[3]", "expected the last row of a homogeneous matrix to be [0, 0, 0, 1]")
         rot = m[:3, :3]
-        if np.abs(rot.T @ rot - np.eye(3)).max() > 1e-9 or np.linalg.det(rot) < 0:
+        if np.abs(np.einsum("ki,kj->ij", rot, rot) - np.eye(3)).max() > 1e-9 or np.linalg.det(rot) < 0:
             r.fail(path, "expected a rotation (orthonormal, det +1) in the 4x4 matrix's top-left 3x3 block")
         if abs(m[2, 3]) > 1e-12 or np.abs(rot[:, 2] - np.array([0.0, 0.0, 1.0])).max() > 1e-12:
             r.fail(path, "expected a planar pose: no translation along z and z axis unchanged")
@@ -307,9 +307,7 @@ def _pose(r: _Reader, value: Any, path: str) -> np.ndarray:
 
 
 def _rotation_about(point: np.ndarray, theta: float) -> np.ndarray:
-    c, s = math.cos(theta), math.sin(theta)
-    origin = point + np.array([[c, -s], [s, c]]) @ (-point)
-    return np.asarray(_core.planar_pose(origin[0], origin[1], theta), dtype=float)
+    return np.asarray(_core.planar_rotation_about(point, theta), dtype=float)
 
 
 # ----------------------------------------------------------------------------------------------- sections

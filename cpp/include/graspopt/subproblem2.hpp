@@ -12,7 +12,11 @@
 //   J q̈ = Gᵀ r̈_d,   G E λ = M_B r̈_d + w_d,
 //   ±(M_r q̈ + Jᵀ E λ) − φ ≤ ∓ g_r.
 // Only the right-hand side depends on the vertex, so all vertex LPs of one
-// (candidate, pose) share one matrix and warm-start from each other.
+// (candidate, pose) share one matrix and warm-start from each other. A
+// finger whose J_i has full column rank (a fingertip-only planar finger, or
+// an enveloping one) has q̈_i fixed by J_i q̈_i = G_iᵀ r̈_d: it is solved
+// beforehand (incompatible: kinematically incompatible, exactly as the LP
+// would find) and leaves the LP, which is then smaller.
 #pragma once
 
 #include "graspopt/contact.hpp"
@@ -109,7 +113,19 @@ class VertexLp {
   Eigen::MatrixXd generators_E_;    // E (L d × K)
   Eigen::MatrixXd J_;               // for the kinematic diagnosis
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> J_cod_;
+  bool J_decomposed_ = false;
   Eigen::MatrixXd inertia_;
+  // A finger whose contact Jacobian J_i has full column rank has its q̈_i
+  // fixed by the acceleration (q̈_i = J_i⁺ G_iᵀ r̈_d, when compatible): it is
+  // solved outside the LP, which keeps only the other fingers' q̈.
+  struct Determined {
+    int row = 0, rows = 0;        // its rows of J q̈ = Gᵀ r̈_d
+    int joint = 0, joints = 0;    // its joints
+    Eigen::MatrixXd pseudo_inverse;  // J_i⁺ (joints × rows)
+    Eigen::MatrixXd residual;        // I − J_i J_i⁺ (rows × rows); empty when J_i is square
+  };
+  std::vector<Determined> determined_;
+  std::vector<int> free_joints_, free_rows_;  // the q̈ and rows the LP keeps
   lp::Problem problem_;
   lp::Workspace workspace_;
 };

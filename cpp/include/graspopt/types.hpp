@@ -42,6 +42,10 @@ using Pose = Eigen::Isometry3d;
 /// The planar pose (x, y, θ).
 Pose planar_pose(double x, double y, double theta);
 
+/// The planar pose of a body at the reference pose turned by θ about `point`
+/// (hand frame): rotation θ, origin point + R(θ)(0 − point).
+Pose planar_rotation_about(const Eigen::Vector3d& point, double theta);
+
 /// The skew matrix [a×] with [a×] b = a × b.
 Eigen::Matrix3d skew(const Eigen::Vector3d& a);
 
