@@ -47,7 +47,8 @@ Pose planar_pose(double x, double y, double theta) {
   check::finite(y, "pose y");
   check::finite(theta, "pose theta");
   Pose pose = Pose::Identity();
-  pose.linear() = Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const double c = std::cos(theta), s = std::sin(theta);
+  pose.linear() << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;  // exactly planar: z stays z
   pose.translation() = Eigen::Vector3d(x, y, 0.0);
   return pose;
 }
