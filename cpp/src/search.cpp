@@ -52,7 +52,7 @@ struct Step1 {
   std::vector<signed char> base_ok;                  // per base: -1 unknown, 0 no, 1 yes
   std::vector<Rejection> verdict;                    // per listed candidate
   int fingers = 0, points = 0;
-  const FingerTrack* track(int base, int finger, int point) const {
+  FingerTrack* track(int base, int finger, int point) const {
     return tracks[(static_cast<size_t>(base) * fingers + finger) * points + point].get();
   }
 };
@@ -306,7 +306,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     n.index = list[i];
     const auto pts = point_tuple(st.points, st.fingers, n.index % per_base);
     for (int k = 0; k < st.fingers; ++k) {
-      n.tracks.push_back(st.tracks[(static_cast<size_t>(n.index / per_base) * st.fingers + k) * st.points + pts[k]].get());
+      n.tracks.push_back(st.track(static_cast<int>(n.index / per_base), k, pts[k]));
       n.fingers.push_back(n.tracks.back());
     }
     bool env = false;
