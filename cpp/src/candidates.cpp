@@ -32,8 +32,8 @@ Eigen::Vector3d normal_toward(const Eigen::Vector3d& a, const Eigen::Vector3d& b
 // One finger at one pose; Rejection::None and `out` filled when it is allowed.
 Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, int finger_index, const Eigen::Vector3d& base,
                          int point, FingerWorkspace& ws, FingerPose& out) {
-  // Geometry only: the mechanics (FingerState) are added by add_mechanics,
-  // for the few tracks that a feasible candidate uses.
+  // Geometry only: the mechanics (FingerState) come from add_mechanics_at,
+  // per pose, only where the search solves an LP.
   const Finger& finger = s.hand.fingers[finger_index];
   const CandidatePoint& cp = s.object.candidates[point];
   const Eigen::Vector3d target = obj.pose * cp.point;

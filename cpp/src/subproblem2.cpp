@@ -96,23 +96,25 @@ void VertexLp::prepare(const GraspInstance& instance, const ConeModel& cones) {
   determined_.clear();
   free_joints_.clear();
   free_rows_.clear();
-  const int d_point = point_dim(space_);
   int row = 0, joint = 0;
   std::vector<int> contacts_of(instance.joints.size(), 0);
   for (const Contact& c : instance.contacts) ++contacts_of[c.finger];
   for (size_t i = 0; i < instance.joints.size(); ++i) {
-    const int rows = d_point * contacts_of[i], joints = instance.joints[i];
-    const Eigen::MatrixXd Ji = instance.J.block(row, joint, rows, joints);
-    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
+    const int rows = d * contacts_of[i], joints = instance.joints[i];
+    bool determined = false;
     if (rows >= joints && joints > 0) {
+      const Eigen::MatrixXd Ji = instance.J.block(row, joint, rows, joints);
+      Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
       cod.setThreshold(kRankThreshold);
       cod.compute(Ji);
+      if (cod.rank() == joints) {
+        Determined f{row, rows, joint, joints, cod.pseudoInverse(), {}};
+        if (rows > joints) f.residual = Eigen::MatrixXd::Identity(rows, rows) - Ji * f.pseudo_inverse;
+        determined_.push_back(std::move(f));
+        determined = true;
+      }
     }
-    if (rows >= joints && joints > 0 && cod.rank() == joints) {
-      Determined f{row, rows, joint, joints, cod.pseudoInverse(), {}};
-      if (rows > joints) f.residual = Eigen::MatrixXd::Identity(rows, rows) - Ji * f.pseudo_inverse;
-      determined_.push_back(std::move(f));
-    } else {
+    if (!determined) {
       for (int k = 0; k < joints; ++k) free_joints_.push_back(joint + k);
       for (int k = 0; k < rows; ++k) free_rows_.push_back(row + k);
     }
