@@ -38,12 +38,13 @@ Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, int finger_
   const CandidatePoint& cp = s.object.candidates[point];
   const Eigen::Vector3d target = obj.pose * cp.point;
   const Pose base_pose = translation(base);
-  const IkResult ik = inverse_kinematics_planar(finger, base_pose, target);
-  if (ik.status == IkStatus::Unreachable) return Rejection::Unreachable;
-  if (ik.status == IkStatus::OutsideLimits) return Rejection::JointLimits;
+  Eigen::Vector2d q;
+  const IkStatus ik = inverse_kinematics_planar(finger, base_pose, target, q);
+  if (ik == IkStatus::Unreachable) return Rejection::Unreachable;
+  if (ik == IkStatus::OutsideLimits) return Rejection::JointLimits;
 
-  out.q = ik.q;
-  out.points = link_points(finger, ws, base_pose, out.q);
+  out.q = q;  // `out` may be scratch: its storage is reused
+  link_points(finger, ws, base_pose, out.q, out.points);
   const int links = finger.joints();
   const double delta = s.search.enveloping_tolerance, touch = s.search.touch_tolerance;
   out.enveloping.assign(links, -1);
@@ -157,14 +158,14 @@ Step1Context::Step1Context(const Scenario& scenario) : reference(place(scenario.
   for (const Pose& p : scenario.poses) poses.push_back(place(scenario.object, p));
 }
 
-FingerTrack track_finger(const Scenario& s, const Step1Context& c, int finger, const Eigen::Vector3d& base,
-                         int point, FingerWorkspace& ws) {
-  FingerTrack t;
+void track_finger(const Scenario& s, const Step1Context& c, int finger, const Eigen::Vector3d& base, int point,
+                  FingerWorkspace& ws, FingerTrack& t) {
   t.finger = finger;
   t.point = point;
   t.base = base;
+  t.failed_pose = -1;
   t.rejection = finger_at_pose(s, c.reference, finger, base, point, ws, t.reference);
-  if (!t.feasible()) return t;
+  if (!t.feasible()) return;
   t.poses.resize(c.poses.size());
   for (size_t i = 0; i < c.poses.size(); ++i) {
     Rejection r = finger_at_pose(s, c.poses[i], finger, base, point, ws, t.poses[i]);
@@ -172,30 +173,37 @@ FingerTrack track_finger(const Scenario& s, const Step1Context& c, int finger, c
     if (r != Rejection::None) {
       t.rejection = r;
       t.failed_pose = static_cast<int>(i);
-      t.poses.clear();
-      return t;
+      return;
     }
   }
+}
+
+FingerTrack track_finger(const Scenario& s, const Step1Context& c, int finger, const Eigen::Vector3d& base,
+                         int point, FingerWorkspace& ws) {
+  FingerTrack t;
+  track_finger(s, c, finger, base, point, ws, t);
+  if (!t.feasible()) t.poses.clear();
   return t;
 }
 
 namespace {
 void fill_mechanics(const Scenario& s, const PlacedObject& obj, FingerWorkspace& ws, const FingerTrack& t,
-                    FingerPose& fp) {
+                    FingerPose& fp, bool with_lp) {
   fp.state = finger_state(s.space, s.hand.fingers[t.finger], ws, translation(t.base), fp.q,
                           contacts_of(s, obj, t.finger, t.point, fp));
+  if (with_lp) fp.lp = finger_lp_blocks(s.space, fp.state, obj.pose.translation(), s.cones);
 }
 }  // namespace
 
 void add_mechanics(const Scenario& s, const Step1Context& c, FingerWorkspace& ws, FingerTrack& track) {
   if (!track.feasible()) return;
-  fill_mechanics(s, c.reference, ws, track, track.reference);
+  fill_mechanics(s, c.reference, ws, track, track.reference, false);  // no LP at B_r
   for (size_t i = 0; i < c.poses.size(); ++i) add_mechanics_at(s, c, ws, track, static_cast<int>(i));
 }
 
 void add_mechanics_at(const Scenario& s, const Step1Context& c, FingerWorkspace& ws, FingerTrack& track, int pose) {
   if (!track.feasible() || track.poses[pose].has_mechanics()) return;
-  fill_mechanics(s, c.poses[pose], ws, track, track.poses[pose]);
+  fill_mechanics(s, c.poses[pose], ws, track, track.poses[pose], true);
 }
 
 bool base_clear(const Scenario& s, const Step1Context& c, const Eigen::Vector3d& base) {

@@ -159,17 +159,23 @@ FingerWorkspace::~FingerWorkspace() = default;
 FingerWorkspace::FingerWorkspace(FingerWorkspace&&) noexcept = default;
 FingerWorkspace& FingerWorkspace::operator=(FingerWorkspace&&) noexcept = default;
 
-std::vector<Eigen::Vector3d> link_points(const Finger& finger, FingerWorkspace& ws, const Pose& base,
-                                         const Eigen::VectorXd& q) {
+void link_points(const Finger& finger, FingerWorkspace& ws, const Pose& base, const Eigen::VectorXd& q,
+                 std::vector<Eigen::Vector3d>& points) {
   auto& w = ws.impl();
   w.set_q(finger, q);
   const Pose to_hand = base * finger.mount();
-  std::vector<Eigen::Vector3d> points;
-  points.reserve(finger.joints() + 1);
+  points.clear();
   points.push_back(to_hand.translation());
   w.frames.resize(finger.joints());
   w.fk.JntToCart(w.q, w.frames);  // every segment's tip frame in one pass
   for (const KDL::Frame& frame : w.frames) points.push_back(to_hand * from_kdl(frame.p));
+}
+
+std::vector<Eigen::Vector3d> link_points(const Finger& finger, FingerWorkspace& ws, const Pose& base,
+                                         const Eigen::VectorXd& q) {
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(finger.joints() + 1);
+  link_points(finger, ws, base, q, points);
   return points;
 }
 

@@ -42,13 +42,17 @@ const char* to_string(IkStatus status) {
   return "?";
 }
 
-IkResult inverse_kinematics_planar(const Finger& finger, const Pose& base, const Eigen::Vector3d& target) {
+namespace {
+
+// Every solution within the limits, elbow angle ascending, in out[0 … count − 1].
+IkStatus planar_solutions(const Finger& finger, const Pose& base, const Eigen::Vector3d& target,
+                          Eigen::Vector2d (&out)[2], int& count) {
+  count = 0;
   if (finger.joints() != 2 || !finger.planar())
     throw std::invalid_argument("finger: planar inverse kinematics needs a planar finger of two links");
   check::finite(target, "target");
   const Eigen::Vector3d p = (base * finger.mount()).inverse() * target;
-  IkResult result;
-  if (std::abs(p.z()) > kPlaneTolerance) return result;  // off the finger's plane: Unreachable
+  if (std::abs(p.z()) > kPlaneTolerance) return IkStatus::Unreachable;  // off the finger's plane
   const Link& a = finger.links()[0];
   const Link& b = finger.links()[1];
   const double l1 = a.tip.head<2>().norm(), l2 = b.tip.head<2>().norm();
@@ -57,7 +61,7 @@ IkResult inverse_kinematics_planar(const Finger& finger, const Pose& base, const
   // Tip = l1 e(u) + l2 e(u + c), u = q1 + β1, c = q2 + β2 - β1.
   const double r2 = p.head<2>().squaredNorm();
   double cos_c = (r2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
-  if (std::abs(cos_c) > 1.0 + kReachTolerance) return result;  // Unreachable
+  if (std::abs(cos_c) > 1.0 + kReachTolerance) return IkStatus::Unreachable;
   cos_c = std::clamp(cos_c, -1.0, 1.0);
   const double c0 = std::acos(cos_c);
   const double elbows[2] = {-c0, c0};
@@ -67,17 +71,31 @@ IkResult inverse_kinematics_planar(const Finger& finger, const Pose& base, const
     Eigen::Vector2d q;
     if (!wrap_into(u - beta1, a.lower, a.upper, q[0])) continue;
     if (!wrap_into(c - beta2 + beta1, b.lower, b.upper, q[1])) continue;
-    result.solutions.push_back(q);
+    out[count++] = q;
   }
-  if (result.solutions.empty()) {
-    result.status = IkStatus::OutsideLimits;
-    return result;
-  }
-  std::sort(result.solutions.begin(), result.solutions.end(),
-            [](const Eigen::VectorXd& x, const Eigen::VectorXd& y) { return x[1] < y[1]; });
-  result.status = IkStatus::Ok;
-  result.q = result.solutions.front();
+  if (count == 2 && out[1][1] < out[0][1]) std::swap(out[0], out[1]);
+  return count > 0 ? IkStatus::Ok : IkStatus::OutsideLimits;
+}
+
+}  // namespace
+
+IkResult inverse_kinematics_planar(const Finger& finger, const Pose& base, const Eigen::Vector3d& target) {
+  Eigen::Vector2d q[2];
+  int count = 0;
+  IkResult result;
+  result.status = planar_solutions(finger, base, target, q, count);
+  for (int k = 0; k < count; ++k) result.solutions.emplace_back(q[k]);
+  if (count > 0) result.q = result.solutions.front();
   return result;
+}
+
+IkStatus inverse_kinematics_planar(const Finger& finger, const Pose& base, const Eigen::Vector3d& target,
+                                   Eigen::Vector2d& q) {
+  Eigen::Vector2d solutions[2];
+  int count = 0;
+  const IkStatus status = planar_solutions(finger, base, target, solutions, count);
+  if (count > 0) q = solutions[0];
+  return status;
 }
 
 }  // namespace graspopt

@@ -48,11 +48,12 @@ void validate(Object& object) {
 }
 
 Eigen::MatrixXd object_mass_matrix(const Object& object, Space space) {
-  Eigen::MatrixXd spatial = Eigen::MatrixXd::Zero(6, 6);
-  spatial.topLeftCorner<3, 3>() = object.mass * Eigen::Matrix3d::Identity();
-  spatial.bottomRightCorner<3, 3>() = object.inertia;
-  const auto& rows = wrench_rows(space);
-  return select_columns(select_rows(spatial, rows), rows);
+  // diag(m I, I_B), restricted to the wrench rows of `space` (planar: f_x, f_y, m_z).
+  if (space == Space::Planar) return Eigen::Vector3d(object.mass, object.mass, object.inertia(2, 2)).asDiagonal();
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(6, 6);
+  M.topLeftCorner<3, 3>().diagonal().setConstant(object.mass);
+  M.bottomRightCorner<3, 3>() = object.inertia;
+  return M;
 }
 
 std::vector<Eigen::Vector3d> placed_vertices(const Object& object, const Pose& pose) {

@@ -48,14 +48,31 @@ std::vector<long> subsample(long n, long k, std::uint64_t seed) {
 struct Step1 {
   std::unique_ptr<Step1Context> context;             // the object placed at every pose
   std::vector<std::vector<FingerWorkspace>> ws;      // [thread][finger]: KDL solvers
-  std::vector<std::unique_ptr<FingerTrack>> tracks;  // [(base · F + finger) · P + point]
+  // Per track [(base · F + finger) · P + point]: its verdict, and the track
+  // itself only when feasible (most are not: they cost no memory).
+  std::vector<Rejection> track_verdict;
+  std::vector<std::unique_ptr<FingerTrack>> tracks;
   std::vector<signed char> base_ok;                  // per base: -1 unknown, 0 no, 1 yes
   std::vector<Rejection> verdict;                    // per listed candidate
   int fingers = 0, points = 0;
-  FingerTrack* track(int base, int finger, int point) const {
-    return tracks[(static_cast<size_t>(base) * fingers + finger) * points + point].get();
+  size_t slot(int base, int finger, int point) const {
+    return (static_cast<size_t>(base) * fingers + finger) * points + point;
   }
+  Rejection rejection(int base, int finger, int point) const { return track_verdict[slot(base, finger, point)]; }
+  FingerTrack* track(int base, int finger, int point) const { return tracks[slot(base, finger, point)].get(); }
 };
+
+// Step 1's verdict of a candidate from its fingers' verdicts and, when each
+// is feasible, their clearance from each other (check_candidate's order).
+Rejection verdict_of(const Scenario& s, const Step1& st, int base, const int* points,
+                     std::vector<const FingerTrack*>& tracks) {
+  for (int k = 0; k < st.fingers; ++k) {
+    const Rejection r = st.rejection(base, k, points[k]);
+    if (r != Rejection::None) return r;
+    tracks[k] = st.track(base, k, points[k]);
+  }
+  return fingers_clear(s, tracks) ? Rejection::None : Rejection::FingerFinger;
+}
 
 // Step 1's verdicts for every candidate of one base, in candidate order:
 // fingers choose distinct points in turn, and the completions of a prefix
@@ -80,13 +97,13 @@ struct TupleVisitor {
     const long span = completions(i);
     for (int p = 0; p < st.points; ++p) {
       if (taken[p]) continue;
-      const FingerTrack* t = st.track(base, i, p);
-      if (!t->feasible()) {  // every completion fails on this finger's rule
-        std::fill(verdict + next, verdict + next + span, t->rejection);
+      const Rejection r = st.rejection(base, i, p);
+      if (r != Rejection::None) {  // every completion fails on this finger's rule
+        std::fill(verdict + next, verdict + next + span, r);
         next += span;
         continue;
       }
-      tracks[i] = t;
+      tracks[i] = st.track(base, i, p);
       if (i + 1 == st.fingers) {
         verdict[next++] = fingers_clear(s, tracks) ? Rejection::None : Rejection::FingerFinger;
       } else {
@@ -105,6 +122,7 @@ Step1 run_step1(const Scenario& s, const std::vector<long>& list, int threads) {
   const long per_base = tuples_per_base(s);
   const size_t bases = s.search.bases.size();
   st.tracks.resize(bases * st.fingers * st.points);
+  st.track_verdict.assign(st.tracks.size(), Rejection::BaseObject);
   st.base_ok.assign(bases, -1);
   std::vector<char> needed(st.tracks.size(), 0);
   std::vector<int> pts(st.fingers);
@@ -141,13 +159,18 @@ Step1 run_step1(const Scenario& s, const std::vector<long>& list, int threads) {
   for (auto& w : st.ws)
     for (const Finger& f : s.hand.fingers) w.emplace_back(f);
   auto& ws = st.ws;
+  // Each track is worked out on its thread's scratch track (no allocation
+  // once warm) and kept only when feasible.
+  std::vector<FingerTrack> scratch(static_cast<size_t>(threads));
   parallel_for(static_cast<long>(track_list.size()), threads, [&](long i, int thread) {
     const long t = track_list[i];
     const int point = static_cast<int>(t % st.points);
     const int finger = static_cast<int>((t / st.points) % st.fingers);
     const long base = t / (static_cast<long>(st.points) * st.fingers);
-    st.tracks[t] = std::make_unique<FingerTrack>(
-        track_finger(s, context, finger, s.search.bases[base], point, ws[thread][finger]));
+    FingerTrack& work = scratch[thread];
+    track_finger(s, context, finger, s.search.bases[base], point, ws[thread][finger], work);
+    st.track_verdict[t] = work.rejection;
+    if (work.feasible()) st.tracks[t] = std::make_unique<FingerTrack>(work);
   }, 16);
 
   st.verdict.assign(list.size(), Rejection::None);
@@ -177,8 +200,7 @@ Step1 run_step1(const Scenario& s, const std::vector<long>& list, int threads) {
           continue;
         }
         point_tuple(st.points, st.fingers, list[i] % per_base, p.data());
-        for (int k = 0; k < st.fingers; ++k) f[k] = st.track(static_cast<int>(b), k, p[k]);
-        st.verdict[i] = check_candidate(s, true, f);
+        st.verdict[i] = verdict_of(s, st, static_cast<int>(b), p.data(), f);
       }
     }, 1);
   }
@@ -297,6 +319,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   std::vector<Node> nodes;
   const long per_base = tuples_per_base(s);
   std::array<long, kRejectionKinds> rejected{};  // counted by reason, named once at the end
+  std::vector<int> pts(static_cast<size_t>(st.fingers));
   for (size_t i = 0; i < list.size(); ++i) {
     if (st.verdict[i] != Rejection::None) {
       ++rejected[static_cast<size_t>(st.verdict[i])];
@@ -304,7 +327,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     }
     Node n;
     n.index = list[i];
-    const auto pts = point_tuple(st.points, st.fingers, n.index % per_base);
+    point_tuple(st.points, st.fingers, n.index % per_base, pts.data());
     for (int k = 0; k < st.fingers; ++k) {
       n.tracks.push_back(st.track(static_cast<int>(n.index / per_base), k, pts[k]));
       n.fingers.push_back(n.tracks.back());
@@ -409,7 +432,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       double best = -lp::kInfinity;
       bool ok = true;
       auto try_vertex = [&](const VertexRef& v) {
-        const VertexResult r = solve_at(s, ws.at(v.pose), v, lp::kInfinity);
+        const VertexResult r = solve_at(s, ws.at(v.pose), v, lp::kInfinity, VertexOutput::ValueOnly);
         ++solves[0];
         ok = r.feasible();
         if (ok && r.phi > best) best = r.phi, seed = v;
@@ -456,7 +479,8 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
         Node& n = nodes[i];
         if (!n.alive) return;
         sp1[thread].begin(s, n.fingers);
-        const VertexResult r = solve_at(s, sp1[thread].at(all[x0].pose), all[x0], lp::kInfinity);
+        const VertexResult r =
+            solve_at(s, sp1[thread].at(all[x0].pose), all[x0], lp::kInfinity, VertexOutput::ValueOnly);
         ++solves[thread];
         if (!r.feasible()) {
           infeasible[i] = 1;
@@ -533,7 +557,8 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
         // there (cut-off). A vertex left inexact that way is solved exactly.
         const bool again = done[c][v] == kBounded;
         mechanics_for(n, all[v].pose);
-        const VertexResult r = solve_at(s, ws.at(all[v].pose), all[v], again ? lp::kInfinity : stop);
+        const VertexResult r =
+            solve_at(s, ws.at(all[v].pose), all[v], again ? lp::kInfinity : stop, VertexOutput::ValueOnly);
         ++solves[0];
         if (!r.feasible()) {
           infeasible = true;

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace graspopt {
 
@@ -14,9 +16,9 @@ GraspInstance grasp_at_pose(const Scenario& s, const std::vector<const FingerTra
   return assemble_grasp(s.space, states, s.object, s.poses[pose]);
 }
 
-VertexResult solve_at(const Scenario& s, VertexLp& lp, const VertexRef& v, double cutoff) {
+VertexResult solve_at(const Scenario& s, VertexLp& lp, const VertexRef& v, double cutoff, VertexOutput output) {
   const WrenchVertex& w = s.sets.wrenches[v.pose][v.wrench];
-  return lp.solve(s.sets.accelerations[v.pose][v.acceleration], w.wrench, w.gravity, cutoff);
+  return lp.solve(s.sets.accelerations[v.pose][v.acceleration], w.wrench, w.gravity, cutoff, output);
 }
 
 int vertices_at(const Scenario& s, int pose) {
@@ -28,11 +30,20 @@ void Subproblem1Workspace::begin(const Scenario& scenario, const std::vector<con
   fingers_ = &fingers;
   if (lps_.size() < scenario.poses.size()) lps_.resize(scenario.poses.size());
   built_.assign(scenario.poses.size(), 0);
+  object_inertia_ = object_mass_matrix(scenario.object, scenario.space);
 }
 
 VertexLp& Subproblem1Workspace::at(int pose) {
   if (!built_[pose]) {
-    lps_[pose].prepare(grasp_at_pose(*scenario_, *fingers_, pose), scenario_->cones);
+    blocks_.clear();
+    for (const FingerTrack* t : *fingers_) {
+      const FingerPose& fp = t->poses[pose];
+      if (!fp.has_mechanics())
+        throw std::logic_error("Subproblem1Workspace::at: add_mechanics_at has not run at pose " +
+                               std::to_string(pose));
+      blocks_.push_back(&fp.lp);
+    }
+    lps_[pose].prepare(scenario_->space, blocks_, object_inertia_);
     built_[pose] = 1;
   }
   return lps_[pose];

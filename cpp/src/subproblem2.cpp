@@ -69,88 +69,143 @@ GraspInstance assemble_grasp(Space space, const std::vector<const FingerState*>&
   return g;
 }
 
-void VertexLp::prepare(const GraspInstance& instance, const ConeModel& cones) {
-  space_ = instance.space;
-  const int d = point_dim(space_);
-  joints_ = instance.total_joints();
-  wrench_ = wrench_dim(space_);
-  rows_kin_ = d * static_cast<int>(instance.contacts.size());
-  check::size(instance.J, rows_kin_, joints_, "instance.J");
-  check::size(instance.G, wrench_, rows_kin_, "instance.G");
-  check::size(instance.gravity_basis, joints_, 3, "instance.gravity_basis");
-  check::size(instance.object_inertia, wrench_, wrench_, "instance.object_inertia");
-
-  std::vector<Eigen::MatrixXd> blocks;
-  for (const Contact& c : instance.contacts)
-    blocks.push_back(friction_cone_generators(space_, c.normal, c.friction, cones.sides, cones.approximation));
-  generators_E_ = block_diagonal(blocks);
-  generators_ = static_cast<int>(generators_E_.cols());
-  G_t_ = instance.G.transpose();
-  object_inertia_ = instance.object_inertia;
-  gravity_basis_ = instance.gravity_basis;
-  inertia_ = instance.inertia;
-  J_ = instance.J;
-  J_decomposed_ = false;  // decomposed only to name why an LP is infeasible
-
-  // Fingers whose q̈ the acceleration fixes, and what the LP keeps.
-  determined_.clear();
-  free_joints_.clear();
-  free_rows_.clear();
-  int row = 0, joint = 0;
-  std::vector<int> contacts_of(instance.joints.size(), 0);
-  for (const Contact& c : instance.contacts) ++contacts_of[c.finger];
-  for (size_t i = 0; i < instance.joints.size(); ++i) {
-    const int rows = d * contacts_of[i], joints = instance.joints[i];
-    bool determined = false;
-    if (rows >= joints && joints > 0) {
-      const Eigen::MatrixXd Ji = instance.J.block(row, joint, rows, joints);
-      Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
-      cod.setThreshold(kRankThreshold);
-      cod.compute(Ji);
-      if (cod.rank() == joints) {
-        Determined f{row, rows, joint, joints, cod.pseudoInverse(), {}};
-        if (rows > joints) f.residual = Eigen::MatrixXd::Identity(rows, rows) - Ji * f.pseudo_inverse;
-        determined_.push_back(std::move(f));
-        determined = true;
-      }
+FingerLpBlocks finger_lp_blocks(Space space, const Eigen::MatrixXd& inertia, const Eigen::MatrixXd& gravity_basis,
+                                const Eigen::MatrixXd& jacobian, const Eigen::MatrixXd& grasp,
+                                const std::vector<Contact>& contacts, const ConeModel& cones) {
+  FingerLpBlocks f;
+  f.joints = static_cast<int>(inertia.rows());
+  f.rows = point_dim(space) * static_cast<int>(contacts.size());
+  check::size(inertia, f.joints, f.joints, "inertia");
+  check::size(gravity_basis, f.joints, 3, "gravity_basis");
+  check::size(jacobian, f.rows, f.joints, "jacobian");
+  check::size(grasp, wrench_dim(space), f.rows, "grasp");
+  f.inertia = inertia;
+  f.gravity_basis = gravity_basis;
+  f.jacobian = jacobian;
+  f.grasp_transpose = grasp.transpose();
+  std::vector<Eigen::MatrixXd> cone;
+  for (const Contact& c : contacts)
+    cone.push_back(friction_cone_generators(space, c.normal, c.friction, cones.sides, cones.approximation));
+  f.generators = block_diagonal(cone);
+  f.jacobian_t_generators = jacobian.transpose() * f.generators;
+  f.grasp_generators = grasp * f.generators;
+  if (f.rows >= f.joints && f.joints > 0) {
+    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
+    cod.setThreshold(kRankThreshold);
+    cod.compute(jacobian);
+    if (cod.rank() == f.joints) {
+      f.determined = true;
+      f.pseudo_inverse = cod.pseudoInverse();
+      if (f.rows > f.joints) f.residual = Eigen::MatrixXd::Identity(f.rows, f.rows) - jacobian * f.pseudo_inverse;
     }
-    if (!determined) {
-      for (int k = 0; k < joints; ++k) free_joints_.push_back(joint + k);
-      for (int k = 0; k < rows; ++k) free_rows_.push_back(row + k);
-    }
-    row += rows;
-    joint += joints;
   }
-  const Eigen::MatrixXd J_free = select_columns(select_rows(instance.J, free_rows_), free_joints_);
-  const Eigen::MatrixXd M_free = select_columns(instance.inertia, free_joints_);
-  const int nq = static_cast<int>(free_joints_.size()), nk = static_cast<int>(free_rows_.size());
+  return f;
+}
 
-  const int n = nq + generators_ + 1;  // free q̈, λ, φ
+FingerLpBlocks finger_lp_blocks(Space space, const FingerState& finger, const Eigen::Vector3d& object_origin,
+                                const ConeModel& cones) {
+  return finger_lp_blocks(space, finger.inertia, finger.gravity_basis, finger.jacobian,
+                          grasp_matrix(space, finger.contacts, object_origin), finger.contacts, cones);
+}
+
+void VertexLp::prepare(const GraspInstance& instance, const ConeModel& cones) {
+  const int d = point_dim(instance.space);
+  const int joints = instance.total_joints(), rows = d * static_cast<int>(instance.contacts.size());
+  const int fingers = static_cast<int>(instance.joints.size());
+  check::size(instance.J, rows, joints, "instance.J");
+  check::size(instance.G, wrench_dim(instance.space), rows, "instance.G");
+  check::size(instance.gravity_basis, joints, 3, "instance.gravity_basis");
+  check::size(instance.object_inertia, wrench_dim(instance.space), wrench_dim(instance.space), "instance.object_inertia");
+  // Each finger's slice of the instance: its contacts are a contiguous run, in finger order.
+  std::vector<FingerLpBlocks> blocks;
+  std::vector<const FingerLpBlocks*> pointers;
+  blocks.reserve(static_cast<size_t>(fingers));
+  size_t next = 0;
+  int row = 0, joint = 0;
+  for (int i = 0; i < fingers; ++i) {
+    std::vector<Contact> own;
+    for (; next < instance.contacts.size() && instance.contacts[next].finger == i; ++next)
+      own.push_back(instance.contacts[next]);
+    const int m = instance.joints[i], r = d * static_cast<int>(own.size());
+    blocks.push_back(finger_lp_blocks(instance.space, instance.inertia.block(joint, joint, m, m),
+                                      instance.gravity_basis.middleRows(joint, m), instance.J.block(row, joint, r, m),
+                                      instance.G.middleCols(row, r), own, cones));
+    row += r;
+    joint += m;
+  }
+  if (next != instance.contacts.size())
+    throw std::invalid_argument("instance.contacts: must be grouped by finger, in finger order, with finger indices 0.." +
+                                std::to_string(fingers - 1));
+  for (const FingerLpBlocks& b : blocks) pointers.push_back(&b);
+  prepare(instance.space, pointers, instance.object_inertia);
+}
+
+void VertexLp::prepare(Space space, const std::vector<const FingerLpBlocks*>& fingers,
+                       const Eigen::MatrixXd& object_inertia) {
+  space_ = space;
+  wrench_ = wrench_dim(space_);
+  check::size(object_inertia, wrench_, wrench_, "object_inertia");
+  finger_count_ = static_cast<int>(fingers.size());
+  if (fingers_.size() < fingers.size()) fingers_.resize(fingers.size());
+  place_.resize(fingers.size());
+  joints_ = rows_kin_ = generators_ = free_joints_ = free_rows_ = 0;
+  for (int i = 0; i < finger_count_; ++i) {
+    const FingerLpBlocks& f = *fingers[i];
+    if (f.grasp_generators.rows() != wrench_ || f.grasp_transpose.cols() != wrench_)
+      throw std::invalid_argument("fingers[" + std::to_string(i) + "]: LP blocks of another space");
+    fingers_[i] = f;  // same-sized matrices reuse their storage
+    Place& at = place_[i];
+    at = Place{joints_, rows_kin_, generators_, -1, -1};
+    if (!f.determined) {
+      at.free_joint = free_joints_;
+      at.free_row = free_rows_;
+      free_joints_ += f.joints;
+      free_rows_ += f.rows;
+    }
+    joints_ += f.joints;
+    rows_kin_ += f.rows;
+    generators_ += f.generator_count();
+  }
+  object_inertia_ = object_inertia;
+  J_decomposed_ = false;
+
+  // min φ over (free q̈, λ, φ):  [J_free 0 0; 0 G E 0] x = b_eq,  ±[M_free Jᵀ E] x − φ ≤ ∓ held.
+  const int nq = free_joints_, nk = free_rows_;
+  const int n = nq + generators_ + 1;
   const int phi = n - 1;
-  problem_.c = Eigen::VectorXd::Zero(n);
+  problem_.c.setZero(n);
   problem_.c[phi] = 1.0;
-  problem_.A_eq = Eigen::MatrixXd::Zero(nk + wrench_, n);
-  problem_.A_eq.topLeftCorner(nk, nq) = J_free;
-  problem_.A_eq.block(nk, nq, wrench_, generators_) = instance.G * generators_E_;
-  problem_.b_eq = Eigen::VectorXd::Zero(nk + wrench_);
-  const Eigen::MatrixXd JtE = instance.J.transpose() * generators_E_;
-  problem_.A_ub = Eigen::MatrixXd::Zero(2 * joints_, n);
-  problem_.A_ub.topLeftCorner(joints_, nq) = M_free;
-  problem_.A_ub.block(0, nq, joints_, generators_) = JtE;
-  problem_.A_ub.bottomLeftCorner(joints_, nq) = -M_free;
-  problem_.A_ub.block(joints_, nq, joints_, generators_) = -JtE;
+  problem_.A_eq.setZero(nk + wrench_, n);
+  problem_.b_eq.setZero(nk + wrench_);
+  problem_.A_ub.setZero(2 * joints_, n);
+  problem_.b_ub.setZero(2 * joints_);
+  for (int i = 0; i < finger_count_; ++i) {
+    const FingerLpBlocks& f = fingers_[i];
+    const Place& at = place_[i];
+    const int k = f.generator_count();
+    problem_.A_eq.block(nk, nq + at.generator, wrench_, k) = f.grasp_generators;
+    problem_.A_ub.block(at.joint, nq + at.generator, f.joints, k) = f.jacobian_t_generators;
+    problem_.A_ub.block(joints_ + at.joint, nq + at.generator, f.joints, k) = -f.jacobian_t_generators;
+    if (f.determined) continue;
+    problem_.A_eq.block(at.free_row, at.free_joint, f.rows, f.joints) = f.jacobian;
+    problem_.A_ub.block(at.joint, at.free_joint, f.joints, f.joints) = f.inertia;
+    problem_.A_ub.block(joints_ + at.joint, at.free_joint, f.joints, f.joints) = -f.inertia;
+  }
   problem_.A_ub.col(phi).setConstant(-1.0);
-  problem_.b_ub = Eigen::VectorXd::Zero(2 * joints_);
-  problem_.lower = Eigen::VectorXd::Zero(n);
+  problem_.lower.setZero(n);
   problem_.lower.head(nq).setConstant(-lp::kInfinity);
-  problem_.upper = Eigen::VectorXd::Constant(n, lp::kInfinity);
+  problem_.upper.setConstant(n, lp::kInfinity);
+  kinematic_.resize(rows_kin_);
+  gravity_torque_.resize(joints_);
+  qdd_.resize(joints_);
+  held_.resize(joints_);
   workspace_.clear();
   prepared_ = true;
   matrix_solved_ = false;
 }
 
 VertexResult VertexLp::solve(const Eigen::VectorXd& acceleration, const Eigen::VectorXd& wrench,
-                             const Eigen::VectorXd& gravity, double cutoff) {
+                             const Eigen::VectorXd& gravity, double cutoff, VertexOutput output) {
   if (!prepared_) throw std::invalid_argument("VertexLp: prepare() must be called before solve()");
   check::size(acceleration, wrench_, "acceleration");
   check::size(wrench, wrench_, "wrench");
@@ -158,25 +213,35 @@ VertexResult VertexLp::solve(const Eigen::VectorXd& acceleration, const Eigen::V
   check::finite(wrench, "wrench");
   const Eigen::Vector3d g = lift_point(gravity, "gravity");
 
-  const Eigen::VectorXd kinematic = G_t_ * acceleration;
-  const Eigen::VectorXd g_r = gravity_basis_ * g;
+  // Per finger: its rows of Gᵀ r̈_d and its gravity torque; a determined
+  // finger's q̈ and the torque M_i q̈_i + g_r,i it takes (to the right-hand side).
   VertexResult r;
-  // The determined fingers' q̈, and the torque M_i q̈_i it takes (moved to the right-hand side).
-  Eigen::VectorXd qdd = Eigen::VectorXd::Zero(joints_), held = g_r;
-  for (const Determined& f : determined_) {
-    const auto b = kinematic.segment(f.row, f.rows);
+  const int nq = free_joints_;
+  for (int i = 0; i < finger_count_; ++i) {
+    const FingerLpBlocks& f = fingers_[i];
+    const Place& at = place_[i];
+    auto b = kinematic_.segment(at.row, f.rows);
+    b.noalias() = f.grasp_transpose * acceleration;
+    auto g_r = gravity_torque_.segment(at.joint, f.joints);
+    g_r.noalias() = f.gravity_basis * g;
+    auto held = held_.segment(at.joint, f.joints);
+    held = g_r;
+    auto qdd = qdd_.segment(at.joint, f.joints);
+    if (!f.determined) {
+      problem_.b_eq.segment(at.free_row, f.rows) = b;
+      continue;
+    }
     if (f.residual.size() > 0 && (f.residual * b).norm() > kCompatibility * (1.0 + b.norm())) {
       r.status = VertexStatus::KinematicallyIncompatible;
       return r;
     }
-    qdd.segment(f.joint, f.joints) = f.pseudo_inverse * b;
-    held.segment(f.joint, f.joints) += inertia_.block(f.joint, f.joint, f.joints, f.joints) * qdd.segment(f.joint, f.joints);
+    qdd.noalias() = f.pseudo_inverse * b;
+    held.noalias() += f.inertia * qdd;
   }
-  const int nk = static_cast<int>(free_rows_.size()), nq = static_cast<int>(free_joints_.size());
-  for (int k = 0; k < nk; ++k) problem_.b_eq[k] = kinematic[free_rows_[k]];
-  problem_.b_eq.tail(wrench_) = object_inertia_ * acceleration + wrench;
-  problem_.b_ub.head(joints_) = -held;
-  problem_.b_ub.tail(joints_) = held;
+  problem_.b_eq.tail(wrench_).noalias() = object_inertia_ * acceleration;
+  problem_.b_eq.tail(wrench_) += wrench;
+  problem_.b_ub.head(joints_) = -held_;
+  problem_.b_ub.tail(joints_) = held_;
 
   lp::Options options;
   options.cutoff = cutoff;
@@ -188,10 +253,26 @@ VertexResult VertexLp::solve(const Eigen::VectorXd& acceleration, const Eigen::V
     case lp::Status::Optimal: {
       r.status = VertexStatus::Optimal;
       r.phi = s.objective;
-      for (int k = 0; k < nq; ++k) qdd[free_joints_[k]] = s.x[k];
-      r.qdd = qdd;
-      r.force = generators_E_ * s.x.segment(nq, generators_);
-      r.tau = inertia_ * r.qdd + g_r + J_.transpose() * r.force;
+      if (output == VertexOutput::ValueOnly) return r;
+      r.qdd.resize(joints_);
+      r.force.resize(rows_kin_);
+      r.tau.resize(joints_);
+      for (int i = 0; i < finger_count_; ++i) {
+        const FingerLpBlocks& f = fingers_[i];
+        const Place& at = place_[i];
+        const auto lambda = s.x.segment(nq + at.generator, f.generator_count());
+        auto qdd = r.qdd.segment(at.joint, f.joints);
+        if (f.determined)
+          qdd = qdd_.segment(at.joint, f.joints);
+        else
+          qdd = s.x.segment(at.free_joint, f.joints);
+        r.force.segment(at.row, f.rows).noalias() = f.generators * lambda;
+        // τ_i = M_i q̈_i + g_r,i + J_iᵀ E_i λ_i
+        auto tau = r.tau.segment(at.joint, f.joints);
+        tau = gravity_torque_.segment(at.joint, f.joints);
+        tau.noalias() += f.inertia * qdd;
+        tau.noalias() += f.jacobian_t_generators * lambda;
+      }
       return r;
     }
     case lp::Status::CutOff:
@@ -200,11 +281,14 @@ VertexResult VertexLp::solve(const Eigen::VectorXd& acceleration, const Eigen::V
       return r;
     case lp::Status::Infeasible: {
       if (!J_decomposed_) {
+        std::vector<Eigen::MatrixXd> blocks;
+        for (int i = 0; i < finger_count_; ++i) blocks.push_back(fingers_[i].jacobian);
+        J_ = block_diagonal(blocks);
         J_cod_.compute(J_);
         J_decomposed_ = true;
       }
-      const Eigen::VectorXd residual = J_ * J_cod_.solve(kinematic) - kinematic;
-      r.status = residual.norm() > kKinematicResidual * (1.0 + kinematic.norm())
+      const Eigen::VectorXd residual = J_ * J_cod_.solve(kinematic_) - kinematic_;
+      r.status = residual.norm() > kKinematicResidual * (1.0 + kinematic_.norm())
                      ? VertexStatus::KinematicallyIncompatible
                      : VertexStatus::NoEquilibrium;
       return r;

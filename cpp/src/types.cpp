@@ -73,7 +73,7 @@ void finite(double value, const std::string& name) {
   if (!std::isfinite(value)) throw std::invalid_argument(name + ": must be a finite number");
 }
 
-void finite(const Eigen::MatrixXd& value, const std::string& name) {
+void finite(const Eigen::Ref<const Eigen::MatrixXd>& value, const std::string& name) {
   if (!value.allFinite()) throw std::invalid_argument(name + ": must contain only finite numbers");
 }
 

@@ -72,9 +72,13 @@ void wrap_subproblem2(py::module_& m) {
 
   py::class_<VertexLp>(m, "VertexLp", "The LP of one grasp instance; vertices change only its right-hand side.")
       .def(py::init<>())
-      .def("prepare", &VertexLp::prepare, py::arg("instance"), py::arg("cones") = ConeModel{})
-      .def("solve", &VertexLp::solve, py::arg("acceleration"), py::arg("wrench"), py::arg("gravity"),
-           py::arg("cutoff") = lp::kInfinity)
+      .def("prepare", py::overload_cast<const GraspInstance&, const ConeModel&>(&VertexLp::prepare),
+           py::arg("instance"), py::arg("cones") = ConeModel{})
+      .def(
+          "solve",
+          [](VertexLp& lp, const Eigen::VectorXd& acceleration, const Eigen::VectorXd& wrench,
+             const Eigen::VectorXd& gravity, double cutoff) { return lp.solve(acceleration, wrench, gravity, cutoff); },
+          py::arg("acceleration"), py::arg("wrench"), py::arg("gravity"), py::arg("cutoff") = lp::kInfinity)
       .def_property_readonly(
           "problem",
           [](const VertexLp& v) {

@@ -33,6 +33,7 @@ struct FingerPose {
   std::vector<Eigen::Vector3d> points;  ///< joint origins, then the fingertip (hand frame)
   std::vector<int> enveloping;          ///< per link: the object vertex it envelops, or −1
   FingerState state;                    ///< mechanics with its contacts (fingertip first), from add_mechanics
+  FingerLpBlocks lp;                    ///< what it brings to a vertex LP at this pose, from add_mechanics
   bool has_mechanics() const { return state.q.size() > 0; }
 };
 
@@ -67,9 +68,15 @@ struct Step1Context {
 /// `point`: its geometry and contacts at B_r and every pose (no mechanics yet).
 FingerTrack track_finger(const Scenario& scenario, const Step1Context& context, int finger,
                          const Eigen::Vector3d& base, int point, FingerWorkspace& ws);
+/// \brief The same into `track`, reusing the storage it holds (step 1 runs it
+/// on one scratch track per thread). When rejected, its `poses` are scratch:
+/// their contents mean nothing.
+void track_finger(const Scenario& scenario, const Step1Context& context, int finger, const Eigen::Vector3d& base,
+                  int point, FingerWorkspace& ws, FingerTrack& track);
 
 /// \brief Add the mechanics (FingerState: M_r, g_r basis, contacts, J) at
-/// B_r and every pose to a feasible track made by track_finger.
+/// B_r and every pose, and the LP blocks at every pose, to a feasible track
+/// made by track_finger.
 void add_mechanics(const Scenario& scenario, const Step1Context& context, FingerWorkspace& ws, FingerTrack& track);
 
 /// \brief The same at one pose of S_B only, unless it is there already

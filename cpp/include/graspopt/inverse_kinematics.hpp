@@ -26,4 +26,9 @@ struct IkResult {
 /// \throws std::invalid_argument if the finger is not planar with two links.
 IkResult inverse_kinematics_planar(const Finger& finger, const Pose& base, const Eigen::Vector3d& target);
 
+/// \brief The same without allocating (step 1 calls it for every finger,
+/// point and pose): the first solution, when Ok, in `q`.
+IkStatus inverse_kinematics_planar(const Finger& finger, const Pose& base, const Eigen::Vector3d& target,
+                                   Eigen::Vector2d& q);
+
 }  // namespace graspopt

@@ -26,8 +26,10 @@ struct VertexRef {
 GraspInstance grasp_at_pose(const Scenario& scenario, const std::vector<const FingerTrack*>& fingers, int pose);
 
 /// \brief Subproblem 2 of a candidate at one vertex, on the LP of its pose.
-/// `lp` must have been prepared with grasp_at_pose(…, vertex.pose).
-VertexResult solve_at(const Scenario& scenario, VertexLp& lp, const VertexRef& vertex, double cutoff = lp::kInfinity);
+/// `lp` must have been prepared with grasp_at_pose(…, vertex.pose) or by
+/// Subproblem1Workspace::at(vertex.pose).
+VertexResult solve_at(const Scenario& scenario, VertexLp& lp, const VertexRef& vertex, double cutoff = lp::kInfinity,
+                      VertexOutput output = VertexOutput::Full);
 
 enum class Subproblem1Status { Optimal, Infeasible, CutOff };
 
@@ -47,7 +49,8 @@ class Subproblem1Workspace {
  public:
   /// Start a new candidate: every pose's LP must be built again.
   void begin(const Scenario& scenario, const std::vector<const FingerTrack*>& fingers);
-  /// The LP of pose `pose` for the current candidate, built on first use.
+  /// The LP of pose `pose` for the current candidate, built on first use
+  /// from its fingers' LP blocks (add_mechanics_at must have run there).
   VertexLp& at(int pose);
 
  private:
@@ -55,6 +58,8 @@ class Subproblem1Workspace {
   const std::vector<const FingerTrack*>* fingers_ = nullptr;
   std::vector<VertexLp> lps_;
   std::vector<char> built_;
+  Eigen::MatrixXd object_inertia_;            // M_B of the scenario
+  std::vector<const FingerLpBlocks*> blocks_;  // scratch of at()
 };
 
 /// \brief Subproblem 1 of a candidate given its fingers' tracks.

@@ -67,6 +67,36 @@ struct ConeModel {
   ConeApproximation approximation = ConeApproximation::Inscribed;
 };
 
+/// \brief What one finger contributes to the vertex LP of its grasp at one
+/// pose, computed once per (finger track, pose) and copied into every LP
+/// that uses it: the LP then needs no decomposition and no allocation.
+struct FingerLpBlocks {
+  int joints = 0;                    ///< M_i
+  int rows = 0;                      ///< L_i d: its rows of J q̈ = Gᵀ r̈_d
+  Eigen::MatrixXd inertia;           ///< M_r,i (M_i × M_i)
+  Eigen::MatrixXd gravity_basis;     ///< B_i (M_i × 3)
+  Eigen::MatrixXd jacobian;          ///< J_i (L_i d × M_i)
+  Eigen::MatrixXd grasp_transpose;   ///< G_iᵀ (L_i d × D), about the object's origin at the pose
+  Eigen::MatrixXd generators;        ///< E_i (L_i d × K_i), block diagonal over its contacts
+  Eigen::MatrixXd jacobian_t_generators;  ///< J_iᵀ E_i (M_i × K_i): the torque of λ
+  Eigen::MatrixXd grasp_generators;       ///< G_i E_i (D × K_i): the wrench of λ
+  /// J_i has full column rank: q̈_i = J_i⁺ G_iᵀ r̈_d is fixed by the
+  /// acceleration (when compatible) and leaves the LP.
+  bool determined = false;
+  Eigen::MatrixXd pseudo_inverse;    ///< J_i⁺ (M_i × L_i d), when determined
+  Eigen::MatrixXd residual;          ///< I − J_i J_i⁺, when determined and L_i d > M_i (else empty)
+  int generator_count() const { return static_cast<int>(generators.cols()); }
+};
+
+/// \brief The LP blocks of one finger: its mechanics (M_r,i, B_i, J_i), its
+/// columns G_i of the grasp matrix and its contacts (for the friction cones).
+FingerLpBlocks finger_lp_blocks(Space space, const Eigen::MatrixXd& inertia, const Eigen::MatrixXd& gravity_basis,
+                                const Eigen::MatrixXd& jacobian, const Eigen::MatrixXd& grasp,
+                                const std::vector<Contact>& contacts, const ConeModel& cones);
+/// The same from a FingerState, G_i taken about the object's origin at the pose.
+FingerLpBlocks finger_lp_blocks(Space space, const FingerState& finger, const Eigen::Vector3d& object_origin,
+                                const ConeModel& cones);
+
 enum class VertexStatus {
   Optimal,
   KinematicallyIncompatible,  ///< no q̈ with J q̈ = Gᵀ r̈_d: the fingers cannot follow the acceleration
@@ -86,46 +116,53 @@ struct VertexResult {
   bool feasible() const { return status == VertexStatus::Optimal || status == VertexStatus::CutOff; }
 };
 
+/// What a vertex solve reports: everything, or only status and φ (the
+/// search's case: it saves forming τ, f and q̈).
+enum class VertexOutput { Full, ValueOnly };
+
 /// \brief The LP of one grasp instance, built once; per-thread.
 class VertexLp {
  public:
   VertexLp() = default;
   /// Build the constraint matrix of `instance` (keeps a copy of what it needs).
   void prepare(const GraspInstance& instance, const ConeModel& cones = {});
+  /// \brief Build it from its fingers' blocks (in finger order; copied into
+  /// storage kept from the last prepare, so a search reuses it) and M_B.
+  void prepare(Space space, const std::vector<const FingerLpBlocks*>& fingers, const Eigen::MatrixXd& object_inertia);
   /// \brief Solve at one vertex. Warm-starts from the previous solve.
   /// \param[in] acceleration r̈_d (D)
   /// \param[in] wrench w_d (D)
   /// \param[in] gravity g̃ acting on the fingers (d or 3 components, hand frame)
   /// \param[in] cutoff stop as soon as φ is proved above it
+  /// \param[in] output whether τ, f and q̈ are formed (Optimal only)
   VertexResult solve(const Eigen::VectorXd& acceleration, const Eigen::VectorXd& wrench,
-                     const Eigen::VectorXd& gravity, double cutoff = lp::kInfinity);
+                     const Eigen::VectorXd& gravity, double cutoff = lp::kInfinity,
+                     VertexOutput output = VertexOutput::Full);
   bool prepared() const { return prepared_; }
   const lp::Problem& problem() const { return problem_; }
 
  private:
+  // Where finger i's pieces sit: its joints and rows in the full q̈ and
+  // J q̈ = Gᵀ r̈_d, its λ among the generators, and (when not determined)
+  // its q̈ columns and rows in the LP.
+  struct Place {
+    int joint = 0, row = 0, generator = 0, free_joint = -1, free_row = -1;
+  };
   bool prepared_ = false;
   bool matrix_solved_ = false;  // the LP workspace already holds this matrix
   Space space_ = Space::Planar;
   int joints_ = 0, rows_kin_ = 0, wrench_ = 0, generators_ = 0;
-  Eigen::MatrixXd G_t_;            // Gᵀ
+  int free_joints_ = 0, free_rows_ = 0;  // the q̈ and rows the LP keeps
+  int finger_count_ = 0;                 // fingers_ may hold more, kept for their storage
+  std::vector<FingerLpBlocks> fingers_;
+  std::vector<Place> place_;
   Eigen::MatrixXd object_inertia_;  // M_B
-  Eigen::MatrixXd gravity_basis_;   // B
-  Eigen::MatrixXd generators_E_;    // E (L d × K)
-  Eigen::MatrixXd J_;               // for the kinematic diagnosis
+  // Scratch of one solve.
+  Eigen::VectorXd kinematic_, gravity_torque_, qdd_, held_;
+  // The whole J, decomposed only to name why an LP is infeasible.
+  Eigen::MatrixXd J_;
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> J_cod_;
   bool J_decomposed_ = false;
-  Eigen::MatrixXd inertia_;
-  // A finger whose contact Jacobian J_i has full column rank has its q̈_i
-  // fixed by the acceleration (q̈_i = J_i⁺ G_iᵀ r̈_d, when compatible): it is
-  // solved outside the LP, which keeps only the other fingers' q̈.
-  struct Determined {
-    int row = 0, rows = 0;        // its rows of J q̈ = Gᵀ r̈_d
-    int joint = 0, joints = 0;    // its joints
-    Eigen::MatrixXd pseudo_inverse;  // J_i⁺ (joints × rows)
-    Eigen::MatrixXd residual;        // I − J_i J_i⁺ (rows × rows); empty when J_i is square
-  };
-  std::vector<Determined> determined_;
-  std::vector<int> free_joints_, free_rows_;  // the q̈ and rows the LP keeps
   lp::Problem problem_;
   lp::Workspace workspace_;
 };

@@ -52,7 +52,8 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& a);
 namespace check {
 // Each throws std::invalid_argument with a message that names the argument.
 void finite(double value, const std::string& name);
-void finite(const Eigen::MatrixXd& value, const std::string& name);
+// Ref: any dense matrix or vector is checked where it is, without a copy.
+void finite(const Eigen::Ref<const Eigen::MatrixXd>& value, const std::string& name);
 void positive(double value, const std::string& name);
 void non_negative(double value, const std::string& name);
 void size(const Eigen::MatrixXd& value, Eigen::Index rows, Eigen::Index cols, const std::string& name);
