@@ -1,7 +1,5 @@
 #include "graspopt/candidates.hpp"
 
-#include "graspopt/inverse_kinematics.hpp"
-
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -30,8 +28,8 @@ Eigen::Vector3d normal_toward(const Eigen::Vector3d& a, const Eigen::Vector3d& b
 }
 
 // One finger at one pose; Rejection::None and `out` filled when it is allowed.
-Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, int finger_index, const Eigen::Vector3d& base,
-                         int point, FingerWorkspace& ws, FingerPose& out) {
+Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, const PlanarTwoLinkIk& ik, int finger_index,
+                         const Eigen::Vector3d& base, int point, FingerWorkspace& ws, FingerPose& out) {
   // Geometry only: the mechanics (FingerState) come from add_mechanics_at,
   // per pose, only where the search solves an LP.
   const Finger& finger = s.hand.fingers[finger_index];
@@ -39,9 +37,9 @@ Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, int finger_
   const Eigen::Vector3d target = obj.pose * cp.point;
   const Pose base_pose = translation(base);
   Eigen::Vector2d q;
-  const IkStatus ik = inverse_kinematics_planar(finger, base_pose, target, q);
-  if (ik == IkStatus::Unreachable) return Rejection::Unreachable;
-  if (ik == IkStatus::OutsideLimits) return Rejection::JointLimits;
+  const IkStatus found = ik.solve(base_pose, target, q);
+  if (found == IkStatus::Unreachable) return Rejection::Unreachable;
+  if (found == IkStatus::OutsideLimits) return Rejection::JointLimits;
 
   out.q = q;  // `out` may be scratch: its storage is reused
   link_points(finger, ws, base_pose, out.q, out.points);
@@ -156,6 +154,7 @@ Step1Context::Step1Context(const Scenario& scenario) : reference(place(scenario.
   if (scenario.space != Space::Planar)
     throw std::invalid_argument("scenario.space: step 1 (candidate feasibility) supports planar scenarios only");
   for (const Pose& p : scenario.poses) poses.push_back(place(scenario.object, p));
+  for (const Finger& f : scenario.hand.fingers) ik.emplace_back(f);
 }
 
 void track_finger(const Scenario& s, const Step1Context& c, int finger, const Eigen::Vector3d& base, int point,
@@ -164,11 +163,11 @@ void track_finger(const Scenario& s, const Step1Context& c, int finger, const Ei
   t.point = point;
   t.base = base;
   t.failed_pose = -1;
-  t.rejection = finger_at_pose(s, c.reference, finger, base, point, ws, t.reference);
+  t.rejection = finger_at_pose(s, c.reference, c.ik[finger], finger, base, point, ws, t.reference);
   if (!t.feasible()) return;
   t.poses.resize(c.poses.size());
   for (size_t i = 0; i < c.poses.size(); ++i) {
-    Rejection r = finger_at_pose(s, c.poses[i], finger, base, point, ws, t.poses[i]);
+    Rejection r = finger_at_pose(s, c.poses[i], c.ik[finger], finger, base, point, ws, t.poses[i]);
     if (r == Rejection::None && t.poses[i].enveloping != t.reference.enveloping) r = Rejection::ContactChange;
     if (r != Rejection::None) {
       t.rejection = r;

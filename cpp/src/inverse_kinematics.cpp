@@ -42,60 +42,64 @@ const char* to_string(IkStatus status) {
   return "?";
 }
 
-namespace {
-
-// Every solution within the limits, elbow angle ascending, in out[0 … count − 1].
-IkStatus planar_solutions(const Finger& finger, const Pose& base, const Eigen::Vector3d& target,
-                          Eigen::Vector2d (&out)[2], int& count) {
-  count = 0;
+PlanarTwoLinkIk::PlanarTwoLinkIk(const Finger& finger) {
   if (finger.joints() != 2 || !finger.planar())
     throw std::invalid_argument("finger: planar inverse kinematics needs a planar finger of two links");
-  check::finite(target, "target");
-  const Eigen::Vector3d p = (base * finger.mount()).inverse() * target;
-  if (std::abs(p.z()) > kPlaneTolerance) return IkStatus::Unreachable;  // off the finger's plane
   const Link& a = finger.links()[0];
   const Link& b = finger.links()[1];
-  const double l1 = a.tip.head<2>().norm(), l2 = b.tip.head<2>().norm();
-  const double beta1 = std::atan2(a.tip.y(), a.tip.x()), beta2 = std::atan2(b.tip.y(), b.tip.x());
+  mount_ = finger.mount();
+  l1_ = a.tip.head<2>().norm();
+  l2_ = b.tip.head<2>().norm();
+  beta1_ = std::atan2(a.tip.y(), a.tip.x());
+  beta2_ = std::atan2(b.tip.y(), b.tip.x());
+  lower1_ = a.lower, upper1_ = a.upper, lower2_ = b.lower, upper2_ = b.upper;
+}
+
+IkStatus PlanarTwoLinkIk::solve(const Pose& base, const Eigen::Vector3d& target, Eigen::Vector2d (&out)[2],
+                                int& count) const {
+  count = 0;
+  check::finite(target, "target");
+  const Eigen::Vector3d p = (base * mount_).inverse() * target;
+  if (std::abs(p.z()) > kPlaneTolerance) return IkStatus::Unreachable;  // off the finger's plane
 
   // Tip = l1 e(u) + l2 e(u + c), u = q1 + β1, c = q2 + β2 - β1.
   const double r2 = p.head<2>().squaredNorm();
-  double cos_c = (r2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+  double cos_c = (r2 - l1_ * l1_ - l2_ * l2_) / (2.0 * l1_ * l2_);
   if (std::abs(cos_c) > 1.0 + kReachTolerance) return IkStatus::Unreachable;
   cos_c = std::clamp(cos_c, -1.0, 1.0);
   const double c0 = std::acos(cos_c);
+  // The elbows ±c0 share these (sin and atan2 are odd in their first argument).
+  const double toward = std::atan2(p.y(), p.x());
+  const double offset = std::atan2(l2_ * std::sin(c0), l1_ + l2_ * std::cos(c0));
   const double elbows[2] = {-c0, c0};
   for (int s = 0; s < (c0 == 0.0 ? 1 : 2); ++s) {
     const double c = elbows[s];
-    const double u = std::atan2(p.y(), p.x()) - std::atan2(l2 * std::sin(c), l1 + l2 * std::cos(c));
+    const double u = toward - (s == 0 ? -offset : offset);
     Eigen::Vector2d q;
-    if (!wrap_into(u - beta1, a.lower, a.upper, q[0])) continue;
-    if (!wrap_into(c - beta2 + beta1, b.lower, b.upper, q[1])) continue;
+    if (!wrap_into(u - beta1_, lower1_, upper1_, q[0])) continue;
+    if (!wrap_into(c - beta2_ + beta1_, lower2_, upper2_, q[1])) continue;
     out[count++] = q;
   }
   if (count == 2 && out[1][1] < out[0][1]) std::swap(out[0], out[1]);
   return count > 0 ? IkStatus::Ok : IkStatus::OutsideLimits;
 }
 
-}  // namespace
+IkStatus PlanarTwoLinkIk::solve(const Pose& base, const Eigen::Vector3d& target, Eigen::Vector2d& q) const {
+  Eigen::Vector2d solutions[2];
+  int count = 0;
+  const IkStatus status = solve(base, target, solutions, count);
+  if (count > 0) q = solutions[0];
+  return status;
+}
 
 IkResult inverse_kinematics_planar(const Finger& finger, const Pose& base, const Eigen::Vector3d& target) {
   Eigen::Vector2d q[2];
   int count = 0;
   IkResult result;
-  result.status = planar_solutions(finger, base, target, q, count);
+  result.status = PlanarTwoLinkIk(finger).solve(base, target, q, count);
   for (int k = 0; k < count; ++k) result.solutions.emplace_back(q[k]);
   if (count > 0) result.q = result.solutions.front();
   return result;
-}
-
-IkStatus inverse_kinematics_planar(const Finger& finger, const Pose& base, const Eigen::Vector3d& target,
-                                   Eigen::Vector2d& q) {
-  Eigen::Vector2d solutions[2];
-  int count = 0;
-  const IkStatus status = planar_solutions(finger, base, target, solutions, count);
-  if (count > 0) q = solutions[0];
-  return status;
 }
 
 }  // namespace graspopt

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "graspopt/geometry.hpp"
+#include "graspopt/inverse_kinematics.hpp"
 #include "graspopt/scenario.hpp"
 #include "graspopt/subproblem2.hpp"
 
@@ -61,6 +62,7 @@ struct PlacedObject {
 struct Step1Context {
   PlacedObject reference;
   std::vector<PlacedObject> poses;
+  std::vector<PlanarTwoLinkIk> ik;  ///< per finger
   explicit Step1Context(const Scenario& scenario);
 };
 

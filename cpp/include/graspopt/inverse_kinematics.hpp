@@ -26,9 +26,21 @@ struct IkResult {
 /// \throws std::invalid_argument if the finger is not planar with two links.
 IkResult inverse_kinematics_planar(const Finger& finger, const Pose& base, const Eigen::Vector3d& target);
 
-/// \brief The same without allocating (step 1 calls it for every finger,
-/// point and pose): the first solution, when Ok, in `q`.
-IkStatus inverse_kinematics_planar(const Finger& finger, const Pose& base, const Eigen::Vector3d& target,
-                                   Eigen::Vector2d& q);
+/// \brief The same solver with the finger's link lengths and angles worked
+/// out once (step 1 solves it for every base, point and pose).
+class PlanarTwoLinkIk {
+ public:
+  /// \throws std::invalid_argument if the finger is not planar with two links.
+  explicit PlanarTwoLinkIk(const Finger& finger);
+  /// Every solution within the limits, elbow angle ascending, in out[0 … count − 1].
+  IkStatus solve(const Pose& base, const Eigen::Vector3d& target, Eigen::Vector2d (&out)[2], int& count) const;
+  /// The first solution only, when Ok, in `q` (no allocation).
+  IkStatus solve(const Pose& base, const Eigen::Vector3d& target, Eigen::Vector2d& q) const;
+
+ private:
+  Pose mount_;
+  double l1_ = 0.0, l2_ = 0.0, beta1_ = 0.0, beta2_ = 0.0;
+  double lower1_ = 0.0, upper1_ = 0.0, lower2_ = 0.0, upper2_ = 0.0;
+};
 
 }  // namespace graspopt
