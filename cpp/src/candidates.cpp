@@ -186,23 +186,31 @@ FingerTrack track_finger(const Scenario& s, const Step1Context& c, int finger, c
 }
 
 namespace {
-void fill_mechanics(const Scenario& s, const PlacedObject& obj, FingerWorkspace& ws, const FingerTrack& t,
-                    FingerPose& fp, bool with_lp) {
-  fp.state = finger_state(s.space, s.hand.fingers[t.finger], ws, translation(t.base), fp.q,
-                          contacts_of(s, obj, t.finger, t.point, fp));
-  if (with_lp) fp.lp = finger_lp_blocks(s.space, fp.state, obj.pose.translation(), s.cones);
+FingerState mechanics_of(const Scenario& s, const PlacedObject& obj, FingerWorkspace& ws, const FingerTrack& t,
+                         const FingerPose& fp) {
+  return finger_state(s.space, s.hand.fingers[t.finger], ws, translation(t.base), fp.q,
+                      contacts_of(s, obj, t.finger, t.point, fp));
 }
 }  // namespace
 
 void add_mechanics(const Scenario& s, const Step1Context& c, FingerWorkspace& ws, FingerTrack& track) {
   if (!track.feasible()) return;
-  fill_mechanics(s, c.reference, ws, track, track.reference, false);  // no LP at B_r
+  track.reference.state = mechanics_of(s, c.reference, ws, track, track.reference);  // no LP at B_r
   for (size_t i = 0; i < c.poses.size(); ++i) add_mechanics_at(s, c, ws, track, static_cast<int>(i));
 }
 
 void add_mechanics_at(const Scenario& s, const Step1Context& c, FingerWorkspace& ws, FingerTrack& track, int pose) {
   if (!track.feasible() || track.poses[pose].has_mechanics()) return;
-  fill_mechanics(s, c.poses[pose], ws, track, track.poses[pose], true);
+  FingerPose& fp = track.poses[pose];
+  fp.state = mechanics_of(s, c.poses[pose], ws, track, fp);
+  fp.lp = finger_lp_blocks(s.space, fp.state, c.poses[pose].pose.translation(), s.cones);
+}
+
+void add_lp_blocks_at(const Scenario& s, const Step1Context& c, FingerWorkspace& ws, FingerTrack& track, int pose) {
+  if (!track.feasible() || track.poses[pose].has_lp_blocks()) return;
+  FingerPose& fp = track.poses[pose];
+  fp.lp = finger_lp_blocks(s.space, mechanics_of(s, c.poses[pose], ws, track, fp), c.poses[pose].pose.translation(),
+                           s.cones);
 }
 
 bool base_clear(const Scenario& s, const Step1Context& c, const Eigen::Vector3d& base) {

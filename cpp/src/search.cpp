@@ -206,7 +206,7 @@ Step1 run_step1(const Scenario& s, const std::vector<long>& list, int threads) {
   }
 
   // The mechanics (FingerStates) come later, per pose, for the tracks and
-  // poses the search needs (add_mechanics_at).
+  // poses the search needs (add_lp_blocks_at).
   return st;
 }
 
@@ -347,11 +347,11 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   auto mechanics_for_all = [&](int pose) {
     parallel_for(static_cast<long>(used.size()), threads, [&](long i, int thread) {
       FingerTrack& t = *used[i];
-      add_mechanics_at(s, *st.context, st.ws[thread][t.finger], t, pose);
+      add_lp_blocks_at(s, *st.context, st.ws[thread][t.finger], t, pose);
     }, 16);
   };
   auto mechanics_for = [&](const Node& n, int pose) {  // one candidate, on the calling thread
-    for (FingerTrack* t : n.tracks) add_mechanics_at(s, *st.context, st.ws[0][t->finger], *t, pose);
+    for (FingerTrack* t : n.tracks) add_lp_blocks_at(s, *st.context, st.ws[0][t->finger], *t, pose);
   };
   for (size_t r = 1; r < rejected.size(); ++r)
     if (rejected[r] > 0) out.stats.rejected[to_string(static_cast<Rejection>(r))] = rejected[r];

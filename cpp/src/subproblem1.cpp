@@ -38,9 +38,9 @@ VertexLp& Subproblem1Workspace::at(int pose) {
     blocks_.clear();
     for (const FingerTrack* t : *fingers_) {
       const FingerPose& fp = t->poses[pose];
-      if (!fp.has_mechanics())
-        throw std::logic_error("Subproblem1Workspace::at: add_mechanics_at has not run at pose " +
-                               std::to_string(pose));
+      if (!fp.has_lp_blocks())
+        throw std::logic_error("Subproblem1Workspace::at: no LP blocks at pose " + std::to_string(pose) +
+                               " (add_mechanics_at or add_lp_blocks_at must run first)");
       blocks_.push_back(&fp.lp);
     }
     lps_[pose].prepare(scenario_->space, blocks_, object_inertia_);

@@ -15,6 +15,8 @@ constexpr double kCompatibility = 1e-9;
 // Relative pivot threshold of the rank decision for J_i.
 constexpr double kRankThreshold = 1e-10;
 
+using B = FingerLpBlocks;
+
 }  // namespace
 
 const char* to_string(VertexStatus status) {
@@ -69,37 +71,49 @@ GraspInstance assemble_grasp(Space space, const std::vector<const FingerState*>&
   return g;
 }
 
+FingerLpBlocks::FingerLpBlocks(const std::vector<Eigen::MatrixXd>& blocks, bool determined) : determined_(determined) {
+  if (blocks.size() != kBlocks) throw std::invalid_argument("FingerLpBlocks: expected one matrix per block");
+  Eigen::Index total = 0;
+  for (const auto& m : blocks) total += m.size();
+  data_.resize(total);
+  int offset = 0;
+  for (int b = 0; b < kBlocks; ++b) {
+    offset_[b] = offset;
+    rows_[b] = static_cast<int>(blocks[b].rows());
+    cols_[b] = static_cast<int>(blocks[b].cols());
+    Eigen::Map<Eigen::MatrixXd>(data_.data() + offset, rows_[b], cols_[b]) = blocks[b];
+    offset += static_cast<int>(blocks[b].size());
+  }
+}
+
 FingerLpBlocks finger_lp_blocks(Space space, const Eigen::MatrixXd& inertia, const Eigen::MatrixXd& gravity_basis,
                                 const Eigen::MatrixXd& jacobian, const Eigen::MatrixXd& grasp,
                                 const std::vector<Contact>& contacts, const ConeModel& cones) {
-  FingerLpBlocks f;
-  f.joints = static_cast<int>(inertia.rows());
-  f.rows = point_dim(space) * static_cast<int>(contacts.size());
-  check::size(inertia, f.joints, f.joints, "inertia");
-  check::size(gravity_basis, f.joints, 3, "gravity_basis");
-  check::size(jacobian, f.rows, f.joints, "jacobian");
-  check::size(grasp, wrench_dim(space), f.rows, "grasp");
-  f.inertia = inertia;
-  f.gravity_basis = gravity_basis;
-  f.jacobian = jacobian;
-  f.grasp_transpose = grasp.transpose();
+  const int joints = static_cast<int>(inertia.rows());
+  const int rows = point_dim(space) * static_cast<int>(contacts.size());
+  check::size(inertia, joints, joints, "inertia");
+  check::size(gravity_basis, joints, 3, "gravity_basis");
+  check::size(jacobian, rows, joints, "jacobian");
+  check::size(grasp, wrench_dim(space), rows, "grasp");
   std::vector<Eigen::MatrixXd> cone;
   for (const Contact& c : contacts)
     cone.push_back(friction_cone_generators(space, c.normal, c.friction, cones.sides, cones.approximation));
-  f.generators = block_diagonal(cone);
-  f.jacobian_t_generators = jacobian.transpose() * f.generators;
-  f.grasp_generators = grasp * f.generators;
-  if (f.rows >= f.joints && f.joints > 0) {
+  const Eigen::MatrixXd E = block_diagonal(cone);
+  Eigen::MatrixXd pseudo_inverse, residual;
+  bool determined = false;
+  if (rows >= joints && joints > 0) {
     Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
     cod.setThreshold(kRankThreshold);
     cod.compute(jacobian);
-    if (cod.rank() == f.joints) {
-      f.determined = true;
-      f.pseudo_inverse = cod.pseudoInverse();
-      if (f.rows > f.joints) f.residual = Eigen::MatrixXd::Identity(f.rows, f.rows) - jacobian * f.pseudo_inverse;
+    if (cod.rank() == joints) {
+      determined = true;
+      pseudo_inverse = cod.pseudoInverse();
+      if (rows > joints) residual = Eigen::MatrixXd::Identity(rows, rows) - jacobian * pseudo_inverse;
     }
   }
-  return f;
+  return FingerLpBlocks({inertia, gravity_basis, jacobian, grasp.transpose(), E, jacobian.transpose() * E, grasp * E,
+                         pseudo_inverse, residual},
+                        determined);
 }
 
 FingerLpBlocks finger_lp_blocks(Space space, const FingerState& finger, const Eigen::Vector3d& object_origin,
@@ -151,19 +165,19 @@ void VertexLp::prepare(Space space, const std::vector<const FingerLpBlocks*>& fi
   joints_ = rows_kin_ = generators_ = free_joints_ = free_rows_ = 0;
   for (int i = 0; i < finger_count_; ++i) {
     const FingerLpBlocks& f = *fingers[i];
-    if (f.grasp_generators.rows() != wrench_ || f.grasp_transpose.cols() != wrench_)
+    if (f[B::GraspGenerators].rows() != wrench_ || f[B::GraspTranspose].cols() != wrench_)
       throw std::invalid_argument("fingers[" + std::to_string(i) + "]: LP blocks of another space");
     fingers_[i] = f;  // same-sized matrices reuse their storage
     Place& at = place_[i];
     at = Place{joints_, rows_kin_, generators_, -1, -1};
-    if (!f.determined) {
+    if (!f.determined()) {
       at.free_joint = free_joints_;
       at.free_row = free_rows_;
-      free_joints_ += f.joints;
-      free_rows_ += f.rows;
+      free_joints_ += f.joints();
+      free_rows_ += f.rows();
     }
-    joints_ += f.joints;
-    rows_kin_ += f.rows;
+    joints_ += f.joints();
+    rows_kin_ += f.rows();
     generators_ += f.generator_count();
   }
   object_inertia_ = object_inertia;
@@ -183,13 +197,13 @@ void VertexLp::prepare(Space space, const std::vector<const FingerLpBlocks*>& fi
     const FingerLpBlocks& f = fingers_[i];
     const Place& at = place_[i];
     const int k = f.generator_count();
-    problem_.A_eq.block(nk, nq + at.generator, wrench_, k) = f.grasp_generators;
-    problem_.A_ub.block(at.joint, nq + at.generator, f.joints, k) = f.jacobian_t_generators;
-    problem_.A_ub.block(joints_ + at.joint, nq + at.generator, f.joints, k) = -f.jacobian_t_generators;
-    if (f.determined) continue;
-    problem_.A_eq.block(at.free_row, at.free_joint, f.rows, f.joints) = f.jacobian;
-    problem_.A_ub.block(at.joint, at.free_joint, f.joints, f.joints) = f.inertia;
-    problem_.A_ub.block(joints_ + at.joint, at.free_joint, f.joints, f.joints) = -f.inertia;
+    problem_.A_eq.block(nk, nq + at.generator, wrench_, k) = f[B::GraspGenerators];
+    problem_.A_ub.block(at.joint, nq + at.generator, f.joints(), k) = f[B::JacobianTGenerators];
+    problem_.A_ub.block(joints_ + at.joint, nq + at.generator, f.joints(), k) = -f[B::JacobianTGenerators];
+    if (f.determined()) continue;
+    problem_.A_eq.block(at.free_row, at.free_joint, f.rows(), f.joints()) = f[B::Jacobian];
+    problem_.A_ub.block(at.joint, at.free_joint, f.joints(), f.joints()) = f[B::Inertia];
+    problem_.A_ub.block(joints_ + at.joint, at.free_joint, f.joints(), f.joints()) = -f[B::Inertia];
   }
   problem_.A_ub.col(phi).setConstant(-1.0);
   problem_.lower.setZero(n);
@@ -220,23 +234,23 @@ VertexResult VertexLp::solve(const Eigen::VectorXd& acceleration, const Eigen::V
   for (int i = 0; i < finger_count_; ++i) {
     const FingerLpBlocks& f = fingers_[i];
     const Place& at = place_[i];
-    auto b = kinematic_.segment(at.row, f.rows);
-    b.noalias() = f.grasp_transpose * acceleration;
-    auto g_r = gravity_torque_.segment(at.joint, f.joints);
-    g_r.noalias() = f.gravity_basis * g;
-    auto held = held_.segment(at.joint, f.joints);
+    auto b = kinematic_.segment(at.row, f.rows());
+    b.noalias() = f[B::GraspTranspose] * acceleration;
+    auto g_r = gravity_torque_.segment(at.joint, f.joints());
+    g_r.noalias() = f[B::GravityBasis] * g;
+    auto held = held_.segment(at.joint, f.joints());
     held = g_r;
-    auto qdd = qdd_.segment(at.joint, f.joints);
-    if (!f.determined) {
-      problem_.b_eq.segment(at.free_row, f.rows) = b;
+    auto qdd = qdd_.segment(at.joint, f.joints());
+    if (!f.determined()) {
+      problem_.b_eq.segment(at.free_row, f.rows()) = b;
       continue;
     }
-    if (f.residual.size() > 0 && (f.residual * b).norm() > kCompatibility * (1.0 + b.norm())) {
+    if (f[B::Residual].size() > 0 && (f[B::Residual] * b).norm() > kCompatibility * (1.0 + b.norm())) {
       r.status = VertexStatus::KinematicallyIncompatible;
       return r;
     }
-    qdd.noalias() = f.pseudo_inverse * b;
-    held.noalias() += f.inertia * qdd;
+    qdd.noalias() = f[B::PseudoInverse] * b;
+    held.noalias() += f[B::Inertia] * qdd;
   }
   problem_.b_eq.tail(wrench_).noalias() = object_inertia_ * acceleration;
   problem_.b_eq.tail(wrench_) += wrench;
@@ -261,17 +275,17 @@ VertexResult VertexLp::solve(const Eigen::VectorXd& acceleration, const Eigen::V
         const FingerLpBlocks& f = fingers_[i];
         const Place& at = place_[i];
         const auto lambda = s.x.segment(nq + at.generator, f.generator_count());
-        auto qdd = r.qdd.segment(at.joint, f.joints);
-        if (f.determined)
-          qdd = qdd_.segment(at.joint, f.joints);
+        auto qdd = r.qdd.segment(at.joint, f.joints());
+        if (f.determined())
+          qdd = qdd_.segment(at.joint, f.joints());
         else
-          qdd = s.x.segment(at.free_joint, f.joints);
-        r.force.segment(at.row, f.rows).noalias() = f.generators * lambda;
+          qdd = s.x.segment(at.free_joint, f.joints());
+        r.force.segment(at.row, f.rows()).noalias() = f[B::Generators] * lambda;
         // τ_i = M_i q̈_i + g_r,i + J_iᵀ E_i λ_i
-        auto tau = r.tau.segment(at.joint, f.joints);
-        tau = gravity_torque_.segment(at.joint, f.joints);
-        tau.noalias() += f.inertia * qdd;
-        tau.noalias() += f.jacobian_t_generators * lambda;
+        auto tau = r.tau.segment(at.joint, f.joints());
+        tau = gravity_torque_.segment(at.joint, f.joints());
+        tau.noalias() += f[B::Inertia] * qdd;
+        tau.noalias() += f[B::JacobianTGenerators] * lambda;
       }
       return r;
     }
@@ -282,7 +296,7 @@ VertexResult VertexLp::solve(const Eigen::VectorXd& acceleration, const Eigen::V
     case lp::Status::Infeasible: {
       if (!J_decomposed_) {
         std::vector<Eigen::MatrixXd> blocks;
-        for (int i = 0; i < finger_count_; ++i) blocks.push_back(fingers_[i].jacobian);
+        for (int i = 0; i < finger_count_; ++i) blocks.push_back(fingers_[i][B::Jacobian]);
         J_ = block_diagonal(blocks);
         J_cod_.compute(J_);
         J_decomposed_ = true;

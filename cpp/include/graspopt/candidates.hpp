@@ -34,8 +34,9 @@ struct FingerPose {
   std::vector<Eigen::Vector3d> points;  ///< joint origins, then the fingertip (hand frame)
   std::vector<int> enveloping;          ///< per link: the object vertex it envelops, or −1
   FingerState state;                    ///< mechanics with its contacts (fingertip first), from add_mechanics
-  FingerLpBlocks lp;                    ///< what it brings to a vertex LP at this pose, from add_mechanics
+  FingerLpBlocks lp;                    ///< what it brings to a vertex LP at this pose, from add_mechanics or add_lp_blocks_at
   bool has_mechanics() const { return state.q.size() > 0; }
+  bool has_lp_blocks() const { return !lp.empty(); }
 };
 
 /// \brief One finger with its fingertip at one candidate point, over all poses.
@@ -84,6 +85,12 @@ void add_mechanics(const Scenario& scenario, const Step1Context& context, Finger
 /// \brief The same at one pose of S_B only, unless it is there already
 /// (the search needs most candidates at a few poses only).
 void add_mechanics_at(const Scenario& scenario, const Step1Context& context, FingerWorkspace& ws, FingerTrack& track,
+                      int pose);
+
+/// \brief The search's lighter kind: only the LP blocks at one pose, unless
+/// they are there already (the FingerState they come from is not kept: a
+/// search holds thousands of tracks).
+void add_lp_blocks_at(const Scenario& scenario, const Step1Context& context, FingerWorkspace& ws, FingerTrack& track,
                       int pose);
 
 /// \brief Does the hand base at `base` stay clear of the object at every pose?

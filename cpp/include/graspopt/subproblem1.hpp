@@ -50,7 +50,8 @@ class Subproblem1Workspace {
   /// Start a new candidate: every pose's LP must be built again.
   void begin(const Scenario& scenario, const std::vector<const FingerTrack*>& fingers);
   /// The LP of pose `pose` for the current candidate, built on first use
-  /// from its fingers' LP blocks (add_mechanics_at must have run there).
+  /// from its fingers' LP blocks (add_mechanics_at or add_lp_blocks_at
+  /// must have run there).
   VertexLp& at(int pose);
 
  private:

@@ -70,22 +70,42 @@ struct ConeModel {
 /// \brief What one finger contributes to the vertex LP of its grasp at one
 /// pose, computed once per (finger track, pose) and copied into every LP
 /// that uses it: the LP then needs no decomposition and no allocation.
-struct FingerLpBlocks {
-  int joints = 0;                    ///< M_i
-  int rows = 0;                      ///< L_i d: its rows of J q̈ = Gᵀ r̈_d
-  Eigen::MatrixXd inertia;           ///< M_r,i (M_i × M_i)
-  Eigen::MatrixXd gravity_basis;     ///< B_i (M_i × 3)
-  Eigen::MatrixXd jacobian;          ///< J_i (L_i d × M_i)
-  Eigen::MatrixXd grasp_transpose;   ///< G_iᵀ (L_i d × D), about the object's origin at the pose
-  Eigen::MatrixXd generators;        ///< E_i (L_i d × K_i), block diagonal over its contacts
-  Eigen::MatrixXd jacobian_t_generators;  ///< J_iᵀ E_i (M_i × K_i): the torque of λ
-  Eigen::MatrixXd grasp_generators;       ///< G_i E_i (D × K_i): the wrench of λ
-  /// J_i has full column rank: q̈_i = J_i⁺ G_iᵀ r̈_d is fixed by the
-  /// acceleration (when compatible) and leaves the LP.
-  bool determined = false;
-  Eigen::MatrixXd pseudo_inverse;    ///< J_i⁺ (M_i × L_i d), when determined
-  Eigen::MatrixXd residual;          ///< I − J_i J_i⁺, when determined and L_i d > M_i (else empty)
-  int generator_count() const { return static_cast<int>(generators.cols()); }
+/// The matrices are packed in one buffer (one allocation, one copy: a
+/// search keeps thousands of these) and read through views.
+class FingerLpBlocks {
+ public:
+  using View = Eigen::Map<const Eigen::MatrixXd>;
+  enum Block {
+    Inertia,              ///< M_r,i (M_i × M_i)
+    GravityBasis,         ///< B_i (M_i × 3)
+    Jacobian,             ///< J_i (L_i d × M_i)
+    GraspTranspose,       ///< G_iᵀ (L_i d × D), about the object's origin at the pose
+    Generators,           ///< E_i (L_i d × K_i), block diagonal over its contacts
+    JacobianTGenerators,  ///< J_iᵀ E_i (M_i × K_i): the torque of λ
+    GraspGenerators,      ///< G_i E_i (D × K_i): the wrench of λ
+    PseudoInverse,        ///< J_i⁺ (M_i × L_i d), when determined (else 0 × 0)
+    Residual,             ///< I − J_i J_i⁺, when determined and L_i d > M_i (else 0 × 0)
+    kBlocks
+  };
+  FingerLpBlocks() = default;
+  /// Pack `blocks` (in Block order; kBlocks of them). `determined`: J_i has
+  /// full column rank, so q̈_i = J_i⁺ G_iᵀ r̈_d is fixed by the acceleration
+  /// (when compatible) and leaves the LP.
+  FingerLpBlocks(const std::vector<Eigen::MatrixXd>& blocks, bool determined);
+
+  View operator[](Block b) const {
+    return View(data_.data() + offset_[b], rows_[b], cols_[b]);
+  }
+  int joints() const { return rows_[Inertia]; }                 ///< M_i
+  int rows() const { return rows_[Jacobian]; }                  ///< L_i d
+  int generator_count() const { return cols_[Generators]; }     ///< K_i
+  bool determined() const { return determined_; }
+  bool empty() const { return data_.size() == 0; }
+
+ private:
+  Eigen::VectorXd data_;
+  int offset_[kBlocks] = {}, rows_[kBlocks] = {}, cols_[kBlocks] = {};
+  bool determined_ = false;
 };
 
 /// \brief The LP blocks of one finger: its mechanics (M_r,i, B_i, J_i), its
