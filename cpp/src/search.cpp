@@ -53,8 +53,11 @@ struct Step1 {
   std::vector<Rejection> track_verdict;
   std::vector<std::unique_ptr<FingerTrack>> tracks;
   std::vector<signed char> base_ok;                  // per base: -1 unknown, 0 no, 1 yes
-  std::vector<Rejection> verdict;                    // per listed candidate
+  std::vector<long> feasible;                        // the candidates that pass, in index order
+  std::array<long, kRejectionKinds> rejected{};      // the others, counted by reason
   int fingers = 0, points = 0;
+  long per_base = 0;
+  long candidates_per_base() const { return per_base; }
   size_t slot(int base, int finger, int point) const {
     return (static_cast<size_t>(base) * fingers + finger) * points + point;
   }
@@ -74,6 +77,12 @@ Rejection verdict_of(const Scenario& s, const Step1& st, int base, const int* po
   return fingers_clear(s, tracks) ? Rejection::None : Rejection::FingerFinger;
 }
 
+// What step 1 finds in one part of the candidates (a base, a block of a list).
+struct Verdicts {
+  std::vector<long> feasible;               // in index order
+  std::array<long, kRejectionKinds> rejected{};
+};
+
 // Step 1's verdicts for every candidate of one base, in candidate order:
 // fingers choose distinct points in turn, and the completions of a prefix
 // are a contiguous range of candidates.
@@ -81,10 +90,10 @@ struct TupleVisitor {
   const Scenario& s;
   const Step1& st;
   int base;
-  Rejection* verdict;  // this base's first candidate
+  Verdicts& out;
   std::vector<const FingerTrack*> tracks = std::vector<const FingerTrack*>(st.fingers);
   std::vector<char> taken = std::vector<char>(st.points, 0);
-  long next = 0;
+  long next = 0;  // the next candidate, counted from the base's first
 
   // Candidates that share the points of fingers 0 … i.
   long completions(int i) const {
@@ -99,13 +108,17 @@ struct TupleVisitor {
       if (taken[p]) continue;
       const Rejection r = st.rejection(base, i, p);
       if (r != Rejection::None) {  // every completion fails on this finger's rule
-        std::fill(verdict + next, verdict + next + span, r);
+        out.rejected[static_cast<size_t>(r)] += span;
         next += span;
         continue;
       }
       tracks[i] = st.track(base, i, p);
       if (i + 1 == st.fingers) {
-        verdict[next++] = fingers_clear(s, tracks) ? Rejection::None : Rejection::FingerFinger;
+        if (fingers_clear(s, tracks))
+          out.feasible.push_back(base * st.candidates_per_base() + next);
+        else
+          ++out.rejected[static_cast<size_t>(Rejection::FingerFinger)];
+        ++next;
       } else {
         taken[p] = 1;
         visit(i + 1);
@@ -115,11 +128,13 @@ struct TupleVisitor {
   }
 };
 
-Step1 run_step1(const Scenario& s, const std::vector<long>& list, int threads) {
+// Step 1 over every candidate (list null) or over a sorted list of them.
+Step1 run_step1(const Scenario& s, const std::vector<long>* list, int threads) {
   Step1 st;
   st.fingers = static_cast<int>(s.hand.fingers.size());
   st.points = static_cast<int>(s.object.candidates.size());
   const long per_base = tuples_per_base(s);
+  st.per_base = per_base;
   const size_t bases = s.search.bases.size();
   st.tracks.resize(bases * st.fingers * st.points);
   st.track_verdict.assign(st.tracks.size(), Rejection::BaseObject);
@@ -131,12 +146,12 @@ Step1 run_step1(const Scenario& s, const std::vector<long>& list, int threads) {
     point_tuple(st.points, st.fingers, c % per_base, pts.data());
     for (int i = 0; i < st.fingers; ++i) needed[(static_cast<size_t>(b) * st.fingers + i) * st.points + pts[i]] = 1;
   };
-  const bool full = static_cast<long>(list.size()) == count_candidates(s);  // list = 0, 1, 2, …
+  const bool full = list == nullptr;
   if (full) {
     std::fill(st.base_ok.begin(), st.base_ok.end(), 0);
     std::fill(needed.begin(), needed.end(), 1);
   } else {
-    for (long c : list) {
+    for (long c : *list) {
       st.base_ok[c / per_base] = 0;
       mark_needed(c);
     }
@@ -160,7 +175,8 @@ Step1 run_step1(const Scenario& s, const std::vector<long>& list, int threads) {
     for (const Finger& f : s.hand.fingers) w.emplace_back(f);
   auto& ws = st.ws;
   // Each track is worked out on its thread's scratch track (no allocation
-  // once warm) and kept only when feasible.
+  // once warm) and kept only when feasible (moved out: the scratch then
+  // starts afresh).
   std::vector<FingerTrack> scratch(static_cast<size_t>(threads));
   parallel_for(static_cast<long>(track_list.size()), threads, [&](long i, int thread) {
     const long t = track_list[i];
@@ -170,39 +186,48 @@ Step1 run_step1(const Scenario& s, const std::vector<long>& list, int threads) {
     FingerTrack& work = scratch[thread];
     track_finger(s, context, finger, s.search.bases[base], point, ws[thread][finger], work);
     st.track_verdict[t] = work.rejection;
-    if (work.feasible()) st.tracks[t] = std::make_unique<FingerTrack>(work);
+    if (work.feasible()) st.tracks[t] = std::make_unique<FingerTrack>(std::move(work));
   }, 16);
 
-  st.verdict.assign(list.size(), Rejection::None);
+  // Verdicts per part, gathered in order: the same for any thread count.
+  std::vector<Verdicts> parts;
   if (full) {
     // Every candidate of every base, in order: the completions of a prefix
     // of points are contiguous, so a finger whose track fails settles all
     // of them at once.
+    parts.resize(bases);
     parallel_for(static_cast<long>(bases), threads, [&](long b, int) {
-      Rejection* verdict = st.verdict.data() + b * per_base;
       if (st.base_ok[b] != 1) {
-        std::fill(verdict, verdict + per_base, Rejection::BaseObject);
+        parts[b].rejected[static_cast<size_t>(Rejection::BaseObject)] = per_base;
         return;
       }
-      TupleVisitor visit{s, st, static_cast<int>(b), verdict};
+      TupleVisitor visit{s, st, static_cast<int>(b), parts[b]};
       visit.run();
     }, 4);
   } else {
-    const long chunk = 1024;
-    parallel_for((static_cast<long>(list.size()) + chunk - 1) / chunk, threads, [&](long block, int) {
+    const long chunk = 1024, n = static_cast<long>(list->size());
+    parts.resize(static_cast<size_t>((n + chunk - 1) / chunk));
+    parallel_for(static_cast<long>(parts.size()), threads, [&](long block, int) {
       std::vector<int> p(st.fingers);
       std::vector<const FingerTrack*> f(st.fingers);
-      const long end = std::min<long>(static_cast<long>(list.size()), (block + 1) * chunk);
-      for (long i = block * chunk; i < end; ++i) {
-        const long b = list[i] / per_base;
-        if (st.base_ok[b] != 1) {
-          st.verdict[i] = Rejection::BaseObject;
-          continue;
+      Verdicts& out = parts[block];
+      for (long i = block * chunk; i < std::min(n, (block + 1) * chunk); ++i) {
+        const long c = (*list)[i], b = c / per_base;
+        Rejection r = Rejection::BaseObject;
+        if (st.base_ok[b] == 1) {
+          point_tuple(st.points, st.fingers, c % per_base, p.data());
+          r = verdict_of(s, st, static_cast<int>(b), p.data(), f);
         }
-        point_tuple(st.points, st.fingers, list[i] % per_base, p.data());
-        st.verdict[i] = verdict_of(s, st, static_cast<int>(b), p.data(), f);
+        if (r == Rejection::None)
+          out.feasible.push_back(c);
+        else
+          ++out.rejected[static_cast<size_t>(r)];
       }
     }, 1);
+  }
+  for (const Verdicts& part : parts) {
+    st.feasible.insert(st.feasible.end(), part.feasible.begin(), part.feasible.end());
+    for (size_t r = 0; r < kRejectionKinds; ++r) st.rejected[r] += part.rejected[r];
   }
 
   // The mechanics (FingerStates) come later, per pose, for the tracks and
@@ -305,33 +330,24 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   out.stats.method = options.exhaustive ? "exhaustive" : "branch-and-bound";
 
   const long total = count_candidates(s);
-  std::vector<long> list;
-  if (options.subsample > 0) {
-    list = subsample(total, options.subsample, options.seed);
-  } else {
-    list.resize(static_cast<size_t>(total));
-    std::iota(list.begin(), list.end(), 0L);
-  }
-  out.stats.candidates = static_cast<long>(list.size());
+  std::vector<long> list;  // a subsample; every candidate when empty
+  if (options.subsample > 0 && options.subsample < total) list = subsample(total, options.subsample, options.seed);
+  out.stats.candidates = list.empty() ? total : static_cast<long>(list.size());
 
   // Step 1: the LIST of feasible candidates, in index order.
-  Step1 st = run_step1(s, list, threads);
+  Step1 st = run_step1(s, list.empty() ? nullptr : &list, threads);
   std::vector<Node> nodes;
+  nodes.reserve(st.feasible.size());
   const long per_base = tuples_per_base(s);
-  std::array<long, kRejectionKinds> rejected{};  // counted by reason, named once at the end
+  const std::array<long, kRejectionKinds>& rejected = st.rejected;
   std::vector<int> pts(static_cast<size_t>(st.fingers));
-  for (size_t i = 0; i < list.size(); ++i) {
-    if (st.verdict[i] != Rejection::None) {
-      ++rejected[static_cast<size_t>(st.verdict[i])];
-      continue;
-    }
+  for (long index : st.feasible) {
     Node n;
-    n.index = list[i];
+    n.index = index;
     point_tuple(st.points, st.fingers, n.index % per_base, pts.data());
-    for (int k = 0; k < st.fingers; ++k) {
-      n.tracks.push_back(st.track(static_cast<int>(n.index / per_base), k, pts[k]));
-      n.fingers.push_back(n.tracks.back());
-    }
+    n.tracks.resize(static_cast<size_t>(st.fingers));
+    n.fingers.resize(static_cast<size_t>(st.fingers));
+    for (int k = 0; k < st.fingers; ++k) n.fingers[k] = n.tracks[k] = st.track(static_cast<int>(n.index / per_base), k, pts[k]);
     bool env = false;
     for (const FingerTrack* t : n.fingers) env = env || t->enveloping();
     out.stats.enveloping += env ? 1 : 0;
