@@ -165,6 +165,7 @@ void link_points(const Finger& finger, FingerWorkspace& ws, const Pose& base, co
   w.set_q(finger, q);
   const Pose to_hand = base * finger.mount();
   points.clear();
+  points.reserve(finger.joints() + 1);
   points.push_back(to_hand.translation());
   w.frames.resize(finger.joints());
   w.fk.JntToCart(w.q, w.frames);  // every segment's tip frame in one pass
@@ -174,7 +175,6 @@ void link_points(const Finger& finger, FingerWorkspace& ws, const Pose& base, co
 std::vector<Eigen::Vector3d> link_points(const Finger& finger, FingerWorkspace& ws, const Pose& base,
                                          const Eigen::VectorXd& q) {
   std::vector<Eigen::Vector3d> points;
-  points.reserve(finger.joints() + 1);
   link_points(finger, ws, base, q, points);
   return points;
 }

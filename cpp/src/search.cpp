@@ -175,8 +175,7 @@ Step1 run_step1(const Scenario& s, const std::vector<long>* list, int threads) {
     for (const Finger& f : s.hand.fingers) w.emplace_back(f);
   auto& ws = st.ws;
   // Each track is worked out on its thread's scratch track (no allocation
-  // once warm) and kept only when feasible (moved out: the scratch then
-  // starts afresh).
+  // once warm) and kept, copied, only when feasible.
   std::vector<FingerTrack> scratch(static_cast<size_t>(threads));
   parallel_for(static_cast<long>(track_list.size()), threads, [&](long i, int thread) {
     const long t = track_list[i];
@@ -186,7 +185,7 @@ Step1 run_step1(const Scenario& s, const std::vector<long>* list, int threads) {
     FingerTrack& work = scratch[thread];
     track_finger(s, context, finger, s.search.bases[base], point, ws[thread][finger], work);
     st.track_verdict[t] = work.rejection;
-    if (work.feasible()) st.tracks[t] = std::make_unique<FingerTrack>(std::move(work));
+    if (work.feasible()) st.tracks[t] = std::make_unique<FingerTrack>(work);
   }, 16);
 
   // Verdicts per part, gathered in order: the same for any thread count.

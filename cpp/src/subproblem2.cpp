@@ -71,49 +71,61 @@ GraspInstance assemble_grasp(Space space, const std::vector<const FingerState*>&
   return g;
 }
 
-FingerLpBlocks::FingerLpBlocks(const std::vector<Eigen::MatrixXd>& blocks, bool determined) : determined_(determined) {
-  if (blocks.size() != kBlocks) throw std::invalid_argument("FingerLpBlocks: expected one matrix per block");
-  Eigen::Index total = 0;
-  for (const auto& m : blocks) total += m.size();
-  data_.resize(total);
+FingerLpBlocks::FingerLpBlocks(int joints, int rows, int generators, int wrench, bool determined)
+    : determined_(determined) {
+  const int pinv = determined ? 1 : 0, residual = determined && rows > joints ? 1 : 0;
+  const int shape[kBlocks][2] = {{joints, joints},     {joints, 3},          {rows, joints},
+                                 {rows, wrench},       {rows, generators},   {joints, generators},
+                                 {wrench, generators}, {pinv * joints, pinv * rows}, {residual * rows, residual * rows}};
   int offset = 0;
   for (int b = 0; b < kBlocks; ++b) {
     offset_[b] = offset;
-    rows_[b] = static_cast<int>(blocks[b].rows());
-    cols_[b] = static_cast<int>(blocks[b].cols());
-    Eigen::Map<Eigen::MatrixXd>(data_.data() + offset, rows_[b], cols_[b]) = blocks[b];
-    offset += static_cast<int>(blocks[b].size());
+    rows_[b] = shape[b][0];
+    cols_[b] = shape[b][1];
+    offset += rows_[b] * cols_[b];
   }
+  data_.setZero(offset);
 }
 
 FingerLpBlocks finger_lp_blocks(Space space, const Eigen::MatrixXd& inertia, const Eigen::MatrixXd& gravity_basis,
                                 const Eigen::MatrixXd& jacobian, const Eigen::MatrixXd& grasp,
                                 const std::vector<Contact>& contacts, const ConeModel& cones) {
-  const int joints = static_cast<int>(inertia.rows());
-  const int rows = point_dim(space) * static_cast<int>(contacts.size());
+  const int joints = static_cast<int>(inertia.rows()), d = point_dim(space);
+  const int rows = d * static_cast<int>(contacts.size());
   check::size(inertia, joints, joints, "inertia");
   check::size(gravity_basis, joints, 3, "gravity_basis");
   check::size(jacobian, rows, joints, "jacobian");
   check::size(grasp, wrench_dim(space), rows, "grasp");
-  std::vector<Eigen::MatrixXd> cone;
-  for (const Contact& c : contacts)
-    cone.push_back(friction_cone_generators(space, c.normal, c.friction, cones.sides, cones.approximation));
-  const Eigen::MatrixXd E = block_diagonal(cone);
-  Eigen::MatrixXd pseudo_inverse, residual;
+  // The rank decision of J_i, by column-pivoting QR (a complete orthogonal
+  // decomposition's first step; its solve gives J_i⁺ when J_i has full column rank).
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
   bool determined = false;
   if (rows >= joints && joints > 0) {
-    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod;
-    cod.setThreshold(kRankThreshold);
-    cod.compute(jacobian);
-    if (cod.rank() == joints) {
-      determined = true;
-      pseudo_inverse = cod.pseudoInverse();
-      if (rows > joints) residual = Eigen::MatrixXd::Identity(rows, rows) - jacobian * pseudo_inverse;
+    qr.setThreshold(kRankThreshold);
+    qr.compute(jacobian);
+    determined = qr.rank() == joints;
+  }
+  const int per_contact = space == Space::Planar ? 2 : cones.sides;
+  FingerLpBlocks f(joints, rows, per_contact * static_cast<int>(contacts.size()), wrench_dim(space), determined);
+  f.block(B::Inertia) = inertia;
+  f.block(B::GravityBasis) = gravity_basis;
+  f.block(B::Jacobian) = jacobian;
+  f.block(B::GraspTranspose) = grasp.transpose();
+  for (size_t j = 0; j < contacts.size(); ++j) {
+    const Contact& c = contacts[j];
+    f.block(B::Generators).block(d * static_cast<int>(j), per_contact * static_cast<int>(j), d, per_contact) =
+        friction_cone_generators(space, c.normal, c.friction, cones.sides, cones.approximation);
+  }
+  f.block(B::JacobianTGenerators).noalias() = jacobian.transpose() * f[B::Generators];
+  f.block(B::GraspGenerators).noalias() = grasp * f[B::Generators];
+  if (determined) {
+    f.block(B::PseudoInverse) = qr.solve(Eigen::MatrixXd::Identity(rows, rows));
+    if (rows > joints) {
+      f.block(B::Residual).noalias() = -jacobian * f[B::PseudoInverse];
+      f.block(B::Residual).diagonal().array() += 1.0;
     }
   }
-  return FingerLpBlocks({inertia, gravity_basis, jacobian, grasp.transpose(), E, jacobian.transpose() * E, grasp * E,
-                         pseudo_inverse, residual},
-                        determined);
+  return f;
 }
 
 FingerLpBlocks finger_lp_blocks(Space space, const FingerState& finger, const Eigen::Vector3d& object_origin,

@@ -88,13 +88,16 @@ class FingerLpBlocks {
     kBlocks
   };
   FingerLpBlocks() = default;
-  /// Pack `blocks` (in Block order; kBlocks of them). `determined`: J_i has
-  /// full column rank, so q̈_i = J_i⁺ G_iᵀ r̈_d is fixed by the acceleration
-  /// (when compatible) and leaves the LP.
-  FingerLpBlocks(const std::vector<Eigen::MatrixXd>& blocks, bool determined);
+  /// Zeroed storage for a finger of M_i = `joints`, L_i d = `rows`, K_i =
+  /// `generators`, in a space of wrench dimension D = `wrench`, filled
+  /// through block(). `determined`: J_i has full column rank, so q̈_i =
+  /// J_i⁺ G_iᵀ r̈_d is fixed by the acceleration (when compatible) and leaves
+  /// the LP; only then are J_i⁺ and (when L_i d > M_i) the residual stored.
+  FingerLpBlocks(int joints, int rows, int generators, int wrench, bool determined);
 
-  View operator[](Block b) const {
-    return View(data_.data() + offset_[b], rows_[b], cols_[b]);
+  View operator[](Block b) const { return View(data_.data() + offset_[b], rows_[b], cols_[b]); }
+  Eigen::Map<Eigen::MatrixXd> block(Block b) {
+    return Eigen::Map<Eigen::MatrixXd>(data_.data() + offset_[b], rows_[b], cols_[b]);
   }
   int joints() const { return rows_[Inertia]; }                 ///< M_i
   int rows() const { return rows_[Jacobian]; }                  ///< L_i d
