@@ -486,8 +486,8 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     std::vector<long> solved_count(nodes.size(), 0);
     std::vector<size_t> worst_slot(nodes.size(), 0);  // per candidate: its worst vertex so far
     std::vector<std::vector<std::pair<size_t, double>>> solved_values(nodes.size());  // (slot, φ) solved so far
+    const size_t x0 = seeded ? order[0] : 0;  // the probe's vertex slot
     if (seeded) {
-      const size_t x0 = order[0];
       mechanics_for_all(all[x0].pose);
       std::vector<char> infeasible(nodes.size(), 0);
       parallel_for(static_cast<long>(nodes.size()), threads, [&](long i, int thread) {
@@ -501,12 +501,9 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
           infeasible[i] = 1;
           return;
         }
-        n.lower = r.phi;
-        done[i].assign(all.size(), kUnsolved);
-        done[i][x0] = kExact;
+        n.lower = r.phi;  // the rest of what is known is set up if it is ever refined
         solved_count[i] = 1;
         worst_slot[i] = x0;
-        solved_values[i].emplace_back(x0, r.phi);
       }, 32);
       for (size_t i = 0; i < nodes.size(); ++i)
         if (infeasible[i]) drop(nodes[i], true);
@@ -561,6 +558,11 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       }
       const double rival = heap.empty() ? lp::kInfinity : nodes[heap.front()].lower;
       const double stop = std::min(rival, incumbent + eps);
+      if (done[c].empty()) {  // first refinement: x₀ is known from the probe
+        done[c].assign(all.size(), kUnsolved);
+        done[c][x0] = kExact;
+        solved_values[c].emplace_back(x0, n.lower);
+      }
       Subproblem1Workspace& ws = sp1[0];
       ws.begin(s, n.fingers);
       bool infeasible = false;
@@ -659,6 +661,9 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     out.optimum = evaluate(s, candidate_at(s, chosen->index), threads);
     out.rho = out.optimum.result.rho;
   }
+  // The search's tracks are many small blocks: release them on every thread
+  // (a serial teardown was a tenth of the solve), inside the timed solve.
+  parallel_for(static_cast<long>(st.tracks.size()), threads, [&](long i, int) { st.tracks[i].reset(); }, 1024);
   out.stats.seconds = since(t0);
   return out;
 }

@@ -30,7 +30,9 @@ void Subproblem1Workspace::begin(const Scenario& scenario, const std::vector<con
   fingers_ = &fingers;
   if (lps_.size() < scenario.poses.size()) lps_.resize(scenario.poses.size());
   built_.assign(scenario.poses.size(), 0);
-  object_inertia_ = object_mass_matrix(scenario.object, scenario.space);
+  if (object_inertia_.size() == 0 || object_of_ != &scenario.object)  // once per scenario, not per candidate
+    object_inertia_ = object_mass_matrix(scenario.object, scenario.space);
+  object_of_ = &scenario.object;
 }
 
 VertexLp& Subproblem1Workspace::at(int pose) {

@@ -45,6 +45,7 @@ struct Subproblem1Result {
 
 /// \brief Per-thread scratch of Subproblem 1: one vertex LP per pose, each
 /// built once per candidate and warm-started across that pose's vertices.
+/// It serves one scenario, unchanged while it is in use.
 class Subproblem1Workspace {
  public:
   /// Start a new candidate: every pose's LP must be built again.
@@ -60,6 +61,7 @@ class Subproblem1Workspace {
   std::vector<VertexLp> lps_;
   std::vector<char> built_;
   Eigen::MatrixXd object_inertia_;            // M_B of the scenario
+  const Object* object_of_ = nullptr;          // the object M_B belongs to
   std::vector<const FingerLpBlocks*> blocks_;  // scratch of at()
 };
 
