@@ -661,9 +661,11 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     out.optimum = evaluate(s, candidate_at(s, chosen->index), threads);
     out.rho = out.optimum.result.rho;
   }
-  // The search's tracks are many small blocks: release them on every thread
-  // (a serial teardown was a tenth of the solve), inside the timed solve.
-  parallel_for(static_cast<long>(st.tracks.size()), threads, [&](long i, int) { st.tracks[i].reset(); }, 1024);
+  // The search's tracks are many small blocks, freed here so that the timed
+  // solve includes them (freeing them on every thread was no faster: the
+  // threads contend for each other's malloc arenas).
+  st.tracks.clear();
+  nodes.clear();
   out.stats.seconds = since(t0);
   return out;
 }
