@@ -34,20 +34,42 @@ def vertex_count(s):
     return sum(len(s.sets.accelerations[p]) * len(s.sets.wrenches[p]) for p in range(len(s.poses)))
 
 
-def time_case(path, threads, repeats):
+def time_case(path, repeats, thread_counts=(1, 2)):
+    """Rows per thread count; the counts alternate run by run, so that the
+    machine's drift (it is shared) falls on all of them alike."""
     g = retry_import()
-    rows = []
+    rows = {n: [] for n in thread_counts}
     for _ in range(repeats):
-        t0 = time.perf_counter()
-        s = g.load(str(path))
-        t1 = time.perf_counter()
-        r = g.solve(s, threads=threads)
-        t2 = time.perf_counter()
-        st = r.stats
-        rows.append(dict(load=t1 - t0, solve=t2 - t1, total=t2 - t0, step1=st["step1_seconds"],
-                         lp=st["search_seconds"], rest=(t2 - t1) - st["step1_seconds"] - st["search_seconds"],
-                         stats=st, index=r.optimum_index, rho=r.rho, status=r.status))
+        for threads in thread_counts:
+            t0 = time.perf_counter()
+            s = g.load(str(path))
+            t1 = time.perf_counter()
+            r = g.solve(s, threads=threads)
+            t2 = time.perf_counter()
+            st = r.stats
+            rows[threads].append(dict(load=t1 - t0, solve=t2 - t1, total=t2 - t0, step1=st["step1_seconds"],
+                                      lp=st["search_seconds"], rest=(t2 - t1) - st["step1_seconds"] - st["search_seconds"],
+                                      stats=st, index=r.optimum_index, rho=r.rho, status=r.status))
     return s, rows
+
+
+# Two processes at once, each solving on one thread, against one alone: what
+# two cores of this machine give to perfectly parallel work at that moment.
+CEILING_CODE = ("import graspopt, sys, time; s = graspopt.load(sys.argv[1]); graspopt.solve(s, threads=1); "
+                "t = time.perf_counter(); [graspopt.solve(s, threads=1) for _ in range(int(sys.argv[2]))]; "
+                "print(time.perf_counter() - t)")
+
+
+def parallel_ceiling(path, solves, repeats):
+    import subprocess
+    ratios = []
+    for _ in range(repeats):
+        argv = [PYTHON, "-c", CEILING_CODE, str(path), str(solves)]
+        alone = float(subprocess.run(argv, capture_output=True, text=True, check=True).stdout)
+        pair = [subprocess.Popen(argv, stdout=subprocess.PIPE, text=True) for _ in range(2)]
+        both = max(float(p.communicate()[0]) for p in pair)
+        ratios.append(2.0 * alone / both)
+    return ratios
 
 
 def run(quick=False):
@@ -57,10 +79,9 @@ def run(quick=False):
     timing = Table("End to end: scenario file -> result (in process)")
     lps = Table("LPs solved (branch and bound) vs the floor F + V and exhaustive search")
     for name, path in (("I", CASE1), ("II", CASE2)):
-        per_thread = {}
+        s, per_thread = time_case(path, repeats)
         for threads in (1, 2):
-            s, rows = time_case(path, threads, repeats)
-            per_thread[threads] = rows
+            rows = per_thread[threads]
             ms = lambda k: spread([r[k] * 1e3 for r in rows])  # noqa: E731
             tag = f"Case {name}, {threads} thread{'s' if threads > 1 else ''}"
             timing.row(f"{tag}: file -> result", *ms("total"), "ms")
@@ -85,6 +106,11 @@ def run(quick=False):
         timing.row(f"Case {name}: speed-up 2 threads vs 1 (solve)", med_speed, min(speed), max(speed), "x",
                    target + (" same result" if target else ""),
                    f"{v}; result {'identical' if same else 'DIFFERS'}" if v else "")
+        if name == "II":
+            ceiling = parallel_ceiling(path, 3 if quick else 10, 2 if quick else 3)
+            timing.row("Case II: the machine's ceiling (two 1-thread solves at once vs one)", *spread(ceiling), "x")
+            timing.note("The ceiling: two processes each solving Case II on one thread, against one process "
+                        "alone; perfectly parallel work gets this, so it bounds what 2 threads can give.")
         timing.note(f"Case {name}: optimum index {one[0]['index']}, rho {one[0]['rho']:.6f}, "
                     f"identical over all runs and thread counts: {'yes' if same else 'NO'}; "
                     f"lp_solves over runs: {sorted(lp_counts)}.")
@@ -114,9 +140,10 @@ def run(quick=False):
         data[name] = dict(rows=per_thread, F=F, V=V, exhaustive=ex)
     if quick:
         lps.note("exhaustive search skipped (--quick).")
-    timing.note(f"{repeats} repeats per row; threads as given to solve(); 'rest' = solve's wall time in Python "
-                "minus step1_seconds and search_seconds (mostly evaluate() of the optimum, which solves its V "
-                "vertex LPs again: 330 for Case I, 3,300 for Case II).")
+    timing.note(f"{repeats} repeats per row, 1 and 2 threads alternating; threads as given to solve(); 'rest' = "
+                "solve's wall time in Python minus step1_seconds and search_seconds (evaluate() of the optimum, "
+                "which solves its V vertex LPs again: 330 for Case I, 3,300 for Case II; freeing the search's "
+                "tracks; the binding).")
     tables += [timing, lps]
 
     # Peak memory of a Case II solve, next to the bare import.

@@ -325,6 +325,70 @@ void test_bad_input() {
   CHECK_INVALID(lp.prepare(broken), "G");
 }
 
+
+// The LP built from per-finger blocks (the search's path) is the LP built
+// from the assembled instance: the same φ and τ at every vertex, the same
+// status; value-only solves give the same φ; one VertexLp reused for grasps
+// of other shapes (storage kept from the last prepare) gives what a fresh one
+// does. The blocks themselves: J⁺ J = I and the residual I − J J⁺ annihilates J.
+void test_blocks_path() {
+  Enveloping e = enveloping();
+  Grasp tips = symmetric(-0.08, 0.0025, kMu);
+  const double m_b = kW / kG;
+  VertexLp reused;
+  for (const Grasp* grasp : {&e.grasp, &tips, &e.grasp}) {
+    std::vector<FingerLpBlocks> blocks;
+    for (const FingerState& f : grasp->states)
+      blocks.push_back(finger_lp_blocks(Space::Planar, f, grasp->instance.object_origin, ConeModel{}));
+    for (size_t i = 0; i < blocks.size(); ++i) {
+      const FingerLpBlocks& b = blocks[i];
+      const FingerState& f = grasp->states[i];
+      CHECK((MatrixXd(b[FingerLpBlocks::Jacobian]) - f.jacobian).cwiseAbs().maxCoeff() == 0.0);
+      CHECK((MatrixXd(b[FingerLpBlocks::Inertia]) - f.inertia).cwiseAbs().maxCoeff() == 0.0);
+      CHECK(b.determined());  // fingertip-only and enveloping planar fingers off a singularity
+      const MatrixXd JpJ = MatrixXd(b[FingerLpBlocks::PseudoInverse]) * f.jacobian;
+      CHECK((JpJ - MatrixXd::Identity(b.joints(), b.joints())).cwiseAbs().maxCoeff() < 1e-10);
+      if (b.rows() > b.joints()) {
+        CHECK((MatrixXd(b[FingerLpBlocks::Residual]) * f.jacobian).cwiseAbs().maxCoeff() < 1e-10);
+      } else {
+        CHECK(b[FingerLpBlocks::Residual].size() == 0);
+      }
+      const MatrixXd GE = MatrixXd(b[FingerLpBlocks::GraspGenerators]);
+      const MatrixXd G_i = MatrixXd(b[FingerLpBlocks::GraspTranspose]).transpose();
+      CHECK((GE - G_i * MatrixXd(b[FingerLpBlocks::Generators])).cwiseAbs().maxCoeff() < 1e-15);
+    }
+    std::vector<const FingerLpBlocks*> pointers;
+    for (const auto& b : blocks) pointers.push_back(&b);
+    reused.prepare(Space::Planar, pointers, grasp->instance.object_inertia);
+    VertexLp from_instance;
+    from_instance.prepare(grasp->instance);
+    for (double alpha : {0.5, -0.5, 3.0}) {
+      const VectorXd acc = rotation_about(Vector2d(-0.005, -0.065), alpha);
+      for (int i = 0; i <= 8; ++i) {
+        const VectorXd w = vec({kW * std::cos(i * kPi / 8), kW * std::sin(i * kPi / 8), 0});
+        const VectorXd g = -w.head(2) / m_b;
+        const VertexResult a = reused.solve(acc, w, g);
+        const VertexResult b = from_instance.solve(acc, w, g);
+        const VertexResult v = solve_vertex(grasp->instance, acc, w, g, {}, lp::kInfinity);
+        CHECK(a.status == b.status && a.status == v.status);
+        if (a.status != VertexStatus::Optimal) continue;
+        CHECK_NEAR(a.phi, b.phi, 1e-12 * (1 + b.phi));
+        CHECK((a.tau - b.tau).cwiseAbs().maxCoeff() < 1e-12 * (1 + b.tau.cwiseAbs().maxCoeff()));
+        CHECK((a.force - b.force).cwiseAbs().maxCoeff() < 1e-12 * (1 + b.force.cwiseAbs().maxCoeff()));
+        const VertexResult value = reused.solve(acc, w, g, lp::kInfinity, VertexOutput::ValueOnly);
+        CHECK(value.status == VertexStatus::Optimal);
+        CHECK_NEAR(value.phi, a.phi, 1e-12 * (1 + a.phi));  // re-solved warm: equal up to rounding
+        CHECK(value.tau.size() == 0 && value.force.size() == 0 && value.qdd.size() == 0);
+      }
+    }
+  }
+  // blocks of another space are refused
+  Grasp g = symmetric(-0.08, 0.0025, kMu);
+  const FingerLpBlocks planar = finger_lp_blocks(Space::Planar, g.states[0], Vector3d::Zero(), ConeModel{});
+  VertexLp lp;
+  CHECK_INVALID(lp.prepare(Space::Spatial, {&planar}, MatrixXd::Identity(6, 6)), "fingers[0]");
+}
+
 }  // namespace
 
 int main() {
@@ -333,5 +397,6 @@ int main() {
   test_enveloping_pair();
   test_warm_and_cutoff();
   test_bad_input();
+  test_blocks_path();
   return graspopt_test::finish("test_subproblem2");
 }
