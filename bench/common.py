@@ -4,7 +4,13 @@ machine description and child-process accounting (wall time, peak RSS)."""
 from __future__ import annotations
 
 import os
-import platform
+
+# numpy's OpenBLAS keeps spinning threads after a BLAS call; on 2 cores they
+# would compete with the timed solves. Set before numpy is first imported (the
+# child processes inherit it).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import platform  # noqa: E402
 import statistics
 import subprocess
 import sys

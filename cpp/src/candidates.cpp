@@ -41,16 +41,17 @@ Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, const Plana
   if (found == IkStatus::Unreachable) return Rejection::Unreachable;
   if (found == IkStatus::OutsideLimits) return Rejection::JointLimits;
 
-  out.q = q;  // `out` may be scratch: its storage is reused
-  link_points(finger, ws, base_pose, out.q, out.points);
   const int links = finger.joints();
+  out.q = q;
+  out.points.resize(3, links + 1);
+  link_points(finger, ws, base_pose, out.q, out.points);
   const double delta = s.search.enveloping_tolerance, touch = s.search.touch_tolerance;
-  out.enveloping.assign(links, -1);
+  out.enveloping.setConstant(links, -1);
 
   // Links before the last: clear of the object, or enveloping one vertex
   // within δ and reaching no deeper than δ into the object.
   for (int k = 0; k + 1 < links; ++k) {
-    const Eigen::Vector3d &a = out.points[k], &b = out.points[k + 1];
+    const Eigen::Vector3d a = out.points.col(k), b = out.points.col(k + 1);
     int near = -1, count = 0;
     for (size_t v = 0; v < obj.vertices.size(); ++v) {
       if (geometry::point_segment_distance(obj.vertices[v], a, b) <= delta) {
@@ -70,7 +71,7 @@ Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, const Plana
   // The last link meets the object only at its fingertip: its joint lies
   // strictly outside the line of the side the fingertip is on (the object is
   // convex, so the whole link but the tip is then outside it).
-  const Eigen::Vector3d& joint = out.points[links - 1];
+  const Eigen::Vector3d joint = out.points.col(links - 1);
   double outside = -std::numeric_limits<double>::infinity();
   bool on_side = false;
   for (size_t e = 0; e < obj.polygon.normals.size(); ++e) {
@@ -96,7 +97,7 @@ std::vector<Contact> contacts_of(const Scenario& s, const PlacedObject& obj, int
     if (fp.enveloping[k] < 0) continue;
     const Eigen::Vector3d& v = obj.vertices[fp.enveloping[k]];
     contacts.push_back(Contact{finger_index, k, v,
-                               normal_toward(fp.points[k], fp.points[k + 1], obj.pose.translation(), v),
+                               normal_toward(fp.points.col(k), fp.points.col(k + 1), obj.pose.translation(), v),
                                s.object.friction, ContactKind::Enveloping});
   }
   return contacts;
@@ -115,11 +116,11 @@ bool poses_clear(const Scenario& s, const std::vector<const FingerPose*>& fp) {
     for (size_t j = i + 1; j < fp.size(); ++j) {
       const auto& li = s.hand.fingers[i].links();
       const auto& lj = s.hand.fingers[j].links();
-      for (size_t a = 0; a + 1 < fp[i]->points.size(); ++a) {
-        for (size_t b = 0; b + 1 < fp[j]->points.size(); ++b) {
+      for (Eigen::Index a = 0; a + 1 < fp[i]->points.cols(); ++a) {
+        for (Eigen::Index b = 0; b + 1 < fp[j]->points.cols(); ++b) {
           const double margin = touch + li[a].radius + lj[b].radius;
-          const auto &a0 = fp[i]->points[a], &a1 = fp[i]->points[a + 1];
-          const auto &b0 = fp[j]->points[b], &b1 = fp[j]->points[b + 1];
+          const Eigen::Vector3d a0 = fp[i]->points.col(a), a1 = fp[i]->points.col(a + 1);
+          const Eigen::Vector3d b0 = fp[j]->points.col(b), b1 = fp[j]->points.col(b + 1);
           if (boxes_apart(a0, a1, b0, b1, margin)) continue;  // cheap filter before FCL
           if (geometry::capsule_distance(a0, a1, li[a].radius, b0, b1, lj[b].radius) <= touch) return false;
         }
@@ -145,8 +146,8 @@ const char* to_string(Rejection r) {
 }
 
 bool FingerTrack::enveloping() const {
-  for (int v : reference.enveloping)
-    if (v >= 0) return true;
+  for (Eigen::Index k = 0; k < reference.enveloping.size(); ++k)
+    if (reference.enveloping[k] >= 0) return true;
   return false;
 }
 

@@ -145,11 +145,14 @@ struct FingerWorkspace::Impl {
         jacobian(chain->getNrOfJoints()),
         mass(chain->getNrOfJoints()) {}
 
-  void set_q(const Finger& finger, const Eigen::VectorXd& qv) {
+  void set_q(const Finger& finger, const Eigen::Ref<const Eigen::VectorXd>& qv) {
     if (&finger.chain() != source)
       throw std::invalid_argument("ws: this FingerWorkspace was built for another finger");
-    check::size(qv, finger.joints(), "q");
-    check::finite(qv, "q");
+    if (qv.size() != finger.joints() || !qv.allFinite()) {  // the checks name what is wrong
+      const Eigen::VectorXd copy = qv;
+      check::size(copy, finger.joints(), "q");
+      check::finite(copy, "q");
+    }
     q.data = qv;
   }
 };
@@ -159,23 +162,25 @@ FingerWorkspace::~FingerWorkspace() = default;
 FingerWorkspace::FingerWorkspace(FingerWorkspace&&) noexcept = default;
 FingerWorkspace& FingerWorkspace::operator=(FingerWorkspace&&) noexcept = default;
 
-void link_points(const Finger& finger, FingerWorkspace& ws, const Pose& base, const Eigen::VectorXd& q,
-                 std::vector<Eigen::Vector3d>& points) {
+void link_points(const Finger& finger, FingerWorkspace& ws, const Pose& base,
+                 const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::Matrix3Xd> points) {
   auto& w = ws.impl();
   w.set_q(finger, q);
+  if (points.cols() != finger.joints() + 1)
+    throw std::invalid_argument("points: expected " + std::to_string(finger.joints() + 1) + " columns");
   const Pose to_hand = base * finger.mount();
-  points.clear();
-  points.reserve(finger.joints() + 1);
-  points.push_back(to_hand.translation());
+  points.col(0) = to_hand.translation();
   w.frames.resize(finger.joints());
   w.fk.JntToCart(w.q, w.frames);  // every segment's tip frame in one pass
-  for (const KDL::Frame& frame : w.frames) points.push_back(to_hand * from_kdl(frame.p));
+  for (int k = 0; k < finger.joints(); ++k) points.col(k + 1) = to_hand * from_kdl(w.frames[k].p);
 }
 
 std::vector<Eigen::Vector3d> link_points(const Finger& finger, FingerWorkspace& ws, const Pose& base,
                                          const Eigen::VectorXd& q) {
+  Eigen::Matrix3Xd columns(3, finger.joints() + 1);
+  link_points(finger, ws, base, q, columns);
   std::vector<Eigen::Vector3d> points;
-  link_points(finger, ws, base, q, points);
+  for (Eigen::Index k = 0; k < columns.cols(); ++k) points.emplace_back(columns.col(k));
   return points;
 }
 

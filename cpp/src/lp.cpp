@@ -222,16 +222,25 @@ struct Workspace::Impl {
 
   /// Gauss-Jordan pivot: variable q enters in row r. Updates T, d, basis.
   void pivot(int r, int q) {
+    // Plain loops over the row-major tableau: at these sizes (tens of
+    // columns) Eigen's dynamic outer product costs more in set-up than in
+    // arithmetic. Rows whose entry in column q is 0 are left as they are
+    // (subtracting 0 · x changes nothing).
     const double piv = T(r, q);
-    colv = T.col(q);
-    rowv = T.row(r).transpose() / piv;
-    colv[r] = 0.0;
-    T.noalias() -= colv * rowv.transpose();
-    T.row(r) = rowv.transpose();
+    double* const pivot_row = T.row(r).data();
+    for (int j = 0; j < N; ++j) rowv[j] = pivot_row[j] / piv;
+    for (int i = 0; i < m; ++i) {
+      const double c = T(i, q);
+      if (i == r || c == 0.0) continue;
+      double* const row = T.row(i).data();
+      for (int j = 0; j < N; ++j) row[j] -= c * rowv[j];
+    }
+    for (int j = 0; j < N; ++j) pivot_row[j] = rowv[j];
     T.col(q).setZero();
     T(r, q) = 1.0;
     const double dq = d[q];
-    if (dq != 0.0) d.noalias() -= dq * rowv;
+    if (dq != 0.0)
+      for (int j = 0; j < N; ++j) d[j] -= dq * rowv[j];
     d[q] = 0.0;
     const int p = basis[r];
     where[p] = -1;

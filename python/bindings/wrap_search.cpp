@@ -138,14 +138,13 @@ void wrap_search(py::module_& m) {
       .def("candidate_at", &candidate_at, py::arg("index"), "The candidate with this index in the fixed order.");
 
   py::class_<FingerPose>(m, "FingerPose", "One finger at one pose: joints, link points, contacts, mechanics.")
-      .def_readonly("q", &FingerPose::q)
-      .def_property_readonly("points",
+      .def_property_readonly("q", [](const FingerPose& f) { return Eigen::VectorXd(f.q); })
+      .def_property_readonly("points", [](const FingerPose& f) { return Eigen::MatrixXd(f.points.transpose()); },
+                             "One row per point: the joint origins, then the fingertip.")
+      .def_property_readonly("enveloping",
                              [](const FingerPose& f) {
-                               Eigen::MatrixXd p(static_cast<Eigen::Index>(f.points.size()), 3);
-                               for (size_t i = 0; i < f.points.size(); ++i) p.row(static_cast<Eigen::Index>(i)) = f.points[i];
-                               return p;
+                               return std::vector<int>(f.enveloping.data(), f.enveloping.data() + f.enveloping.size());
                              })
-      .def_readonly("enveloping", &FingerPose::enveloping)
       .def_property_readonly("contacts", [](const FingerPose& f) { return f.state.contacts; })
       .def_readonly("state", &FingerPose::state);
   py::class_<FingerTrack>(m, "FingerTrack", "One finger at B_r and at every pose.")

@@ -28,11 +28,18 @@ enum class Rejection {
 constexpr size_t kRejectionKinds = static_cast<size_t>(Rejection::FingerFinger) + 1;
 const char* to_string(Rejection rejection);
 
+/// Most links a finger may have in step 1. Its geometry is kept inline, with
+/// this capacity: a search keeps thousands of finger tracks, and each heap
+/// block in them costs time to make and again to free.
+constexpr int kMaxStepLinks = 8;
+
 /// \brief One finger at one pose.
 struct FingerPose {
-  Eigen::VectorXd q;
-  std::vector<Eigen::Vector3d> points;  ///< joint origins, then the fingertip (hand frame)
-  std::vector<int> enveloping;          ///< per link: the object vertex it envelops, or −1
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxStepLinks, 1> q;
+  /// Columns: the joint origins, then the fingertip (hand frame).
+  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxStepLinks + 1> points;
+  /// Per link: the object vertex it envelops, or −1.
+  Eigen::Matrix<int, Eigen::Dynamic, 1, 0, kMaxStepLinks, 1> enveloping;
   FingerState state;                    ///< mechanics with its contacts (fingertip first), from add_mechanics
   FingerLpBlocks lp;                    ///< what it brings to a vertex LP at this pose, from add_mechanics or add_lp_blocks_at
   bool has_mechanics() const { return state.q.size() > 0; }

@@ -92,9 +92,9 @@ class FingerWorkspace {
 /// \return joints() + 1 points: point k is link k's joint; the last is the fingertip.
 std::vector<Eigen::Vector3d> link_points(const Finger& finger, FingerWorkspace& ws, const Pose& base,
                                          const Eigen::VectorXd& q);
-/// The same into `points`, reusing its storage.
-void link_points(const Finger& finger, FingerWorkspace& ws, const Pose& base, const Eigen::VectorXd& q,
-                 std::vector<Eigen::Vector3d>& points);
+/// The same as the columns of `points` (3 × (joints() + 1), sized by the caller).
+void link_points(const Finger& finger, FingerWorkspace& ws, const Pose& base,
+                 const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::Matrix3Xd> points);
 
 /// \brief Linear-velocity Jacobian (3 × joints) of the point `point` (hand
 /// frame) attached to link `link` (0 = the link at the base): ṗ = J q̇.
