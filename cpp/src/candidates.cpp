@@ -155,7 +155,12 @@ Step1Context::Step1Context(const Scenario& scenario) : reference(place(scenario.
   if (scenario.space != Space::Planar)
     throw std::invalid_argument("scenario.space: step 1 (candidate feasibility) supports planar scenarios only");
   for (const Pose& p : scenario.poses) poses.push_back(place(scenario.object, p));
-  for (const Finger& f : scenario.hand.fingers) ik.emplace_back(f);
+  for (const Finger& f : scenario.hand.fingers) {
+    if (f.joints() > kMaxStepLinks)
+      throw std::invalid_argument("hand.fingers: step 1 takes fingers of at most " + std::to_string(kMaxStepLinks) +
+                                  " links, got " + std::to_string(f.joints()));
+    ik.emplace_back(f);
+  }
 }
 
 void track_finger(const Scenario& s, const Step1Context& c, int finger, const Eigen::Vector3d& base, int point,

@@ -175,7 +175,8 @@ Step1 run_step1(const Scenario& s, const std::vector<long>* list, int threads) {
     for (const Finger& f : s.hand.fingers) w.emplace_back(f);
   auto& ws = st.ws;
   // Each track is worked out on its thread's scratch track (no allocation
-  // once warm) and kept, copied, only when feasible.
+  // once warm) and kept only when feasible: moved out, so that the scratch
+  // gets a new pose vector (one allocation, and no copy).
   std::vector<FingerTrack> scratch(static_cast<size_t>(threads));
   parallel_for(static_cast<long>(track_list.size()), threads, [&](long i, int thread) {
     const long t = track_list[i];
@@ -185,7 +186,7 @@ Step1 run_step1(const Scenario& s, const std::vector<long>* list, int threads) {
     FingerTrack& work = scratch[thread];
     track_finger(s, context, finger, s.search.bases[base], point, ws[thread][finger], work);
     st.track_verdict[t] = work.rejection;
-    if (work.feasible()) st.tracks[t] = std::make_unique<FingerTrack>(work);
+    if (work.feasible()) st.tracks[t] = std::make_unique<FingerTrack>(std::move(work));
   }, 16);
 
   // Verdicts per part, gathered in order: the same for any thread count.

@@ -28,10 +28,11 @@ enum class Rejection {
 constexpr size_t kRejectionKinds = static_cast<size_t>(Rejection::FingerFinger) + 1;
 const char* to_string(Rejection rejection);
 
-/// Most links a finger may have in step 1. Its geometry is kept inline, with
-/// this capacity: a search keeps thousands of finger tracks, and each heap
-/// block in them costs time to make and again to free.
-constexpr int kMaxStepLinks = 8;
+/// Most links a finger may have in step 1 (whose inverse kinematics is for
+/// two). Its geometry is kept inline, with this capacity: a search keeps
+/// thousands of finger tracks, and each heap block in them costs time to
+/// make and again to free.
+constexpr int kMaxStepLinks = 4;
 
 /// \brief One finger at one pose.
 struct FingerPose {
