@@ -35,7 +35,7 @@ FUNCTIONS = [
     ("  VertexLp::solve (LP work, all vertex LPs)", "graspopt::VertexLp::solve("),
     ("    lp::solve (the simplex itself)", "graspopt::lp::solve("),
     ("  VertexLp::prepare (LP matrices)", "graspopt::VertexLp::prepare("),
-    ("  add_mechanics_at (finger mechanics, per pose on demand)", "graspopt::add_mechanics_at("),
+    ("  add_lp_blocks_at (finger mechanics and LP blocks, per pose on demand)", "graspopt::add_lp_blocks_at("),
     ("  track_finger (step 1: kinematics, interference)", "graspopt::track_finger("),
 ]
 

@@ -28,8 +28,10 @@ Eigen::Vector3d normal_toward(const Eigen::Vector3d& a, const Eigen::Vector3d& b
 }
 
 // One finger at one pose; Rejection::None and `out` filled when it is allowed.
-Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, const PlanarTwoLinkIk& ik, int finger_index,
-                         const Eigen::Vector3d& base, int point, FingerWorkspace& ws, FingerPose& out) {
+// `to_finger`: hand frame → the finger's frame (ik.finger_frame of the base).
+Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, const PlanarTwoLinkIk& ik, const Pose& to_finger,
+                         int finger_index, const Eigen::Vector3d& base, int point, FingerWorkspace& ws,
+                         FingerPose& out) {
   // Geometry only: the mechanics (FingerState) come from add_mechanics_at,
   // per pose, only where the search solves an LP.
   const Finger& finger = s.hand.fingers[finger_index];
@@ -37,7 +39,7 @@ Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, const Plana
   const Eigen::Vector3d target = obj.pose * cp.point;
   const Pose base_pose = translation(base);
   Eigen::Vector2d q;
-  const IkStatus found = ik.solve(base_pose, target, q);
+  const IkStatus found = ik.solve_local(to_finger * target, q);
   if (found == IkStatus::Unreachable) return Rejection::Unreachable;
   if (found == IkStatus::OutsideLimits) return Rejection::JointLimits;
 
@@ -169,11 +171,12 @@ void track_finger(const Scenario& s, const Step1Context& c, int finger, const Ei
   t.point = point;
   t.base = base;
   t.failed_pose = -1;
-  t.rejection = finger_at_pose(s, c.reference, c.ik[finger], finger, base, point, ws, t.reference);
+  const Pose to_finger = c.ik[finger].finger_frame(translation(base));
+  t.rejection = finger_at_pose(s, c.reference, c.ik[finger], to_finger, finger, base, point, ws, t.reference);
   if (!t.feasible()) return;
   t.poses.resize(c.poses.size());
   for (size_t i = 0; i < c.poses.size(); ++i) {
-    Rejection r = finger_at_pose(s, c.poses[i], c.ik[finger], finger, base, point, ws, t.poses[i]);
+    Rejection r = finger_at_pose(s, c.poses[i], c.ik[finger], to_finger, finger, base, point, ws, t.poses[i]);
     if (r == Rejection::None && t.poses[i].enveloping != t.reference.enveloping) r = Rejection::ContactChange;
     if (r != Rejection::None) {
       t.rejection = r;

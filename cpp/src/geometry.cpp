@@ -10,11 +10,18 @@
 namespace graspopt {
 namespace geometry {
 
-double point_segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  const Eigen::Vector2d ab = (b - a).head<2>(), ap = (p - a).head<2>();
+namespace {
+// The squared distance: a minimum over several of them needs one square root.
+double point_segment_squared(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a, ap = p - a;
   const double len2 = ab.squaredNorm();
   const double t = len2 > 0.0 ? std::clamp(ap.dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (ap - t * ab).norm();
+  return (ap - t * ab).squaredNorm();
+}
+}  // namespace
+
+double point_segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::sqrt(point_segment_squared(p.head<2>(), a.head<2>(), b.head<2>()));
 }
 
 ConvexPolygon::ConvexPolygon(const std::vector<Eigen::Vector3d>& ccw_vertices) {
@@ -51,14 +58,14 @@ double segment_polygon_distance(const ConvexPolygon& poly, const Eigen::Vector3d
   // Disjoint convex sets: the nearest pair has an end point of one of them.
   double best = std::numeric_limits<double>::infinity();
   const size_t n = poly.vertices.size();
-  const Eigen::Vector3d a3(a.x(), a.y(), 0.0), b3(b.x(), b.y(), 0.0);
+  const Eigen::Vector2d a2 = a.head<2>(), b2 = b.head<2>();
   for (size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d p(poly.vertices[i].x(), poly.vertices[i].y(), 0.0);
-    const Eigen::Vector3d q(poly.vertices[(i + 1) % n].x(), poly.vertices[(i + 1) % n].y(), 0.0);
-    best = std::min({best, point_segment_distance(p, a3, b3), point_segment_distance(a3, p, q),
-                     point_segment_distance(b3, p, q)});
+    const Eigen::Vector2d& p = poly.vertices[i];
+    const Eigen::Vector2d& q = poly.vertices[(i + 1) % n];
+    best = std::min({best, point_segment_squared(p, a2, b2), point_segment_squared(a2, p, q),
+                     point_segment_squared(b2, p, q)});
   }
-  return best;
+  return std::sqrt(best);  // √ is monotone: the root of the least square is the least distance
 }
 
 double segment_penetration_depth(const ConvexPolygon& poly, const Eigen::Vector3d& a3, const Eigen::Vector3d& b3) {

@@ -57,9 +57,12 @@ PlanarTwoLinkIk::PlanarTwoLinkIk(const Finger& finger) {
 
 IkStatus PlanarTwoLinkIk::solve(const Pose& base, const Eigen::Vector3d& target, Eigen::Vector2d (&out)[2],
                                 int& count) const {
-  count = 0;
   check::finite(target, "target");
-  const Eigen::Vector3d p = (base * mount_).inverse() * target;
+  return solve_in_frame(finger_frame(base) * target, out, count);
+}
+
+IkStatus PlanarTwoLinkIk::solve_in_frame(const Eigen::Vector3d& p, Eigen::Vector2d (&out)[2], int& count) const {
+  count = 0;
   if (std::abs(p.z()) > kPlaneTolerance) return IkStatus::Unreachable;  // off the finger's plane
 
   // Tip = l1 e(u) + l2 e(u + c), u = q1 + β1, c = q2 + β2 - β1.
@@ -85,9 +88,14 @@ IkStatus PlanarTwoLinkIk::solve(const Pose& base, const Eigen::Vector3d& target,
 }
 
 IkStatus PlanarTwoLinkIk::solve(const Pose& base, const Eigen::Vector3d& target, Eigen::Vector2d& q) const {
+  check::finite(target, "target");
+  return solve_local(finger_frame(base) * target, q);
+}
+
+IkStatus PlanarTwoLinkIk::solve_local(const Eigen::Vector3d& target, Eigen::Vector2d& q) const {
   Eigen::Vector2d solutions[2];
   int count = 0;
-  const IkStatus status = solve(base, target, solutions, count);
+  const IkStatus status = solve_in_frame(target, solutions, count);
   if (count > 0) q = solutions[0];
   return status;
 }

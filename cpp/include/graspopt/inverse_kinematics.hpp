@@ -36,8 +36,14 @@ class PlanarTwoLinkIk {
   IkStatus solve(const Pose& base, const Eigen::Vector3d& target, Eigen::Vector2d (&out)[2], int& count) const;
   /// The first solution only, when Ok, in `q` (no allocation).
   IkStatus solve(const Pose& base, const Eigen::Vector3d& target, Eigen::Vector2d& q) const;
+  /// The same for a target already in the finger's own frame,
+  /// `finger_frame(base)` · target (step 1 places each finger once per track).
+  IkStatus solve_local(const Eigen::Vector3d& target, Eigen::Vector2d& q) const;
+  /// Hand frame → the frame of the finger's first joint, for a base at `base`.
+  Pose finger_frame(const Pose& base) const { return (base * mount_).inverse(); }
 
  private:
+  IkStatus solve_in_frame(const Eigen::Vector3d& p, Eigen::Vector2d (&out)[2], int& count) const;
   Pose mount_;
   double l1_ = 0.0, l2_ = 0.0, beta1_ = 0.0, beta2_ = 0.0;
   double lower1_ = 0.0, upper1_ = 0.0, lower2_ = 0.0, upper2_ = 0.0;
