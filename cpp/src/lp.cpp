@@ -23,6 +23,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -58,6 +60,21 @@ constexpr signed char kFree = 2;
 enum class Phase { Feasible, Done, Infeasible, Unbounded, CutOff, IterationLimit };
 
 void fail(const std::string& message) { throw std::invalid_argument(message); }
+
+/// 2^−ilogb(mx): the power of two that brings a row's largest |a_ij| = mx into
+/// [1, 2). Built from mx's exponent bits (ldexp and ilogb are library calls,
+/// and every new matrix scales each of its rows); the same value.
+double row_scale_for(double mx) {
+  if (!(mx > 0.0) || !std::isfinite(mx)) return 1.0;
+  std::uint64_t bits;
+  std::memcpy(&bits, &mx, sizeof bits);
+  const int biased = static_cast<int>((bits >> 52) & 0x7ff);  // mx = 1.f × 2^(biased − 1023) when normal
+  if (biased == 0 || biased >= 2046) return std::ldexp(1.0, -std::ilogb(mx));  // the scale or mx subnormal
+  const std::uint64_t scale = static_cast<std::uint64_t>(2046 - biased) << 52;     // 2^(1023 − biased)
+  double out;
+  std::memcpy(&out, &scale, sizeof out);
+  return out;
+}
 
 void validate(const Problem& p) {
   const Eigen::Index n = p.c.size();
@@ -144,7 +161,7 @@ struct Workspace::Impl {
       else
         Ahat.row(i) = p.A_ub.row(i - me);
       const double mx = n > 0 ? Ahat.row(i).cwiseAbs().maxCoeff() : 0.0;
-      const double s = mx > 0.0 ? std::ldexp(1.0, -std::ilogb(mx)) : 1.0;
+      const double s = row_scale_for(mx);
       row_scale[i] = s;
       Ahat.row(i) *= s;
     }
