@@ -34,23 +34,28 @@ def vertex_count(s):
     return sum(len(s.sets.accelerations[p]) * len(s.sets.wrenches[p]) for p in range(len(s.poses)))
 
 
-def time_case(path, repeats, thread_counts=(1, 2)):
-    """Rows per thread count; the counts alternate run by run, so that the
-    machine's drift (it is shared) falls on all of them alike."""
+def time_cases(paths, repeats, thread_counts=(1, 2)):
+    """Rows per case and thread count. Cases and thread counts alternate run
+    by run, so that the machine's drift (it is shared, and slows down for
+    seconds at a time) falls on all of them alike."""
     g = retry_import()
-    rows = {n: [] for n in thread_counts}
+    rows = {(name, n): [] for name in paths for n in thread_counts}
+    scenarios = {}
     for _ in range(repeats):
-        for threads in thread_counts:
-            t0 = time.perf_counter()
-            s = g.load(str(path))
-            t1 = time.perf_counter()
-            r = g.solve(s, threads=threads)
-            t2 = time.perf_counter()
-            st = r.stats
-            rows[threads].append(dict(load=t1 - t0, solve=t2 - t1, total=t2 - t0, step1=st["step1_seconds"],
-                                      lp=st["search_seconds"], rest=(t2 - t1) - st["step1_seconds"] - st["search_seconds"],
-                                      stats=st, index=r.optimum_index, rho=r.rho, status=r.status))
-    return s, rows
+        for name, path in paths.items():
+            for threads in thread_counts:
+                t0 = time.perf_counter()
+                s = g.load(str(path))
+                t1 = time.perf_counter()
+                r = g.solve(s, threads=threads)
+                t2 = time.perf_counter()
+                st = r.stats
+                scenarios[name] = s
+                rows[(name, threads)].append(dict(
+                    load=t1 - t0, solve=t2 - t1, total=t2 - t0, step1=st["step1_seconds"], lp=st["search_seconds"],
+                    rest=(t2 - t1) - st["step1_seconds"] - st["search_seconds"], stats=st, index=r.optimum_index,
+                    rho=r.rho, status=r.status))
+    return scenarios, rows
 
 
 # Two processes at once, each solving on one thread, against one alone: what
@@ -74,12 +79,14 @@ def parallel_ceiling(path, solves, repeats):
 
 def run(quick=False):
     g = retry_import()
-    repeats = 3 if quick else 9
+    repeats = 3 if quick else 15
     tables, data = [], {}
     timing = Table("End to end: scenario file -> result (in process)")
     lps = Table("LPs solved (branch and bound) vs the floor F + V and exhaustive search")
+    scenarios, timed = time_cases({"I": CASE1, "II": CASE2}, repeats)
     for name, path in (("I", CASE1), ("II", CASE2)):
-        s, per_thread = time_case(path, repeats)
+        s = scenarios[name]
+        per_thread = {n: timed[(name, n)] for n in (1, 2)}
         for threads in (1, 2):
             rows = per_thread[threads]
             ms = lambda k: spread([r[k] * 1e3 for r in rows])  # noqa: E731
@@ -140,7 +147,7 @@ def run(quick=False):
         data[name] = dict(rows=per_thread, F=F, V=V, exhaustive=ex)
     if quick:
         lps.note("exhaustive search skipped (--quick).")
-    timing.note(f"{repeats} repeats per row, 1 and 2 threads alternating; threads as given to solve(); 'rest' = "
+    timing.note(f"{repeats} repeats per row, the cases and 1 and 2 threads alternating; threads as given to solve(); 'rest' = "
                 "solve's wall time in Python minus step1_seconds and search_seconds (evaluate() of the optimum, "
                 "which solves its V vertex LPs again: 330 for Case I, 3,300 for Case II; freeing the search's "
                 "tracks; the binding).")
@@ -175,27 +182,36 @@ def run(quick=False):
         ("python3 -m graspopt solve paper-case1.toml --quiet --no-figures",
          [PYTHON, "-m", "graspopt", "solve", str(CASE1), "--out", "/tmp/graspopt-bench-cli", "--quiet", "--no-figures"]),
     ]
-    res = {}
-    for label, argv in cmds:
-        walls, rss = run_children(argv, rep, cwd="/tmp")
-        res[label] = (spread([w * 1e3 for w in walls]), spread(rss))
+    # Round robin, so that the machine's drift falls on every command alike;
+    # the decomposition below uses minima (start-up cost without interference).
+    walls = {label: [] for label, _ in cmds}
+    rsss = {label: [] for label, _ in cmds}
+    for _ in range(rep):
+        for label, argv in cmds:
+            w, r = run_children(argv, 1, cwd="/tmp")
+            walls[label] += w
+            rsss[label] += r
+    res = {label: (spread([w * 1e3 for w in walls[label]]), spread(rsss[label])) for label, _ in cmds}
     (pw, pr), (nw, nr), (iw, ir), (cw, cr) = res.values()
     cli.row("python3 -c pass", *pw, "ms")
     cli.row("python3 -c 'import numpy'", *nw, "ms")
     cli.row("python3 -c 'import graspopt'", *iw, "ms")
     cli.row("graspopt solve Case I (CLI, whole process)", *cw, "ms")
-    solve1 = spread([r["solve"] * 1e3 for r in data["I"]["rows"][2]])[0]
-    cli.row("  CLI - python3 -c pass (what the command adds)", cw[0] - pw[0], unit="ms",
-            target=f"<= {TARGET_SOLVE_MS['I']:.0f} ms (the solve target)", verdict=verdict(cw[0] - pw[0], TARGET_SOLVE_MS["I"]))
-    cli.row("  of which: import graspopt (import - pass)", iw[0] - pw[0], unit="ms")
-    cli.row("    of which: numpy (import numpy - pass)", nw[0] - pw[0], unit="ms")
-    cli.row("  of which: load, solve, write result.json (CLI - import)", cw[0] - iw[0], unit="ms")
-    cli.row(f"  (in-process Case I solve, 2 threads, for comparison)", solve1, unit="ms")
+    solve1 = min(r["solve"] * 1e3 for r in data["I"]["rows"][2])
+    lo = lambda m: m[1]  # noqa: E731  (the minimum of a spread)
+    cli.row("  CLI - python3 -c pass (what the command adds to a bare interpreter)", lo(cw) - lo(pw), unit="ms")
+    cli.row("  of which: import graspopt (import - pass)", lo(iw) - lo(pw), unit="ms")
+    cli.row("    of which: numpy (import numpy - pass; pybind11's Eigen arguments need it)", lo(nw) - lo(pw), unit="ms")
+    cli.row("  of which: the solve (in process, 2 threads, as the CLI runs it)", solve1, unit="ms")
+    rest = lo(cw) - lo(iw) - solve1
+    cli.row("  of which: the rest (load, result.json, exit: CLI - import - solve)", rest, unit="ms",
+            target="start-up only", verdict=f"{rest / lo(cw):.0%} of the command")
     cli.row("peak RSS: python3 -c pass", *pr, "MB")
     cli.row("peak RSS: import numpy", *nr, "MB")
     cli.row("peak RSS: import graspopt", *ir, "MB")
     cli.row("peak RSS: graspopt solve Case I", *cr, "MB")
-    cli.note(f"{rep} runs each, cwd /tmp, interpreter {PYTHON} (the real binary, not a shim); the CLI runs with "
+    cli.note(f"{rep} runs each, round robin, cwd /tmp, interpreter {PYTHON} (the real binary, not a shim); the "
+             "'of which' rows are differences of minima (and the solve's in-process minimum); the CLI runs with "
              "the file's [solver] threads = 0, i.e. every core (2 here).")
     tables.append(cli)
     return tables, data
