@@ -98,7 +98,8 @@ FingerLpBlocks finger_lp_blocks(Space space, const Eigen::MatrixXd& inertia, con
   check::size(grasp, wrench_dim(space), rows, "grasp");
   // The rank decision of J_i, by column-pivoting QR (a complete orthogonal
   // decomposition's first step; its solve gives J_i⁺ when J_i has full column rank).
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
+  // One decomposition's storage per thread: a search makes thousands of these.
+  thread_local Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
   bool determined = false;
   if (rows >= joints && joints > 0) {
     qr.setThreshold(kRankThreshold);
