@@ -204,22 +204,25 @@ FingerState mechanics_of(const Scenario& s, const PlacedObject& obj, FingerWorks
 
 void add_mechanics(const Scenario& s, const Step1Context& c, FingerWorkspace& ws, FingerTrack& track) {
   if (!track.feasible()) return;
-  track.reference.state = mechanics_of(s, c.reference, ws, track, track.reference);  // no LP at B_r
+  // No LP blocks at B_r: it has no vertices.
+  track.reference.state = std::make_shared<const FingerState>(mechanics_of(s, c.reference, ws, track, track.reference));
   for (size_t i = 0; i < c.poses.size(); ++i) add_mechanics_at(s, c, ws, track, static_cast<int>(i));
 }
 
 void add_mechanics_at(const Scenario& s, const Step1Context& c, FingerWorkspace& ws, FingerTrack& track, int pose) {
   if (!track.feasible() || track.poses[pose].has_mechanics()) return;
   FingerPose& fp = track.poses[pose];
-  fp.state = mechanics_of(s, c.poses[pose], ws, track, fp);
-  fp.lp = finger_lp_blocks(s.space, fp.state, c.poses[pose].pose.translation(), s.cones);
+  auto state = std::make_shared<const FingerState>(mechanics_of(s, c.poses[pose], ws, track, fp));
+  fp.lp = std::make_shared<const FingerLpBlocks>(
+      finger_lp_blocks(s.space, *state, c.poses[pose].pose.translation(), s.cones));
+  fp.state = std::move(state);
 }
 
 void add_lp_blocks_at(const Scenario& s, const Step1Context& c, FingerWorkspace& ws, FingerTrack& track, int pose) {
   if (!track.feasible() || track.poses[pose].has_lp_blocks()) return;
   FingerPose& fp = track.poses[pose];
-  fp.lp = finger_lp_blocks(s.space, mechanics_of(s, c.poses[pose], ws, track, fp), c.poses[pose].pose.translation(),
-                           s.cones);
+  fp.lp = std::make_shared<const FingerLpBlocks>(finger_lp_blocks(
+      s.space, mechanics_of(s, c.poses[pose], ws, track, fp), c.poses[pose].pose.translation(), s.cones));
 }
 
 bool base_clear(const Scenario& s, const Step1Context& c, const Eigen::Vector3d& base) {

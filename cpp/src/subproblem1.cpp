@@ -12,7 +12,11 @@ namespace graspopt {
 GraspInstance grasp_at_pose(const Scenario& s, const std::vector<const FingerTrack*>& fingers, int pose) {
   std::vector<const FingerState*> states;
   states.reserve(fingers.size());
-  for (const FingerTrack* t : fingers) states.push_back(&t->poses[pose].state);
+  for (const FingerTrack* t : fingers) {
+    if (!t->poses[pose].has_mechanics())
+      throw std::logic_error("grasp_at_pose: no mechanics at pose " + std::to_string(pose) + " (add_mechanics first)");
+    states.push_back(t->poses[pose].state.get());
+  }
   return assemble_grasp(s.space, states, s.object, s.poses[pose]);
 }
 
@@ -43,7 +47,7 @@ VertexLp& Subproblem1Workspace::at(int pose) {
       if (!fp.has_lp_blocks())
         throw std::logic_error("Subproblem1Workspace::at: no LP blocks at pose " + std::to_string(pose) +
                                " (add_mechanics_at or add_lp_blocks_at must run first)");
-      blocks_.push_back(&fp.lp);
+      blocks_.push_back(fp.lp.get());
     }
     lps_[pose].prepare(scenario_->space, blocks_, object_inertia_);
     built_[pose] = 1;

@@ -145,8 +145,11 @@ void wrap_search(py::module_& m) {
                              [](const FingerPose& f) {
                                return std::vector<int>(f.enveloping.data(), f.enveloping.data() + f.enveloping.size());
                              })
-      .def_property_readonly("contacts", [](const FingerPose& f) { return f.state.contacts; })
-      .def_readonly("state", &FingerPose::state);
+      .def_property_readonly("contacts",
+                             [](const FingerPose& f) { return f.state ? f.state->contacts : std::vector<Contact>{}; })
+      .def_property_readonly(
+          "state", [](const FingerPose& f) { return f.state.get(); }, py::return_value_policy::reference_internal,
+          "Its mechanics (None where they were not worked out).");
   py::class_<FingerTrack>(m, "FingerTrack", "One finger at B_r and at every pose.")
       .def_property_readonly("rejection", [](const FingerTrack& t) { return std::string(to_string(t.rejection)); })
       .def_readonly("failed_pose", &FingerTrack::failed_pose)

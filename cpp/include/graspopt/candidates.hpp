@@ -10,6 +10,7 @@
 #include "graspopt/subproblem2.hpp"
 
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -41,10 +42,14 @@ struct FingerPose {
   Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxStepLinks + 1> points;
   /// Per link: the object vertex it envelops, or −1.
   Eigen::Matrix<int, Eigen::Dynamic, 1, 0, kMaxStepLinks, 1> enveloping;
-  FingerState state;                    ///< mechanics with its contacts (fingertip first), from add_mechanics
-  FingerLpBlocks lp;                    ///< what it brings to a vertex LP at this pose, from add_mechanics or add_lp_blocks_at
-  bool has_mechanics() const { return state.q.size() > 0; }
-  bool has_lp_blocks() const { return !lp.empty(); }
+  // Made on demand and kept out of line (shared, never changed once made):
+  // a search keeps a track at every pose but needs these at a few.
+  /// Mechanics with its contacts (fingertip first), from add_mechanics; null before.
+  std::shared_ptr<const FingerState> state;
+  /// What it brings to a vertex LP at this pose, from add_mechanics or add_lp_blocks_at; null before.
+  std::shared_ptr<const FingerLpBlocks> lp;
+  bool has_mechanics() const { return state != nullptr; }
+  bool has_lp_blocks() const { return lp != nullptr; }
 };
 
 /// \brief One finger with its fingertip at one candidate point, over all poses.
