@@ -700,3 +700,18 @@ def test_unreachable_or_outside_limits_only_at_a_pose():
     assert ev.rejection == "joint_limits" and ev.fingers[0].failed_pose == 0
     s, c = one_finger(d, [side_point(d.tip)], limits=limits, poses=[go.planar_pose(0.0, -0.002, 0.0)])
     assert verdict(s, c) == "none"
+
+
+def test_step1_refuses_fingers_it_cannot_place():
+    """Step 1 keeps a finger's geometry inline for at most 4 links and solves
+    inverse kinematics for two: other fingers are refused with a message that
+    says so, by solve() and evaluate() alike, before anything is computed."""
+    d = fingertip_design()
+    rods = lambda n: [go.rod_link(0.1 / n, 0.025, -PI, PI) for _ in range(n)]  # noqa: E731
+    for n, message in ((5, "at most 4 links"), (3, "two links")):
+        finger = go.Finger(rods(n), go.planar_pose(0.0, 0.0, 0.0), f"{n} links")
+        s = scenario([finger], [side_point(d.tip)])
+        with pytest.raises(ValueError, match=message):
+            go.solve(s, threads=1)
+        with pytest.raises(ValueError, match=message):
+            go.evaluate(s, go.Candidate(d.joint, [0]))
