@@ -336,30 +336,36 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
 
   // Step 1: the LIST of feasible candidates, in index order.
   Step1 st = run_step1(s, list.empty() ? nullptr : &list, threads);
-  std::vector<Node> nodes;
-  nodes.reserve(st.feasible.size());
+  // The candidates that pass, as search nodes (in parallel: each is its own).
   const long per_base = tuples_per_base(s);
   const std::array<long, kRejectionKinds>& rejected = st.rejected;
-  std::vector<int> pts(static_cast<size_t>(st.fingers));
-  for (long index : st.feasible) {
-    Node n;
-    n.index = index;
+  std::vector<Node> nodes(st.feasible.size());
+  std::vector<size_t> node_slots(nodes.size() * static_cast<size_t>(st.fingers));  // their tracks' slots
+  std::vector<char> node_enveloping(nodes.size(), 0);
+  std::vector<std::vector<int>> point_scratch(static_cast<size_t>(threads), std::vector<int>(st.fingers));
+  parallel_for(static_cast<long>(nodes.size()), threads, [&](long i, int thread) {
+    Node& n = nodes[i];
+    n.index = st.feasible[i];
+    std::vector<int>& pts = point_scratch[thread];
     point_tuple(st.points, st.fingers, n.index % per_base, pts.data());
+    const int base = static_cast<int>(n.index / per_base);
     n.tracks.resize(static_cast<size_t>(st.fingers));
     n.fingers.resize(static_cast<size_t>(st.fingers));
-    for (int k = 0; k < st.fingers; ++k) n.fingers[k] = n.tracks[k] = st.track(static_cast<int>(n.index / per_base), k, pts[k]);
-    bool env = false;
-    for (const FingerTrack* t : n.fingers) env = env || t->enveloping();
-    out.stats.enveloping += env ? 1 : 0;
-    nodes.push_back(std::move(n));
-  }
-  // The finger tracks of feasible candidates, each once, and their mechanics
-  // at one pose for all of them (in parallel: tracks are shared by candidates).
+    for (int k = 0; k < st.fingers; ++k) {
+      node_slots[i * st.fingers + k] = st.slot(base, k, pts[k]);
+      n.fingers[k] = n.tracks[k] = st.track(base, k, pts[k]);
+      node_enveloping[i] = node_enveloping[i] || n.tracks[k]->enveloping();
+    }
+  }, 256);
+  for (char e : node_enveloping) out.stats.enveloping += e;
+  // The finger tracks of feasible candidates, each once (in slot order), and
+  // their mechanics at one pose for all of them (in parallel: tracks are
+  // shared by candidates).
+  std::vector<char> in_use(st.tracks.size(), 0);
+  for (size_t slot : node_slots) in_use[slot] = 1;
   std::vector<FingerTrack*> used;
-  for (const Node& n : nodes)
-    for (FingerTrack* t : n.tracks) used.push_back(t);
-  std::sort(used.begin(), used.end());
-  used.erase(std::unique(used.begin(), used.end()), used.end());
+  for (size_t slot = 0; slot < in_use.size(); ++slot)
+    if (in_use[slot]) used.push_back(st.tracks[slot].get());
   auto mechanics_for_all = [&](int pose) {
     parallel_for(static_cast<long>(used.size()), threads, [&](long i, int thread) {
       FingerTrack& t = *used[i];
@@ -662,9 +668,9 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     out.optimum = evaluate(s, candidate_at(s, chosen->index), threads);
     out.rho = out.optimum.result.rho;
   }
-  // The search's tracks are many small blocks, freed here so that the timed
-  // solve includes them (freeing them on every thread was no faster: the
-  // threads contend for each other's malloc arenas).
+  // The search's tracks, freed here so that the timed solve includes it
+  // (freeing them on every thread was slower: the threads contend for each
+  // other's malloc arenas).
   st.tracks.clear();
   nodes.clear();
   out.stats.seconds = since(t0);
