@@ -169,25 +169,33 @@ Step1 run_step1(const Scenario& s, const std::vector<long>* list, int threads) {
   std::vector<long> track_list;
   for (size_t t = 0; t < needed.size(); ++t)
     if (needed[t] && st.base_ok[t / (st.fingers * st.points)] == 1) track_list.push_back(static_cast<long>(t));
-  // One workspace per thread per finger: KDL solvers keep scratch memory.
+  // Per thread: one workspace per finger (KDL solvers keep scratch memory,
+  // and KDL joints cache their last pose) and a scratch track. Each thread
+  // makes its own, so that they lie in its own memory, not on cache lines
+  // another thread writes.
   st.ws.resize(static_cast<size_t>(threads));
-  for (auto& w : st.ws)
-    for (const Finger& f : s.hand.fingers) w.emplace_back(f);
   auto& ws = st.ws;
   // Each track is worked out on its thread's scratch track (no allocation
   // once warm) and kept only when feasible: moved out, so that the scratch
   // gets a new pose vector (one allocation, and no copy).
-  std::vector<FingerTrack> scratch(static_cast<size_t>(threads));
+  std::vector<std::unique_ptr<FingerTrack>> scratch(static_cast<size_t>(threads));
+  auto own_workspaces = [&](int thread) {
+    if (ws[thread].empty())
+      for (const Finger& f : s.hand.fingers) ws[thread].emplace_back(f);
+    if (!scratch[thread]) scratch[thread] = std::make_unique<FingerTrack>();
+  };
   parallel_for(static_cast<long>(track_list.size()), threads, [&](long i, int thread) {
     const long t = track_list[i];
     const int point = static_cast<int>(t % st.points);
     const int finger = static_cast<int>((t / st.points) % st.fingers);
     const long base = t / (static_cast<long>(st.points) * st.fingers);
-    FingerTrack& work = scratch[thread];
+    own_workspaces(thread);
+    FingerTrack& work = *scratch[thread];
     track_finger(s, context, finger, s.search.bases[base], point, ws[thread][finger], work);
     st.track_verdict[t] = work.rejection;
     if (work.feasible()) st.tracks[t] = std::make_unique<FingerTrack>(std::move(work));
   }, 16);
+  for (int t = 0; t < threads; ++t) own_workspaces(t);  // any thread the loop left without work
 
   // Verdicts per part, gathered in order: the same for any thread count.
   std::vector<Verdicts> parts;
