@@ -389,8 +389,12 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   out.stats.step1_seconds = since(t0);
 
   const double eps = options.epsilon;
-  std::vector<Subproblem1Workspace> sp1(static_cast<size_t>(threads));
-  std::vector<long> solves(static_cast<size_t>(threads), 0);
+  // Per thread, on cache lines of its own: the threads write these at every LP.
+  struct alignas(64) ThreadState {
+    Subproblem1Workspace sp1;
+    long solves = 0;
+  };
+  std::vector<ThreadState> per_thread(static_cast<size_t>(threads));
   bool interrupted = false;
   long settled = 0;
   double incumbent = lp::kInfinity;
@@ -413,8 +417,8 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     for (long begin = 0; begin < static_cast<long>(nodes.size()) && report(); begin += block) {
       const long end = std::min<long>(begin + block, static_cast<long>(nodes.size()));
       parallel_for(end - begin, threads, [&](long i, int thread) {
-        results[begin + i] = solve_subproblem1(s, nodes[begin + i].fingers, sp1[thread]);
-        solves[thread] += results[begin + i].lp_solves;
+        results[begin + i] = solve_subproblem1(s, nodes[begin + i].fingers, per_thread[thread].sp1);
+        per_thread[thread].solves += results[begin + i].lp_solves;
         ran[begin + i] = 1;
       }, 1);
       for (long i = begin; i < end; ++i)
@@ -457,13 +461,13 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     for (size_t k = 0; k < nodes.size() && !seeded; ++k) {
       Node& n = nodes[k];
       for (int p = 0; p < static_cast<int>(s.poses.size()); ++p) mechanics_for(n, p);
-      Subproblem1Workspace& ws = sp1[0];
+      Subproblem1Workspace& ws = per_thread[0].sp1;
       ws.begin(s, n.fingers);
       double best = -lp::kInfinity;
       bool ok = true;
       auto try_vertex = [&](const VertexRef& v) {
         const VertexResult r = solve_at(s, ws.at(v.pose), v, lp::kInfinity, VertexOutput::ValueOnly);
-        ++solves[0];
+        ++per_thread[0].solves;
         ok = r.feasible();
         if (ok && r.phi > best) best = r.phi, seed = v;
       };
@@ -508,10 +512,10 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       parallel_for(static_cast<long>(nodes.size()), threads, [&](long i, int thread) {
         Node& n = nodes[i];
         if (!n.alive) return;
-        sp1[thread].begin(s, n.fingers);
+        per_thread[thread].sp1.begin(s, n.fingers);
         const VertexResult r =
-            solve_at(s, sp1[thread].at(all[x0].pose), all[x0], lp::kInfinity, VertexOutput::ValueOnly);
-        ++solves[thread];
+            solve_at(s, per_thread[thread].sp1.at(all[x0].pose), all[x0], lp::kInfinity, VertexOutput::ValueOnly);
+        ++per_thread[thread].solves;
         if (!r.feasible()) {
           infeasible[i] = 1;
           return;
@@ -578,7 +582,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
         done[c][x0] = kExact;
         solved_values[c].emplace_back(x0, n.lower);
       }
-      Subproblem1Workspace& ws = sp1[0];
+      Subproblem1Workspace& ws = per_thread[0].sp1;
       ws.begin(s, n.fingers);
       bool infeasible = false;
       size_t cursor = 0;
@@ -591,7 +595,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
         mechanics_for(n, all[v].pose);
         const VertexResult r =
             solve_at(s, ws.at(all[v].pose), all[v], again ? lp::kInfinity : stop, VertexOutput::ValueOnly);
-        ++solves[0];
+        ++per_thread[0].solves;
         if (!r.feasible()) {
           infeasible = true;
           break;
@@ -651,7 +655,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
 
   report();  // the last word: every candidate settled, the incumbent is ρ
   out.stats.search_seconds = since(t0) - out.stats.step1_seconds;
-  for (long v : solves) out.stats.lp_solves += v;
+  for (const ThreadState& t : per_thread) out.stats.lp_solves += t.solves;
   // The optimum: the lowest-index candidate within ε of the best value.
   double best = lp::kInfinity;
   for (const Node& n : nodes)
