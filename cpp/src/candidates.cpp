@@ -32,8 +32,8 @@ Eigen::Vector3d normal_toward(const Eigen::Vector3d& a, const Eigen::Vector3d& b
 Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, const PlanarTwoLinkIk& ik, const Pose& to_finger,
                          int finger_index, const Eigen::Vector3d& base, int point, FingerWorkspace& ws,
                          FingerPose& out) {
-  // Geometry only: the mechanics (FingerState) come from add_mechanics_at,
-  // per pose, only where the search solves an LP.
+  // Geometry only: the mechanics come from add_mechanics_at or
+  // add_lp_blocks_at, per pose, only where they are needed.
   const Finger& finger = s.hand.fingers[finger_index];
   const CandidatePoint& cp = s.object.candidates[point];
   const Eigen::Vector3d target = obj.pose * cp.point;

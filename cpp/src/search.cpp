@@ -56,8 +56,7 @@ struct Step1 {
   std::vector<long> feasible;                        // the candidates that pass, in index order
   std::array<long, kRejectionKinds> rejected{};      // the others, counted by reason
   int fingers = 0, points = 0;
-  long per_base = 0;
-  long candidates_per_base() const { return per_base; }
+  long per_base = 0;  // candidates per base
   size_t slot(int base, int finger, int point) const {
     return (static_cast<size_t>(base) * fingers + finger) * points + point;
   }
@@ -115,7 +114,7 @@ struct TupleVisitor {
       tracks[i] = st.track(base, i, p);
       if (i + 1 == st.fingers) {
         if (fingers_clear(s, tracks))
-          out.feasible.push_back(base * st.candidates_per_base() + next);
+          out.feasible.push_back(base * st.per_base + next);
         else
           ++out.rejected[static_cast<size_t>(Rejection::FingerFinger)];
         ++next;
