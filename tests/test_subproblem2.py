@@ -976,3 +976,17 @@ def test_redundant_fingers_against_paper_form():
                 optimal += 1
             checked += 1
     assert checked == 72 and optimal >= 20, optimal
+
+
+def test_spatial_lp_refuses_a_pyramid_of_fewer_than_three_sides():
+    """The vertex LP builds its friction pyramids before anything else: a
+    side count below 3 is refused, naming it, and nothing is solved."""
+    inst = spatial_grasp(np.random.default_rng(7), 2)
+    acc, w, g = np.zeros(6), np.array([0.0, 0.0, 2.9, 0.0, 0.0, 0.0]), np.array([0.0, 0.0, -9.8])
+    for sides in (2, 0, -3):
+        with pytest.raises(ValueError, match="sides"):
+            graspopt.solve_vertex(inst, acc, w, g, graspopt.ConeModel(sides, graspopt.ConeApproximation.INSCRIBED))
+        with pytest.raises(ValueError, match="sides"):
+            graspopt.VertexLp().prepare(inst, graspopt.ConeModel(sides, graspopt.ConeApproximation.INSCRIBED))
+    assert graspopt.solve_vertex(inst, acc, w, g, graspopt.ConeModel(3, graspopt.ConeApproximation.INSCRIBED)).status in (
+        S.OPTIMAL, S.NO_EQUILIBRIUM, S.KINEMATICALLY_INCOMPATIBLE)

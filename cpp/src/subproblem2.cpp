@@ -106,17 +106,21 @@ FingerLpBlocks finger_lp_blocks(Space space, const Eigen::MatrixXd& inertia, con
     qr.compute(jacobian);
     determined = qr.rank() == joints;
   }
-  const int per_contact = space == Space::Planar ? 2 : cones.sides;
-  FingerLpBlocks f(joints, rows, per_contact * static_cast<int>(contacts.size()), wrench_dim(space), determined);
+  // The cones first: friction_cone_generators checks the normal, μ and the side count.
+  std::vector<Eigen::MatrixXd> cone;
+  cone.reserve(contacts.size());
+  int generators = 0;
+  for (const Contact& c : contacts) {
+    cone.push_back(friction_cone_generators(space, c.normal, c.friction, cones.sides, cones.approximation));
+    generators += static_cast<int>(cone.back().cols());
+  }
+  FingerLpBlocks f(joints, rows, generators, wrench_dim(space), determined);
   f.block(B::Inertia) = inertia;
   f.block(B::GravityBasis) = gravity_basis;
   f.block(B::Jacobian) = jacobian;
   f.block(B::GraspTranspose) = grasp.transpose();
-  for (size_t j = 0; j < contacts.size(); ++j) {
-    const Contact& c = contacts[j];
-    f.block(B::Generators).block(d * static_cast<int>(j), per_contact * static_cast<int>(j), d, per_contact) =
-        friction_cone_generators(space, c.normal, c.friction, cones.sides, cones.approximation);
-  }
+  for (size_t j = 0, column = 0; j < cone.size(); column += static_cast<size_t>(cone[j].cols()), ++j)
+    f.block(B::Generators).block(d * static_cast<int>(j), static_cast<Eigen::Index>(column), d, cone[j].cols()) = cone[j];
   f.block(B::JacobianTGenerators).noalias() = jacobian.transpose() * f[B::Generators];
   f.block(B::GraspGenerators).noalias() = grasp * f[B::Generators];
   if (determined) {
