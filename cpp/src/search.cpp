@@ -242,7 +242,6 @@ Step1 run_step1(const Scenario& s, const std::vector<long>* list, int threads) {
   return st;
 }
 
-// What the branch and bound knows of one feasible candidate.
 // The vertex order follows the leading candidate once it has this many values.
 constexpr long kLeaderMinimum = 8;
 // How many vertices at the head of the shared order every candidate tries first.
@@ -250,11 +249,10 @@ constexpr size_t kOrderHead = 8;
 // What the search knows of one vertex of one candidate.
 constexpr char kUnsolved = 0, kExact = 1, kBounded = 2;  // kBounded: only "above the cut-off"
 
-
+// What the branch and bound knows of one feasible candidate.
 struct Node {
   long index = 0;                       // candidate index
   std::vector<const FingerTrack*> fingers;
-  std::vector<FingerTrack*> tracks;     // the same, to add mechanics to
   double lower = -lp::kInfinity;        // ρ̂_C: the largest vertex value solved so far
   double rho = lp::kInfinity;           // ρ_C once fully solved
   bool solved = false;
@@ -345,7 +343,6 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   Step1 st = run_step1(s, list.empty() ? nullptr : &list, threads);
   // The candidates that pass, as search nodes (in parallel: each is its own).
   const long per_base = tuples_per_base(s);
-  const std::array<long, kRejectionKinds>& rejected = st.rejected;
   std::vector<Node> nodes(st.feasible.size());
   std::vector<size_t> node_slots(nodes.size() * static_cast<size_t>(st.fingers));  // their tracks' slots
   std::vector<char> node_enveloping(nodes.size(), 0);
@@ -356,12 +353,11 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     std::vector<int>& pts = point_scratch[thread];
     point_tuple(st.points, st.fingers, n.index % per_base, pts.data());
     const int base = static_cast<int>(n.index / per_base);
-    n.tracks.resize(static_cast<size_t>(st.fingers));
     n.fingers.resize(static_cast<size_t>(st.fingers));
     for (int k = 0; k < st.fingers; ++k) {
       node_slots[i * st.fingers + k] = st.slot(base, k, pts[k]);
-      n.fingers[k] = n.tracks[k] = st.track(base, k, pts[k]);
-      node_enveloping[i] = node_enveloping[i] || n.tracks[k]->enveloping();
+      n.fingers[k] = st.track(base, k, pts[k]);
+      node_enveloping[i] = node_enveloping[i] || n.fingers[k]->enveloping();
     }
   }, 256);
   for (char e : node_enveloping) out.stats.enveloping += e;
@@ -379,11 +375,14 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       add_lp_blocks_at(s, *st.context, st.ws[thread][t.finger], t, pose);
     }, 16);
   };
-  auto mechanics_for = [&](const Node& n, int pose) {  // one candidate, on the calling thread
-    for (FingerTrack* t : n.tracks) add_lp_blocks_at(s, *st.context, st.ws[0][t->finger], *t, pose);
+  auto mechanics_for = [&](size_t node, int pose) {  // one candidate, on the calling thread
+    for (int k = 0; k < st.fingers; ++k) {
+      FingerTrack& t = *st.tracks[node_slots[node * st.fingers + k]];
+      add_lp_blocks_at(s, *st.context, st.ws[0][t.finger], t, pose);
+    }
   };
-  for (size_t r = 1; r < rejected.size(); ++r)
-    if (rejected[r] > 0) out.stats.rejected[to_string(static_cast<Rejection>(r))] = rejected[r];
+  for (size_t r = 1; r < st.rejected.size(); ++r)
+    if (st.rejected[r] > 0) out.stats.rejected[to_string(static_cast<Rejection>(r))] = st.rejected[r];
   out.stats.feasible = static_cast<long>(nodes.size());
   out.stats.step1_seconds = since(t0);
 
@@ -445,9 +444,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     for (int p = 0; p < static_cast<int>(s.poses.size()); ++p)
       for (int j = 0; j < static_cast<int>(s.sets.accelerations[p].size()); ++j)
         for (int xi = 0; xi < static_cast<int>(s.sets.wrenches[p].size()); ++xi) all.push_back(VertexRef{p, j, xi});
-    std::vector<size_t> slot_offset(s.poses.size() + 1, 0);  // first slot of each pose
-    for (size_t p = 0; p < s.poses.size(); ++p)
-      slot_offset[p + 1] = slot_offset[p] + static_cast<size_t>(vertices_at(s, static_cast<int>(p)));
+    const std::vector<size_t> slot_offset = vertex_offsets(s);  // first slot of each pose
     auto slot_of = [&](const VertexRef& v) {
       return slot_offset[v.pose] + static_cast<size_t>(v.acceleration * s.sets.wrenches[v.pose].size() + v.wrench);
     };
@@ -459,7 +456,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     bool seeded = false;
     for (size_t k = 0; k < nodes.size() && !seeded; ++k) {
       Node& n = nodes[k];
-      for (int p = 0; p < static_cast<int>(s.poses.size()); ++p) mechanics_for(n, p);
+      for (int p = 0; p < static_cast<int>(s.poses.size()); ++p) mechanics_for(k, p);
       Subproblem1Workspace& ws = per_thread[0].sp1;
       ws.begin(s, n.fingers);
       double best = -lp::kInfinity;
@@ -553,10 +550,11 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
         }
       }
       const VertexRef w = all[worst_slot[c]];
-      for (size_t p = 0; p < s.poses.size(); ++p) {
-        const int le = static_cast<int>(s.sets.wrenches[p].size());
-        if (w.acceleration >= static_cast<int>(s.sets.accelerations[p].size()) || w.wrench >= le) continue;
-        const size_t slot = slot_offset[p] + static_cast<size_t>(w.acceleration * le + w.wrench);
+      for (int p = 0; p < static_cast<int>(s.poses.size()); ++p) {
+        if (w.acceleration >= static_cast<int>(s.sets.accelerations[p].size()) ||
+            w.wrench >= static_cast<int>(s.sets.wrenches[p].size()))
+          continue;
+        const size_t slot = slot_of(VertexRef{p, w.acceleration, w.wrench});
         if (done[c][slot] == kUnsolved) return slot;
       }
       for (size_t slot = slot_offset[w.pose]; slot < slot_offset[w.pose + 1]; ++slot)
@@ -591,7 +589,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
         // A new vertex only needs to be known above `stop`: the LP may stop
         // there (cut-off). A vertex left inexact that way is solved exactly.
         const bool again = done[c][v] == kBounded;
-        mechanics_for(n, all[v].pose);
+        mechanics_for(c, all[v].pose);
         const VertexResult r =
             solve_at(s, ws.at(all[v].pose), all[v], again ? lp::kInfinity : stop, VertexOutput::ValueOnly);
         ++per_thread[0].solves;

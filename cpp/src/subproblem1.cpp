@@ -9,17 +9,6 @@
 
 namespace graspopt {
 
-GraspInstance grasp_at_pose(const Scenario& s, const std::vector<const FingerTrack*>& fingers, int pose) {
-  std::vector<const FingerState*> states;
-  states.reserve(fingers.size());
-  for (const FingerTrack* t : fingers) {
-    if (!t->poses[pose].has_mechanics())
-      throw std::logic_error("grasp_at_pose: no mechanics at pose " + std::to_string(pose) + " (add_mechanics first)");
-    states.push_back(t->poses[pose].state.get());
-  }
-  return assemble_grasp(s.space, states, s.object, s.poses[pose]);
-}
-
 VertexResult solve_at(const Scenario& s, VertexLp& lp, const VertexRef& v, double cutoff, VertexOutput output) {
   const WrenchVertex& w = s.sets.wrenches[v.pose][v.wrench];
   return lp.solve(s.sets.accelerations[v.pose][v.acceleration], w.wrench, w.gravity, cutoff, output);
@@ -27,6 +16,13 @@ VertexResult solve_at(const Scenario& s, VertexLp& lp, const VertexRef& v, doubl
 
 int vertices_at(const Scenario& s, int pose) {
   return static_cast<int>(s.sets.accelerations[pose].size() * s.sets.wrenches[pose].size());
+}
+
+std::vector<size_t> vertex_offsets(const Scenario& s) {
+  std::vector<size_t> offset(s.poses.size() + 1, 0);
+  for (size_t p = 0; p < s.poses.size(); ++p)
+    offset[p + 1] = offset[p] + static_cast<size_t>(vertices_at(s, static_cast<int>(p)));
+  return offset;
 }
 
 void Subproblem1Workspace::begin(const Scenario& scenario, const std::vector<const FingerTrack*>& fingers) {
@@ -96,8 +92,7 @@ Subproblem1Result solve_subproblem1(const Scenario& s, const std::vector<const F
                                     int threads) {
   ws.begin(s, fingers);
   const int poses = static_cast<int>(s.poses.size());
-  std::vector<size_t> offset(s.poses.size() + 1, 0);
-  for (int p = 0; p < poses; ++p) offset[p + 1] = offset[p] + static_cast<size_t>(vertices_at(s, p));
+  const std::vector<size_t> offset = vertex_offsets(s);
   if (values) values->assign(offset.back(), std::numeric_limits<double>::quiet_NaN());
   auto sweep = [&](int p) {
     return sweep_pose(s, ws.at(p), p, cutoff, values ? values->data() + offset[p] : nullptr);

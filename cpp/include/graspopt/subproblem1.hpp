@@ -22,12 +22,8 @@ struct VertexRef {
   }
 };
 
-/// \brief The grasp of `fingers` (their tracks) at pose `pose` of S_B.
-GraspInstance grasp_at_pose(const Scenario& scenario, const std::vector<const FingerTrack*>& fingers, int pose);
-
 /// \brief Subproblem 2 of a candidate at one vertex, on the LP of its pose.
-/// `lp` must have been prepared with grasp_at_pose(…, vertex.pose) or by
-/// Subproblem1Workspace::at(vertex.pose).
+/// `lp` must have been prepared for that pose (Subproblem1Workspace::at).
 VertexResult solve_at(const Scenario& scenario, VertexLp& lp, const VertexRef& vertex, double cutoff = lp::kInfinity,
                       VertexOutput output = VertexOutput::Full);
 
@@ -77,5 +73,8 @@ Subproblem1Result solve_subproblem1(const Scenario& scenario, const std::vector<
 
 /// Number of vertices of W_cB at a pose: l_a · l_e.
 int vertices_at(const Scenario& scenario, int pose);
+/// Where each pose's vertices start when every vertex over S_B is listed in
+/// (pose, j, ξ) order (poses + 1 entries; the last is the total).
+std::vector<size_t> vertex_offsets(const Scenario& scenario);
 
 }  // namespace graspopt
