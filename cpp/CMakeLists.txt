@@ -14,6 +14,7 @@ set(GRASPOPT_SOURCES
   src/geometry.cpp
   src/scenario.cpp
   src/candidates.cpp
+  src/parallel.cpp
   src/subproblem1.cpp
   src/search.cpp
 )

@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <numeric>
 #include <stdexcept>
+#include <thread>
 
 namespace graspopt {
 namespace {
@@ -128,7 +130,8 @@ struct TupleVisitor {
 };
 
 // Step 1 over every candidate (list null) or over a sorted list of them.
-Step1 run_step1(const Scenario& s, const std::vector<long>* list, int threads) {
+Step1 run_step1(const Scenario& s, const std::vector<long>* list, Workers& workers) {
+  const int threads = workers.threads();
   Step1 st;
   st.fingers = static_cast<int>(s.hand.fingers.size());
   st.points = static_cast<int>(s.object.candidates.size());
@@ -160,11 +163,10 @@ Step1 run_step1(const Scenario& s, const std::vector<long>* list, int threads) {
   std::vector<long> base_list;
   for (size_t b = 0; b < bases; ++b)
     if (st.base_ok[b] == 0) base_list.push_back(static_cast<long>(b));
-  parallel_for(static_cast<long>(base_list.size()), threads, [&](long i, int) {
+  workers.parallel_for(static_cast<long>(base_list.size()), [&](long i, int) {
     const long b = base_list[i];
     st.base_ok[b] = base_clear(s, context, s.search.bases[b]) ? 1 : 0;
   }, 8);
-
   std::vector<long> track_list;
   for (size_t t = 0; t < needed.size(); ++t)
     if (needed[t] && st.base_ok[t / (st.fingers * st.points)] == 1) track_list.push_back(static_cast<long>(t));
@@ -183,7 +185,7 @@ Step1 run_step1(const Scenario& s, const std::vector<long>* list, int threads) {
       for (const Finger& f : s.hand.fingers) ws[thread].emplace_back(f);
     if (!scratch[thread]) scratch[thread] = std::make_unique<FingerTrack>();
   };
-  parallel_for(static_cast<long>(track_list.size()), threads, [&](long i, int thread) {
+  workers.parallel_for(static_cast<long>(track_list.size()), [&](long i, int thread) {
     const long t = track_list[i];
     const int point = static_cast<int>(t % st.points);
     const int finger = static_cast<int>((t / st.points) % st.fingers);
@@ -203,7 +205,7 @@ Step1 run_step1(const Scenario& s, const std::vector<long>* list, int threads) {
     // of points are contiguous, so a finger whose track fails settles all
     // of them at once.
     parts.resize(bases);
-    parallel_for(static_cast<long>(bases), threads, [&](long b, int) {
+    workers.parallel_for(static_cast<long>(bases), [&](long b, int) {
       if (st.base_ok[b] != 1) {
         parts[b].rejected[static_cast<size_t>(Rejection::BaseObject)] = per_base;
         return;
@@ -214,7 +216,7 @@ Step1 run_step1(const Scenario& s, const std::vector<long>* list, int threads) {
   } else {
     const long chunk = 1024, n = static_cast<long>(list->size());
     parts.resize(static_cast<size_t>((n + chunk - 1) / chunk));
-    parallel_for(static_cast<long>(parts.size()), threads, [&](long block, int) {
+    workers.parallel_for(static_cast<long>(parts.size()), [&](long block, int) {
       std::vector<int> p(st.fingers);
       std::vector<const FingerTrack*> f(st.fingers);
       Verdicts& out = parts[block];
@@ -242,10 +244,98 @@ Step1 run_step1(const Scenario& s, const std::vector<long>* list, int threads) {
   return st;
 }
 
+// The LP blocks of the search's finger tracks, pose by pose, each made on
+// first need by whichever thread gets there first: the refinement asks on
+// one thread while a helper makes them ahead of it. Blocks are the same
+// numbers whoever makes them, so who makes them changes only the timing.
+class LpBlockMaker {
+ public:
+  LpBlockMaker(const Scenario& s, Step1& st, std::vector<FingerTrack*> tracks)
+      : s_(s), st_(st), tracks_(std::move(tracks)), poses_(static_cast<int>(s.poses.size())),
+        state_(new std::atomic<unsigned char>[tracks_.size() * static_cast<size_t>(poses_)]) {
+    for (size_t i = 0; i < tracks_.size() * static_cast<size_t>(poses_); ++i) state_[i].store(kMissing);
+  }
+  size_t tracks() const { return tracks_.size(); }
+
+  bool ready(size_t track, int pose) const { return state(track, pose).load(std::memory_order_acquire) == kReady; }
+
+  /// Track `track`'s blocks at `pose`, made on `thread`'s workspace unless
+  /// another thread has made them or is making them: then it waits for
+  /// them, or with `wait` false goes on at once.
+  void make(size_t track, int pose, int thread, bool wait = true) {
+    std::atomic<unsigned char>& state = this->state(track, pose);
+    for (;;) {
+      unsigned char seen = state.load(std::memory_order_acquire);
+      if (seen == kReady || (seen == kMaking && !wait)) return;
+      if (seen == kMissing && state.compare_exchange_strong(seen, kMaking, std::memory_order_acq_rel)) {
+        try {
+          FingerTrack& t = *tracks_[track];
+          add_lp_blocks_at(s_, *st_.context, st_.ws[static_cast<size_t>(thread)][t.finger], t, pose);
+        } catch (...) {
+          state.store(kMissing, std::memory_order_release);
+          throw;
+        }
+        state.store(kReady, std::memory_order_release);
+        return;
+      }
+      std::this_thread::yield();  // another thread is making them: a few microseconds
+    }
+  }
+
+ private:
+  enum : unsigned char { kMissing, kMaking, kReady };
+  std::atomic<unsigned char>& state(size_t track, int pose) const {
+    return state_[track * static_cast<size_t>(poses_) + static_cast<size_t>(pose)];
+  }
+  const Scenario& s_;
+  Step1& st_;
+  std::vector<FingerTrack*> tracks_;
+  int poses_;
+  std::unique_ptr<std::atomic<unsigned char>[]> state_;
+};
+
+// A background task of the search, stopped and waited for when the search
+// leaves its scope by any path (it reads what the search owns).
+class Background {
+ public:
+  explicit Background(Workers& workers) : workers_(workers) {}
+  ~Background() {
+    try {
+      finish();
+    } catch (...) {  // an error of the search itself is on its way out already
+    }
+  }
+  bool start(std::function<void(int)> task) {
+    stop_.store(false);
+    running_ = workers_.start_background(std::move(task));
+    return running_;
+  }
+  bool stopping() const { return stop_.load(std::memory_order_relaxed); }
+  void finish() {
+    stop_.store(true);
+    if (running_) {
+      running_ = false;
+      workers_.finish_background();
+    }
+  }
+
+ private:
+  Workers& workers_;
+  std::atomic<bool> stop_{false};
+  bool running_ = false;
+};
+
 // The vertex order follows the leading candidate once it has this many values.
 constexpr long kLeaderMinimum = 8;
 // How many vertices at the head of the shared order every candidate tries first.
 constexpr size_t kOrderHead = 8;
+// A candidate solved exactly at 1/kLikelyOptimum of its vertices is likely
+// the optimum: a helper evaluates it meanwhile (few others get that far; in
+// the paper's cases only the optimum does).
+constexpr long kLikelyOptimum = 8;
+// How far ahead of the refinement the prefetching helper goes: candidates at
+// the head poses, and candidates at every pose.
+constexpr long kPrefetchWindow = 64, kPrefetchEverywhere = 16;
 // What the search knows of one vertex of one candidate.
 constexpr char kUnsolved = 0, kExact = 1, kBounded = 2;  // kBounded: only "above the cut-off"
 
@@ -280,6 +370,11 @@ Candidate candidate_at(const Scenario& s, long index) {
 }
 
 Evaluation evaluate(const Scenario& s, const Candidate& candidate, int threads) {
+  Workers workers(std::min(resolve_threads(threads), std::max(1, static_cast<int>(s.poses.size()))));
+  return evaluate(s, candidate, workers);
+}
+
+Evaluation evaluate(const Scenario& s, const Candidate& candidate, Workers& workers) {
   const int F = static_cast<int>(s.hand.fingers.size());
   const int P = static_cast<int>(s.object.candidates.size());
   if (static_cast<int>(candidate.points.size()) != F)
@@ -313,7 +408,7 @@ Evaluation evaluate(const Scenario& s, const Candidate& candidate, int threads) 
     return e;
   }
   Subproblem1Workspace ws;
-  e.result = solve_subproblem1(s, f, ws, lp::kInfinity, &e.values, resolve_threads(threads));
+  e.result = solve_subproblem1(s, f, ws, lp::kInfinity, &e.values, workers);
   if (e.result.status != Subproblem1Status::Optimal) {
     e.reason = std::string("vertex LP: ") + to_string(e.result.failure) + " at pose " +
                std::to_string(e.result.worst.pose) + ", acceleration vertex " +
@@ -330,6 +425,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     throw std::invalid_argument("epsilon: must be a finite non-negative number");
   if (options.subsample < 0) throw std::invalid_argument("subsample: must not be negative");
   const int threads = resolve_threads(options.threads);
+  Workers workers(threads);
   SearchResult out;
   out.stats.threads = threads;
   out.stats.method = options.exhaustive ? "exhaustive" : "branch-and-bound";
@@ -340,14 +436,14 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   out.stats.candidates = list.empty() ? total : static_cast<long>(list.size());
 
   // Step 1: the LIST of feasible candidates, in index order.
-  Step1 st = run_step1(s, list.empty() ? nullptr : &list, threads);
+  Step1 st = run_step1(s, list.empty() ? nullptr : &list, workers);
   // The candidates that pass, as search nodes (in parallel: each is its own).
   const long per_base = tuples_per_base(s);
   std::vector<Node> nodes(st.feasible.size());
-  std::vector<size_t> node_slots(nodes.size() * static_cast<size_t>(st.fingers));  // their tracks' slots
+  std::vector<size_t> node_tracks(nodes.size() * static_cast<size_t>(st.fingers));  // slots, then used tracks
   std::vector<char> node_enveloping(nodes.size(), 0);
   std::vector<std::vector<int>> point_scratch(static_cast<size_t>(threads), std::vector<int>(st.fingers));
-  parallel_for(static_cast<long>(nodes.size()), threads, [&](long i, int thread) {
+  workers.parallel_for(static_cast<long>(nodes.size()), [&](long i, int thread) {
     Node& n = nodes[i];
     n.index = st.feasible[i];
     std::vector<int>& pts = point_scratch[thread];
@@ -355,31 +451,37 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     const int base = static_cast<int>(n.index / per_base);
     n.fingers.resize(static_cast<size_t>(st.fingers));
     for (int k = 0; k < st.fingers; ++k) {
-      node_slots[i * st.fingers + k] = st.slot(base, k, pts[k]);
+      node_tracks[i * st.fingers + k] = st.slot(base, k, pts[k]);
       n.fingers[k] = st.track(base, k, pts[k]);
       node_enveloping[i] = node_enveloping[i] || n.fingers[k]->enveloping();
     }
   }, 256);
   for (char e : node_enveloping) out.stats.enveloping += e;
-  // The finger tracks of feasible candidates, each once (in slot order), and
-  // their mechanics at one pose for all of them (in parallel: tracks are
-  // shared by candidates).
-  std::vector<char> in_use(st.tracks.size(), 0);
-  for (size_t slot : node_slots) in_use[slot] = 1;
+  // The finger tracks of feasible candidates, each once (in slot order);
+  // their LP blocks are made pose by pose as the search needs them.
+  constexpr size_t kUnused = static_cast<size_t>(-1);
+  std::vector<size_t> used_of_slot(st.tracks.size(), kUnused);
+  for (size_t slot : node_tracks) used_of_slot[slot] = 0;
   std::vector<FingerTrack*> used;
-  for (size_t slot = 0; slot < in_use.size(); ++slot)
-    if (in_use[slot]) used.push_back(st.tracks[slot].get());
-  auto mechanics_for_all = [&](int pose) {
-    parallel_for(static_cast<long>(used.size()), threads, [&](long i, int thread) {
-      FingerTrack& t = *used[i];
-      add_lp_blocks_at(s, *st.context, st.ws[thread][t.finger], t, pose);
+  for (size_t slot = 0; slot < used_of_slot.size(); ++slot) {
+    if (used_of_slot[slot] == kUnused) continue;
+    used_of_slot[slot] = used.size();
+    used.push_back(st.tracks[slot].get());
+  }
+  for (size_t& t : node_tracks) t = used_of_slot[t];
+  LpBlockMaker blocks(s, st, std::move(used));
+  auto mechanics_for_all = [&](int pose) {  // every used track, in parallel
+    workers.parallel_for(static_cast<long>(blocks.tracks()), [&](long i, int thread) {
+      blocks.make(static_cast<size_t>(i), pose, thread);
     }, 16);
   };
-  auto mechanics_for = [&](size_t node, int pose) {  // one candidate, on the calling thread
-    for (int k = 0; k < st.fingers; ++k) {
-      FingerTrack& t = *st.tracks[node_slots[node * st.fingers + k]];
-      add_lp_blocks_at(s, *st.context, st.ws[0][t.finger], t, pose);
-    }
+  auto mechanics_for = [&](size_t node, int pose, int thread, bool wait = true) {  // one candidate
+    for (int k = 0; k < st.fingers; ++k) blocks.make(node_tracks[node * st.fingers + k], pose, thread, wait);
+  };
+  auto has_blocks = [&](size_t node, int pose) {
+    for (int k = 0; k < st.fingers; ++k)
+      if (!blocks.ready(node_tracks[node * st.fingers + k], pose)) return false;
+    return true;
   };
   for (size_t r = 1; r < st.rejected.size(); ++r)
     if (st.rejected[r] > 0) out.stats.rejected[to_string(static_cast<Rejection>(r))] = st.rejected[r];
@@ -394,6 +496,10 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   };
   std::vector<ThreadState> per_thread(static_cast<size_t>(threads));
   bool interrupted = false;
+  // The optimum's evaluation, when a helper made it while the search went on
+  // (evaluate() depends on the candidate alone, so it is the same result).
+  long speculated_index = -1;
+  Evaluation speculated;
   long settled = 0;
   double incumbent = lp::kInfinity;
   auto report = [&]() {
@@ -414,7 +520,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     const long block = 256;
     for (long begin = 0; begin < static_cast<long>(nodes.size()) && report(); begin += block) {
       const long end = std::min<long>(begin + block, static_cast<long>(nodes.size()));
-      parallel_for(end - begin, threads, [&](long i, int thread) {
+      workers.parallel_for(end - begin, [&](long i, int thread) {
         results[begin + i] = solve_subproblem1(s, nodes[begin + i].fingers, per_thread[thread].sp1);
         per_thread[thread].solves += results[begin + i].lp_solves;
         ran[begin + i] = 1;
@@ -456,7 +562,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     bool seeded = false;
     for (size_t k = 0; k < nodes.size() && !seeded; ++k) {
       Node& n = nodes[k];
-      for (int p = 0; p < static_cast<int>(s.poses.size()); ++p) mechanics_for(k, p);
+      for (int p = 0; p < static_cast<int>(s.poses.size()); ++p) mechanics_for(k, p, 0);
       Subproblem1Workspace& ws = per_thread[0].sp1;
       ws.begin(s, n.fingers);
       double best = -lp::kInfinity;
@@ -505,7 +611,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     if (seeded) {
       mechanics_for_all(all[x0].pose);
       std::vector<char> infeasible(nodes.size(), 0);
-      parallel_for(static_cast<long>(nodes.size()), threads, [&](long i, int thread) {
+      workers.parallel_for(static_cast<long>(nodes.size()), [&](long i, int thread) {
         Node& n = nodes[i];
         if (!n.alive) return;
         per_thread[thread].sp1.begin(s, n.fingers);
@@ -534,6 +640,75 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       if (nodes[i].alive) heap.push_back(i);
     std::make_heap(heap.begin(), heap.end(), worse);
     long leader_count = 0;
+
+    // With two threads or more, a helper works beside the refinement (which
+    // is sequential): it evaluates a likely optimum ahead of the end, and it
+    // makes LP blocks ahead of need: the rest of the poses of the candidate
+    // being refined, from the last pose down; then, since candidates are
+    // first refined in the order of their probe values, the next few in that
+    // order at every pose (the best ones are solved everywhere), and a window
+    // of the next ones at the poses at the head of the vertex order (where
+    // most stays end). It changes who computes what, never a value.
+    std::vector<size_t> queue = heap;
+    std::sort(queue.begin(), queue.end(), [&](size_t a, size_t b) { return worse(b, a); });
+    std::atomic<long> first_refined{0};  // how far along `queue` the refinement is
+    std::atomic<long> refining{-1};       // the candidate being refined
+    std::atomic<long> likely_optimum{-1};  // the index of a candidate solved at most of its vertices
+    std::array<std::atomic<int>, kOrderHead> head_poses;
+    auto publish_head = [&]() {
+      for (size_t k = 0; k < kOrderHead; ++k)
+        head_poses[k].store(k < order.size() ? all[order[k]].pose : -1, std::memory_order_relaxed);
+    };
+    publish_head();
+    Background prefetch(workers);
+    if (seeded) {
+      prefetch.start([&](int thread) {
+        const int poses = static_cast<int>(s.poses.size());
+        const long size = static_cast<long>(queue.size());
+        // One pose of the candidate being refined, from the last pose down
+        // (the refinement goes up): true if there was one to make.
+        auto one_pose_of_current = [&]() {
+          const long c = refining.load(std::memory_order_relaxed);
+          if (c < 0) return false;
+          for (int p = poses - 1; p >= 0; --p) {
+            if (has_blocks(static_cast<size_t>(c), p)) continue;
+            mechanics_for(static_cast<size_t>(c), p, thread, false);
+            return true;
+          }
+          return false;
+        };
+        long next = 0, deep = 0;  // the next candidate to prefetch at the head poses, at every pose
+        while (!prefetch.stopping()) {
+          const long likely = likely_optimum.load(std::memory_order_relaxed);
+          if (likely >= 0 && likely != speculated_index) {
+            Workers alone(1);
+            speculated = evaluate(s, candidate_at(s, likely), alone);
+            speculated_index = likely;
+            continue;
+          }
+          if (one_pose_of_current()) continue;
+          const long from = first_refined.load(std::memory_order_relaxed);
+          next = std::max(next, from);
+          deep = std::max(deep, from);
+          if (deep < std::min(size, from + kPrefetchEverywhere)) {
+            for (int p = poses - 1; p >= 0 && !prefetch.stopping(); --p) {
+              mechanics_for(queue[deep], p, thread, false);
+              while (one_pose_of_current()) {  // what the refinement needs now comes first
+              }
+            }
+            ++deep;
+          } else if (next < std::min(size, from + kPrefetchWindow)) {
+            for (const auto& head : head_poses) {
+              const int p = head.load(std::memory_order_relaxed);
+              if (p >= 0) mechanics_for(queue[next], p, thread, false);
+            }
+            ++next;
+          } else {
+            std::this_thread::yield();
+          }
+        }
+      });
+    }
 
     // The next vertex to solve for candidate c: one the cut-off left
     // inexact (it bounds c from below, so its exact value comes first);
@@ -568,6 +743,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       const size_t c = heap.back();
       heap.pop_back();
       Node& n = nodes[c];
+      refining.store(static_cast<long>(c), std::memory_order_relaxed);
       if (n.lower > incumbent + eps) {  // everyone left is worse than the best
         heap.push_back(c);
         break;
@@ -575,6 +751,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       const double rival = heap.empty() ? lp::kInfinity : nodes[heap.front()].lower;
       const double stop = std::min(rival, incumbent + eps);
       if (done[c].empty()) {  // first refinement: x₀ is known from the probe
+        first_refined.fetch_add(1, std::memory_order_relaxed);
         done[c].assign(all.size(), kUnsolved);
         done[c][x0] = kExact;
         solved_values[c].emplace_back(x0, n.lower);
@@ -589,7 +766,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
         // A new vertex only needs to be known above `stop`: the LP may stop
         // there (cut-off). A vertex left inexact that way is solved exactly.
         const bool again = done[c][v] == kBounded;
-        mechanics_for(c, all[v].pose);
+        mechanics_for(c, all[v].pose, 0);
         const VertexResult r =
             solve_at(s, ws.at(all[v].pose), all[v], again ? lp::kInfinity : stop, VertexOutput::ValueOnly);
         ++per_thread[0].solves;
@@ -603,7 +780,8 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
         } else {
           if (again) bounded[c].pop_back();
           done[c][v] = kExact;
-          ++solved_count[c];
+          if (++solved_count[c] == static_cast<long>(all.size()) / kLikelyOptimum)
+            likely_optimum.store(n.index, std::memory_order_relaxed);
         }
         solved_values[c].emplace_back(v, r.phi);
         if (r.phi > n.lower) {
@@ -612,6 +790,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
           if (n.lower > stop && order_pos > 0) {  // move to front: it beat a rival
             order.erase(order.begin() + order_pos);
             order.insert(order.begin(), v);
+            publish_head();
           }
         }
       }
@@ -624,6 +803,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
         std::vector<double> value(all.size(), -lp::kInfinity);
         for (const auto& sv : solved_values[c]) value[sv.first] = sv.second;
         std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return value[a] > value[b]; });
+        publish_head();
       }
       if (infeasible) {
         drop(n, true);
@@ -640,6 +820,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       }
       if (settled % 256 == 0) report();
     }
+    prefetch.finish();
     // What is left unsolved was ruled out by the bound.
     for (size_t c : heap) {
       if (nodes[c].alive && !nodes[c].solved) {
@@ -674,12 +855,13 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   } else {
     out.status = "optimal";
     out.optimum_index = chosen->index;
-    out.optimum = evaluate(s, candidate_at(s, chosen->index), threads);
+    out.optimum = speculated_index == chosen->index ? std::move(speculated)
+                                                    : evaluate(s, candidate_at(s, chosen->index), workers);
     out.rho = out.optimum.result.rho;
   }
   // The search's tracks, freed here so that the timed solve includes it
-  // (freeing them on every thread was slower: the threads contend for each
-  // other's malloc arenas).
+  // (freeing them on every thread, or on a helper during the evaluation,
+  // was slower: the threads contend for each other's malloc arenas).
   st.tracks.clear();
   nodes.clear();
   out.stats.seconds = since(t0);

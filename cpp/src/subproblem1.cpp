@@ -2,6 +2,7 @@
 
 #include "graspopt/parallel.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -90,6 +91,13 @@ Subproblem1Result sweep_pose(const Scenario& s, VertexLp& lp, int p, double cuto
 Subproblem1Result solve_subproblem1(const Scenario& s, const std::vector<const FingerTrack*>& fingers,
                                     Subproblem1Workspace& ws, double cutoff, std::vector<double>* values,
                                     int threads) {
+  Workers workers(std::min(threads, static_cast<int>(s.poses.size())));
+  return solve_subproblem1(s, fingers, ws, cutoff, values, workers);
+}
+
+Subproblem1Result solve_subproblem1(const Scenario& s, const std::vector<const FingerTrack*>& fingers,
+                                    Subproblem1Workspace& ws, double cutoff, std::vector<double>* values,
+                                    Workers& workers) {
   ws.begin(s, fingers);
   const int poses = static_cast<int>(s.poses.size());
   const std::vector<size_t> offset = vertex_offsets(s);
@@ -101,11 +109,11 @@ Subproblem1Result solve_subproblem1(const Scenario& s, const std::vector<const F
   // Poses are independent LPs, so they may be swept in parallel; either way
   // they are combined in pose order, so the result is the same.
   std::vector<Subproblem1Result> per_pose;
-  if (threads > 1 && poses > 1) {
+  if (workers.threads() > 1 && poses > 1) {
     per_pose.resize(s.poses.size());
     // Build every pose's LP first: the workspace's bookkeeping is not shared-safe.
     for (int p = 0; p < poses; ++p) ws.at(p);
-    parallel_for(poses, threads, [&](long p, int) { per_pose[p] = sweep(static_cast<int>(p)); }, 1);
+    workers.parallel_for(poses, [&](long p, int) { per_pose[p] = sweep(static_cast<int>(p)); }, 1);
   }
   Subproblem1Result r;
   r.rho = -std::numeric_limits<double>::infinity();

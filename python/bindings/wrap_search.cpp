@@ -184,7 +184,7 @@ void wrap_search(py::module_& m) {
       .def_readonly("optimum", &SearchResult::optimum)
       .def_property_readonly("stats", [](const SearchResult& r) { return stats_dict(r.stats); });
 
-  m.def("evaluate", &evaluate, py::arg("scenario"), py::arg("candidate"), py::arg("threads") = 1,
+  m.def("evaluate", py::overload_cast<const Scenario&, const Candidate&, int>(&evaluate), py::arg("scenario"), py::arg("candidate"), py::arg("threads") = 1,
         py::call_guard<py::gil_scoped_release>(),
         "Step 1 and Subproblem 1 of one candidate (its poses swept on `threads` threads, 0: every core).");
   m.def(

@@ -1,14 +1,10 @@
-// graspopt: a deterministic parallel loop. Work items are independent and
+// graspopt: deterministic parallel loops. Work items are independent and
 // write only their own slots, so results do not depend on the thread count.
 #pragma once
 
-#include <algorithm>
-#include <atomic>
-#include <exception>
 #include <functional>
-#include <mutex>
+#include <memory>
 #include <thread>
-#include <vector>
 
 namespace graspopt {
 
@@ -19,37 +15,43 @@ inline int resolve_threads(int requested) {
   return hw == 0 ? 1 : static_cast<int>(hw);
 }
 
-/// \brief Run body(i, thread) for i in [0, n) on `threads` threads, items
-/// handed out in chunks. The first exception thrown by a body is rethrown.
-inline void parallel_for(long n, int threads, const std::function<void(long, int)>& body, long chunk = 64) {
-  if (n <= 0) return;
-  threads = std::max(1, std::min<int>(threads, static_cast<int>((n + chunk - 1) / chunk)));
-  if (threads == 1) {
-    for (long i = 0; i < n; ++i) body(i, 0);
-    return;
-  }
-  std::atomic<long> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto worker = [&](int t) {
-    try {
-      for (;;) {
-        const long begin = next.fetch_add(chunk);
-        if (begin >= n) return;
-        const long end = std::min(n, begin + chunk);
-        for (long i = begin; i < end; ++i) body(i, t);
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      next.store(n);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker, t);
-  worker(0);
-  for (auto& th : pool) th.join();
-  if (error) std::rethrow_exception(error);
-}
+/// \brief A team of threads kept for a run of parallel loops: the caller is
+/// thread 0 and `threads - 1` helpers wait between loops. Starting a thread
+/// costs about 40 µs here, longer than some of the search's loops, and a
+/// helper kept warm keeps its caches and its malloc arena.
+///
+/// One helper can also run a background task while the caller goes on (the
+/// search prefetches with it); loops started meanwhile use the other threads.
+/// A team is used from one thread at a time, and loops do not nest.
+class Workers {
+ public:
+  explicit Workers(int threads);
+  ~Workers();
+  Workers(const Workers&) = delete;
+  Workers& operator=(const Workers&) = delete;
+
+  int threads() const { return threads_; }
+
+  /// \brief Run body(i, thread) for i in [0, n), items handed out in chunks;
+  /// `thread` in [0, threads()) names the thread (for per-thread scratch).
+  /// The first exception thrown by a body is rethrown here.
+  void parallel_for(long n, const std::function<void(long, int)>& body, long chunk = 64);
+
+  /// \brief Start task(thread) on the last helper and return at once; false
+  /// (and nothing run) with a single thread. finish_background() waits for it.
+  bool start_background(std::function<void(int)> task);
+  /// Wait for the background task; rethrows what it threw.
+  void finish_background();
+
+  struct Team;
+
+ private:
+  int threads_;
+  std::unique_ptr<Team> team_;
+};
+
+/// \brief Run body(i, thread) for i in [0, n) on `threads` threads started
+/// for this loop alone (a Workers team serves a run of loops better).
+void parallel_for(long n, int threads, const std::function<void(long, int)>& body, long chunk = 64);
 
 }  // namespace graspopt

@@ -77,6 +77,9 @@ Candidate candidate_at(const Scenario& scenario, long index);
 /// \brief Step 1 and Subproblem 1 of one candidate (any base position).
 /// \param[in] threads sweep the poses in parallel on this many threads (0: every core); same result.
 Evaluation evaluate(const Scenario& scenario, const Candidate& candidate, int threads = 1);
+/// \brief The same, on a team of threads kept by the caller (a planner that
+/// evaluates many candidates saves starting threads for each).
+Evaluation evaluate(const Scenario& scenario, const Candidate& candidate, Workers& workers);
 
 /// \brief Solve eq. (13) over the scenario's search space.
 SearchResult solve(const Scenario& scenario, const SearchOptions& options = {});

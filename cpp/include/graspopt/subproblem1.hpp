@@ -5,6 +5,7 @@
 #pragma once
 
 #include "graspopt/candidates.hpp"
+#include "graspopt/parallel.hpp"
 #include "graspopt/scenario.hpp"
 #include "graspopt/subproblem2.hpp"
 
@@ -70,6 +71,10 @@ class Subproblem1Workspace {
 Subproblem1Result solve_subproblem1(const Scenario& scenario, const std::vector<const FingerTrack*>& fingers,
                                     Subproblem1Workspace& ws, double cutoff = lp::kInfinity,
                                     std::vector<double>* values = nullptr, int threads = 1);
+/// \brief The same, the poses swept on a team of threads kept by the caller.
+Subproblem1Result solve_subproblem1(const Scenario& scenario, const std::vector<const FingerTrack*>& fingers,
+                                    Subproblem1Workspace& ws, double cutoff, std::vector<double>* values,
+                                    Workers& workers);
 
 /// Number of vertices of W_cB at a pose: l_a · l_e.
 int vertices_at(const Scenario& scenario, int pose);
