@@ -265,11 +265,32 @@ def test_subsample_of_everything_is_the_full_search(case2, full2):
     same_step1(r, full2)
 
 
+def same_to_the_bit(a, b):
+    """The whole answer, bit for bit: who computed what must not show."""
+    assert a.rho == b.rho and a.optimum_index == b.optimum_index
+    assert a.stats["lp_solves"] == b.stats["lp_solves"]
+    np.testing.assert_array_equal(a.optimum.values, b.optimum.values)
+    np.testing.assert_array_equal(a.optimum.torques, b.optimum.torques)
+    np.testing.assert_array_equal(a.optimum.forces, b.optimum.forces)
+    assert a.optimum.worst == b.optimum.worst
+
+
 def test_threads_change_nothing_paper(case1, case2, full1, full2):
+    # With 2 threads or more a helper makes LP blocks ahead of the refinement
+    # and evaluates the likely optimum meanwhile; 3 threads add a thread to
+    # the loops beside that helper.
     for s, two in ((case1, full1), (case2, full2)):
         one = go.solve(s, threads=1)
         same_answer(one, two)
         same_step1(one, two)
+        same_to_the_bit(one, two)
+        same_to_the_bit(one, go.solve(s, threads=3))
+    # The evaluation the helper made is the one evaluate() makes.
+    for s, r in ((case1, full1), (case2, full2)):
+        alone = go.evaluate(s, s.candidate_at(r.optimum_index), threads=1)
+        np.testing.assert_array_equal(alone.values, r.optimum.values)
+        np.testing.assert_array_equal(alone.torques, r.optimum.torques)
+        assert alone.rho == r.rho
 
 
 def test_determinism(case1, full1):

@@ -8,6 +8,7 @@ endfunction()
 graspopt_add_test(test_mechanics)
 graspopt_add_test(test_lp)
 graspopt_add_test(test_subproblem2)
+graspopt_add_test(test_parallel)
 
 # The installed package works for a downstream project: install into a
 # scratch prefix, then configure, build and run cpp/tests/consumer against it.
