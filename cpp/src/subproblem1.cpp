@@ -65,7 +65,8 @@ Subproblem1Result sweep_pose(const Scenario& s, VertexLp& lp, int p, double cuto
   for (int j = 0; j < la; ++j) {
     for (int xi = 0; xi < le; ++xi) {
       const VertexRef v{p, j, xi};
-      VertexResult vr = solve_at(s, lp, v, cutoff);
+      // Value only: τ, f and q̈ are formed where φ is a new maximum.
+      VertexResult vr = solve_at(s, lp, v, cutoff, VertexOutput::ValueOnly);
       ++r.lp_solves;
       if (!vr.feasible() || vr.status == VertexStatus::CutOff) {
         r.status = vr.feasible() ? Subproblem1Status::CutOff : Subproblem1Status::Infeasible;
@@ -77,6 +78,7 @@ Subproblem1Result sweep_pose(const Scenario& s, VertexLp& lp, int p, double cuto
       }
       if (values) values[j * le + xi] = vr.phi;
       if (vr.phi > r.rho) {  // strict: the first vertex attaining the maximum is the worst
+        lp.complete(vr);
         r.rho = vr.phi;
         r.worst = v;
         r.at_worst = std::move(vr);

@@ -233,6 +233,7 @@ void VertexLp::prepare(Space space, const std::vector<const FingerLpBlocks*>& fi
   workspace_.clear();
   prepared_ = true;
   matrix_solved_ = false;
+  last_optimal_ = false;
 }
 
 VertexResult VertexLp::solve(const Eigen::VectorXd& acceleration, const Eigen::VectorXd& wrench,
@@ -247,7 +248,6 @@ VertexResult VertexLp::solve(const Eigen::VectorXd& acceleration, const Eigen::V
   // Per finger: its rows of Gᵀ r̈_d and its gravity torque; a determined
   // finger's q̈ and the torque M_i q̈_i + g_r,i it takes (to the right-hand side).
   VertexResult r;
-  const int nq = free_joints_;
   for (int i = 0; i < finger_count_; ++i) {
     const FingerLpBlocks& f = fingers_[i];
     const Place& at = place_[i];
@@ -277,33 +277,17 @@ VertexResult VertexLp::solve(const Eigen::VectorXd& acceleration, const Eigen::V
   lp::Options options;
   options.cutoff = cutoff;
   options.rhs_only = matrix_solved_;  // only the right-hand side changed since the last solve
-  const lp::Solution s = lp::solve(problem_, workspace_, options);
+  lp::Solution s = lp::solve(problem_, workspace_, options);
   matrix_solved_ = true;
+  last_optimal_ = false;
   r.iterations = s.iterations;
   switch (s.status) {
     case lp::Status::Optimal: {
       r.status = VertexStatus::Optimal;
       r.phi = s.objective;
-      if (output == VertexOutput::ValueOnly) return r;
-      r.qdd.resize(joints_);
-      r.force.resize(rows_kin_);
-      r.tau.resize(joints_);
-      for (int i = 0; i < finger_count_; ++i) {
-        const FingerLpBlocks& f = fingers_[i];
-        const Place& at = place_[i];
-        const auto lambda = s.x.segment(nq + at.generator, f.generator_count());
-        auto qdd = r.qdd.segment(at.joint, f.joints());
-        if (f.determined())
-          qdd = qdd_.segment(at.joint, f.joints());
-        else
-          qdd = s.x.segment(at.free_joint, f.joints());
-        r.force.segment(at.row, f.rows()).noalias() = f[B::Generators] * lambda;
-        // τ_i = M_i q̈_i + g_r,i + J_iᵀ E_i λ_i
-        auto tau = r.tau.segment(at.joint, f.joints());
-        tau = gravity_torque_.segment(at.joint, f.joints());
-        tau.noalias() += f[B::Inertia] * qdd;
-        tau.noalias() += f[B::JacobianTGenerators] * lambda;
-      }
+      x_ = std::move(s.x);
+      last_optimal_ = true;
+      if (output == VertexOutput::Full) form_output(r);
       return r;
     }
     case lp::Status::CutOff:
@@ -328,6 +312,35 @@ VertexResult VertexLp::solve(const Eigen::VectorXd& acceleration, const Eigen::V
       // φ is bounded below by 0 and the LP is never unbounded; an iteration
       // limit is a solver failure, reported as such rather than as a value.
       throw std::runtime_error(std::string("Subproblem 2: simplex ended with status ") + lp::to_string(s.status));
+  }
+}
+
+void VertexLp::complete(VertexResult& r) const {
+  if (!last_optimal_ || r.status != VertexStatus::Optimal)
+    throw std::logic_error("VertexLp::complete: the last solve was not optimal");
+  form_output(r);
+}
+
+void VertexLp::form_output(VertexResult& r) const {
+  const int nq = free_joints_;
+  r.qdd.resize(joints_);
+  r.force.resize(rows_kin_);
+  r.tau.resize(joints_);
+  for (int i = 0; i < finger_count_; ++i) {
+    const FingerLpBlocks& f = fingers_[i];
+    const Place& at = place_[i];
+    const auto lambda = x_.segment(nq + at.generator, f.generator_count());
+    auto qdd = r.qdd.segment(at.joint, f.joints());
+    if (f.determined())
+      qdd = qdd_.segment(at.joint, f.joints());
+    else
+      qdd = x_.segment(at.free_joint, f.joints());
+    r.force.segment(at.row, f.rows()).noalias() = f[B::Generators] * lambda;
+    // τ_i = M_i q̈_i + g_r,i + J_iᵀ E_i λ_i
+    auto tau = r.tau.segment(at.joint, f.joints());
+    tau = gravity_torque_.segment(at.joint, f.joints());
+    tau.noalias() += f[B::Inertia] * qdd;
+    tau.noalias() += f[B::JacobianTGenerators] * lambda;
   }
 }
 

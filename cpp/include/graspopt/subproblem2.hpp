@@ -161,10 +161,15 @@ class VertexLp {
   VertexResult solve(const Eigen::VectorXd& acceleration, const Eigen::VectorXd& wrench,
                      const Eigen::VectorXd& gravity, double cutoff = lp::kInfinity,
                      VertexOutput output = VertexOutput::Full);
+  /// \brief τ, f and q̈ of the last solve, when it was Optimal: the numbers
+  /// VertexOutput::Full forms, formed later (a sweep solves value-only and
+  /// forms them only where φ is a new maximum).
+  void complete(VertexResult& r) const;
   bool prepared() const { return prepared_; }
   const lp::Problem& problem() const { return problem_; }
 
  private:
+  void form_output(VertexResult& r) const;  // τ, f, q̈ from x_ and this solve's scratch
   // Where finger i's pieces sit: its joints and rows in the full q̈ and
   // J q̈ = Gᵀ r̈_d, its λ among the generators, and (when not determined)
   // its q̈ columns and rows in the LP.
@@ -182,6 +187,8 @@ class VertexLp {
   Eigen::MatrixXd object_inertia_;  // M_B
   // Scratch of one solve.
   Eigen::VectorXd kinematic_, gravity_torque_, qdd_, held_;
+  Eigen::VectorXd x_;             // the last solve's LP solution
+  bool last_optimal_ = false;     // the last solve was Optimal (x_ is its solution)
   // The whole J, decomposed only to name why an LP is infeasible.
   Eigen::MatrixXd J_;
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> J_cod_;
