@@ -389,6 +389,46 @@ void test_blocks_path() {
   CHECK_INVALID(lp.prepare(Space::Spatial, {&planar}, MatrixXd::Identity(6, 6)), "fingers[0]");
 }
 
+// complete() after a value-only solve forms exactly what a Full solve forms
+// (two LPs with the same history, bit for bit), and refuses after a solve
+// that was not optimal.
+void test_complete() {
+  const double m_b = kW / kG;
+  Enveloping e = enveloping();
+  Grasp tips = symmetric(-0.08, 0.0025, kMu);
+  for (const Grasp* grasp : {&e.grasp, &tips}) {
+    VertexLp full, later;
+    full.prepare(grasp->instance);
+    later.prepare(grasp->instance);
+    for (double alpha : {0.5, -0.5}) {
+      const VectorXd acc = rotation_about(Vector2d(-0.005, -0.065), alpha);
+      for (int i = 0; i <= 16; ++i) {
+        const VectorXd w = vec({kW * std::cos(i * kPi / 16), kW * std::sin(i * kPi / 16), 0});
+        const VectorXd g = -w.head(2) / m_b;
+        const VertexResult a = full.solve(acc, w, g);
+        VertexResult b = later.solve(acc, w, g, lp::kInfinity, VertexOutput::ValueOnly);
+        CHECK(a.status == b.status && a.phi == b.phi);
+        if (a.status != VertexStatus::Optimal) continue;
+        CHECK(b.tau.size() == 0);
+        later.complete(b);
+        CHECK(a.tau == b.tau && a.force == b.force && a.qdd == b.qdd);
+      }
+    }
+    // A cut-off solve has no solution to complete.
+    const VectorXd acc = rotation_about(Vector2d(-0.005, -0.065), 0.5);
+    const VectorXd w = vec({0, -kW, 0});
+    VertexResult cut = later.solve(acc, w, -w.head(2) / m_b, 0.0);
+    CHECK(cut.status == VertexStatus::CutOff);
+    bool refused = false;
+    try {
+      later.complete(cut);
+    } catch (const std::logic_error&) {
+      refused = true;
+    }
+    CHECK(refused);
+  }
+}
+
 }  // namespace
 
 int main() {
@@ -398,5 +438,6 @@ int main() {
   test_warm_and_cutoff();
   test_bad_input();
   test_blocks_path();
+  test_complete();
   return graspopt_test::finish("test_subproblem2");
 }
