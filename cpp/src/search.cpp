@@ -54,6 +54,7 @@ struct Step1 {
   // itself only when feasible (most are not: they cost no memory).
   std::vector<Rejection> track_verdict;
   std::vector<std::unique_ptr<FingerTrack>> tracks;
+  std::vector<unsigned char> maker;                  // per track: the thread that made it
   std::vector<signed char> base_ok;                  // per base: -1 unknown, 0 no, 1 yes
   std::vector<long> feasible;                        // the candidates that pass, in index order
   std::array<long, kRejectionKinds> rejected{};      // the others, counted by reason
@@ -63,6 +64,14 @@ struct Step1 {
     return (static_cast<size_t>(base) * fingers + finger) * points + point;
   }
   Rejection rejection(int base, int finger, int point) const { return track_verdict[slot(base, finger, point)]; }
+  /// Free the tracks, each by the thread that made it (see LpBlockMaker::release).
+  void release(Workers& workers) {
+    workers.parallel_for(workers.threads(), [&](long owner, int) {
+      for (size_t t = 0; t < tracks.size(); ++t)
+        if (maker[t] == owner) tracks[t].reset();
+    }, 1);
+    tracks.clear();
+  }
   FingerTrack* track(int base, int finger, int point) const { return tracks[slot(base, finger, point)].get(); }
 };
 
@@ -140,6 +149,7 @@ Step1 run_step1(const Scenario& s, const std::vector<long>* list, Workers& worke
   const size_t bases = s.search.bases.size();
   st.tracks.resize(bases * st.fingers * st.points);
   st.track_verdict.assign(st.tracks.size(), Rejection::BaseObject);
+  st.maker.assign(st.tracks.size(), 0);
   st.base_ok.assign(bases, -1);
   std::vector<char> needed(st.tracks.size(), 0);
   std::vector<int> pts(st.fingers);
@@ -194,7 +204,10 @@ Step1 run_step1(const Scenario& s, const std::vector<long>* list, Workers& worke
     FingerTrack& work = *scratch[thread];
     track_finger(s, context, finger, s.search.bases[base], point, ws[thread][finger], work);
     st.track_verdict[t] = work.rejection;
-    if (work.feasible()) st.tracks[t] = std::make_unique<FingerTrack>(std::move(work));
+    if (work.feasible()) {
+      st.tracks[t] = std::make_unique<FingerTrack>(std::move(work));
+      st.maker[t] = static_cast<unsigned char>(thread);
+    }
   }, 16);
   for (int t = 0; t < threads; ++t) own_workspaces(t);  // any thread the loop left without work
 
@@ -252,10 +265,22 @@ class LpBlockMaker {
  public:
   LpBlockMaker(const Scenario& s, Step1& st, std::vector<FingerTrack*> tracks)
       : s_(s), st_(st), tracks_(std::move(tracks)), poses_(static_cast<int>(s.poses.size())),
-        state_(new std::atomic<unsigned char>[tracks_.size() * static_cast<size_t>(poses_)]) {
+        state_(new std::atomic<unsigned char>[tracks_.size() * static_cast<size_t>(poses_)]),
+        maker_(tracks_.size() * static_cast<size_t>(poses_), 0) {
     for (size_t i = 0; i < tracks_.size() * static_cast<size_t>(poses_); ++i) state_[i].store(kMissing);
   }
   size_t tracks() const { return tracks_.size(); }
+
+  /// Free every block, each by the thread that made it, in parallel: each
+  /// thread frees into its own malloc arena (one thread freeing all took
+  /// 1 ms on Case II; freeing in another thread's arena contends for it).
+  void release(Workers& workers) {
+    workers.parallel_for(workers.threads(), [&](long owner, int) {
+      for (size_t i = 0; i < maker_.size(); ++i)
+        if (maker_[i] == owner && state_[i].load(std::memory_order_relaxed) == kReady)
+          tracks_[i / static_cast<size_t>(poses_)]->poses[i % static_cast<size_t>(poses_)].lp.reset();
+    }, 1);
+  }
 
   bool ready(size_t track, int pose) const { return state(track, pose).load(std::memory_order_acquire) == kReady; }
 
@@ -275,6 +300,7 @@ class LpBlockMaker {
           state.store(kMissing, std::memory_order_release);
           throw;
         }
+        maker_[track * static_cast<size_t>(poses_) + static_cast<size_t>(pose)] = static_cast<unsigned char>(thread);
         state.store(kReady, std::memory_order_release);
         return;
       }
@@ -292,6 +318,7 @@ class LpBlockMaker {
   std::vector<FingerTrack*> tracks_;
   int poses_;
   std::unique_ptr<std::atomic<unsigned char>[]> state_;
+  std::vector<unsigned char> maker_;  // per (track, pose): the thread that made its blocks
 };
 
 // A background task of the search, stopped and waited for when the search
@@ -859,10 +886,11 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
                                                     : evaluate(s, candidate_at(s, chosen->index), workers);
     out.rho = out.optimum.result.rho;
   }
-  // The search's tracks, freed here so that the timed solve includes it
-  // (freeing them on every thread, or on a helper during the evaluation,
-  // was slower: the threads contend for each other's malloc arenas).
-  st.tracks.clear();
+  // The search's tracks and blocks, freed here so that the timed solve
+  // includes it, each by the thread that made it (freeing on a helper
+  // during the evaluation was slower: the threads contend for one arena).
+  blocks.release(workers);
+  st.release(workers);
   nodes.clear();
   out.stats.seconds = since(t0);
   return out;
