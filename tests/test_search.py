@@ -27,7 +27,7 @@ import highspy  # noqa: E402
 
 PI = math.pi
 INF = math.inf
-TIMING = ("seconds", "step1_seconds", "search_seconds")
+TIMING = ("seconds", "step1_seconds", "search_seconds", "refine_seconds")
 
 
 def same_answer(a, b):
@@ -59,8 +59,14 @@ def check_stats(r, scenario=None, subsample=0):
     else:
         assert r.status == "infeasible"
         assert settled == st["feasible"]  # nothing survives
+    # Times: the parts lie within the whole; the refinement is part of the search.
+    assert 0 <= st["refine_seconds"] <= st["search_seconds"]
+    assert st["step1_seconds"] + st["search_seconds"] <= st["seconds"]
     if st["method"] == "exhaustive":
         assert st["eliminated"] == 0
+        assert st["refine_seconds"] == 0
+    elif st["feasible"] > 1 and r.status == "optimal":
+        assert st["refine_seconds"] > 0
     if scenario is not None:
         n = scenario.candidate_count
         assert st["candidates"] == (min(subsample, n) if subsample else n)

@@ -765,6 +765,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       order_pos = static_cast<long>(cursor);
       return order[cursor];
     };
+    const auto refine_start = Clock::now();
     while (!heap.empty() && !interrupted) {
       std::pop_heap(heap.begin(), heap.end(), worse);
       const size_t c = heap.back();
@@ -848,6 +849,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       if (settled % 256 == 0) report();
     }
     prefetch.finish();
+    out.stats.refine_seconds = since(refine_start);
     // What is left unsolved was ruled out by the bound.
     for (size_t c : heap) {
       if (nodes[c].alive && !nodes[c].solved) {

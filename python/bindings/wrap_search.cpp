@@ -25,6 +25,7 @@ py::dict stats_dict(const SearchStats& s) {
   d["seconds"] = s.seconds;
   d["step1_seconds"] = s.step1_seconds;
   d["search_seconds"] = s.search_seconds;
+  d["refine_seconds"] = s.refine_seconds;
   d["threads"] = s.threads;
   d["method"] = s.method;
   return d;

@@ -45,6 +45,9 @@ struct SearchStats {
   double seconds = 0.0;
   double step1_seconds = 0.0;   ///< of `seconds`: step 1 (feasibility and finger mechanics)
   double search_seconds = 0.0;  ///< of `seconds`: the vertex LPs of the branch and bound (or exhaustive search)
+  /// of `search_seconds`: the best-first refinement (steps 5-7), the
+  /// sequential part of the branch and bound (0 for exhaustive search)
+  double refine_seconds = 0.0;
   int threads = 1;
   std::string method;  ///< "branch-and-bound" or "exhaustive"
 };
