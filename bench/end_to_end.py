@@ -5,7 +5,8 @@ command line's whole-process cost.
 Timing (in process): t_load = graspopt.load(file) (TOML -> Scenario),
 then graspopt.solve(scenario, threads=N); its stats split it into step 1
 (step1_seconds: feasibility and finger mechanics of every candidate), LP work
-(search_seconds: the branch and bound — vertex LPs, their matrices, bounds)
+(search_seconds: the branch and bound — vertex LPs, their matrices, bounds;
+of it refine_seconds, the best-first refinement, which is sequential)
 and the rest (the solve's wall time in Python minus both: the optimum's
 evaluation, building the result, the binding).
 
@@ -53,7 +54,8 @@ def time_cases(paths, repeats, thread_counts=(1, 2)):
                 scenarios[name] = s
                 rows[(name, threads)].append(dict(
                     load=t1 - t0, solve=t2 - t1, total=t2 - t0, step1=st["step1_seconds"], lp=st["search_seconds"],
-                    rest=(t2 - t1) - st["step1_seconds"] - st["search_seconds"], stats=st, index=r.optimum_index,
+                    rest=(t2 - t1) - st["step1_seconds"] - st["search_seconds"], refine=st["refine_seconds"],
+                    stats=st, index=r.optimum_index,
                     rho=r.rho, status=r.status))
     return scenarios, rows
 
@@ -101,6 +103,7 @@ def run(quick=False):
                 timing.row(f"{tag}:   solve (loaded -> result)", *m, "ms")
             timing.row(f"{tag}:     step 1", *ms("step1"), "ms")
             timing.row(f"{tag}:     LP work (branch and bound)", *ms("lp"), "ms")
+            timing.row(f"{tag}:       of which the best-first refinement (sequential)", *ms("refine"), "ms")
             timing.row(f"{tag}:     rest (optimum, result, binding)", *ms("rest"), "ms")
         one, two = per_thread[1], per_thread[2]
         same = all((r["index"], r["rho"], r["status"]) == (one[0]["index"], one[0]["rho"], one[0]["status"])
@@ -113,11 +116,19 @@ def run(quick=False):
         timing.row(f"Case {name}: speed-up 2 threads vs 1 (solve)", med_speed, min(speed), max(speed), "x",
                    target + (" same result" if target else ""),
                    f"{v}; result {'identical' if same else 'DIFFERS'}" if v else "")
+        timing.row(f"Case {name}:   the same, median of back-to-back pairs", *spread(speed), "x")
         if name == "II":
             ceiling = parallel_ceiling(path, 3 if quick else 10, 2 if quick else 3)
             timing.row("Case II: the machine's ceiling (two 1-thread solves at once vs one)", *spread(ceiling), "x")
             timing.note("The ceiling: two processes each solving Case II on one thread, against one process "
                         "alone; perfectly parallel work gets this, so it bounds what 2 threads can give.")
+            t1, r1, r2 = (spread([r[k] for r in rows])[0] for rows, k in ((one, "solve"), (one, "refine"), (two, "refine")))
+            bound = t1 / (r2 + (t1 - r1) / spread(ceiling)[0])
+            timing.row("Case II: bound set by the sequential refinement (see below)", bound, unit="x")
+            timing.note("The bound: the best-first refinement is sequential whatever the thread count (a helper "
+                        "makes its LP blocks and evaluates the likely optimum beside it); were everything else "
+                        "parallel at the machine's ceiling c, 2 threads would take refine_2 + (solve_1 - refine_1) / c "
+                        "(medians).")
         timing.note(f"Case {name}: optimum index {one[0]['index']}, rho {one[0]['rho']:.6f}, "
                     f"identical over all runs and thread counts: {'yes' if same else 'NO'}; "
                     f"lp_solves over runs: {sorted(lp_counts)}.")
@@ -147,10 +158,11 @@ def run(quick=False):
         data[name] = dict(rows=per_thread, F=F, V=V, exhaustive=ex)
     if quick:
         lps.note("exhaustive search skipped (--quick).")
-    timing.note(f"{repeats} repeats per row, the cases and 1 and 2 threads alternating; threads as given to solve(); 'rest' = "
+    timing.note(f"{repeats} repeats per row, the cases and 1 and 2 threads alternating (a 1-thread and a 2-thread solve "
+                "of a case run back to back: the pairs' ratios share the machine's state); threads as given to solve(); 'rest' = "
                 "solve's wall time in Python minus step1_seconds and search_seconds (evaluate() of the optimum, "
-                "which solves its V vertex LPs again: 330 for Case I, 3,300 for Case II; freeing the search's "
-                "tracks; the binding).")
+                "which solves its V vertex LPs again: 330 for Case I, 3,300 for Case II, unless a helper did it "
+                "during the refinement, as it does with 2 threads; freeing the search's tracks; the binding).")
     tables += [timing, lps]
 
     # Peak memory of a Case II solve, next to the bare import.
