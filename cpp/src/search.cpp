@@ -743,7 +743,14 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     // beat rivals lately); then a coordinate search around c's own worst
     // vertex (its (j, ξ) at every pose, then every (j, ξ) at its pose);
     // then the rest of the order.
-    auto next_vertex = [&](size_t c, size_t& cursor, long& order_pos) {
+    // Within a stay a vertex once solved stays solved, so the scans below
+    // resume where they last stopped (a long stay would rescan otherwise).
+    struct StayScans {
+      size_t cursor = 0;                        // in `order`
+      size_t swept_worst = static_cast<size_t>(-1);  // a worst vertex whose (j, ξ) is solved at every pose
+      std::vector<size_t> pose_next;            // per pose: no unsolved slot before this one
+    } scans;
+    auto next_vertex = [&](size_t c, long& order_pos) {
       if (!bounded[c].empty()) return bounded[c].back();
       for (size_t k = 0; k < std::min(kOrderHead, order.size()); ++k) {
         if (done[c][order[k]] == kUnsolved) {
@@ -752,15 +759,19 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
         }
       }
       const VertexRef w = all[worst_slot[c]];
-      for (int p = 0; p < static_cast<int>(s.poses.size()); ++p) {
-        if (w.acceleration >= static_cast<int>(s.sets.accelerations[p].size()) ||
-            w.wrench >= static_cast<int>(s.sets.wrenches[p].size()))
-          continue;
-        const size_t slot = slot_of(VertexRef{p, w.acceleration, w.wrench});
-        if (done[c][slot] == kUnsolved) return slot;
+      if (scans.swept_worst != worst_slot[c]) {
+        for (int p = 0; p < static_cast<int>(s.poses.size()); ++p) {
+          if (w.acceleration >= static_cast<int>(s.sets.accelerations[p].size()) ||
+              w.wrench >= static_cast<int>(s.sets.wrenches[p].size()))
+            continue;
+          const size_t slot = slot_of(VertexRef{p, w.acceleration, w.wrench});
+          if (done[c][slot] == kUnsolved) return slot;
+        }
+        scans.swept_worst = worst_slot[c];
       }
-      for (size_t slot = slot_offset[w.pose]; slot < slot_offset[w.pose + 1]; ++slot)
+      for (size_t& slot = scans.pose_next[w.pose]; slot < slot_offset[w.pose + 1]; ++slot)
         if (done[c][slot] == kUnsolved) return slot;
+      size_t& cursor = scans.cursor;
       while (done[c][order[cursor]] != kUnsolved) ++cursor;
       order_pos = static_cast<long>(cursor);
       return order[cursor];
@@ -787,10 +798,12 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       Subproblem1Workspace& ws = per_thread[0].sp1;
       ws.begin(s, n.fingers);
       bool infeasible = false;
-      size_t cursor = 0;
+      scans.cursor = 0;
+      scans.swept_worst = static_cast<size_t>(-1);
+      scans.pose_next.assign(slot_offset.begin(), slot_offset.end() - 1);
       while (solved_count[c] < static_cast<long>(all.size()) && n.lower <= stop) {
         long order_pos = -1;
-        const size_t v = next_vertex(c, cursor, order_pos);
+        const size_t v = next_vertex(c, order_pos);
         // A new vertex only needs to be known above `stop`: the LP may stop
         // there (cut-off). A vertex left inexact that way is solved exactly.
         const bool again = done[c][v] == kBounded;
