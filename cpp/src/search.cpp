@@ -45,6 +45,18 @@ std::vector<long> subsample(long n, long k, std::uint64_t seed) {
   return idx;
 }
 
+// free_item(i) for every item i, run in parallel, each by the thread that
+// made it (maker[i]): each thread then frees into its own malloc arena. One
+// thread freeing everything took ~1.3 ms of Case II's solve; freeing into
+// another thread's arena contends for its lock.
+template <class Free>
+void free_by_maker(Workers& workers, const std::vector<unsigned char>& maker, const Free& free_item) {
+  workers.parallel_for(workers.threads(), [&](long owner, int) {
+    for (size_t i = 0; i < maker.size(); ++i)
+      if (maker[i] == owner) free_item(i);
+  }, 1);
+}
+
 // Step 1 over a list of candidates: the finger tracks they need (each
 // computed once), the bases' clearance, and each candidate's verdict.
 struct Step1 {
@@ -64,12 +76,9 @@ struct Step1 {
     return (static_cast<size_t>(base) * fingers + finger) * points + point;
   }
   Rejection rejection(int base, int finger, int point) const { return track_verdict[slot(base, finger, point)]; }
-  /// Free the tracks, each by the thread that made it (see LpBlockMaker::release).
+  /// Free the tracks, each by the thread that made it (free_by_maker).
   void release(Workers& workers) {
-    workers.parallel_for(workers.threads(), [&](long owner, int) {
-      for (size_t t = 0; t < tracks.size(); ++t)
-        if (maker[t] == owner) tracks[t].reset();
-    }, 1);
+    free_by_maker(workers, maker, [&](size_t t) { tracks[t].reset(); });
     tracks.clear();
   }
   FingerTrack* track(int base, int finger, int point) const { return tracks[slot(base, finger, point)].get(); }
@@ -271,15 +280,12 @@ class LpBlockMaker {
   }
   size_t tracks() const { return tracks_.size(); }
 
-  /// Free every block, each by the thread that made it, in parallel: each
-  /// thread frees into its own malloc arena (one thread freeing all took
-  /// 1 ms on Case II; freeing in another thread's arena contends for it).
+  /// Free every block, each by the thread that made it (free_by_maker).
   void release(Workers& workers) {
-    workers.parallel_for(workers.threads(), [&](long owner, int) {
-      for (size_t i = 0; i < maker_.size(); ++i)
-        if (maker_[i] == owner && state_[i].load(std::memory_order_relaxed) == kReady)
-          tracks_[i / static_cast<size_t>(poses_)]->poses[i % static_cast<size_t>(poses_)].lp.reset();
-    }, 1);
+    free_by_maker(workers, maker_, [&](size_t i) {
+      if (state_[i].load(std::memory_order_relaxed) == kReady)
+        tracks_[i / static_cast<size_t>(poses_)]->poses[i % static_cast<size_t>(poses_)].lp.reset();
+    });
   }
 
   bool ready(size_t track, int pose) const { return state(track, pose).load(std::memory_order_acquire) == kReady; }
@@ -357,8 +363,8 @@ constexpr long kLeaderMinimum = 8;
 // How many vertices at the head of the shared order every candidate tries first.
 constexpr size_t kOrderHead = 8;
 // A candidate solved exactly at 1/kLikelyOptimum of its vertices is likely
-// the optimum: a helper evaluates it meanwhile (few others get that far; in
-// the paper's cases only the optimum does).
+// the optimum: a helper evaluates it meanwhile (few others get that far: in
+// Case II only the optimum, in Case I the optimum and its mirror twin).
 constexpr long kLikelyOptimum = 8;
 // How far ahead of the refinement the prefetching helper goes: candidates at
 // the head poses, and candidates at every pose.
