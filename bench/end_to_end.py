@@ -124,11 +124,12 @@ def run(quick=False):
                         "alone; perfectly parallel work gets this, so it bounds what 2 threads can give.")
             t1, r1, r2 = (spread([r[k] for r in rows])[0] for rows, k in ((one, "solve"), (one, "refine"), (two, "refine")))
             bound = t1 / (r2 + (t1 - r1) / spread(ceiling)[0])
-            timing.row("Case II: bound set by the sequential refinement (see below)", bound, unit="x")
-            timing.note("The bound: the best-first refinement is sequential whatever the thread count (a helper "
-                        "makes its LP blocks and evaluates the likely optimum beside it); were everything else "
-                        "parallel at the machine's ceiling c, 2 threads would take refine_2 + (solve_1 - refine_1) / c "
-                        "(medians).")
+            timing.row("Case II: Amdahl estimate from the sequential refinement (see below)", bound, unit="x")
+            timing.note("The Amdahl estimate: the best-first refinement is sequential whatever the thread count (a "
+                        "helper makes its LP blocks and evaluates the likely optimum beside it); were everything "
+                        "else parallel at the machine's ceiling c, 2 threads would take refine_2 + (solve_1 - "
+                        "refine_1) / c (medians). The ceiling is measured at another moment than the solves, so on "
+                        "a noisy machine the two can disagree.")
         timing.note(f"Case {name}: optimum index {one[0]['index']}, rho {one[0]['rho']:.6f}, "
                     f"identical over all runs and thread counts: {'yes' if same else 'NO'}; "
                     f"lp_solves over runs: {sorted(lp_counts)}.")
