@@ -272,13 +272,32 @@ Step1 run_step1(const Scenario& s, const std::vector<long>* list, Workers& worke
 // numbers whoever makes them, so who makes them changes only the timing.
 class LpBlockMaker {
  public:
-  LpBlockMaker(const Scenario& s, Step1& st, std::vector<FingerTrack*> tracks)
-      : s_(s), st_(st), tracks_(std::move(tracks)), poses_(static_cast<int>(s.poses.size())),
+  /// `tracks`: the tracks the search uses; `candidate_tracks`: each
+  /// candidate's fingers' tracks, as indices into `tracks` (fingers per candidate).
+  LpBlockMaker(const Scenario& s, Step1& st, std::vector<FingerTrack*> tracks, std::vector<size_t> candidate_tracks,
+               int fingers)
+      : s_(s), st_(st), tracks_(std::move(tracks)), candidate_tracks_(std::move(candidate_tracks)),
+        fingers_(fingers), poses_(static_cast<int>(s.poses.size())),
         state_(new std::atomic<unsigned char>[tracks_.size() * static_cast<size_t>(poses_)]),
         maker_(tracks_.size() * static_cast<size_t>(poses_), 0) {
     for (size_t i = 0; i < tracks_.size() * static_cast<size_t>(poses_); ++i) state_[i].store(kMissing);
   }
-  size_t tracks() const { return tracks_.size(); }
+
+  /// Every track's blocks at `pose`, in parallel.
+  void make_all(Workers& workers, int pose) {
+    workers.parallel_for(static_cast<long>(tracks_.size()), [&](long i, int thread) {
+      make(static_cast<size_t>(i), pose, thread);
+    }, 16);
+  }
+  /// Candidate `node`'s blocks at `pose` (see make).
+  void make_for(size_t node, int pose, int thread, bool wait = true) {
+    for (int k = 0; k < fingers_; ++k) make(candidate_tracks_[node * fingers_ + k], pose, thread, wait);
+  }
+  bool ready_for(size_t node, int pose) const {
+    for (int k = 0; k < fingers_; ++k)
+      if (!ready(candidate_tracks_[node * fingers_ + k], pose)) return false;
+    return true;
+  }
 
   /// Free every block, each by the thread that made it (free_by_maker).
   void release(Workers& workers) {
@@ -287,8 +306,6 @@ class LpBlockMaker {
         tracks_[i / static_cast<size_t>(poses_)]->poses[i % static_cast<size_t>(poses_)].lp.reset();
     });
   }
-
-  bool ready(size_t track, int pose) const { return state(track, pose).load(std::memory_order_acquire) == kReady; }
 
   /// Track `track`'s blocks at `pose`, made on `thread`'s workspace unless
   /// another thread has made them or is making them: then it waits for
@@ -316,22 +333,26 @@ class LpBlockMaker {
 
  private:
   enum : unsigned char { kMissing, kMaking, kReady };
+  bool ready(size_t track, int pose) const { return state(track, pose).load(std::memory_order_acquire) == kReady; }
   std::atomic<unsigned char>& state(size_t track, int pose) const {
     return state_[track * static_cast<size_t>(poses_) + static_cast<size_t>(pose)];
   }
   const Scenario& s_;
   Step1& st_;
   std::vector<FingerTrack*> tracks_;
+  std::vector<size_t> candidate_tracks_;
+  int fingers_;
   int poses_;
   std::unique_ptr<std::atomic<unsigned char>[]> state_;
   std::vector<unsigned char> maker_;  // per (track, pose): the thread that made its blocks
 };
 
-// A background task of the search, stopped and waited for when the search
-// leaves its scope by any path (it reads what the search owns).
+// A background task of the search, stopped (through `stop`, which the task
+// watches) and waited for when the search leaves its scope by any path: it
+// reads what the search owns, so declare it after what the task uses.
 class Background {
  public:
-  explicit Background(Workers& workers) : workers_(workers) {}
+  Background(Workers& workers, std::atomic<bool>& stop) : workers_(workers), stop_(stop) {}
   ~Background() {
     try {
       finish();
@@ -343,7 +364,6 @@ class Background {
     running_ = workers_.start_background(std::move(task));
     return running_;
   }
-  bool stopping() const { return stop_.load(std::memory_order_relaxed); }
   void finish() {
     stop_.store(true);
     if (running_) {
@@ -354,21 +374,95 @@ class Background {
 
  private:
   Workers& workers_;
-  std::atomic<bool> stop_{false};
+  std::atomic<bool>& stop_;
   bool running_ = false;
 };
 
-// The vertex order follows the leading candidate once it has this many values.
-constexpr long kLeaderMinimum = 8;
 // How many vertices at the head of the shared order every candidate tries first.
 constexpr size_t kOrderHead = 8;
+// How far ahead of the refinement the prefetching helper goes: candidates at
+// every pose, and candidates at the head poses.
+constexpr long kPrefetchEverywhere = 16, kPrefetchWindow = 64;
 // A candidate solved exactly at 1/kLikelyOptimum of its vertices is likely
 // the optimum: a helper evaluates it meanwhile (few others get that far: in
 // Case II only the optimum, in Case I the optimum and its mirror twin).
 constexpr long kLikelyOptimum = 8;
-// How far ahead of the refinement the prefetching helper goes: candidates at
-// the head poses, and candidates at every pose.
-constexpr long kPrefetchWindow = 64, kPrefetchEverywhere = 16;
+
+// With two threads or more, a helper works beside the refinement (which is
+// sequential): it evaluates a likely optimum ahead of the end, and it makes
+// LP blocks ahead of need: the rest of the poses of the candidate being
+// refined, from the last pose down (the refinement goes up); then, since
+// candidates are first refined in the order of their probe values, the next
+// few in that order at every pose (the best ones are solved everywhere), and
+// a window of the next ones at the poses at the head of the vertex order
+// (where most stays end). It changes who computes what, never a value.
+struct RefinementHelper {
+  RefinementHelper(const Scenario& scenario, LpBlockMaker& made, const std::vector<size_t>& order)
+      : s(scenario), blocks(made), queue(order) {}
+  const Scenario& s;
+  LpBlockMaker& blocks;
+  const std::vector<size_t>& queue;  // the candidates in the order of their probe values
+  std::atomic<bool> stop{false};
+  // Hints the refinement publishes (relaxed: they steer the helper, they are
+  // not data).
+  std::atomic<long> first_refined{0};    // how far along `queue` the refinement is
+  std::atomic<long> refining{-1};        // the candidate being refined
+  std::atomic<long> likely_optimum{-1};  // the index of a candidate solved at 1/kLikelyOptimum of its vertices
+  std::array<std::atomic<int>, kOrderHead> head_poses{};
+  // The helper's evaluation of the likely optimum; read once it has finished.
+  long evaluated_index = -1;
+  Evaluation evaluated;
+
+  bool stopping() const { return stop.load(std::memory_order_relaxed); }
+  void run(int thread) {
+    const int poses = static_cast<int>(s.poses.size());
+    const long size = static_cast<long>(queue.size());
+    // One pose of the candidate being refined: true if there was one to make.
+    auto one_pose_of_current = [&]() {
+      const long c = refining.load(std::memory_order_relaxed);
+      if (c < 0) return false;
+      for (int p = poses - 1; p >= 0; --p) {
+        if (blocks.ready_for(static_cast<size_t>(c), p)) continue;
+        blocks.make_for(static_cast<size_t>(c), p, thread, false);
+        return true;
+      }
+      return false;
+    };
+    long next = 0, deep = 0;  // the next candidate to prefetch at the head poses, at every pose
+    while (!stopping()) {
+      const long likely = likely_optimum.load(std::memory_order_relaxed);
+      if (likely >= 0 && likely != evaluated_index) {
+        Workers alone(1);
+        evaluated = evaluate(s, candidate_at(s, likely), alone);
+        evaluated_index = likely;
+        continue;
+      }
+      if (one_pose_of_current()) continue;
+      const long from = first_refined.load(std::memory_order_relaxed);
+      next = std::max(next, from);
+      deep = std::max(deep, from);
+      if (deep < std::min(size, from + kPrefetchEverywhere)) {
+        for (int p = poses - 1; p >= 0 && !stopping(); --p) {
+          blocks.make_for(queue[deep], p, thread, false);
+          while (one_pose_of_current()) {  // what the refinement needs now comes first
+          }
+        }
+        ++deep;
+      } else if (next < std::min(size, from + kPrefetchWindow)) {
+        for (const auto& head : head_poses) {
+          const int p = head.load(std::memory_order_relaxed);
+          if (p >= 0) blocks.make_for(queue[next], p, thread, false);
+        }
+        ++next;
+      } else {
+        std::this_thread::yield();
+      }
+    }
+  }
+};
+
+// The vertex order follows the leading candidate once it has this many values.
+constexpr long kLeaderMinimum = 8;
 // What the search knows of one vertex of one candidate.
 constexpr char kUnsolved = 0, kExact = 1, kBounded = 2;  // kBounded: only "above the cut-off"
 
@@ -502,20 +596,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     used.push_back(st.tracks[slot].get());
   }
   for (size_t& t : node_tracks) t = used_of_slot[t];
-  LpBlockMaker blocks(s, st, std::move(used));
-  auto mechanics_for_all = [&](int pose) {  // every used track, in parallel
-    workers.parallel_for(static_cast<long>(blocks.tracks()), [&](long i, int thread) {
-      blocks.make(static_cast<size_t>(i), pose, thread);
-    }, 16);
-  };
-  auto mechanics_for = [&](size_t node, int pose, int thread, bool wait = true) {  // one candidate
-    for (int k = 0; k < st.fingers; ++k) blocks.make(node_tracks[node * st.fingers + k], pose, thread, wait);
-  };
-  auto has_blocks = [&](size_t node, int pose) {
-    for (int k = 0; k < st.fingers; ++k)
-      if (!blocks.ready(node_tracks[node * st.fingers + k], pose)) return false;
-    return true;
-  };
+  LpBlockMaker blocks(s, st, std::move(used), std::move(node_tracks), st.fingers);
   for (size_t r = 1; r < st.rejected.size(); ++r)
     if (st.rejected[r] > 0) out.stats.rejected[to_string(static_cast<Rejection>(r))] = st.rejected[r];
   out.stats.feasible = static_cast<long>(nodes.size());
@@ -531,8 +612,8 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   bool interrupted = false;
   // The optimum's evaluation, when a helper made it while the search went on
   // (evaluate() depends on the candidate alone, so it is the same result).
-  long speculated_index = -1;
-  Evaluation speculated;
+  long evaluated_index = -1;
+  Evaluation evaluated;
   long settled = 0;
   double incumbent = lp::kInfinity;
   auto report = [&]() {
@@ -547,7 +628,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   };
 
   if (options.exhaustive) {
-    for (int p = 0; p < static_cast<int>(s.poses.size()); ++p) mechanics_for_all(p);
+    for (int p = 0; p < static_cast<int>(s.poses.size()); ++p) blocks.make_all(workers, p);
     std::vector<Subproblem1Result> results(nodes.size());
     std::vector<char> ran(nodes.size(), 0);
     const long block = 256;
@@ -595,7 +676,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     bool seeded = false;
     for (size_t k = 0; k < nodes.size() && !seeded; ++k) {
       Node& n = nodes[k];
-      for (int p = 0; p < static_cast<int>(s.poses.size()); ++p) mechanics_for(k, p, 0);
+      for (int p = 0; p < static_cast<int>(s.poses.size()); ++p) blocks.make_for(k, p, 0);
       Subproblem1Workspace& ws = per_thread[0].sp1;
       ws.begin(s, n.fingers);
       double best = -lp::kInfinity;
@@ -642,7 +723,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     std::vector<std::vector<std::pair<size_t, double>>> solved_values(nodes.size());  // (slot, φ) solved so far
     const size_t x0 = seeded ? order[0] : 0;  // the probe's vertex slot
     if (seeded) {
-      mechanics_for_all(all[x0].pose);
+      blocks.make_all(workers, all[x0].pose);
       std::vector<char> infeasible(nodes.size(), 0);
       workers.parallel_for(static_cast<long>(nodes.size()), [&](long i, int thread) {
         Node& n = nodes[i];
@@ -674,74 +755,17 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     std::make_heap(heap.begin(), heap.end(), worse);
     long leader_count = 0;
 
-    // With two threads or more, a helper works beside the refinement (which
-    // is sequential): it evaluates a likely optimum ahead of the end, and it
-    // makes LP blocks ahead of need: the rest of the poses of the candidate
-    // being refined, from the last pose down; then, since candidates are
-    // first refined in the order of their probe values, the next few in that
-    // order at every pose (the best ones are solved everywhere), and a window
-    // of the next ones at the poses at the head of the vertex order (where
-    // most stays end). It changes who computes what, never a value.
+    // The helper beside the refinement (with two threads or more).
     std::vector<size_t> queue = heap;
     std::sort(queue.begin(), queue.end(), [&](size_t a, size_t b) { return worse(b, a); });
-    std::atomic<long> first_refined{0};  // how far along `queue` the refinement is
-    std::atomic<long> refining{-1};       // the candidate being refined
-    std::atomic<long> likely_optimum{-1};  // the index of a candidate solved at most of its vertices
-    std::array<std::atomic<int>, kOrderHead> head_poses;
+    RefinementHelper helper(s, blocks, queue);
+    Background beside(workers, helper.stop);
     auto publish_head = [&]() {
       for (size_t k = 0; k < kOrderHead; ++k)
-        head_poses[k].store(k < order.size() ? all[order[k]].pose : -1, std::memory_order_relaxed);
+        helper.head_poses[k].store(k < order.size() ? all[order[k]].pose : -1, std::memory_order_relaxed);
     };
     publish_head();
-    Background prefetch(workers);
-    if (seeded) {
-      prefetch.start([&](int thread) {
-        const int poses = static_cast<int>(s.poses.size());
-        const long size = static_cast<long>(queue.size());
-        // One pose of the candidate being refined, from the last pose down
-        // (the refinement goes up): true if there was one to make.
-        auto one_pose_of_current = [&]() {
-          const long c = refining.load(std::memory_order_relaxed);
-          if (c < 0) return false;
-          for (int p = poses - 1; p >= 0; --p) {
-            if (has_blocks(static_cast<size_t>(c), p)) continue;
-            mechanics_for(static_cast<size_t>(c), p, thread, false);
-            return true;
-          }
-          return false;
-        };
-        long next = 0, deep = 0;  // the next candidate to prefetch at the head poses, at every pose
-        while (!prefetch.stopping()) {
-          const long likely = likely_optimum.load(std::memory_order_relaxed);
-          if (likely >= 0 && likely != speculated_index) {
-            Workers alone(1);
-            speculated = evaluate(s, candidate_at(s, likely), alone);
-            speculated_index = likely;
-            continue;
-          }
-          if (one_pose_of_current()) continue;
-          const long from = first_refined.load(std::memory_order_relaxed);
-          next = std::max(next, from);
-          deep = std::max(deep, from);
-          if (deep < std::min(size, from + kPrefetchEverywhere)) {
-            for (int p = poses - 1; p >= 0 && !prefetch.stopping(); --p) {
-              mechanics_for(queue[deep], p, thread, false);
-              while (one_pose_of_current()) {  // what the refinement needs now comes first
-              }
-            }
-            ++deep;
-          } else if (next < std::min(size, from + kPrefetchWindow)) {
-            for (const auto& head : head_poses) {
-              const int p = head.load(std::memory_order_relaxed);
-              if (p >= 0) mechanics_for(queue[next], p, thread, false);
-            }
-            ++next;
-          } else {
-            std::this_thread::yield();
-          }
-        }
-      });
-    }
+    if (seeded) beside.start([&](int thread) { helper.run(thread); });
 
     // The next vertex to solve for candidate c: one the cut-off left
     // inexact (it bounds c from below, so its exact value comes first);
@@ -788,7 +812,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       const size_t c = heap.back();
       heap.pop_back();
       Node& n = nodes[c];
-      refining.store(static_cast<long>(c), std::memory_order_relaxed);
+      helper.refining.store(static_cast<long>(c), std::memory_order_relaxed);
       if (n.lower > incumbent + eps) {  // everyone left is worse than the best
         heap.push_back(c);
         break;
@@ -796,7 +820,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       const double rival = heap.empty() ? lp::kInfinity : nodes[heap.front()].lower;
       const double stop = std::min(rival, incumbent + eps);
       if (done[c].empty()) {  // first refinement: x₀ is known from the probe
-        first_refined.fetch_add(1, std::memory_order_relaxed);
+        helper.first_refined.fetch_add(1, std::memory_order_relaxed);
         done[c].assign(all.size(), kUnsolved);
         done[c][x0] = kExact;
         solved_values[c].emplace_back(x0, n.lower);
@@ -813,7 +837,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
         // A new vertex only needs to be known above `stop`: the LP may stop
         // there (cut-off). A vertex left inexact that way is solved exactly.
         const bool again = done[c][v] == kBounded;
-        mechanics_for(c, all[v].pose, 0);
+        blocks.make_for(c, all[v].pose, 0);
         const VertexResult r =
             solve_at(s, ws.at(all[v].pose), all[v], again ? lp::kInfinity : stop, VertexOutput::ValueOnly);
         ++per_thread[0].solves;
@@ -828,7 +852,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
           if (again) bounded[c].pop_back();
           done[c][v] = kExact;
           if (++solved_count[c] == static_cast<long>(all.size()) / kLikelyOptimum)
-            likely_optimum.store(n.index, std::memory_order_relaxed);
+            helper.likely_optimum.store(n.index, std::memory_order_relaxed);
         }
         solved_values[c].emplace_back(v, r.phi);
         if (r.phi > n.lower) {
@@ -867,8 +891,12 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       }
       if (settled % 256 == 0) report();
     }
-    prefetch.finish();
+    beside.finish();
     out.stats.refine_seconds = since(refine_start);
+    if (helper.evaluated_index >= 0) {
+      evaluated_index = helper.evaluated_index;
+      evaluated = std::move(helper.evaluated);
+    }
     // What is left unsolved was ruled out by the bound.
     for (size_t c : heap) {
       if (nodes[c].alive && !nodes[c].solved) {
@@ -903,8 +931,8 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   } else {
     out.status = "optimal";
     out.optimum_index = chosen->index;
-    out.optimum = speculated_index == chosen->index ? std::move(speculated)
-                                                    : evaluate(s, candidate_at(s, chosen->index), workers);
+    out.optimum = evaluated_index == chosen->index ? std::move(evaluated)
+                                                   : evaluate(s, candidate_at(s, chosen->index), workers);
     out.rho = out.optimum.result.rho;
   }
   // The search's tracks and blocks, freed here so that the timed solve
