@@ -22,7 +22,9 @@ namespace {
 
 // How long a thread spins for new work (or for a loop's end) before it
 // sleeps: the search's serial steps between loops are often shorter than a
-// sleeping thread takes to wake, and a sleep costs a system call each way.
+// sleeping thread takes to wake (up to 2 ms measured on this project's VM,
+// whose halted vCPUs the host must wake), and a sleep costs a system call
+// each way.
 constexpr std::chrono::microseconds kSpin{5000};
 
 template <class Ready>
@@ -121,8 +123,15 @@ struct Workers::Team {
 
 Workers::Workers(int threads) : threads_(std::max(1, threads)), team_(std::make_unique<Team>()) {
   for (int k = 0; k + 1 < threads_; ++k) team_->helpers.push_back(std::make_unique<Team::Helper>());
-  for (int k = 0; k + 1 < threads_; ++k)
-    team_->helpers[static_cast<size_t>(k)]->thread = std::thread([this, k] { team_->helper_main(k); });
+  int started = 0;
+  try {
+    for (; started + 1 < threads_; ++started)
+      team_->helpers[static_cast<size_t>(started)]->thread = std::thread([this, started] { team_->helper_main(started); });
+  } catch (...) {  // the system refused a thread: stop the ones that run, then say so
+    for (int k = 0; k < started; ++k) team_->set(*team_->helpers[static_cast<size_t>(k)], kStop);
+    for (int k = 0; k < started; ++k) team_->helpers[static_cast<size_t>(k)]->thread.join();
+    throw;
+  }
 }
 
 Workers::~Workers() {
