@@ -87,11 +87,6 @@ IkStatus PlanarTwoLinkIk::solve_in_frame(const Eigen::Vector3d& p, Eigen::Vector
   return count > 0 ? IkStatus::Ok : IkStatus::OutsideLimits;
 }
 
-IkStatus PlanarTwoLinkIk::solve(const Pose& base, const Eigen::Vector3d& target, Eigen::Vector2d& q) const {
-  check::finite(target, "target");
-  return solve_local(finger_frame(base) * target, q);
-}
-
 IkStatus PlanarTwoLinkIk::solve_local(const Eigen::Vector3d& target, Eigen::Vector2d& q) const {
   Eigen::Vector2d solutions[2];
   int count = 0;

@@ -121,7 +121,9 @@ struct Workers::Team {
   }
 };
 
-Workers::Workers(int threads) : threads_(std::max(1, threads)), team_(std::make_unique<Team>()) {
+Workers::Workers(int threads) : threads_(std::max(1, threads)) {
+  if (threads_ == 1) return;  // no team: loops run on the caller, and nothing is allocated
+  team_ = std::make_unique<Team>();
   for (int k = 0; k + 1 < threads_; ++k) team_->helpers.push_back(std::make_unique<Team::Helper>());
   int started = 0;
   try {
@@ -135,6 +137,7 @@ Workers::Workers(int threads) : threads_(std::max(1, threads)), team_(std::make_
 }
 
 Workers::~Workers() {
+  if (!team_) return;
   Team& t = *team_;
   if (!t.helpers.empty()) {
     Team::Helper& last = *t.helpers.back();
@@ -146,6 +149,10 @@ Workers::~Workers() {
 
 void Workers::parallel_for(long n, const std::function<void(long, int)>& body, long chunk) {
   if (n <= 0) return;
+  if (!team_) {
+    for (long i = 0; i < n; ++i) body(i, 0);
+    return;
+  }
   Team& t = *team_;
   if (t.looping) throw std::logic_error("Workers::parallel_for: loops do not nest");
   chunk = std::max(1L, chunk);
@@ -174,7 +181,7 @@ void Workers::parallel_for(long n, const std::function<void(long, int)>& body, l
 }
 
 bool Workers::start_background(std::function<void(int)> task) {
-  if (team_->helpers.empty()) return false;
+  if (!team_) return false;
   Team& t = *team_;
   Team::Helper& last = *t.helpers.back();
   if (last.work.load(std::memory_order_acquire) != kIdle)
@@ -186,8 +193,8 @@ bool Workers::start_background(std::function<void(int)> task) {
 }
 
 void Workers::finish_background() {
+  if (!team_) return;
   Team& t = *team_;
-  if (t.helpers.empty()) return;
   Team::Helper& last = *t.helpers.back();
   t.wait([&] { return last.work.load(std::memory_order_acquire) != kTask; });
   t.task = nullptr;
@@ -198,10 +205,6 @@ void parallel_for(long n, int threads, const std::function<void(long, int)>& bod
   if (n <= 0) return;
   chunk = std::max(1L, chunk);
   threads = std::max(1, static_cast<int>(std::min<long>(threads, (n + chunk - 1) / chunk)));
-  if (threads == 1) {
-    for (long i = 0; i < n; ++i) body(i, 0);
-    return;
-  }
   Workers workers(threads);
   workers.parallel_for(n, body, chunk);
 }

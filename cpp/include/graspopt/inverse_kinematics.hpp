@@ -34,10 +34,9 @@ class PlanarTwoLinkIk {
   explicit PlanarTwoLinkIk(const Finger& finger);
   /// Every solution within the limits, elbow angle ascending, in out[0 … count − 1].
   IkStatus solve(const Pose& base, const Eigen::Vector3d& target, Eigen::Vector2d (&out)[2], int& count) const;
-  /// The first solution only, when Ok, in `q` (no allocation).
-  IkStatus solve(const Pose& base, const Eigen::Vector3d& target, Eigen::Vector2d& q) const;
-  /// The same for a target already in the finger's own frame,
-  /// `finger_frame(base)` · target (step 1 places each finger once per track).
+  /// The first solution only, when Ok, in `q` (no allocation), for a target
+  /// already in the finger's own frame, `finger_frame(base)` · target (step 1
+  /// places each finger once per track).
   IkStatus solve_local(const Eigen::Vector3d& target, Eigen::Vector2d& q) const;
   /// Hand frame → the frame of the finger's first joint, for a base at `base`.
   Pose finger_frame(const Pose& base) const { return (base * mount_).inverse(); }

@@ -22,7 +22,8 @@ inline int resolve_threads(int requested) {
 ///
 /// One helper can also run a background task while the caller goes on (the
 /// search prefetches with it); loops started meanwhile use the other threads.
-/// A team is used from one thread at a time, and loops do not nest.
+/// A team is used from one thread at a time, and loops do not nest. A team
+/// of one thread is nothing: its loops run on the caller, with no allocation.
 class Workers {
  public:
   explicit Workers(int threads);
