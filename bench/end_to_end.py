@@ -6,13 +6,15 @@ Timing (in process): t_load = graspopt.load(file) (TOML -> Scenario),
 then graspopt.solve(scenario, threads=N); its stats split it into step 1
 (step1_seconds: feasibility and finger mechanics of every candidate), LP work
 (search_seconds: the branch and bound — vertex LPs, their matrices, bounds;
-of it refine_seconds, the best-first refinement, which is sequential)
-and the rest (the solve's wall time in Python minus both: the optimum's
-evaluation, building the result, the binding).
+of it refine_seconds, the best-first refinement, which is sequential but
+for the full sweep of the few candidates it evaluates, the optimum among
+them) and the rest (the solve's wall time in Python minus both: freeing the
+search's tracks, building the result, the binding).
 
 LPs: lp_solves against the floor F + V (F feasible candidates each need at
 least one LP; the optimum needs all V = sum over poses of l_a * l_e vertex
-LPs) and against exhaustive search (solve(exhaustive=True): every feasible
+LPs, which the search solves in its evaluation of the optimum) and against
+exhaustive search (solve(exhaustive=True): every feasible
 candidate at every vertex, bar those stopped by an infeasible LP).
 
 Memory and start-up: child processes of the real interpreter
@@ -103,8 +105,8 @@ def run(quick=False):
                 timing.row(f"{tag}:   solve (loaded -> result)", *m, "ms")
             timing.row(f"{tag}:     step 1", *ms("step1"), "ms")
             timing.row(f"{tag}:     LP work (branch and bound)", *ms("lp"), "ms")
-            timing.row(f"{tag}:       of which the best-first refinement (sequential)", *ms("refine"), "ms")
-            timing.row(f"{tag}:     rest (optimum, result, binding)", *ms("rest"), "ms")
+            timing.row(f"{tag}:       of which the best-first refinement", *ms("refine"), "ms")
+            timing.row(f"{tag}:     rest (freeing, result, binding)", *ms("rest"), "ms")
         one, two = per_thread[1], per_thread[2]
         same = all((r["index"], r["rho"], r["status"]) == (one[0]["index"], one[0]["rho"], one[0]["status"])
                    for r in one + two)
@@ -120,13 +122,15 @@ def run(quick=False):
         if name == "II":
             ceiling = parallel_ceiling(path, 3 if quick else 10, 2 if quick else 3)
             timing.row("Case II: the machine's ceiling (two 1-thread solves at once vs one)", *spread(ceiling), "x")
+            timing.row("Case II: speed-up as a share of the ceiling", med_speed / spread(ceiling)[0], unit="x")
             timing.note("The ceiling: two processes each solving Case II on one thread, against one process "
-                        "alone; perfectly parallel work gets this, so it bounds what 2 threads can give.")
+                        "alone; perfectly parallel work gets this, so it bounds what 2 threads can give. "
+                        "1.8x asks for 1.8 / ceiling of it.")
             t1, r1, r2 = (spread([r[k] for r in rows])[0] for rows, k in ((one, "solve"), (one, "refine"), (two, "refine")))
             bound = t1 / (r2 + (t1 - r1) / spread(ceiling)[0])
             timing.row("Case II: Amdahl estimate from the sequential refinement (see below)", bound, unit="x")
             timing.note("The Amdahl estimate: the best-first refinement is sequential whatever the thread count (a "
-                        "helper makes its LP blocks and evaluates the likely optimum beside it); were everything "
+                        "helper makes its LP blocks beside it, and the full sweep of the optimum in it runs on both threads); were everything "
                         "else parallel at the machine's ceiling c, 2 threads would take refine_2 + (solve_1 - "
                         "refine_1) / c (medians). The ceiling is measured at another moment than the solves, so on "
                         "a noisy machine the two can disagree.")
@@ -161,9 +165,8 @@ def run(quick=False):
         lps.note("exhaustive search skipped (--quick).")
     timing.note(f"{repeats} repeats per row, the cases and 1 and 2 threads alternating (a 1-thread and a 2-thread solve "
                 "of a case run back to back: the pairs' ratios share the machine's state); threads as given to solve(); 'rest' = "
-                "solve's wall time in Python minus step1_seconds and search_seconds (evaluate() of the optimum, "
-                "which solves its V vertex LPs again: 330 for Case I, 3,300 for Case II, unless a helper did it "
-                "during the refinement, as it does with 2 threads; freeing the search's tracks; the binding).")
+                "solve's wall time in Python minus step1_seconds and search_seconds (freeing the search's tracks "
+                "and LP blocks, the result, the binding; the optimum's evaluation is part of the refinement).")
     tables += [timing, lps]
 
     # Peak memory of a Case II solve, next to the bare import.

@@ -283,7 +283,7 @@ def same_to_the_bit(a, b):
 
 def test_threads_change_nothing_paper(case1, case2, full1, full2):
     # With 2 threads or more a helper makes LP blocks ahead of the refinement
-    # and evaluates the likely optimum meanwhile; 3 threads add a thread to
+    # and both sweep the optimum in full; 3 threads add a thread to
     # the loops beside that helper.
     for s, two in ((case1, full1), (case2, full2)):
         one = go.solve(s, threads=1)
@@ -291,7 +291,7 @@ def test_threads_change_nothing_paper(case1, case2, full1, full2):
         same_step1(one, two)
         same_to_the_bit(one, two)
         same_to_the_bit(one, go.solve(s, threads=3))
-    # The evaluation the helper made is the one evaluate() makes.
+    # The search's sweep of the optimum (on every thread) is the one evaluate() makes on one.
     for s, r in ((case1, full1), (case2, full2)):
         alone = go.evaluate(s, s.candidate_at(r.optimum_index), threads=1)
         np.testing.assert_array_equal(alone.values, r.optimum.values)

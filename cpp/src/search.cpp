@@ -383,19 +383,21 @@ constexpr size_t kOrderHead = 8;
 // How far ahead of the refinement the prefetching helper goes: candidates at
 // every pose, and candidates at the head poses.
 constexpr long kPrefetchEverywhere = 16, kPrefetchWindow = 64;
-// A candidate solved exactly at 1/kLikelyOptimum of its vertices is likely
-// the optimum: a helper evaluates it meanwhile (few others get that far: in
-// Case II only the optimum, in Case I the optimum and its mirror twin).
-constexpr long kLikelyOptimum = 8;
+// A candidate the refinement has solved exactly at 1/kEvaluateAt of its
+// vertices is most likely the optimum (in Case II only the optimum gets that
+// far, in Case I the optimum and its mirror twin): the rest of its vertices
+// are not refined one by one but swept as evaluate() sweeps them, on every
+// thread; the result needs that evaluation of the optimum anyway.
+constexpr long kEvaluateAt = 8;
 
 // With two threads or more, a helper works beside the refinement (which is
-// sequential): it evaluates a likely optimum ahead of the end, and it makes
-// LP blocks ahead of need: the rest of the poses of the candidate being
-// refined, from the last pose down (the refinement goes up); then, since
-// candidates are first refined in the order of their probe values, the next
-// few in that order at every pose (the best ones are solved everywhere), and
-// a window of the next ones at the poses at the head of the vertex order
-// (where most stays end). It changes who computes what, never a value.
+// sequential) and makes LP blocks ahead of need: the rest of the poses of
+// the candidate being refined, from the last pose down (the refinement goes
+// up); then, since candidates are first refined in the order of their probe
+// values, the next few in that order at every pose (the best ones are solved
+// everywhere), and a window of the next ones at the poses at the head of the
+// vertex order (where most stays end). It changes who computes what, never a
+// value.
 struct RefinementHelper {
   RefinementHelper(const Scenario& scenario, LpBlockMaker& made, const std::vector<size_t>& order)
       : s(scenario), blocks(made), queue(order) {}
@@ -407,11 +409,7 @@ struct RefinementHelper {
   // not data).
   std::atomic<long> first_refined{0};    // how far along `queue` the refinement is
   std::atomic<long> refining{-1};        // the candidate being refined
-  std::atomic<long> likely_optimum{-1};  // the index of a candidate solved at 1/kLikelyOptimum of its vertices
   std::array<std::atomic<int>, kOrderHead> head_poses{};
-  // The helper's evaluation of the likely optimum; read once it has finished.
-  long evaluated_index = -1;
-  Evaluation evaluated;
 
   bool stopping() const { return stop.load(std::memory_order_relaxed); }
   void run(int thread) {
@@ -430,13 +428,6 @@ struct RefinementHelper {
     };
     long next = 0, deep = 0;  // the next candidate to prefetch at the head poses, at every pose
     while (!stopping()) {
-      const long likely = likely_optimum.load(std::memory_order_relaxed);
-      if (likely >= 0 && likely != evaluated_index) {
-        Workers alone(1);
-        evaluated = evaluate(s, candidate_at(s, likely), alone);
-        evaluated_index = likely;
-        continue;
-      }
       if (one_pose_of_current()) continue;
       const long from = first_refined.load(std::memory_order_relaxed);
       next = std::max(next, from);
@@ -610,10 +601,9 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   };
   std::vector<ThreadState> per_thread(static_cast<size_t>(threads));
   bool interrupted = false;
-  // The optimum's evaluation, when a helper made it while the search went on
-  // (evaluate() depends on the candidate alone, so it is the same result).
-  long evaluated_index = -1;
-  Evaluation evaluated;
+  // The candidates the refinement evaluated in full, by index (a few; the
+  // optimum among them): the result takes the optimum's from here.
+  std::map<long, Evaluation> evaluations;
   long settled = 0;
   double incumbent = lp::kInfinity;
   auto report = [&]() {
@@ -657,9 +647,9 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     // few LPs (docs/decisions.md): steps 2-4 become one probe of every
     // candidate at a likely worst vertex; steps 5-7 become best-first
     // refinement: the candidate with the least lower bound ρ̂_C gets its
-    // next vertex solved, until it is complete (then it is optimal) or its
-    // bound passes the next candidate's. A candidate is never solved at more
-    // vertices than it takes to lift its bound above the optimum.
+    // next vertex solved, until its bound passes the next candidate's, or
+    // until it is solved at 1/kEvaluateAt of its vertices: then the rest
+    // are swept in full (as evaluate() does), and its value is known.
     std::vector<VertexRef> all;  // every vertex of W_cB over S_B, in (pose, j, ξ) order
     for (int p = 0; p < static_cast<int>(s.poses.size()); ++p)
       for (int j = 0; j < static_cast<int>(s.sets.accelerations[p].size()); ++j)
@@ -765,7 +755,45 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
         helper.head_poses[k].store(k < order.size() ? all[order[k]].pose : -1, std::memory_order_relaxed);
     };
     publish_head();
-    if (seeded) beside.start([&](int thread) { helper.run(thread); });
+    auto start_helper = [&]() { return beside.start([&](int thread) { helper.run(thread); }); };
+    const bool helped = seeded && start_helper();
+
+    // A candidate to evaluate in full (see kEvaluateAt) waits until a step
+    // of the refinement needs its value: the refinement goes on as far as
+    // its steps cannot depend on it (the value is at least what the
+    // refinement had found, `pending_lower`, so the incumbent is needed only
+    // above that). Then every thread sweeps it, the helper too.
+    long pending = -1;  // the node to evaluate
+    double pending_lower = 0.0;
+    auto settle_pending = [&]() {
+      if (pending < 0) return;
+      Node& n = nodes[static_cast<size_t>(pending)];
+      pending = -1;
+      if (helped) beside.finish();
+      Evaluation e = evaluate(s, candidate_at(s, n.index), workers);
+      if (helped) start_helper();
+      per_thread[0].solves += e.result.lp_solves;
+      if (e.result.status != Subproblem1Status::Optimal) {
+        drop(n, true);
+        return;
+      }
+      n.solved = true;
+      // Never below the bound the refinement proved (its LPs and the sweep's
+      // may differ in the last bit), so that waiting above changes nothing.
+      n.rho = std::max(n.lower, e.result.rho);
+      ++settled;
+      incumbent = std::min(incumbent, n.rho);
+      evaluations.emplace(n.index, std::move(e));
+    };
+    auto evaluate_in_full = [&](size_t c) {
+      settle_pending();  // one at a time
+      pending = static_cast<long>(c);
+      pending_lower = nodes[c].lower;
+    };
+    auto incumbent_for = [&](double value) {  // as a comparison with `value` needs it
+      if (pending >= 0 && value > pending_lower + eps) settle_pending();
+      return incumbent;
+    };
 
     // The next vertex to solve for candidate c: one the cut-off left
     // inexact (it bounds c from below, so its exact value comes first);
@@ -813,12 +841,12 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       heap.pop_back();
       Node& n = nodes[c];
       helper.refining.store(static_cast<long>(c), std::memory_order_relaxed);
-      if (n.lower > incumbent + eps) {  // everyone left is worse than the best
+      if (n.lower > incumbent_for(n.lower) + eps) {  // everyone left is worse than the best
         heap.push_back(c);
         break;
       }
       const double rival = heap.empty() ? lp::kInfinity : nodes[heap.front()].lower;
-      const double stop = std::min(rival, incumbent + eps);
+      const double stop = std::min(rival, incumbent_for(rival) + eps);
       if (done[c].empty()) {  // first refinement: x₀ is known from the probe
         helper.first_refined.fetch_add(1, std::memory_order_relaxed);
         done[c].assign(all.size(), kUnsolved);
@@ -831,7 +859,8 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       scans.cursor = 0;
       scans.swept_worst = static_cast<size_t>(-1);
       scans.pose_next.assign(slot_offset.begin(), slot_offset.end() - 1);
-      while (solved_count[c] < static_cast<long>(all.size()) && n.lower <= stop) {
+      const long evaluate_at = std::max(1L, static_cast<long>(all.size()) / kEvaluateAt);
+      while (solved_count[c] < evaluate_at && n.lower <= stop) {
         long order_pos = -1;
         const size_t v = next_vertex(c, order_pos);
         // A new vertex only needs to be known above `stop`: the LP may stop
@@ -851,8 +880,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
         } else {
           if (again) bounded[c].pop_back();
           done[c][v] = kExact;
-          if (++solved_count[c] == static_cast<long>(all.size()) / kLikelyOptimum)
-            helper.likely_optimum.store(n.index, std::memory_order_relaxed);
+          ++solved_count[c];
         }
         solved_values[c].emplace_back(v, r.phi);
         if (r.phi > n.lower) {
@@ -878,12 +906,9 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       }
       if (infeasible) {
         drop(n, true);
-      } else if (solved_count[c] == static_cast<long>(all.size())) {
-        n.solved = true;
-        n.rho = n.lower;
-        ++settled;
-        incumbent = std::min(incumbent, n.rho);
-      } else if (n.lower > incumbent + eps) {
+      } else if (solved_count[c] >= evaluate_at && n.lower <= stop) {
+        evaluate_in_full(c);
+      } else if (n.lower > incumbent_for(n.lower) + eps) {
         drop(n, false);
       } else {
         heap.push_back(c);
@@ -891,12 +916,9 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       }
       if (settled % 256 == 0) report();
     }
+    settle_pending();
     beside.finish();
     out.stats.refine_seconds = since(refine_start);
-    if (helper.evaluated_index >= 0) {
-      evaluated_index = helper.evaluated_index;
-      evaluated = std::move(helper.evaluated);
-    }
     // What is left unsolved was ruled out by the bound.
     for (size_t c : heap) {
       if (nodes[c].alive && !nodes[c].solved) {
@@ -931,8 +953,9 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   } else {
     out.status = "optimal";
     out.optimum_index = chosen->index;
-    out.optimum = evaluated_index == chosen->index ? std::move(evaluated)
-                                                   : evaluate(s, candidate_at(s, chosen->index), workers);
+    const auto done_already = evaluations.find(chosen->index);
+    out.optimum = done_already != evaluations.end() ? std::move(done_already->second)
+                                                    : evaluate(s, candidate_at(s, chosen->index), workers);
     out.rho = out.optimum.result.rho;
   }
   // The search's tracks and blocks, freed here so that the timed solve

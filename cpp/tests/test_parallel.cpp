@@ -150,7 +150,7 @@ void test_background() {
 
 // The search on 1 to 4 threads: the same answer, the same LPs, the same
 // evaluation of the optimum to the bit (with 2 or more threads the helper
-// makes LP blocks and evaluates the likely optimum beside the refinement),
+// makes LP blocks beside the refinement, and the optimum is swept on all),
 // and branch and bound = exhaustive search.
 void test_search_threads() {
   const graspopt::Scenario s = graspopt_test_scenarios::small_case1();

@@ -39,7 +39,7 @@ struct SearchStats {
   long feasible = 0;     ///< passing step 1 at every pose
   long enveloping = 0;   ///< feasible with an enveloping contact
   std::map<std::string, long> rejected;  ///< by step 1, per reason
-  long lp_solves = 0;
+  long lp_solves = 0;      ///< vertex LPs, those of the candidates evaluated in full included
   long eliminated = 0;     ///< feasible candidates ruled out by the bound
   long lp_infeasible = 0;  ///< feasible candidates with a vertex LP that has no solution
   double seconds = 0.0;
