@@ -755,8 +755,8 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
         helper.head_poses[k].store(k < order.size() ? all[order[k]].pose : -1, std::memory_order_relaxed);
     };
     publish_head();
-    auto start_helper = [&]() { return beside.start([&](int thread) { helper.run(thread); }); };
-    const bool helped = seeded && start_helper();
+    auto start_helper = [&]() { beside.start([&](int thread) { helper.run(thread); }); };  // none on one thread
+    if (seeded) start_helper();
 
     // A candidate to evaluate in full (see kEvaluateAt) waits until a step
     // of the refinement needs its value: the refinement goes on as far as
@@ -769,9 +769,9 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       if (pending < 0) return;
       Node& n = nodes[static_cast<size_t>(pending)];
       pending = -1;
-      if (helped) beside.finish();
+      beside.finish();
       Evaluation e = evaluate(s, candidate_at(s, n.index), workers);
-      if (helped) start_helper();
+      start_helper();
       per_thread[0].solves += e.result.lp_solves;
       if (e.result.status != Subproblem1Status::Optimal) {
         drop(n, true);
@@ -959,8 +959,8 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     out.rho = out.optimum.result.rho;
   }
   // The search's tracks and blocks, freed here so that the timed solve
-  // includes it, each by the thread that made it (freeing on a helper
-  // during the evaluation was slower: the threads contend for one arena).
+  // includes it, each by the thread that made it (freeing on a helper while
+  // the search went on was slower: the threads contend for one arena).
   blocks.release(workers);
   st.release(workers);
   nodes.clear();

@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <vector>
 
@@ -238,18 +239,38 @@ Enveloping enveloping() {
 // r̈ of a rotation α about p: (α ẑ × (o − p), α), o = (0, 0).
 VectorXd rotation_about(Vector2d p, double alpha) { return vec({alpha * p.y(), -alpha * p.x(), alpha}); }
 
+// The centre of Case I's rotations, where the enveloping grasp's finger 1
+// has its first joint.
+const Vector2d kPivot(-0.005, -0.065);
+
+// f(r̈, w, g) at the vertices the LP tests sweep: a rotation α about kPivot
+// for each α, times a weight kW from `steps + 1` directions over a half
+// turn, with the gravity g = −w / m_B that goes with it.
+template <class F>
+void for_each_vertex(std::initializer_list<double> alphas, int steps, const F& f) {
+  const double m_b = kW / kG;
+  for (double alpha : alphas) {
+    const VectorXd acc = rotation_about(kPivot, alpha);
+    for (int i = 0; i <= steps; ++i) {
+      const VectorXd w = vec({kW * std::cos(i * kPi / steps), kW * std::sin(i * kPi / steps), 0});
+      const VectorXd g = -w.head(2) / m_b;
+      f(acc, w, g);
+    }
+  }
+}
+
 void test_enveloping_pair() {
   Enveloping e = enveloping();
   const GraspInstance& inst = e.grasp.instance;
   const VectorXd w = vec({0, kW, 0}), g = vec({0, -kG});
   // follows a rotation about its own first joint: q̈_1 = (α, 0), the only one
   for (double alpha : {0.5, -0.5, 2.0}) {
-    const VertexResult r = solve_vertex(inst, rotation_about(Vector2d(-0.005, -0.065), alpha), w, g);
+    const VertexResult r = solve_vertex(inst, rotation_about(kPivot, alpha), w, g);
     CHECK(r.status == VertexStatus::Optimal);
     CHECK_NEAR(r.qdd[0], alpha, 1e-9);
     CHECK_NEAR(r.qdd[1], 0.0, 1e-9);
     // J q̈ = Gᵀ r̈ holds exactly (overdetermined, compatible)
-    const VectorXd acc = rotation_about(Vector2d(-0.005, -0.065), alpha);
+    const VectorXd acc = rotation_about(kPivot, alpha);
     CHECK((inst.J * r.qdd - inst.G.transpose() * acc).cwiseAbs().maxCoeff() < 1e-12);
     CHECK((inst.G * r.force - inst.object_inertia * acc - w).cwiseAbs().maxCoeff() < 1e-9);
   }
@@ -273,31 +294,25 @@ void test_warm_and_cutoff() {
   VertexLp lp;
   lp.prepare(inst);
   CHECK(lp.prepared());
-  const double m_b = kW / kG;
   int warm = 0, cold = 0, n = 0;
-  for (double alpha : {0.5, -0.5}) {
-    const VectorXd acc = rotation_about(Vector2d(-0.005, -0.065), alpha);
-    for (int i = 0; i <= 32; ++i) {
-      const VectorXd w = vec({kW * std::cos(i * kPi / 32), kW * std::sin(i * kPi / 32), 0});
-      const VectorXd g = -w.head(2) / m_b;
-      const VertexResult rw = lp.solve(acc, w, g);
-      const VertexResult rc = solve_vertex(inst, acc, w, g);
-      CHECK(rw.status == VertexStatus::Optimal && rc.status == VertexStatus::Optimal);
-      CHECK_NEAR(rw.phi, rc.phi, 1e-9 * rc.phi);
-      warm += rw.iterations;
-      cold += rc.iterations;
-      ++n;
-      // cut-off below φ: a lower bound above the cut-off; above φ: the optimum
-      const VertexResult below = lp.solve(acc, w, g, 0.9 * rc.phi);
-      CHECK(below.status == VertexStatus::CutOff && below.feasible());
-      CHECK(below.phi > 0.9 * rc.phi && below.phi <= rc.phi * (1 + 1e-9));
-      const VertexResult above = solve_vertex(inst, acc, w, g, {}, 1.01 * rc.phi);
-      CHECK(above.status == VertexStatus::Optimal);
-      CHECK_NEAR(above.phi, rc.phi, 1e-9 * rc.phi);
-      // an incompatible vertex in between does not spoil the next warm solve
-      CHECK(lp.solve(vec({0.5, 0, 0}), w, g).status == VertexStatus::KinematicallyIncompatible);
-    }
-  }
+  for_each_vertex({0.5, -0.5}, 32, [&](const VectorXd& acc, const VectorXd& w, const VectorXd& g) {
+    const VertexResult rw = lp.solve(acc, w, g);
+    const VertexResult rc = solve_vertex(inst, acc, w, g);
+    CHECK(rw.status == VertexStatus::Optimal && rc.status == VertexStatus::Optimal);
+    CHECK_NEAR(rw.phi, rc.phi, 1e-9 * rc.phi);
+    warm += rw.iterations;
+    cold += rc.iterations;
+    ++n;
+    // cut-off below φ: a lower bound above the cut-off; above φ: the optimum
+    const VertexResult below = lp.solve(acc, w, g, 0.9 * rc.phi);
+    CHECK(below.status == VertexStatus::CutOff && below.feasible());
+    CHECK(below.phi > 0.9 * rc.phi && below.phi <= rc.phi * (1 + 1e-9));
+    const VertexResult above = solve_vertex(inst, acc, w, g, {}, 1.01 * rc.phi);
+    CHECK(above.status == VertexStatus::Optimal);
+    CHECK_NEAR(above.phi, rc.phi, 1e-9 * rc.phi);
+    // an incompatible vertex in between does not spoil the next warm solve
+    CHECK(lp.solve(vec({0.5, 0, 0}), w, g).status == VertexStatus::KinematicallyIncompatible);
+  });
   CHECK(n == 66);
   CHECK(warm < cold);
 }
@@ -334,7 +349,6 @@ void test_bad_input() {
 void test_blocks_path() {
   Enveloping e = enveloping();
   Grasp tips = symmetric(-0.08, 0.0025, kMu);
-  const double m_b = kW / kG;
   VertexLp reused;
   for (const Grasp* grasp : {&e.grasp, &tips, &e.grasp}) {
     std::vector<FingerLpBlocks> blocks;
@@ -362,25 +376,20 @@ void test_blocks_path() {
     reused.prepare(Space::Planar, pointers, grasp->instance.object_inertia);
     VertexLp from_instance;
     from_instance.prepare(grasp->instance);
-    for (double alpha : {0.5, -0.5, 3.0}) {
-      const VectorXd acc = rotation_about(Vector2d(-0.005, -0.065), alpha);
-      for (int i = 0; i <= 8; ++i) {
-        const VectorXd w = vec({kW * std::cos(i * kPi / 8), kW * std::sin(i * kPi / 8), 0});
-        const VectorXd g = -w.head(2) / m_b;
-        const VertexResult a = reused.solve(acc, w, g);
-        const VertexResult b = from_instance.solve(acc, w, g);
-        const VertexResult v = solve_vertex(grasp->instance, acc, w, g, {}, lp::kInfinity);
-        CHECK(a.status == b.status && a.status == v.status);
-        if (a.status != VertexStatus::Optimal) continue;
-        CHECK_NEAR(a.phi, b.phi, 1e-12 * (1 + b.phi));
-        CHECK((a.tau - b.tau).cwiseAbs().maxCoeff() < 1e-12 * (1 + b.tau.cwiseAbs().maxCoeff()));
-        CHECK((a.force - b.force).cwiseAbs().maxCoeff() < 1e-12 * (1 + b.force.cwiseAbs().maxCoeff()));
-        const VertexResult value = reused.solve(acc, w, g, lp::kInfinity, VertexOutput::ValueOnly);
-        CHECK(value.status == VertexStatus::Optimal);
-        CHECK_NEAR(value.phi, a.phi, 1e-12 * (1 + a.phi));  // re-solved warm: equal up to rounding
-        CHECK(value.tau.size() == 0 && value.force.size() == 0 && value.qdd.size() == 0);
-      }
-    }
+    for_each_vertex({0.5, -0.5, 3.0}, 8, [&](const VectorXd& acc, const VectorXd& w, const VectorXd& g) {
+      const VertexResult a = reused.solve(acc, w, g);
+      const VertexResult b = from_instance.solve(acc, w, g);
+      const VertexResult v = solve_vertex(grasp->instance, acc, w, g, {}, lp::kInfinity);
+      CHECK(a.status == b.status && a.status == v.status);
+      if (a.status != VertexStatus::Optimal) return;
+      CHECK_NEAR(a.phi, b.phi, 1e-12 * (1 + b.phi));
+      CHECK((a.tau - b.tau).cwiseAbs().maxCoeff() < 1e-12 * (1 + b.tau.cwiseAbs().maxCoeff()));
+      CHECK((a.force - b.force).cwiseAbs().maxCoeff() < 1e-12 * (1 + b.force.cwiseAbs().maxCoeff()));
+      const VertexResult value = reused.solve(acc, w, g, lp::kInfinity, VertexOutput::ValueOnly);
+      CHECK(value.status == VertexStatus::Optimal);
+      CHECK_NEAR(value.phi, a.phi, 1e-12 * (1 + a.phi));  // re-solved warm: equal up to rounding
+      CHECK(value.tau.size() == 0 && value.force.size() == 0 && value.qdd.size() == 0);
+    });
   }
   // blocks of another space are refused
   Grasp g = symmetric(-0.08, 0.0025, kMu);
@@ -400,22 +409,17 @@ void test_complete() {
     VertexLp full, later;
     full.prepare(grasp->instance);
     later.prepare(grasp->instance);
-    for (double alpha : {0.5, -0.5}) {
-      const VectorXd acc = rotation_about(Vector2d(-0.005, -0.065), alpha);
-      for (int i = 0; i <= 16; ++i) {
-        const VectorXd w = vec({kW * std::cos(i * kPi / 16), kW * std::sin(i * kPi / 16), 0});
-        const VectorXd g = -w.head(2) / m_b;
-        const VertexResult a = full.solve(acc, w, g);
-        VertexResult b = later.solve(acc, w, g, lp::kInfinity, VertexOutput::ValueOnly);
-        CHECK(a.status == b.status && a.phi == b.phi);
-        if (a.status != VertexStatus::Optimal) continue;
-        CHECK(b.tau.size() == 0);
-        later.complete(b);
-        CHECK(a.tau == b.tau && a.force == b.force && a.qdd == b.qdd);
-      }
-    }
+    for_each_vertex({0.5, -0.5}, 16, [&](const VectorXd& acc, const VectorXd& w, const VectorXd& g) {
+      const VertexResult a = full.solve(acc, w, g);
+      VertexResult b = later.solve(acc, w, g, lp::kInfinity, VertexOutput::ValueOnly);
+      CHECK(a.status == b.status && a.phi == b.phi);
+      if (a.status != VertexStatus::Optimal) return;
+      CHECK(b.tau.size() == 0);
+      later.complete(b);
+      CHECK(a.tau == b.tau && a.force == b.force && a.qdd == b.qdd);
+    });
     // A cut-off solve has no solution to complete.
-    const VectorXd acc = rotation_about(Vector2d(-0.005, -0.065), 0.5);
+    const VectorXd acc = rotation_about(kPivot, 0.5);
     const VectorXd w = vec({0, -kW, 0});
     VertexResult cut = later.solve(acc, w, -w.head(2) / m_b, 0.0);
     CHECK(cut.status == VertexStatus::CutOff);
