@@ -157,6 +157,12 @@ struct FingerWorkspace::Impl {
   }
 };
 
+namespace detail {
+struct FingerWorkspaceAccess {
+  static FingerWorkspace::Impl& impl(FingerWorkspace& ws) { return *ws.impl_; }
+};
+}  // namespace detail
+
 FingerWorkspace::FingerWorkspace(const Finger& finger) : impl_(std::make_unique<Impl>(finger.chain())) {}
 FingerWorkspace::~FingerWorkspace() = default;
 FingerWorkspace::FingerWorkspace(FingerWorkspace&&) noexcept = default;
@@ -164,7 +170,7 @@ FingerWorkspace& FingerWorkspace::operator=(FingerWorkspace&&) noexcept = defaul
 
 void link_points(const Finger& finger, FingerWorkspace& ws, const Pose& base,
                  const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::Matrix3Xd> points) {
-  auto& w = ws.impl();
+  auto& w = detail::FingerWorkspaceAccess::impl(ws);
   w.set_q(finger, q);
   if (points.cols() != finger.joints() + 1)
     throw std::invalid_argument("points: expected " + std::to_string(finger.joints() + 1) + " columns");
@@ -192,7 +198,7 @@ Eigen::MatrixXd point_jacobian(const Finger& finger, FingerWorkspace& ws, const 
     throw std::invalid_argument(msg.str());
   }
   check::finite(point, "point");
-  auto& w = ws.impl();
+  auto& w = detail::FingerWorkspaceAccess::impl(ws);
   w.set_q(finger, q);
   const Pose to_hand = base * finger.mount();
   // KDL gives the Jacobian of the tip frame of segment `link`, with its
@@ -210,7 +216,7 @@ Eigen::MatrixXd point_jacobian(const Finger& finger, FingerWorkspace& ws, const 
 }
 
 Eigen::MatrixXd joint_inertia(const Finger& finger, FingerWorkspace& ws, const Eigen::VectorXd& q) {
-  auto& w = ws.impl();
+  auto& w = detail::FingerWorkspaceAccess::impl(ws);
   w.set_q(finger, q);
   w.dyn[0].JntToMass(w.q, w.mass);
   return w.mass.data;
@@ -218,7 +224,7 @@ Eigen::MatrixXd joint_inertia(const Finger& finger, FingerWorkspace& ws, const E
 
 Eigen::MatrixXd gravity_basis(const Finger& finger, FingerWorkspace& ws, const Pose& base,
                               const Eigen::VectorXd& q) {
-  auto& w = ws.impl();
+  auto& w = detail::FingerWorkspaceAccess::impl(ws);
   w.set_q(finger, q);
   Eigen::MatrixXd chain_basis = Eigen::MatrixXd::Zero(finger.joints(), 3);
   // A planar finger (z axes, mounted in the plane) feels no torque from

@@ -681,7 +681,7 @@ void Workspace::clear() {
 }
 
 Solution solve(const Problem& problem, Workspace& workspace, const Options& options) {
-  Workspace::Impl& S = workspace.impl();
+  Workspace::Impl& S = *workspace.impl_;
   // With the caller's promise that only b changed, the matrix is neither
   // checked nor compared again (the search solves many vertices per matrix).
   const bool rhs_only = options.rhs_only && S.same_shape(problem);

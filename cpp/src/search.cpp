@@ -469,6 +469,19 @@ struct Node {
 
 }  // namespace
 
+const char* to_string(SearchStatus status) {
+  switch (status) {
+    case SearchStatus::Optimal: return "optimal";
+    case SearchStatus::Infeasible: return "infeasible";
+    case SearchStatus::Interrupted: return "interrupted";
+  }
+  return "?";
+}
+
+const char* to_string(SearchMethod method) {
+  return method == SearchMethod::Exhaustive ? "exhaustive" : "branch-and-bound";
+}
+
 bool Evaluation::enveloping() const {
   for (const FingerTrack& t : fingers)
     if (t.enveloping()) return true;
@@ -546,7 +559,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   Workers workers(threads);
   SearchResult out;
   out.stats.threads = threads;
-  out.stats.method = options.exhaustive ? "exhaustive" : "branch-and-bound";
+  out.stats.method = options.exhaustive ? SearchMethod::Exhaustive : SearchMethod::BranchAndBound;
 
   const long total = count_candidates(s);
   std::vector<long> list;  // a subsample; every candidate when empty
@@ -944,14 +957,14 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     }
   }
   if (interrupted) {
-    out.status = "interrupted";
+    out.status = SearchStatus::Interrupted;
     out.reason = "stopped before the optimum was proved";
   } else if (!chosen) {
-    out.status = "infeasible";
+    out.status = SearchStatus::Infeasible;
     out.reason = nodes.empty() ? "no candidate passes step 1 (reachability, joint limits, interference, contacts)"
                                : "every candidate that passes step 1 has a vertex LP with no solution";
   } else {
-    out.status = "optimal";
+    out.status = SearchStatus::Optimal;
     out.optimum_index = chosen->index;
     const auto done_already = evaluations.find(chosen->index);
     out.optimum = done_already != evaluations.end() ? std::move(done_already->second)

@@ -157,7 +157,7 @@ void test_search_threads() {
   graspopt::SearchOptions o;
   o.threads = 1;
   const graspopt::SearchResult one = graspopt::solve(s, o);
-  CHECK(one.status == "optimal");
+  CHECK(one.status == graspopt::SearchStatus::Optimal);
   for (int threads = 2; threads <= 4; ++threads) {
     o.threads = threads;
     const graspopt::SearchResult r = graspopt::solve(s, o);

@@ -27,7 +27,7 @@ py::dict stats_dict(const SearchStats& s) {
   d["search_seconds"] = s.search_seconds;
   d["refine_seconds"] = s.refine_seconds;
   d["threads"] = s.threads;
-  d["method"] = s.method;
+  d["method"] = to_string(s.method);
   return d;
 }
 
@@ -176,10 +176,11 @@ void wrap_search(py::module_& m) {
       .def_property_readonly("enveloping", &Evaluation::enveloping);
 
   py::class_<SearchResult>(m, "SearchResult", "The answer to eq. (13).")
-      .def_readonly("status", &SearchResult::status)
+      .def_property_readonly("status", [](const SearchResult& r) { return std::string(to_string(r.status)); },
+                             "\"optimal\", \"infeasible\" or \"interrupted\".")
       .def_readonly("reason", &SearchResult::reason)
       .def_property_readonly("rho", [](const SearchResult& r) {
-        return r.status == "optimal" ? py::object(py::float_(r.rho)) : py::none();
+        return r.status == SearchStatus::Optimal ? py::object(py::float_(r.rho)) : py::none();
       })
       .def_readonly("optimum_index", &SearchResult::optimum_index)
       .def_readonly("optimum", &SearchResult::optimum)

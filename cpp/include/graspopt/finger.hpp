@@ -71,6 +71,10 @@ class Finger {
   std::shared_ptr<const KDL::Chain> chain_;
 };
 
+namespace detail {
+struct FingerWorkspaceAccess;
+}
+
 /// \brief KDL solvers for one finger; one per thread.
 class FingerWorkspace {
  public:
@@ -81,10 +85,10 @@ class FingerWorkspace {
   FingerWorkspace(const FingerWorkspace&) = delete;
   FingerWorkspace& operator=(const FingerWorkspace&) = delete;
 
-  struct Impl;
-  Impl& impl() { return *impl_; }
 
  private:
+  struct Impl;
+  friend struct detail::FingerWorkspaceAccess;  // finger.cpp's functions reach the solvers through it
   std::unique_ptr<Impl> impl_;
 };
 

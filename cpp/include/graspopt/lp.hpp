@@ -89,10 +89,10 @@ class Workspace {
   /// Forget the stored basis: the next solve starts cold.
   void clear();
 
-  struct Impl;
-  Impl& impl() { return *impl_; }
 
  private:
+  struct Impl;
+  friend Solution solve(const Problem&, Workspace&, const Options&);
   Impl* impl_;
 };
 

@@ -23,6 +23,18 @@ struct Progress {
   double incumbent = lp::kInfinity;  ///< ρ̂, the best value proved so far
 };
 
+/// How a search ended.
+enum class SearchStatus {
+  Optimal,      ///< the optimum is proved
+  Infeasible,   ///< no candidate is feasible (see SearchResult::reason)
+  Interrupted,  ///< the progress callback stopped it first
+};
+const char* to_string(SearchStatus status);
+
+/// Which method proved the optimum.
+enum class SearchMethod { BranchAndBound, Exhaustive };
+const char* to_string(SearchMethod method);
+
 struct SearchOptions {
   int threads = 0;         ///< 0: every core
   bool exhaustive = false;  ///< Subproblem 1 of every feasible candidate instead of branch and bound
@@ -30,7 +42,7 @@ struct SearchOptions {
   long subsample = 0;       ///< > 0: search only this many candidates drawn at random
   std::uint64_t seed = 0;   ///< of the subsample
   /// Called now and then from the calling thread; return false to stop
-  /// (the result's status is then "interrupted").
+  /// (the result's status is then SearchStatus::Interrupted).
   std::function<bool(const Progress&)> progress;
 };
 
@@ -49,7 +61,7 @@ struct SearchStats {
   /// sequential part of the branch and bound (0 for exhaustive search)
   double refine_seconds = 0.0;
   int threads = 1;
-  std::string method;  ///< "branch-and-bound" or "exhaustive"
+  SearchMethod method = SearchMethod::BranchAndBound;
 };
 
 /// \brief One candidate, evaluated: step 1 and Subproblem 1.
@@ -66,7 +78,7 @@ struct Evaluation {
 
 /// \brief The search's answer.
 struct SearchResult {
-  std::string status;  ///< "optimal", "infeasible" or "interrupted"
+  SearchStatus status = SearchStatus::Infeasible;
   std::string reason;  ///< why, when not optimal
   double rho = lp::kInfinity;
   long optimum_index = -1;  ///< in the fixed candidate order (candidates.hpp)

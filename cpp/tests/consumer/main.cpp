@@ -18,7 +18,7 @@ int main() {
   graspopt::SearchResult ex = graspopt::solve(s, exhaustive);
   std::printf("consumer: branch and bound rho = %.9f (candidate %ld, %ld LPs), exhaustive rho = %.9f (candidate %ld, %ld LPs)\n",
               bb.rho, bb.optimum_index, bb.stats.lp_solves, ex.rho, ex.optimum_index, ex.stats.lp_solves);
-  const bool agree = bb.status == "optimal" && ex.status == "optimal" && bb.optimum_index == ex.optimum_index &&
+  const bool agree = bb.status == graspopt::SearchStatus::Optimal && ex.status == graspopt::SearchStatus::Optimal && bb.optimum_index == ex.optimum_index &&
                      std::abs(bb.rho - ex.rho) <= 1e-12;
 
   // Straight finger along x: M_22 = m l²/3 (a rod about its end).
