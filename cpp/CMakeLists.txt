@@ -1,5 +1,5 @@
-# The graspopt C++ library: one source per idea on the data path of
-# shared/design/architecture.md.
+# The graspopt C++ library: one source per idea on the data path (README,
+# "Where each step lives").
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -14,6 +14,13 @@ set(GRASPOPT_SOURCES
   src/geometry.cpp
   src/scenario.cpp
   src/candidates.cpp
+  src/step1.cpp
+  src/planar_step1.cpp
+  src/search/step1_table.cpp
+  src/search/lp_block_cache.cpp
+  src/search/refinement_helper.cpp
+  src/search/exhaustive.cpp
+  src/search/branch_and_bound.cpp
   src/parallel.cpp
   src/subproblem1.cpp
   src/search.cpp

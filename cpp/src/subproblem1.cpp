@@ -43,7 +43,7 @@ VertexLp& Subproblem1Workspace::at(int pose) {
       const FingerPose& fp = t->poses[pose];
       if (!fp.has_lp_blocks())
         throw std::logic_error("Subproblem1Workspace::at: no LP blocks at pose " + std::to_string(pose) +
-                               " (add_mechanics_at or add_lp_blocks_at must run first)");
+                               " (Step1::add_mechanics or add_lp_blocks_at must run first)");
       blocks_.push_back(fp.lp.get());
     }
     lps_[pose].prepare(scenario_->space, blocks_, object_inertia_);

@@ -4,7 +4,7 @@
 // in its right-hand side.
 #pragma once
 
-#include "graspopt/candidates.hpp"
+#include "graspopt/step1.hpp"
 #include "graspopt/parallel.hpp"
 #include "graspopt/scenario.hpp"
 #include "graspopt/subproblem2.hpp"
@@ -48,7 +48,7 @@ class Subproblem1Workspace {
   /// Start a new candidate: every pose's LP must be built again.
   void begin(const Scenario& scenario, const std::vector<const FingerTrack*>& fingers);
   /// The LP of pose `pose` for the current candidate, built on first use
-  /// from its fingers' LP blocks (add_mechanics_at or add_lp_blocks_at
+  /// from its fingers' LP blocks (Step1::add_mechanics or add_lp_blocks_at
   /// must have run there).
   VertexLp& at(int pose);
 

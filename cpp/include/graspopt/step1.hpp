@@ -1,0 +1,103 @@
+// graspopt: step 1 of the search (paper §4.1): is a candidate grasp
+// feasible at every pose? (rules: docs/decisions.md, "Step 1"). Per-finger
+// work depends only on (base, that finger's point, pose), so it is done
+// once per finger and shared by every tuple of points; fingers are paired
+// afterwards.
+//
+// The search asks step 1 through one interface, `Step1`; make_step1 picks
+// the kind the scenario needs (today the planar one: exact 2-D geometry and
+// closed-form inverse kinematics of two-link fingers).
+#pragma once
+
+#include "graspopt/detail/step1_storage.hpp"
+#include "graspopt/finger.hpp"
+#include "graspopt/scenario.hpp"
+#include "graspopt/subproblem2.hpp"
+
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+namespace graspopt {
+
+/// Why step 1 rejects a candidate (the first rule that fails).
+enum class Rejection {
+  None,
+  BaseObject,     ///< the base touches the object
+  Unreachable,    ///< no inverse kinematics for a fingertip
+  JointLimits,    ///< reachable only outside the joint limits
+  LinkObject,     ///< a link crosses or touches the object other than as allowed
+  ContactChange,  ///< a finger's contacts differ from those at B_r
+  FingerFinger,   ///< two fingers touch (keep last: kRejectionKinds counts up to it)
+};
+constexpr size_t kRejectionKinds = static_cast<size_t>(Rejection::FingerFinger) + 1;
+const char* to_string(Rejection rejection);
+
+/// \brief One finger at one pose.
+struct FingerPose {
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, detail::kMaxStepLinks, 1> q;
+  /// Columns: the joint origins, then the fingertip (hand frame).
+  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, detail::kMaxStepLinks + 1> points;
+  /// Per link: the object vertex it envelops, or −1.
+  Eigen::Matrix<int, Eigen::Dynamic, 1, 0, detail::kMaxStepLinks, 1> enveloping;
+  // Made on demand and kept out of line (shared, never changed once made):
+  // a search keeps a track at every pose but needs these at a few.
+  /// Mechanics with its contacts (fingertip first), from Step1::add_mechanics; null before.
+  std::shared_ptr<const FingerState> state;
+  /// What it brings to a vertex LP at this pose, from add_mechanics or add_lp_blocks_at; null before.
+  std::shared_ptr<const FingerLpBlocks> lp;
+  bool has_mechanics() const { return state != nullptr; }
+  bool has_lp_blocks() const { return lp != nullptr; }
+};
+
+/// \brief One finger with its fingertip at one candidate point, over all poses.
+struct FingerTrack {
+  int finger = 0;                                  ///< which finger
+  int point = 0;                                   ///< its candidate point
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();  ///< the hand base's position
+  Rejection rejection = Rejection::None;
+  int failed_pose = -1;           ///< −1: at B_r
+  FingerPose reference;           ///< at B_r
+  std::vector<FingerPose> poses;  ///< at each pose of S_B (empty when rejected)
+  bool feasible() const { return rejection == Rejection::None; }
+  bool enveloping() const;
+};
+
+/// \brief Step 1 for one scenario: what the search asks of it. An
+/// implementation holds what it precomputes (the object placed at every
+/// pose, per-finger solvers) and is used from several threads at once, each
+/// with its own FingerWorkspace and tracks.
+class Step1 {
+ public:
+  virtual ~Step1() = default;
+
+  /// Does the hand base at `base` stay clear of the object at every pose?
+  virtual bool base_clear(const Eigen::Vector3d& base) const = 0;
+  /// Track finger `finger` from `base` with its fingertip at candidate
+  /// `point`: its geometry and contacts at B_r and every pose (no mechanics
+  /// yet), into `track`, reusing the storage it holds. When rejected, its
+  /// `poses` are scratch: their contents mean nothing.
+  virtual void track_finger(int finger, const Eigen::Vector3d& base, int point, FingerWorkspace& ws,
+                            FingerTrack& track) const = 0;
+  /// Do the fingers stay clear of each other at B_r and every pose?
+  virtual bool fingers_clear(const std::vector<const FingerTrack*>& fingers) const = 0;
+  /// Add the mechanics (FingerState: M_r, g_r basis, contacts, J) at B_r
+  /// and every pose, and the LP blocks at every pose, to a feasible track.
+  virtual void add_mechanics(FingerWorkspace& ws, FingerTrack& track) const = 0;
+  /// The search's lighter kind: only the LP blocks at one pose, unless they
+  /// are there already (the FingerState they come from is not kept: a
+  /// search holds thousands of tracks).
+  virtual void add_lp_blocks_at(FingerWorkspace& ws, FingerTrack& track, int pose) const = 0;
+
+  /// track_finger into a new track (its `poses` empty when rejected).
+  FingerTrack track_finger(int finger, const Eigen::Vector3d& base, int point, FingerWorkspace& ws) const;
+  /// The first step-1 rule a candidate breaks (Rejection::None if feasible),
+  /// given whether its base is clear and its fingers' tracks.
+  Rejection check_candidate(bool base_is_clear, const std::vector<const FingerTrack*>& fingers) const;
+};
+
+/// \brief The step 1 of the scenario's kind (it must outlive the result).
+/// Throws std::invalid_argument when no kind of step 1 takes the scenario.
+std::unique_ptr<const Step1> make_step1(const Scenario& scenario);
+
+}  // namespace graspopt

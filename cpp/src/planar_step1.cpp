@@ -1,0 +1,254 @@
+// The planar step 1 (docs/decisions.md, "Step 1"): exact 2-D geometry of
+// segment links against the convex polygon, closed-form inverse kinematics
+// of two-link fingers, capsules between fingers.
+#include "planar_step1.hpp"
+
+#include "graspopt/geometry.hpp"
+#include "graspopt/inverse_kinematics.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace graspopt {
+namespace {
+
+// The object placed at B_r or at one pose, ready for step 1's tests.
+struct PlacedObject {
+  Pose pose;
+  std::vector<Eigen::Vector3d> vertices;
+  geometry::ConvexPolygon polygon;
+};
+
+Pose translation(const Eigen::Vector3d& t) {
+  Pose p = Pose::Identity();
+  p.translation() = t;
+  return p;
+}
+
+PlacedObject place(const Object& object, const Pose& pose) {
+  const auto v = placed_vertices(object, pose);
+  return PlacedObject{pose, v, geometry::ConvexPolygon(v)};
+}
+
+// The unit normal of the segment a→b on the side of `toward`.
+Eigen::Vector3d normal_toward(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& toward,
+                              const Eigen::Vector3d& at) {
+  const Eigen::Vector3d d = (b - a).normalized();
+  Eigen::Vector3d n(-d.y(), d.x(), 0.0);
+  if (n.dot(toward - at) < 0.0) n = -n;
+  return n;
+}
+
+// One finger at one pose; Rejection::None and `out` filled when it is allowed.
+// `to_finger`: hand frame → the finger's frame (ik.finger_frame of the base).
+Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, const PlanarTwoLinkIk& ik, const Pose& to_finger,
+                         int finger_index, const Eigen::Vector3d& base, int point, FingerWorkspace& ws,
+                         FingerPose& out) {
+  // Geometry only: the mechanics come from add_mechanics or
+  // add_lp_blocks_at, per pose, only where they are needed.
+  const Finger& finger = s.hand.fingers[finger_index];
+  const CandidatePoint& cp = s.object.candidates[point];
+  const Eigen::Vector3d target = obj.pose * cp.point;
+  const Pose base_pose = translation(base);
+  Eigen::Vector2d q;
+  const IkStatus found = ik.solve_local(to_finger * target, q);
+  if (found == IkStatus::Unreachable) return Rejection::Unreachable;
+  if (found == IkStatus::OutsideLimits) return Rejection::JointLimits;
+
+  const int links = finger.joints();
+  out.q = q;
+  out.points.resize(3, links + 1);
+  link_points(finger, ws, base_pose, out.q, out.points);
+  const double delta = s.search.enveloping_tolerance, touch = s.search.touch_tolerance;
+  out.enveloping.setConstant(links, -1);
+
+  // Links before the last: clear of the object, or enveloping one vertex
+  // within δ and reaching no deeper than δ into the object.
+  for (int k = 0; k + 1 < links; ++k) {
+    const Eigen::Vector3d a = out.points.col(k), b = out.points.col(k + 1);
+    int near = -1, count = 0;
+    for (size_t v = 0; v < obj.vertices.size(); ++v) {
+      if (geometry::point_segment_distance(obj.vertices[v], a, b) <= delta) {
+        near = static_cast<int>(v);
+        ++count;
+      }
+    }
+    if (count > 1) return Rejection::LinkObject;
+    if (count == 1) {
+      if (geometry::segment_penetration_depth(obj.polygon, a, b) > delta) return Rejection::LinkObject;
+      out.enveloping[k] = near;
+    } else if (geometry::segment_polygon_distance(obj.polygon, a, b) <= touch) {
+      return Rejection::LinkObject;
+    }
+  }
+
+  // The last link meets the object only at its fingertip: its joint lies
+  // strictly outside the line of the side the fingertip is on (the object is
+  // convex, so the whole link but the tip is then outside it).
+  const Eigen::Vector3d joint = out.points.col(links - 1);
+  double outside = -std::numeric_limits<double>::infinity();
+  bool on_side = false;
+  for (size_t e = 0; e < obj.polygon.normals.size(); ++e) {
+    if (std::abs(obj.polygon.edge_distance(static_cast<int>(e), target.head<2>())) <= touch) {
+      on_side = true;
+      outside = std::max(outside, obj.polygon.edge_distance(static_cast<int>(e), joint.head<2>()));
+    }
+  }
+  if (!on_side || !(outside > touch)) return Rejection::LinkObject;
+
+  return Rejection::None;
+}
+
+// The contacts of an allowed finger pose: the fingertip first, then one per enveloping link.
+std::vector<Contact> contacts_of(const Scenario& s, const PlacedObject& obj, int finger_index, int point,
+                                 const FingerPose& fp) {
+  const int links = static_cast<int>(fp.enveloping.size());
+  const CandidatePoint& cp = s.object.candidates[point];
+  std::vector<Contact> contacts;
+  contacts.push_back(Contact{finger_index, links - 1, obj.pose * cp.point, obj.pose.linear() * cp.normal,
+                             s.object.friction, ContactKind::Fingertip});
+  for (int k = 0; k + 1 < links; ++k) {
+    if (fp.enveloping[k] < 0) continue;
+    const Eigen::Vector3d& v = obj.vertices[fp.enveloping[k]];
+    contacts.push_back(Contact{finger_index, k, v,
+                               normal_toward(fp.points.col(k), fp.points.col(k + 1), obj.pose.translation(), v),
+                               s.object.friction, ContactKind::Enveloping});
+  }
+  return contacts;
+}
+
+bool boxes_apart(const Eigen::Vector3d& a0, const Eigen::Vector3d& a1, const Eigen::Vector3d& b0,
+                 const Eigen::Vector3d& b1, double margin) {
+  const Eigen::Array3d amin = a0.cwiseMin(a1).array(), amax = a0.cwiseMax(a1).array();
+  const Eigen::Array3d bmin = b0.cwiseMin(b1).array(), bmax = b0.cwiseMax(b1).array();
+  return ((amin - margin) > bmax).any() || ((bmin - margin) > amax).any();
+}
+
+bool poses_clear(const Scenario& s, const std::vector<const FingerPose*>& fp) {
+  const double touch = s.search.touch_tolerance;
+  for (size_t i = 0; i < fp.size(); ++i) {
+    for (size_t j = i + 1; j < fp.size(); ++j) {
+      const auto& li = s.hand.fingers[i].links();
+      const auto& lj = s.hand.fingers[j].links();
+      for (Eigen::Index a = 0; a + 1 < fp[i]->points.cols(); ++a) {
+        for (Eigen::Index b = 0; b + 1 < fp[j]->points.cols(); ++b) {
+          const double margin = touch + li[a].radius + lj[b].radius;
+          const Eigen::Vector3d a0 = fp[i]->points.col(a), a1 = fp[i]->points.col(a + 1);
+          const Eigen::Vector3d b0 = fp[j]->points.col(b), b1 = fp[j]->points.col(b + 1);
+          if (boxes_apart(a0, a1, b0, b1, margin)) continue;  // cheap filter before FCL
+          if (geometry::capsule_distance(a0, a1, li[a].radius, b0, b1, lj[b].radius) <= touch) return false;
+        }
+      }
+    }
+  }
+  return true;
+}
+
+FingerState mechanics_of(const Scenario& s, const PlacedObject& obj, FingerWorkspace& ws, const FingerTrack& t,
+                         const FingerPose& fp) {
+  return finger_state(s.space, s.hand.fingers[t.finger], ws, translation(t.base), fp.q,
+                      contacts_of(s, obj, t.finger, t.point, fp));
+}
+
+// The planar kind of step 1: the object placed at B_r and every pose, and
+// each finger's closed-form inverse kinematics, made once.
+class PlanarStep1 final : public Step1 {
+ public:
+  explicit PlanarStep1(const Scenario& scenario)
+      : s_(scenario), reference_(place(scenario.object, scenario.reference_pose)) {
+    for (const Pose& p : scenario.poses) poses_.push_back(place(scenario.object, p));
+    for (const Finger& f : scenario.hand.fingers) {
+      if (f.joints() > detail::kMaxStepLinks)
+        throw std::invalid_argument("hand.fingers: step 1 takes fingers of at most " +
+                                    std::to_string(detail::kMaxStepLinks) + " links, got " +
+                                    std::to_string(f.joints()));
+      ik_.emplace_back(f);
+    }
+  }
+
+  bool base_clear(const Eigen::Vector3d& base) const override {
+    auto clear_at = [&](const PlacedObject& obj) {
+      for (const auto& seg : s_.hand.base_segments)
+        if (geometry::segment_polygon_distance(obj.polygon, base + seg.first, base + seg.second) <=
+            s_.search.touch_tolerance)
+          return false;
+      return true;
+    };
+    if (!clear_at(reference_)) return false;
+    for (const auto& obj : poses_)
+      if (!clear_at(obj)) return false;
+    return true;
+  }
+
+  void track_finger(int finger, const Eigen::Vector3d& base, int point, FingerWorkspace& ws,
+                    FingerTrack& t) const override {
+    t.finger = finger;
+    t.point = point;
+    t.base = base;
+    t.failed_pose = -1;
+    const Pose to_finger = ik_[finger].finger_frame(translation(base));
+    t.rejection = finger_at_pose(s_, reference_, ik_[finger], to_finger, finger, base, point, ws, t.reference);
+    if (!t.feasible()) return;
+    t.poses.resize(poses_.size());
+    for (size_t i = 0; i < poses_.size(); ++i) {
+      Rejection r = finger_at_pose(s_, poses_[i], ik_[finger], to_finger, finger, base, point, ws, t.poses[i]);
+      if (r == Rejection::None && t.poses[i].enveloping != t.reference.enveloping) r = Rejection::ContactChange;
+      if (r != Rejection::None) {
+        t.rejection = r;
+        t.failed_pose = static_cast<int>(i);
+        return;
+      }
+    }
+  }
+
+  bool fingers_clear(const std::vector<const FingerTrack*>& fingers) const override {
+    std::vector<const FingerPose*> fp(fingers.size());
+    for (size_t i = 0; i < fingers.size(); ++i) fp[i] = &fingers[i]->reference;
+    if (!poses_clear(s_, fp)) return false;
+    for (size_t p = 0; p < s_.poses.size(); ++p) {
+      for (size_t i = 0; i < fingers.size(); ++i) fp[i] = &fingers[i]->poses[p];
+      if (!poses_clear(s_, fp)) return false;
+    }
+    return true;
+  }
+
+  void add_mechanics(FingerWorkspace& ws, FingerTrack& track) const override {
+    if (!track.feasible()) return;
+    // No LP blocks at B_r: it has no vertices.
+    track.reference.state =
+        std::make_shared<const FingerState>(mechanics_of(s_, reference_, ws, track, track.reference));
+    for (size_t i = 0; i < poses_.size(); ++i) {
+      FingerPose& fp = track.poses[i];
+      if (fp.has_mechanics()) continue;
+      auto state = std::make_shared<const FingerState>(mechanics_of(s_, poses_[i], ws, track, fp));
+      fp.lp = std::make_shared<const FingerLpBlocks>(
+          finger_lp_blocks(s_.space, *state, poses_[i].pose.translation(), s_.cones));
+      fp.state = std::move(state);
+    }
+  }
+
+  void add_lp_blocks_at(FingerWorkspace& ws, FingerTrack& track, int pose) const override {
+    if (!track.feasible() || track.poses[pose].has_lp_blocks()) return;
+    FingerPose& fp = track.poses[pose];
+    fp.lp = std::make_shared<const FingerLpBlocks>(finger_lp_blocks(
+        s_.space, mechanics_of(s_, poses_[pose], ws, track, fp), poses_[pose].pose.translation(), s_.cones));
+  }
+
+ private:
+  const Scenario& s_;
+  PlacedObject reference_;
+  std::vector<PlacedObject> poses_;
+  std::vector<PlanarTwoLinkIk> ik_;  // per finger
+};
+
+}  // namespace
+
+namespace detail {
+std::unique_ptr<const Step1> make_planar_step1(const Scenario& scenario) {
+  return std::make_unique<PlanarStep1>(scenario);
+}
+}  // namespace detail
+
+}  // namespace graspopt

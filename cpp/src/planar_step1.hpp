@@ -1,0 +1,17 @@
+// graspopt internals: the planar kind of step 1 (planar_step1.cpp).
+#pragma once
+
+#include "graspopt/step1.hpp"
+
+#include <memory>
+
+namespace graspopt {
+namespace detail {
+
+/// Step 1 of a planar scenario: exact 2-D geometry, closed-form inverse
+/// kinematics of two-link fingers. Throws std::invalid_argument for a
+/// finger it cannot take.
+std::unique_ptr<const Step1> make_planar_step1(const Scenario& scenario);
+
+}  // namespace detail
+}  // namespace graspopt

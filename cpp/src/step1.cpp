@@ -1,0 +1,50 @@
+// Step 1's interface (step1.hpp): what every kind shares, and the choice of kind.
+#include "graspopt/step1.hpp"
+
+#include "planar_step1.hpp"
+
+#include <stdexcept>
+
+namespace graspopt {
+
+const char* to_string(Rejection r) {
+  switch (r) {
+    case Rejection::None: return "none";
+    case Rejection::BaseObject: return "base_object";
+    case Rejection::Unreachable: return "unreachable";
+    case Rejection::JointLimits: return "joint_limits";
+    case Rejection::LinkObject: return "link_object";
+    case Rejection::ContactChange: return "contact_change";
+    case Rejection::FingerFinger: return "finger_finger";
+  }
+  return "?";
+}
+
+bool FingerTrack::enveloping() const {
+  for (Eigen::Index k = 0; k < reference.enveloping.size(); ++k)
+    if (reference.enveloping[k] >= 0) return true;
+  return false;
+}
+
+
+FingerTrack Step1::track_finger(int finger, const Eigen::Vector3d& base, int point, FingerWorkspace& ws) const {
+  FingerTrack t;
+  track_finger(finger, base, point, ws, t);
+  if (!t.feasible()) t.poses.clear();
+  return t;
+}
+
+Rejection Step1::check_candidate(bool base_is_clear, const std::vector<const FingerTrack*>& fingers) const {
+  if (!base_is_clear) return Rejection::BaseObject;
+  for (const FingerTrack* t : fingers)
+    if (!t->feasible()) return t->rejection;
+  if (!fingers_clear(fingers)) return Rejection::FingerFinger;
+  return Rejection::None;
+}
+
+std::unique_ptr<const Step1> make_step1(const Scenario& scenario) {
+  if (scenario.space == Space::Planar) return detail::make_planar_step1(scenario);
+  throw std::invalid_argument("scenario.space: step 1 (candidate feasibility) supports planar scenarios only");
+}
+
+}  // namespace graspopt
