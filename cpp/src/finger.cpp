@@ -88,7 +88,7 @@ Finger::Finger(std::vector<Link> links, const Pose& mount, std::string name)
     const KDL::Joint joint("joint", KDL::Vector::Zero(), to_kdl(l.axis), KDL::Joint::RotAxis);
     const KDL::Frame f_tip(to_kdl(l.tip));
     // KDL expresses a segment's inertia in its tip frame (after f_tip), so the
-    // centre of mass is taken relative to the tip (shared/design/style.md).
+    // centre of mass is taken relative to the tip (docs/decisions.md, "KDL").
     const Eigen::Matrix3d& I = l.inertia;
     const KDL::RotationalInertia rot(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2));
     const KDL::RigidBodyInertia inertia(l.mass, to_kdl(l.com - l.tip), rot);

@@ -1,6 +1,6 @@
 // graspopt: exact planar geometry of links (segments) against the object
 // (a convex polygon), for step 1's contact and interference rules
-// (shared/design/paper-examples.md). Exact rather than through FCL's GJK,
+// (docs/decisions.md, "Step 1"). Exact rather than through FCL's GJK,
 // whose tolerances (about 1e-6) cannot resolve the spec's touching distance
 // of 1e-9 or the depth δ of an enveloping overlap; finger against finger,
 // segment against segment, goes through FCL's closed-form capsule distance.

@@ -17,8 +17,8 @@ inline int resolve_threads(int requested) {
 
 /// \brief A team of threads kept for a run of parallel loops: the caller is
 /// thread 0 and `threads - 1` helpers wait between loops. Starting a thread
-/// costs about 40 µs here, longer than some of the search's loops, and a
-/// helper kept warm keeps its caches and its malloc arena.
+/// costs longer than some of the search's loops (docs/decisions.md,
+/// "Speed"), and a helper kept warm keeps its caches and its malloc arena.
 ///
 /// One helper can also run a background task while the caller goes on (the
 /// search prefetches with it); loops started meanwhile use the other threads.
@@ -44,9 +44,8 @@ class Workers {
   /// Wait for the background task; rethrows what it threw.
   void finish_background();
 
-  struct Team;
-
  private:
+  struct Team;
   int threads_;
   std::unique_ptr<Team> team_;
 };

@@ -5,7 +5,7 @@
 // matches its closed form.
 #include "../small_case1.hpp"
 
-#include <graspopt/search.hpp>
+#include <graspopt/graspopt.hpp>  // the umbrella header: everything public
 
 #include <cmath>
 #include <cstdio>

@@ -1,0 +1,24 @@
+// graspopt: the whole public C++ interface in one include.
+//   #include <graspopt/graspopt.hpp>
+// The data path, one header a step: finger.hpp (KDL chains: kinematics, point
+// Jacobians, M_r, g_r), inverse_kinematics.hpp, object.hpp, contact.hpp (G, J,
+// cones), lp.hpp (our dense simplex), subproblem2.hpp (the vertex LP),
+// scenario.hpp, step1.hpp and candidates.hpp (step 1 and the candidate
+// order), subproblem1.hpp, search.hpp (branch and bound, evaluate), and
+// parallel.hpp (a team of threads a planner may keep for many evaluations).
+#pragma once
+
+#include "graspopt/candidates.hpp"
+#include "graspopt/contact.hpp"
+#include "graspopt/finger.hpp"
+#include "graspopt/geometry.hpp"
+#include "graspopt/inverse_kinematics.hpp"
+#include "graspopt/lp.hpp"
+#include "graspopt/object.hpp"
+#include "graspopt/parallel.hpp"
+#include "graspopt/scenario.hpp"
+#include "graspopt/search.hpp"
+#include "graspopt/step1.hpp"
+#include "graspopt/subproblem1.hpp"
+#include "graspopt/subproblem2.hpp"
+#include "graspopt/types.hpp"
