@@ -194,7 +194,14 @@ def test_search_equals_brute_force_through_evaluate(seed):
     for k in range(s.candidate_count):
         e = go.evaluate(s, s.candidate_at(k))
         if e.rejection != "none":
-            assert not e.feasible and e.reason == "step 1: " + e.rejection
+            assert not e.feasible and e.reason.startswith("step 1: " + e.rejection)
+            failing = [t for t in e.fingers if not t.feasible]
+            if e.rejection in ("base_object", "finger_finger"):  # not one finger's rule
+                assert e.reason == "step 1: " + e.rejection
+            else:  # the first failing finger, its point and where it fails are named
+                t = failing[0]
+                where = "the reference pose B_r" if t.failed_pose < 0 else f"pose {t.failed_pose}"
+                assert f"(finger {e.fingers.index(t) + 1} on point {e.candidate.points[e.fingers.index(t)]}, at {where})" in e.reason
             rejected[e.rejection] = rejected.get(e.rejection, 0) + 1
             continue
         feasible += 1
