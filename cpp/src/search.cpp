@@ -41,6 +41,43 @@ std::vector<long> subsample(long n, long k, std::uint64_t seed) {
   return idx;
 }
 
+// The positions of the k best solved values (NaN: not solved), best first:
+// each time the lowest position within ε of the least value left.
+std::vector<size_t> rank_best(const std::vector<double>& rho, size_t k, double epsilon) {
+  std::vector<char> taken(rho.size(), 0);
+  std::vector<size_t> ranked;
+  while (ranked.size() < k) {
+    double best = lp::kInfinity;
+    bool any = false;
+    for (size_t i = 0; i < rho.size(); ++i)
+      if (!taken[i] && !std::isnan(rho[i])) best = std::min(best, rho[i]), any = true;
+    if (!any) break;
+    for (size_t i = 0; i < rho.size(); ++i) {
+      if (!taken[i] && !std::isnan(rho[i]) && rho[i] <= best + epsilon) {
+        taken[i] = 1;
+        ranked.push_back(i);
+        break;
+      }
+    }
+  }
+  return ranked;
+}
+
+std::vector<CandidateValue> candidate_values(const std::vector<detail::FeasibleCandidate>& candidates,
+                                             const detail::MethodResult& found) {
+  std::vector<CandidateValue> out(candidates.size());
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    CandidateValue& v = out[i];
+    v.index = candidates[i].index;
+    v.value = found.lower[i];
+    v.kind = found.infeasible[i]           ? CandidateValue::Kind::Infeasible
+             : !std::isnan(found.rho[i])     ? CandidateValue::Kind::Exact
+             : !std::isnan(found.lower[i]) ? CandidateValue::Kind::LowerBound
+                                           : CandidateValue::Kind::Unknown;
+  }
+  return out;
+}
+
 }  // namespace
 
 const char* to_string(SearchStatus status) {
@@ -48,6 +85,16 @@ const char* to_string(SearchStatus status) {
     case SearchStatus::Optimal: return "optimal";
     case SearchStatus::Infeasible: return "infeasible";
     case SearchStatus::Interrupted: return "interrupted";
+  }
+  return "?";
+}
+
+const char* to_string(CandidateValue::Kind kind) {
+  switch (kind) {
+    case CandidateValue::Kind::Exact: return "exact";
+    case CandidateValue::Kind::LowerBound: return "lower_bound";
+    case CandidateValue::Kind::Infeasible: return "infeasible";
+    case CandidateValue::Kind::Unknown: return "unknown";
   }
   return "?";
 }
@@ -139,6 +186,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   if (!(options.epsilon >= 0.0) || !std::isfinite(options.epsilon))
     throw std::invalid_argument("epsilon: must be a finite non-negative number");
   if (options.subsample < 0) throw std::invalid_argument("subsample: must not be negative");
+  if (options.top < 1) throw std::invalid_argument("top: expected at least 1, got " + std::to_string(options.top));
   const int threads = resolve_threads(options.threads);
   Workers workers(threads);
   SearchResult out;
@@ -172,13 +220,11 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   out.stats.search_seconds = detail::since(t0) - out.stats.step1_seconds;
   for (const detail::ThreadState& t : per_thread) out.stats.lp_solves += t.solves;
 
-  // The optimum: the lowest-index candidate within ε of the best value.
-  double best = lp::kInfinity;
-  for (double rho : found.rho)
-    if (!std::isnan(rho)) best = std::min(best, rho);
-  long chosen = -1;
-  for (size_t i = 0; i < found.rho.size() && chosen < 0; ++i)
-    if (!std::isnan(found.rho[i]) && found.rho[i] <= best + options.epsilon) chosen = feasible.candidates[i].index;
+  // The optimum: the lowest-index candidate within ε of the best value;
+  // the k best: the same rule again among those left.
+  std::vector<size_t> ranked = rank_best(found.rho, static_cast<size_t>(options.top), options.epsilon);
+  const long chosen = ranked.empty() ? -1 : feasible.candidates[ranked[0]].index;
+  if (options.keep_values) out.values = candidate_values(feasible.candidates, found);
   if (progress.interrupted()) {
     out.status = SearchStatus::Interrupted;
     out.reason = "stopped before the optimum was proved";
@@ -194,6 +240,17 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     out.optimum = done_already != found.evaluations.end() ? std::move(done_already->second)
                                                           : evaluate(s, candidate_at(s, chosen), workers);
     out.rho = out.optimum.result.rho;
+    for (size_t k = 0; k < ranked.size(); ++k) {
+      const long index = feasible.candidates[ranked[k]].index;
+      out.top_index.push_back(index);
+      if (k == 0) {
+        out.top.push_back(out.optimum);
+        continue;
+      }
+      const auto done = found.evaluations.find(index);
+      out.top.push_back(done != found.evaluations.end() ? std::move(done->second)
+                                                        : evaluate(s, candidate_at(s, index), workers));
+    }
   }
   // The search's tracks and blocks, freed here so that the timed solve
   // includes it, each by the thread that made it (docs/decisions.md, "Speed").

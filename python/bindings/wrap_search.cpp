@@ -4,6 +4,7 @@
 
 #include <pybind11/eigen.h>
 #include <pybind11/functional.h>
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
@@ -184,6 +185,31 @@ void wrap_search(py::module_& m) {
       })
       .def_readonly("optimum_index", &SearchResult::optimum_index)
       .def_readonly("optimum", &SearchResult::optimum)
+      .def_readonly("top", &SearchResult::top, "The `top` best candidates, best first, each evaluated.")
+      .def_readonly("top_index", &SearchResult::top_index)
+      .def_property_readonly(
+          "values",
+          [](const SearchResult& r) -> py::object {
+            if (r.values.empty()) return py::none();
+            const py::ssize_t n = static_cast<py::ssize_t>(r.values.size());
+            py::array_t<long long> index(n);
+            py::array_t<double> value(n);
+            py::list kind;
+            auto ix = index.mutable_unchecked<1>();
+            auto vx = value.mutable_unchecked<1>();
+            for (py::ssize_t i = 0; i < n; ++i) {
+              ix(i) = r.values[static_cast<size_t>(i)].index;
+              vx(i) = r.values[static_cast<size_t>(i)].value;
+              kind.append(to_string(r.values[static_cast<size_t>(i)].kind));
+            }
+            py::dict d;
+            d["index"] = index;
+            d["value"] = value;
+            d["kind"] = kind;
+            return std::move(d);
+          },
+          "With keep_values=True: every feasible candidate (dict of index, value, kind: \"exact\" "
+          "(value is rho_C), \"lower_bound\" (rho_C >= value), \"infeasible\", \"unknown\"); else None.")
       .def_property_readonly("stats", [](const SearchResult& r) { return stats_dict(r.stats); });
 
   m.def("evaluate", py::overload_cast<const Scenario&, const Candidate&, int>(&evaluate), py::arg("scenario"), py::arg("candidate"), py::arg("threads") = 1,
@@ -192,8 +218,10 @@ void wrap_search(py::module_& m) {
   m.def(
       "solve",
       [](const Scenario& s, int threads, bool exhaustive, double epsilon, long subsample, std::uint64_t seed,
-         std::optional<py::function> progress) {
+         std::optional<py::function> progress, int top, bool keep_values) {
         SearchOptions o;
+        o.top = top;
+        o.keep_values = keep_values;
         o.threads = threads;
         o.exhaustive = exhaustive;
         o.epsilon = epsilon;
@@ -227,7 +255,8 @@ void wrap_search(py::module_& m) {
         return r;
       },
       py::arg("scenario"), py::arg("threads") = 0, py::arg("exhaustive") = false, py::arg("epsilon") = 1e-9,
-      py::arg("subsample") = 0, py::arg("seed") = 0, py::arg("progress") = std::nullopt,
+      py::arg("subsample") = 0, py::arg("seed") = 0, py::arg("progress") = std::nullopt, py::arg("top") = 1,
+      py::arg("keep_values") = false,
       "Solve eq. (13): the branch and bound (or exhaustive search) over the candidates.");
 }
 

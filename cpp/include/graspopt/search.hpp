@@ -39,6 +39,12 @@ struct SearchOptions {
   int threads = 0;         ///< 0: every core
   bool exhaustive = false;  ///< Subproblem 1 of every feasible candidate instead of branch and bound
   double epsilon = 1e-9;    ///< values within ε of the best are ties, broken by candidate index
+  /// Prove the `top` best candidates (the k least ρ_C, ties by candidate
+  /// index), not only the optimum: SearchResult::top. 1: the optimum alone.
+  int top = 1;
+  /// Keep every feasible candidate's value or the bound that ruled it out
+  /// (SearchResult::values).
+  bool keep_values = false;
   long subsample = 0;       ///< > 0: search only this many candidates drawn at random
   std::uint64_t seed = 0;   ///< of the subsample
   /// Called now and then from the calling thread; return false to stop
@@ -76,6 +82,20 @@ struct Evaluation {
   bool enveloping() const;
 };
 
+/// \brief What the search proved of one feasible candidate.
+struct CandidateValue {
+  enum class Kind {
+    Exact,       ///< `value` is ρ_C
+    LowerBound,  ///< ρ_C ≥ `value`: enough to rule it out
+    Infeasible,  ///< a vertex LP of it has no solution (`value` NaN)
+    Unknown,     ///< nothing proved before the search stopped (`value` NaN)
+  };
+  long index = 0;  ///< candidate index
+  double value = 0.0;
+  Kind kind = Kind::Unknown;
+};
+const char* to_string(CandidateValue::Kind kind);
+
 /// \brief The search's answer.
 struct SearchResult {
   SearchStatus status = SearchStatus::Infeasible;
@@ -83,6 +103,12 @@ struct SearchResult {
   double rho = lp::kInfinity;
   long optimum_index = -1;  ///< in the fixed candidate order (candidates.hpp)
   Evaluation optimum;       ///< the optimal candidate, evaluated
+  /// The SearchOptions::top best candidates, best first (top[0] is the
+  /// optimum), each evaluated; fewer when fewer are feasible.
+  std::vector<Evaluation> top;
+  std::vector<long> top_index;  ///< their candidate indices
+  /// With SearchOptions::keep_values: every feasible candidate, in index order.
+  std::vector<CandidateValue> values;
   SearchStats stats;
 };
 

@@ -36,15 +36,23 @@ MethodResult BranchAndBound::run() {
   ctx_.progress.report();
   refine();
   MethodResult out;
-  out.rho.assign(nodes_.size(), std::numeric_limits<double>::quiet_NaN());
-  for (size_t i = 0; i < nodes_.size(); ++i)
-    if (nodes_[i].alive && nodes_[i].solved) out.rho[i] = nodes_[i].rho;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  out.rho.assign(nodes_.size(), nan);
+  out.lower.assign(nodes_.size(), nan);
+  out.infeasible.assign(nodes_.size(), 0);
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    const Node& n = nodes_[i];
+    out.infeasible[i] = n.infeasible;
+    if (n.alive && n.solved) out.rho[i] = n.rho;
+    if (!n.infeasible && n.lower > -lp::kInfinity) out.lower[i] = n.solved ? n.rho : n.lower;
+  }
   out.evaluations = std::move(evaluations_);
   return out;
 }
 
 void BranchAndBound::drop(Node& n, bool infeasible) {
   n.alive = false;
+  n.infeasible = infeasible;
   ctx_.progress.settle();
   ++(infeasible ? ctx_.stats.lp_infeasible : ctx_.stats.eliminated);
 }

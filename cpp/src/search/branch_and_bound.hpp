@@ -35,6 +35,7 @@ class BranchAndBound {
     double rho = lp::kInfinity;     // ρ_C once fully solved
     bool solved = false;
     bool alive = true;
+    bool infeasible = false;  // a vertex LP of it has no solution
     // Once it is refined, per vertex slot: kUnsolved, kExact or kBounded;
     // the slots the cut-off left inexact; how many are exact; its worst
     // vertex so far; and every (slot, φ) solved.

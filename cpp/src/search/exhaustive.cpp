@@ -31,12 +31,16 @@ MethodResult solve_exhaustive(SearchContext& ctx) {
   }
   MethodResult out;
   out.rho.assign(candidates.size(), std::numeric_limits<double>::quiet_NaN());
+  out.infeasible.assign(candidates.size(), 0);
   for (size_t i = 0; i < candidates.size(); ++i) {
-    if (ran[i] && results[i].status == Subproblem1Status::Optimal)
+    if (ran[i] && results[i].status == Subproblem1Status::Optimal) {
       out.rho[i] = results[i].rho;
-    else if (ran[i])
+    } else if (ran[i]) {
+      out.infeasible[i] = 1;
       ++ctx.stats.lp_infeasible;
+    }
   }
+  out.lower = out.rho;
   return out;
 }
 

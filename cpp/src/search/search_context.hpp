@@ -32,28 +32,40 @@ struct alignas(64) ThreadState {
   long solves = 0;
 };
 
-/// Where the search stands (feasible candidates settled, the incumbent ρ̂),
-/// told to the caller's progress callback, which may stop the search.
+/// Where the search stands (feasible candidates settled, the values proved
+/// so far), told to the caller's progress callback, which may stop the
+/// search. The bound a method prunes with is the k-th least value proved
+/// (k = options.top): a candidate above it cannot be among the k best.
 class SearchProgress {
  public:
-  SearchProgress(const SearchOptions& options, long total) : callback_(options.progress), total_(total) {}
+  SearchProgress(const SearchOptions& options, long total)
+      : callback_(options.progress), total_(total), top_(static_cast<size_t>(options.top)) {
+    best_.reserve(top_ + 1);
+  }
   /// Tell the callback; false once it has asked to stop.
   bool report() {
-    if (callback_ && !interrupted_) interrupted_ = !callback_(Progress{settled_, total_, incumbent_});
+    if (callback_ && !interrupted_)
+      interrupted_ = !callback_(Progress{settled_, total_, best_.empty() ? lp::kInfinity : best_.front()});
     return !interrupted_;
   }
   void settle() { ++settled_; }
   void settled_up_to(long n) { settled_ = n; }
   long settled() const { return settled_; }
-  void improve(double rho) { incumbent_ = std::min(incumbent_, rho); }
-  double incumbent() const { return incumbent_; }
+  /// A candidate's value, proved.
+  void improve(double rho) {
+    best_.insert(std::upper_bound(best_.begin(), best_.end(), rho), rho);
+    if (best_.size() > top_) best_.pop_back();
+  }
+  /// ρ̂: the k-th least value proved so far (infinite before k are).
+  double incumbent() const { return best_.size() == top_ ? best_.back() : lp::kInfinity; }
   bool interrupted() const { return interrupted_; }
 
  private:
   const std::function<bool(const Progress&)>& callback_;
   long total_;
   long settled_ = 0;
-  double incumbent_ = lp::kInfinity;
+  size_t top_;
+  std::vector<double> best_;  // the least values proved, ascending, at most top_
   bool interrupted_ = false;
 };
 
@@ -70,10 +82,14 @@ struct SearchContext {
 };
 
 /// What a method proved: per feasible candidate, ρ_C when it was solved
-/// (NaN otherwise: eliminated, infeasible, or not reached), and the
-/// evaluations it made in full (by candidate index; the optimum may be there).
+/// (NaN otherwise: eliminated, infeasible, or not reached), the lower bound
+/// it proved (ρ_C itself when solved; NaN when a vertex LP has no solution
+/// or nothing was proved), and the evaluations it made in full (by
+/// candidate index; the optimum may be there).
 struct MethodResult {
   std::vector<double> rho;
+  std::vector<double> lower;
+  std::vector<char> infeasible;  ///< per feasible candidate: a vertex LP of it has no solution
   std::map<long, Evaluation> evaluations;
 };
 
