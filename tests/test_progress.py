@@ -56,3 +56,24 @@ def test_sigint_during_a_solve_raises_keyboardinterrupt(case1):
     finally:
         signal.signal(signal.SIGINT, previous)
     assert sent
+
+
+@pytest.mark.parametrize("exhaustive", [False, True])
+def test_a_four_argument_callback_hears_every_phase_in_order(case1, exhaustive):
+    """Progress from the start: step 1 first (its work items counted up to
+    their total), then the branch and bound's probe, then the search."""
+    calls = []
+    graspopt.solve(case1, threads=2, exhaustive=exhaustive,
+                   progress=lambda done, total, rho, phase: calls.append((phase, done, total)))
+    phases = [p for p, _, _ in calls]
+    expected = ["step 1", "search"] if exhaustive else ["step 1", "probe", "search"]
+    assert [p for i, p in enumerate(phases) if i == 0 or phases[i - 1] != p] == expected
+    for phase in expected[:-1]:
+        seen = [(d, t) for p, d, t in calls if p == phase]
+        assert [d for d, _ in seen] == sorted(d for d, _ in seen) and seen[-1][0] == seen[-1][1] > 0
+    assert len([p for p in phases if p == "step 1"]) > 10, "step 1 is told in slices, not once"
+
+
+def test_stopping_in_step_1_interrupts(case1):
+    r = graspopt.solve(case1, threads=2, progress=lambda done, total, rho, phase: phase != "step 1")
+    assert r.status == "interrupted"

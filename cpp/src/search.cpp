@@ -201,7 +201,8 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
 
   // Step 1: the LIST of feasible candidates, in index order.
   const std::unique_ptr<const Step1> step1 = make_step1(s);
-  detail::Step1Table table(s, *step1, list.empty() ? nullptr : &list, workers);
+  detail::SearchProgress progress(options);
+  detail::Step1Table table(s, *step1, list.empty() ? nullptr : &list, workers, progress);
   detail::FeasibleSet feasible = detail::gather_feasible(table, workers);
   detail::LpBlockCache blocks(s, table, std::move(feasible.tracks), std::move(feasible.candidate_tracks));
   for (size_t r = 1; r < table.rejected().size(); ++r)
@@ -212,7 +213,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
 
   // Steps 2-7: the candidates' values, as far as the optimum needs them.
   std::vector<detail::ThreadState> per_thread(static_cast<size_t>(threads));
-  detail::SearchProgress progress(options, out.stats.feasible);
+  progress.begin_search(out.stats.feasible);
   detail::SearchContext context{s, options, workers, feasible.candidates, blocks, per_thread, progress, out.stats};
   detail::MethodResult found =
       options.exhaustive ? detail::solve_exhaustive(context) : detail::BranchAndBound(context).run();

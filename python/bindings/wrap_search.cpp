@@ -231,12 +231,31 @@ void wrap_search(py::module_& m) {
         // search cleanly; the KeyboardInterrupt is raised once it returned.
         bool python_error = false;
         py::object saved_type, saved_value, saved_trace;
+        // A callback of four positional parameters also hears the phases
+        // before the search proper (step 1, the probe) and their names; one
+        // of three hears the search's phase only, as before.
+        bool with_phase = false;
+        if (progress) {
+          try {
+            const py::object kinds = py::module_::import("inspect").attr("Parameter");
+            int positional = 0;
+            for (const auto& item : py::module_::import("inspect").attr("signature")(*progress).attr("parameters").attr("values")()) {
+              const py::object kind = item.attr("kind");
+              if (kind.equal(kinds.attr("VAR_POSITIONAL"))) positional += 4;
+              if (kind.equal(kinds.attr("POSITIONAL_ONLY")) || kind.equal(kinds.attr("POSITIONAL_OR_KEYWORD"))) ++positional;
+            }
+            with_phase = positional >= 4;
+          } catch (py::error_already_set&) {  // no signature to read (a builtin): three arguments
+          }
+        }
         o.progress = [&](const Progress& p) {
           py::gil_scoped_acquire gil;
           try {
             if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-            if (progress) {
-              py::object keep = (*progress)(p.done, p.total, p.incumbent);
+            const bool search_phase = std::string(p.phase) == "search";
+            if (progress && (with_phase || search_phase)) {
+              py::object keep = with_phase ? (*progress)(p.done, p.total, p.incumbent, p.phase)
+                                           : (*progress)(p.done, p.total, p.incumbent);
               if (!keep.is_none() && !keep.cast<bool>()) return false;
             }
           } catch (py::error_already_set& e) {

@@ -18,9 +18,13 @@ namespace graspopt {
 
 /// \brief Where a solve stands, for progress bars.
 struct Progress {
-  long done = 0;                    ///< feasible candidates settled (solved or eliminated)
-  long total = 0;                   ///< feasible candidates
+  long done = 0;                    ///< of `total`, in this phase
+  long total = 0;
   double incumbent = lp::kInfinity;  ///< ρ̂, the best value proved so far
+  /// "step 1" (done: finger tracks and bases worked out), "probe" (done:
+  /// feasible candidates given their first bound) or "search" (done:
+  /// feasible candidates settled, solved or eliminated).
+  const char* phase = "search";
 };
 
 /// How a search ended.

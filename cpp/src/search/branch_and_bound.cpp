@@ -110,7 +110,7 @@ void BranchAndBound::order_from_seed() {
 void BranchAndBound::probe() {
   ctx_.blocks.make_all(ctx_.workers, all_[x0_].pose);
   std::vector<char> infeasible(nodes_.size(), 0);
-  ctx_.workers.parallel_for(static_cast<long>(nodes_.size()), [&](long i, int thread) {
+  ctx_.progress.parallel_for(ctx_.workers, static_cast<long>(nodes_.size()), [&](long i, int thread) {
     Node& n = nodes_[i];
     if (!n.alive) return;
     ThreadState& t = ctx_.per_thread[thread];
@@ -124,7 +124,7 @@ void BranchAndBound::probe() {
     n.lower = r.phi;  // the rest of what is known is set up if it is ever refined
     n.solved_count = 1;
     n.worst_slot = x0_;
-  }, 32);
+  }, 32, "probe", 0, static_cast<long>(nodes_.size()));
   for (size_t i = 0; i < nodes_.size(); ++i)
     if (infeasible[i]) drop(nodes_[i], true);
 }

@@ -38,16 +38,39 @@ struct alignas(64) ThreadState {
 /// (k = options.top): a candidate above it cannot be among the k best.
 class SearchProgress {
  public:
-  SearchProgress(const SearchOptions& options, long total)
-      : callback_(options.progress), total_(total), top_(static_cast<size_t>(options.top)) {
+  explicit SearchProgress(const SearchOptions& options)
+      : callback_(options.progress), top_(static_cast<size_t>(options.top)) {
     best_.reserve(top_ + 1);
   }
-  /// Tell the callback; false once it has asked to stop.
-  bool report() {
+  /// The search proper starts, over `feasible` candidates.
+  void begin_search(long feasible) { total_ = feasible; }
+  /// Tell the callback where the search stands; false once it has asked to stop.
+  bool report() { return report_phase("search", settled_, total_); }
+  /// The same for a phase of work before the search proper.
+  bool report_phase(const char* phase, long done, long total) {
     if (callback_ && !interrupted_)
-      interrupted_ = !callback_(Progress{settled_, total_, best_.empty() ? lp::kInfinity : best_.front()});
+      interrupted_ = !callback_(Progress{done, total, best_.empty() ? lp::kInfinity : best_.front(), phase});
     return !interrupted_;
   }
+  /// workers.parallel_for(n, body, chunk), told as `phase` (items done of
+  /// `offset + n` in `total`) in slices when there is a callback; one loop
+  /// when there is none. Items are independent, so slicing changes no result.
+  template <class Body>
+  void parallel_for(Workers& workers, long n, const Body& body, long chunk, const char* phase, long offset,
+                    long total) {
+    if (!callback_) {
+      workers.parallel_for(n, body, chunk);
+      return;
+    }
+    constexpr long kSlices = 64;
+    const long slice = std::max(n / kSlices + 1, chunk * workers.threads());
+    for (long begin = 0; begin < n; begin += slice) {
+      const long end = std::min(n, begin + slice);
+      workers.parallel_for(end - begin, [&](long i, int thread) { body(begin + i, thread); }, chunk);
+      report_phase(phase, offset + end, total);  // a stop asked now takes effect after step 1
+    }
+  }
+  bool has_callback() const { return static_cast<bool>(callback_); }
   void settle() { ++settled_; }
   void settled_up_to(long n) { settled_ = n; }
   long settled() const { return settled_; }
@@ -62,7 +85,7 @@ class SearchProgress {
 
  private:
   const std::function<bool(const Progress&)>& callback_;
-  long total_;
+  long total_ = 0;
   long settled_ = 0;
   size_t top_;
   std::vector<double> best_;  // the least values proved, ascending, at most top_

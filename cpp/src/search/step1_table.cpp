@@ -63,7 +63,8 @@ struct TupleVisitor {
 
 }  // namespace
 
-Step1Table::Step1Table(const Scenario& s, const Step1& step1, const std::vector<long>* list, Workers& workers)
+Step1Table::Step1Table(const Scenario& s, const Step1& step1, const std::vector<long>* list, Workers& workers,
+                       SearchProgress& progress)
     : s_(s), step1_(step1) {
   fingers_ = static_cast<int>(s.hand.fingers.size());
   points_ = static_cast<int>(s.object.candidates.size());
@@ -96,14 +97,14 @@ Step1Table::Step1Table(const Scenario& s, const Step1& step1, const std::vector<
     const long b = base_list[i];
     base_ok_[b] = step1_.base_clear(s_.search.bases[b]) ? 1 : 0;
   }, 8);
-  work_out_tracks(needed, workers);
+  work_out_tracks(needed, workers, progress);
 
   // Verdicts per part, gathered in order: the same for any thread count.
   std::vector<Verdicts> parts;
   if (full)
-    every_candidate(workers, parts);
+    every_candidate(workers, parts, progress);
   else
-    listed_candidates(*list, workers, parts);
+    listed_candidates(*list, workers, parts, progress);
   for (const Verdicts& part : parts) {
     feasible_.insert(feasible_.end(), part.feasible.begin(), part.feasible.end());
     for (size_t r = 0; r < kRejectionKinds; ++r) rejected_[r] += part.rejected[r];
@@ -112,11 +113,14 @@ Step1Table::Step1Table(const Scenario& s, const Step1& step1, const std::vector<
   // poses the search needs (Step1::add_lp_blocks_at).
 }
 
-void Step1Table::work_out_tracks(const std::vector<char>& needed, Workers& workers) {
+void Step1Table::work_out_tracks(const std::vector<char>& needed, Workers& workers, SearchProgress& progress) {
   const int threads = workers.threads();
   std::vector<long> track_list;
   for (size_t t = 0; t < needed.size(); ++t)
     if (needed[t] && base_ok_[t / (fingers_ * points_)] == 1) track_list.push_back(static_cast<long>(t));
+  const long tracks = static_cast<long>(track_list.size());
+  const long parts = static_cast<long>(s_.search.bases.size());  // about as many parts as bases
+  work_ = tracks + parts;
   // Per thread: one workspace per finger and a scratch track. Each thread
   // makes its own, so that they lie in its own memory, not on cache lines
   // another thread writes.
@@ -130,7 +134,7 @@ void Step1Table::work_out_tracks(const std::vector<char>& needed, Workers& worke
       for (const Finger& f : s_.hand.fingers) ws_[thread].emplace_back(f);
     if (!scratch[thread]) scratch[thread] = std::make_unique<FingerTrack>();
   };
-  workers.parallel_for(static_cast<long>(track_list.size()), [&](long i, int thread) {
+  progress.parallel_for(workers, tracks, [&](long i, int thread) {
     const long t = track_list[i];
     const int point = static_cast<int>(t % points_);
     const int finger = static_cast<int>((t / points_) % fingers_);
@@ -143,27 +147,29 @@ void Step1Table::work_out_tracks(const std::vector<char>& needed, Workers& worke
       tracks_[t] = std::make_unique<FingerTrack>(std::move(work));
       maker_[t] = static_cast<unsigned char>(thread);
     }
-  }, 16);
+  }, 16, "step 1", 0, work_);
   for (int t = 0; t < threads; ++t) own_workspaces(t);  // any thread the loop left without work
 }
 
-void Step1Table::every_candidate(Workers& workers, std::vector<Verdicts>& parts) const {
+void Step1Table::every_candidate(Workers& workers, std::vector<Verdicts>& parts, SearchProgress& progress) const {
   parts.resize(s_.search.bases.size());
-  workers.parallel_for(static_cast<long>(parts.size()), [&](long b, int) {
+  const long done = work_ - static_cast<long>(parts.size());
+  progress.parallel_for(workers, static_cast<long>(parts.size()), [&](long b, int) {
     if (base_ok_[b] != 1) {
       parts[b].rejected[static_cast<size_t>(Rejection::BaseObject)] = per_base_;
       return;
     }
     TupleVisitor<Verdicts> visit{*this, static_cast<int>(b), parts[b]};
     visit.run();
-  }, 4);
+  }, 4, "step 1", done, done + static_cast<long>(parts.size()));
 }
 
-void Step1Table::listed_candidates(const std::vector<long>& list, Workers& workers,
-                                   std::vector<Verdicts>& parts) const {
+void Step1Table::listed_candidates(const std::vector<long>& list, Workers& workers, std::vector<Verdicts>& parts,
+                                   SearchProgress& progress) const {
   const long chunk = 1024, n = static_cast<long>(list.size());
   parts.resize(static_cast<size_t>((n + chunk - 1) / chunk));
-  workers.parallel_for(static_cast<long>(parts.size()), [&](long block, int) {
+  const long done = work_ - static_cast<long>(s_.search.bases.size());
+  progress.parallel_for(workers, static_cast<long>(parts.size()), [&](long block, int) {
     std::vector<int> p(fingers_);
     std::vector<const FingerTrack*> f(fingers_);
     Verdicts& out = parts[block];
@@ -186,7 +192,7 @@ void Step1Table::listed_candidates(const std::vector<long>& list, Workers& worke
       else
         ++out.rejected[static_cast<size_t>(r)];
     }
-  }, 1);
+  }, 1, "step 1", done, done + static_cast<long>(parts.size()));
 }
 
 void Step1Table::release(Workers& workers) {

@@ -19,7 +19,9 @@ namespace detail {
 /// candidate indices (a subsample), on the threads of `workers`.
 class Step1Table {
  public:
-  Step1Table(const Scenario& scenario, const Step1& step1, const std::vector<long>* list, Workers& workers);
+  /// Told to `progress` as phase "step 1".
+  Step1Table(const Scenario& scenario, const Step1& step1, const std::vector<long>* list, Workers& workers,
+             SearchProgress& progress);
 
   const Step1& step1() const { return step1_; }
   /// [thread][finger]: the finger solvers of each thread (KDL solvers keep
@@ -49,9 +51,11 @@ class Step1Table {
 
  private:
   struct Verdicts;
-  void work_out_tracks(const std::vector<char>& needed, Workers& workers);
-  void every_candidate(Workers& workers, std::vector<Verdicts>& parts) const;
-  void listed_candidates(const std::vector<long>& list, Workers& workers, std::vector<Verdicts>& parts) const;
+  void work_out_tracks(const std::vector<char>& needed, Workers& workers, SearchProgress& progress);
+  void every_candidate(Workers& workers, std::vector<Verdicts>& parts, SearchProgress& progress) const;
+  void listed_candidates(const std::vector<long>& list, Workers& workers, std::vector<Verdicts>& parts,
+                         SearchProgress& progress) const;
+  long work_ = 0;  // step 1's items for progress: tracks to work out, then parts of candidates
 
   const Scenario& s_;
   const Step1& step1_;
