@@ -4,3 +4,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(orocos_kdl REQUIRED)   # no imported target: orocos_kdl_LIBRARIES names the library
 find_package(fcl REQUIRED)
 find_package(NLopt REQUIRED)        # link ${NLOPT_LIBRARIES}: the target's name differs between configs
+# toml++ (scenario files), used header-only: only its include directory is taken,
+# not the target, whose Debian config links the shared library.
+find_package(tomlplusplus REQUIRED)
+get_target_property(TOMLPLUSPLUS_INCLUDE_DIRS tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)

@@ -17,6 +17,8 @@ set(GRASPOPT_SOURCES
   src/parallel.cpp
   src/subproblem1.cpp
   src/search.cpp
+  src/generators.cpp
+  src/scenario_file.cpp
 )
 
 add_library(graspopt ${GRASPOPT_SOURCES})
@@ -26,6 +28,9 @@ target_include_directories(graspopt PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(graspopt PUBLIC Eigen3::Eigen ${orocos_kdl_LIBRARIES} fcl ${NLOPT_LIBRARIES})
+# toml++ header-only (its headers only; scenario_file.hpp includes them): the
+# Debian target would link its shared library instead.
+target_include_directories(graspopt PUBLIC $<BUILD_INTERFACE:${TOMLPLUSPLUS_INCLUDE_DIRS}>)
 target_compile_features(graspopt PUBLIC cxx_std_17)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(graspopt PRIVATE -Wall -Wextra -Wpedantic)

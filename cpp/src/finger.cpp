@@ -1,5 +1,7 @@
 #include "graspopt/finger.hpp"
 
+#include "graspopt/errors.hpp"
+
 #include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -32,21 +34,20 @@ void validate_link(Link& link, int k) {
   check::finite(link.lower, link_name(k, "lower"));
   check::finite(link.upper, link_name(k, "upper"));
   check::non_negative(link.radius, link_name(k, "radius"));
-  if (link.axis.norm() < 1e-12) throw std::invalid_argument(link_name(k, "axis") + ": must not be zero");
+  if (link.axis.norm() < 1e-12) throw FieldError(link_name(k, "axis"), "must not be zero");
   link.axis.normalize();
   if (!(link.tip.norm() > 0.0))
-    throw std::invalid_argument(link_name(k, "tip") + ": link length must be positive");
+    throw FieldError(link_name(k, "tip"), "link length must be positive");
   check::positive(link.mass, link_name(k, "mass"));
   if (link.lower > link.upper) {
     std::ostringstream msg;
-    msg << link_name(k, "lower") << ": joint limits inverted (lower " << link.lower << " > upper " << link.upper
-        << ")";
-    throw std::invalid_argument(msg.str());
+    msg << "joint limits inverted (lower " << link.lower << " > upper " << link.upper << ")";
+    throw FieldError(link_name(k, "lower"), msg.str());
   }
   if ((link.inertia - link.inertia.transpose()).norm() > 1e-12 * (1.0 + link.inertia.norm()))
-    throw std::invalid_argument(link_name(k, "inertia") + ": must be symmetric");
+    throw FieldError(link_name(k, "inertia"), "must be symmetric");
   if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(link.inertia).eigenvalues().minCoeff() < -1e-15)
-    throw std::invalid_argument(link_name(k, "inertia") + ": must be positive semi-definite");
+    throw FieldError(link_name(k, "inertia"), "must be positive semi-definite");
 }
 
 bool is_planar(const std::vector<Link>& links, const Pose& mount) {

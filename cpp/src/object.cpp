@@ -1,5 +1,7 @@
 #include "graspopt/object.hpp"
 
+#include "graspopt/errors.hpp"
+
 #include <sstream>
 #include <stdexcept>
 
@@ -21,7 +23,7 @@ Object rectangle_object(double width, double height, double mass, double frictio
 }
 
 void validate(Object& object) {
-  if (object.vertices.size() < 3) throw std::invalid_argument("object.vertices: a polygon needs at least 3 vertices");
+  if (object.vertices.size() < 3) throw FieldError("object.vertices", "a polygon needs at least 3 vertices");
   for (size_t i = 0; i < object.vertices.size(); ++i)
     check::finite(object.vertices[i], "object.vertices[" + std::to_string(i) + "]");
   const size_t n = object.vertices.size();
@@ -29,20 +31,20 @@ void validate(Object& object) {
     const Eigen::Vector3d e1 = object.vertices[(i + 1) % n] - object.vertices[i];
     const Eigen::Vector3d e2 = object.vertices[(i + 2) % n] - object.vertices[(i + 1) % n];
     if (e1.cross(e2).z() <= 0.0)
-      throw std::invalid_argument("object.vertices: must be a convex polygon, counter-clockwise (fails at vertex " +
+      throw FieldError("object.vertices", "must be a convex polygon, counter-clockwise (fails at vertex " +
                                   std::to_string((i + 1) % n) + ")");
   }
   check::positive(object.mass, "object.mass");
   check::finite(object.inertia, "object.inertia");
   if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(object.inertia).eigenvalues().minCoeff() <= 0.0)
-    throw std::invalid_argument("object.inertia: must be symmetric positive definite");
+    throw FieldError("object.inertia", "must be symmetric positive definite");
   check::non_negative(object.friction, "object.friction");
   for (size_t i = 0; i < object.candidates.size(); ++i) {
     CandidatePoint& c = object.candidates[i];
     const std::string name = "object.candidates[" + std::to_string(i) + "]";
     check::finite(c.point, name + ".point");
     check::finite(c.normal, name + ".normal");
-    if (c.normal.norm() < 1e-12) throw std::invalid_argument(name + ".normal: must not be zero");
+    if (c.normal.norm() < 1e-12) throw FieldError(name + ".normal", "must not be zero");
     c.normal.normalize();
   }
 }

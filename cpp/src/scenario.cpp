@@ -1,5 +1,6 @@
 #include "graspopt/scenario.hpp"
 
+#include "graspopt/errors.hpp"
 #include "graspopt/geometry.hpp"
 
 #include <cmath>
@@ -8,28 +9,28 @@
 namespace graspopt {
 
 void validate(Scenario& s) {
-  if (s.hand.fingers.empty()) throw std::invalid_argument("hand.fingers: a hand needs at least one finger");
+  if (s.hand.fingers.empty()) throw FieldError("hand.fingers", "a hand needs at least one finger");
   for (size_t i = 0; i < s.hand.base_segments.size(); ++i) {
     check::finite(s.hand.base_segments[i].first, "hand.base_segments[" + std::to_string(i) + "]");
     check::finite(s.hand.base_segments[i].second, "hand.base_segments[" + std::to_string(i) + "]");
   }
   validate(s.object);
   if (s.object.candidates.size() < s.hand.fingers.size())
-    throw std::invalid_argument("object.candidates: fewer candidate points than fingers");
-  if (s.poses.empty()) throw std::invalid_argument("poses: the workspace needs at least one pose");
+    throw FieldError("object.candidates", "fewer candidate points than fingers");
+  if (s.poses.empty()) throw FieldError("poses", "the workspace needs at least one pose");
   check::finite(Eigen::MatrixXd(s.reference_pose.matrix()), "reference_pose");
   for (size_t p = 0; p < s.poses.size(); ++p) check::finite(Eigen::MatrixXd(s.poses[p].matrix()), "poses[" + std::to_string(p) + "]");
   const int D = wrench_dim(s.space);
   if (s.sets.accelerations.size() != s.poses.size())
-    throw std::invalid_argument("sets.accelerations: expected one vertex list per pose (" +
+    throw FieldError("sets.accelerations", "expected one vertex list per pose (" +
                                 std::to_string(s.poses.size()) + "), got " + std::to_string(s.sets.accelerations.size()));
   if (s.sets.wrenches.size() != s.poses.size())
-    throw std::invalid_argument("sets.wrenches: expected one vertex list per pose (" + std::to_string(s.poses.size()) +
+    throw FieldError("sets.wrenches", "expected one vertex list per pose (" + std::to_string(s.poses.size()) +
                                 "), got " + std::to_string(s.sets.wrenches.size()));
   for (size_t p = 0; p < s.poses.size(); ++p) {
     const std::string ip = "[" + std::to_string(p) + "]";
-    if (s.sets.accelerations[p].empty()) throw std::invalid_argument("sets.accelerations" + ip + ": empty vertex list");
-    if (s.sets.wrenches[p].empty()) throw std::invalid_argument("sets.wrenches" + ip + ": empty vertex list");
+    if (s.sets.accelerations[p].empty()) throw FieldError("sets.accelerations" + ip, "empty vertex list");
+    if (s.sets.wrenches[p].empty()) throw FieldError("sets.wrenches" + ip, "empty vertex list");
     for (size_t j = 0; j < s.sets.accelerations[p].size(); ++j) {
       const std::string name = "sets.accelerations" + ip + "[" + std::to_string(j) + "]";
       check::size(s.sets.accelerations[p][j], D, name);
@@ -42,11 +43,11 @@ void validate(Scenario& s) {
       check::finite(s.sets.wrenches[p][j].gravity, name + ".gravity");
     }
   }
-  if (s.search.bases.empty()) throw std::invalid_argument("search.bases: the base grid has no points");
+  if (s.search.bases.empty()) throw FieldError("search.bases", "the base grid has no points");
   for (size_t b = 0; b < s.search.bases.size(); ++b) check::finite(s.search.bases[b], "search.bases[" + std::to_string(b) + "]");
   if (s.search.grid_nx * s.search.grid_ny != 0 &&
       static_cast<size_t>(s.search.grid_nx) * static_cast<size_t>(s.search.grid_ny) != s.search.bases.size())
-    throw std::invalid_argument("search.grid: nx · ny must equal the number of bases");
+    throw FieldError("search.grid", "nx · ny must equal the number of bases");
   check::non_negative(s.search.enveloping_tolerance, "search.enveloping_tolerance");
   check::non_negative(s.search.touch_tolerance, "search.touch_tolerance");
   if (s.space == Space::Planar) {
@@ -65,18 +66,18 @@ void validate(Scenario& s) {
           inward = inward || c.normal.head<2>().dot(-polygon.normals[e]) > 0.0;
         }
       }
-      if (!on_side) throw std::invalid_argument(name + ".point: must lie on a side of the object's polygon");
-      if (!inward) throw std::invalid_argument(name + ".normal: must point into the object");
+      if (!on_side) throw FieldError(name + ".point", "must lie on a side of the object's polygon");
+      if (!inward) throw FieldError(name + ".normal", "must point into the object");
     }
   }
   if (s.space == Space::Spatial && s.cones.sides < 3)
-    throw std::invalid_argument("cones.sides: a friction pyramid needs at least 3 sides");
+    throw FieldError("cones.sides", "a friction pyramid needs at least 3 sides");
   if (s.reference) {
     if (s.reference->points.size() != s.hand.fingers.size())
-      throw std::invalid_argument("reference.points: expected one point per finger");
+      throw FieldError("reference.points", "expected one point per finger");
     for (int p : s.reference->points)
       if (p < 0 || p >= static_cast<int>(s.object.candidates.size()))
-        throw std::invalid_argument("reference.points: index out of range");
+        throw FieldError("reference.points", "index out of range");
     check::finite(s.reference->base, "reference.base");
   }
 }

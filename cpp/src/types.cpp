@@ -1,5 +1,7 @@
 #include "graspopt/types.hpp"
 
+#include "graspopt/errors.hpp"
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -33,8 +35,8 @@ Eigen::MatrixXd select_columns(const Eigen::MatrixXd& m, const std::vector<int>&
 Eigen::Vector3d lift_point(const Eigen::VectorXd& v, const std::string& what) {
   if (v.size() != 2 && v.size() != 3) {
     std::ostringstream msg;
-    msg << what << ": expected 2 (planar) or 3 (spatial) components, got " << v.size();
-    throw std::invalid_argument(msg.str());
+    msg << "expected 2 (planar) or 3 (spatial) components, got " << v.size();
+    throw FieldError(what, msg.str());
   }
   check::finite(v, what);
   Eigen::Vector3d out = Eigen::Vector3d::Zero();
@@ -70,19 +72,19 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& a) {
 namespace check {
 
 void finite(double value, const std::string& name) {
-  if (!std::isfinite(value)) throw std::invalid_argument(name + ": must be a finite number");
+  if (!std::isfinite(value)) throw FieldError(name, "must be a finite number");
 }
 
 void finite(const Eigen::Ref<const Eigen::MatrixXd>& value, const std::string& name) {
-  if (!value.allFinite()) throw std::invalid_argument(name + ": must contain only finite numbers");
+  if (!value.allFinite()) throw FieldError(name, "must contain only finite numbers");
 }
 
 void positive(double value, const std::string& name) {
   finite(value, name);
   if (!(value > 0.0)) {
     std::ostringstream msg;
-    msg << name << ": must be positive, got " << value;
-    throw std::invalid_argument(msg.str());
+    msg << "must be positive, got " << value;
+    throw FieldError(name, msg.str());
   }
 }
 
@@ -90,25 +92,24 @@ void non_negative(double value, const std::string& name) {
   finite(value, name);
   if (value < 0.0) {
     std::ostringstream msg;
-    msg << name << ": must not be negative, got " << value;
-    throw std::invalid_argument(msg.str());
+    msg << "must not be negative, got " << value;
+    throw FieldError(name, msg.str());
   }
 }
 
 void size(const Eigen::MatrixXd& value, Eigen::Index rows, Eigen::Index cols, const std::string& name) {
   if (value.rows() != rows || value.cols() != cols) {
     std::ostringstream msg;
-    msg << name << ": expected a " << rows << "x" << cols << " matrix, got " << value.rows() << "x"
-        << value.cols();
-    throw std::invalid_argument(msg.str());
+    msg << "expected a " << rows << "x" << cols << " matrix, got " << value.rows() << "x" << value.cols();
+    throw FieldError(name, msg.str());
   }
 }
 
 void size(const Eigen::VectorXd& value, Eigen::Index rows, const std::string& name) {
   if (value.size() != rows) {
     std::ostringstream msg;
-    msg << name << ": expected " << rows << " components, got " << value.size();
-    throw std::invalid_argument(msg.str());
+    msg << "expected " << rows << " components, got " << value.size();
+    throw FieldError(name, msg.str());
   }
 }
 

@@ -1,0 +1,923 @@
+#include "graspopt/scenario_file.hpp"
+
+#include "graspopt/generators.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <climits>
+#include <clocale>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <locale.h>
+#include <set>
+#include <sstream>
+
+namespace graspopt {
+
+// ------------------------------------------------------------------------------------------- expressions
+namespace {
+
+constexpr double kPi = 3.141592653589793;  // math.pi
+
+/// Recursive descent over Python's grammar for + - * / (unary signs bind
+/// tighter than * and /), floats throughout, as the Python reader's ast walk did.
+class Expression {
+ public:
+  explicit Expression(std::string_view text) : s_(text) {}
+
+  std::optional<double> parse() {
+    for (char c : s_)
+      if (!std::strchr("0123456789eE+-*/(). pi", c) || c == '\0') return std::nullopt;
+    while (!s_.empty() && s_.front() == ' ') s_.remove_prefix(1);
+    while (!s_.empty() && s_.back() == ' ') s_.remove_suffix(1);
+    double v = 0.0;
+    if (!sum(v)) return std::nullopt;
+    skip();
+    if (i_ != s_.size()) return std::nullopt;
+    return v;
+  }
+
+ private:
+  void skip() {
+    while (i_ < s_.size() && s_[i_] == ' ') ++i_;
+  }
+  bool peek(char c) {
+    skip();
+    return i_ < s_.size() && s_[i_] == c;
+  }
+  bool sum(double& v) {
+    if (!product(v)) return false;
+    while (peek('+') || peek('-')) {
+      const char op = s_[i_++];
+      double r = 0.0;
+      if (!product(r)) return false;
+      v = op == '+' ? v + r : v - r;
+    }
+    return true;
+  }
+  bool product(double& v) {
+    if (!unary(v)) return false;
+    while (peek('*') || peek('/')) {
+      const char op = s_[i_++];
+      if (i_ < s_.size() && s_[i_] == op) return false;  // ** and // are not in the language
+      double r = 0.0;
+      if (!unary(r)) return false;
+      if (op == '/' && r == 0.0) return false;  // Python: ZeroDivisionError
+      v = op == '*' ? v * r : v / r;
+    }
+    return true;
+  }
+  bool unary(double& v) {
+    if (++depth_ > kMaxExpressionDepth) return false;  // a deeply nested string is an error, not a stack overflow
+    bool ok = false;
+    if (peek('-') || peek('+')) {
+      const char op = s_[i_++];
+      ok = unary(v);
+      if (op == '-') v = -v;
+    } else {
+      ok = atom(v);
+    }
+    --depth_;
+    return ok;
+  }
+  bool atom(double& v) {
+    skip();
+    if (i_ >= s_.size()) return false;
+    const char c = s_[i_];
+    if (c == '(') {
+      ++i_;
+      if (!sum(v) || !peek(')')) return false;
+      ++i_;
+      return true;
+    }
+    if (std::isalpha(static_cast<unsigned char>(c))) {  // a name: only pi
+      size_t j = i_;
+      while (j < s_.size() && std::isalnum(static_cast<unsigned char>(s_[j]))) ++j;
+      if (s_.substr(i_, j - i_) != "pi") return false;
+      i_ = j;
+      v = kPi;
+      return true;
+    }
+    return number(v);
+  }
+  bool number(double& v) {
+    // Python's literals: digits [. digits] [e [+-] digits] or . digits [...]
+    const size_t start = i_;
+    size_t j = i_, int_digits = 0, frac_digits = 0;
+    while (j < s_.size() && std::isdigit(static_cast<unsigned char>(s_[j]))) ++j, ++int_digits;
+    bool is_float = false;
+    if (j < s_.size() && s_[j] == '.') {
+      is_float = true;
+      ++j;
+      while (j < s_.size() && std::isdigit(static_cast<unsigned char>(s_[j]))) ++j, ++frac_digits;
+    }
+    if (int_digits + frac_digits == 0) return false;
+    if (j < s_.size() && (s_[j] == 'e' || s_[j] == 'E')) {
+      is_float = true;
+      ++j;
+      if (j < s_.size() && (s_[j] == '+' || s_[j] == '-')) ++j;
+      size_t exp_digits = 0;
+      while (j < s_.size() && std::isdigit(static_cast<unsigned char>(s_[j]))) ++j, ++exp_digits;
+      if (exp_digits == 0) return false;
+    }
+    if (j < s_.size() && std::isalnum(static_cast<unsigned char>(s_[j]))) return false;  // "2pi": invalid literal
+    const std::string literal(s_.substr(start, j - start));
+    // Python: leading zeros in a decimal integer literal are a syntax error ("05"; "00" is fine)
+    if (!is_float && literal.size() > 1 && literal[0] == '0' && literal.find_first_not_of('0') != std::string::npos)
+      return false;
+    const auto r = std::from_chars(literal.data(), literal.data() + literal.size(), v);
+    if (r.ec == std::errc::result_out_of_range) {  // Python: inf on overflow, 0 on underflow
+      static const locale_t c_locale = newlocale(LC_ALL_MASK, "C", nullptr);
+      v = strtod_l(literal.c_str(), nullptr, c_locale);
+    } else if (r.ec != std::errc()) {
+      return false;
+    }
+    i_ = j;
+    return true;
+  }
+
+  std::string_view s_;
+  size_t i_ = 0;
+  int depth_ = 0;
+};
+
+}  // namespace
+
+std::optional<double> eval_expression(std::string_view text) { return Expression(text).parse(); }
+
+// ------------------------------------------------------------------------------------------- reading helpers
+namespace {
+
+using Node = toml::node;
+
+std::string str_repr(std::string_view s) {
+  // Python's repr of a str (printable non-ASCII text kept as it is)
+  const bool has_single = s.find('\'') != std::string_view::npos, has_double = s.find('"') != std::string_view::npos;
+  const char q = has_single && !has_double ? '"' : '\'';
+  std::string out(1, q);
+  for (char ch : s) {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    if (ch == '\\') out += "\\\\";
+    else if (ch == q) out += std::string("\\") + q;
+    else if (ch == '\n') out += "\\n";
+    else if (ch == '\r') out += "\\r";
+    else if (ch == '\t') out += "\\t";
+    else if (c < 0x20 || c == 0x7f) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\x%02x", c);
+      out += b;
+    } else out += ch;
+  }
+  return out + q;
+}
+
+std::string describe(const Node* v) {
+  if (!v) return "nothing";
+  if (auto b = v->as_boolean()) return std::string("the boolean ") + (b->get() ? "true" : "false");
+  if (auto i = v->as_integer()) return "the number " + std::to_string(i->get());
+  if (auto f = v->as_floating_point()) return "the number " + shortest_repr(f->get());
+  if (auto s = v->as_string()) return "the string " + str_repr(s->get());
+  if (v->is_table()) return "a table";
+  if (auto a = v->as_array()) return "an array of " + std::to_string(a->size());
+  if (v->is_date_time()) return "datetime";
+  if (v->is_date()) return "date";
+  if (v->is_time()) return "time";
+  return "a value";
+}
+
+std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+std::string index(const std::string& path, size_t i) { return path + "[" + std::to_string(i) + "]"; }
+
+size_t edit_distance(std::string_view a, std::string_view b) {
+  // optimal string alignment: insertions, deletions, substitutions and swaps of neighbours
+  std::vector<std::vector<size_t>> d(a.size() + 1, std::vector<size_t>(b.size() + 1));
+  for (size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (size_t i = 1; i <= a.size(); ++i)
+    for (size_t j = 1; j <= b.size(); ++j) {
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[a.size()][b.size()];
+}
+
+enum class Sign { Any, Positive, NonNegative };
+
+struct Reader {
+  std::string source;
+
+  [[noreturn]] void fail(const std::string& path, const std::string& detail) const {
+    throw ScenarioError(source, path, detail);
+  }
+  /// An error of the core (validate, a constructor) as one of the file: the field it names, under `prefix`.
+  template <class F>
+  auto core(const std::string& prefix, F&& build) const -> decltype(build()) {
+    try {
+      return build();
+    } catch (const ScenarioError&) {
+      throw;
+    } catch (const FieldError& e) {
+      fail(e.field().empty() ? (prefix.empty() ? "(scenario)" : prefix) : join(prefix, e.field()), e.detail());
+    } catch (const std::invalid_argument& e) {
+      fail(prefix.empty() ? "(scenario)" : prefix, e.what());
+    }
+  }
+
+  double number(const Node* v, const std::string& path, Sign sign = Sign::Any) const {
+    const std::string expected = sign == Sign::Positive      ? "a positive number"
+                                 : sign == Sign::NonNegative ? "a non-negative number"
+                                                             : "a number";
+    double x = 0.0;
+    if (auto s = v ? v->as_string() : nullptr) {
+      const auto e = eval_expression(s->get());
+      if (!e) fail(path, "expected " + expected + " (or an expression over pi such as \"pi/2\"), got " + describe(v));
+      x = *e;
+    } else if (auto i = v ? v->as_integer() : nullptr) {
+      x = static_cast<double>(i->get());
+    } else if (auto f = v ? v->as_floating_point() : nullptr) {
+      x = f->get();
+    } else {
+      fail(path, "expected " + expected + ", got " + describe(v));
+    }
+    if (!std::isfinite(x)) fail(path, "expected a finite number, got " + shortest_repr(x));
+    if (sign == Sign::Positive && !(x > 0)) fail(path, "expected a positive number, got " + shortest_repr(x));
+    if (sign == Sign::NonNegative && x < 0) fail(path, "expected a non-negative number, got " + shortest_repr(x));
+    return x;
+  }
+
+  std::int64_t integer(const Node* v, const std::string& path, std::optional<std::int64_t> minimum = std::nullopt,
+                       std::int64_t maximum = std::numeric_limits<std::int64_t>::max()) const {
+    auto i = v ? v->as_integer() : nullptr;
+    if (!i) fail(path, "expected an integer, got " + describe(v));
+    const std::int64_t x = i->get();
+    if (minimum && x < *minimum) fail(path, "expected an integer >= " + std::to_string(*minimum) + ", got " + std::to_string(x));
+    if (x > maximum) fail(path, "expected an integer <= " + std::to_string(maximum) + ", got " + std::to_string(x));
+    return x;
+  }
+
+  std::string string(const Node* v, const std::string& path, const std::vector<std::string>& choices = {}) const {
+    auto s = v ? v->as_string() : nullptr;
+    if (!s) fail(path, "expected a string, got " + describe(v));
+    const std::string x = s->get();
+    if (!choices.empty() && std::find(choices.begin(), choices.end(), x) == choices.end()) {
+      std::string list;
+      for (const auto& c : choices) list += (list.empty() ? "" : ", ") + str_repr(c);
+      fail(path, "expected one of " + list + ", got " + str_repr(x));
+    }
+    return x;
+  }
+
+  bool boolean(const Node* v, const std::string& path) const {
+    auto b = v ? v->as_boolean() : nullptr;
+    if (!b) fail(path, "expected true or false, got " + describe(v));
+    return b->get();
+  }
+
+  const toml::array& array(const Node* v, const std::string& path, const std::string& what = "an array",
+                           size_t min_len = 0) const {
+    auto a = v ? v->as_array() : nullptr;
+    if (!a) fail(path, "expected " + what + ", got " + describe(v));
+    if (a->size() < min_len) {
+      if (a->empty())
+        fail(path, "expected " + what + " with at least " + std::to_string(min_len) + (min_len == 1 ? " entry" : " entries") +
+                       ", got an empty array");
+      fail(path, "expected " + what + " with at least " + std::to_string(min_len) + " entries, got " + std::to_string(a->size()));
+    }
+    return *a;
+  }
+
+  Eigen::VectorXd vector(const Node* v, const std::string& path, int dim, Sign sign = Sign::Any) const {
+    auto a = v ? v->as_array() : nullptr;
+    if (!a || a->size() != static_cast<size_t>(dim))
+      fail(path, "expected a vector of " + std::to_string(dim) + " numbers, got " +
+                     (a ? std::to_string(a->size()) + " numbers" : describe(v)));
+    Eigen::VectorXd out(dim);
+    for (int i = 0; i < dim; ++i) out(i) = number(a->get(static_cast<size_t>(i)), index(path, static_cast<size_t>(i)), sign);
+    return out;
+  }
+
+  Eigen::MatrixXd matrix(const Node* v, const std::string& path, int rows, int cols) const {
+    auto a = v ? v->as_array() : nullptr;
+    if (!a || a->size() != static_cast<size_t>(rows))
+      fail(path, "expected a " + std::to_string(rows) + "x" + std::to_string(cols) + " matrix (an array of " +
+                     std::to_string(rows) + " rows), got " + describe(v));
+    Eigen::MatrixXd out(rows, cols);
+    for (int r = 0; r < rows; ++r)
+      out.row(r) = vector(a->get(static_cast<size_t>(r)), index(path, static_cast<size_t>(r)), cols).transpose();
+    return out;
+  }
+
+  std::vector<double> values(const Node* v, const std::string& path) const;
+};
+
+Eigen::Vector3d lift(const Eigen::VectorXd& v) { return Eigen::Vector3d(v(0), v(1), 0.0); }
+
+/// One TOML table being read. Its unknown keys are reported when it is opened,
+/// before any missing field of it, with the nearest allowed name.
+class Table {
+ public:
+  Table(const Reader& r, const Node* v, std::string path, std::vector<std::string> allowed)
+      : r_(r), path_(std::move(path)), allowed_(std::move(allowed)) {
+    t_ = v ? v->as_table() : nullptr;
+    if (!t_) r_.fail(path_, "expected a table, got " + describe(v));
+    const toml::key* first = nullptr;
+    for (auto&& [k, node] : *t_) {
+      (void)node;
+      if (std::find(allowed_.begin(), allowed_.end(), k.str()) != allowed_.end()) continue;
+      const auto& a = k.source().begin;
+      if (!first || std::make_pair(a.line, a.column) < std::make_pair(first->source().begin.line, first->source().begin.column))
+        first = &k;
+    }
+    if (first) r_.fail(at(std::string(first->str())), unknown_detail(first->str()));
+  }
+
+  const std::string& path() const { return path_; }
+  std::string at(const std::string& key) const { return join(path_, key); }
+  bool has(const std::string& key) const { return t_->contains(key); }
+  const Node* get(const std::string& key) const { return t_->get(key); }
+
+  const Node* raw(const std::string& key, const std::string& expected = "a value") const {
+    const Node* v = get(key);
+    if (!v) r_.fail(at(key), "missing field (expected " + expected + ")");
+    return v;
+  }
+  double number(const std::string& key, Sign sign = Sign::Any) const { return r_.number(raw(key, "a number"), at(key), sign); }
+  double number(const std::string& key, double fallback, Sign sign = Sign::Any) const {
+    return has(key) ? r_.number(get(key), at(key), sign) : fallback;
+  }
+  std::int64_t integer(const std::string& key, std::optional<std::int64_t> fallback, std::int64_t minimum,
+                       std::int64_t maximum = std::numeric_limits<std::int64_t>::max()) const {
+    if (!has(key) && fallback) return *fallback;
+    return r_.integer(raw(key, "an integer"), at(key), minimum, maximum);
+  }
+  std::string string(const std::string& key, const std::string& fallback, const std::vector<std::string>& choices = {}) const {
+    return has(key) ? r_.string(get(key), at(key), choices) : fallback;
+  }
+  bool boolean(const std::string& key, bool fallback) const { return has(key) ? r_.boolean(get(key), at(key)) : fallback; }
+  Eigen::VectorXd vector(const std::string& key, int dim) const {
+    return r_.vector(raw(key, "a vector of " + std::to_string(dim) + " numbers"), at(key), dim);
+  }
+  std::optional<Eigen::VectorXd> optional_vector(const std::string& key, int dim) const {
+    if (!has(key)) return std::nullopt;
+    return r_.vector(get(key), at(key), dim);
+  }
+  std::optional<Table> table(const std::string& key, std::vector<std::string> allowed, bool required = true) const {
+    if (!required && !has(key)) return std::nullopt;
+    return Table(r_, raw(key, "a table"), at(key), std::move(allowed));
+  }
+  std::vector<Table> tables(const std::string& key, const std::string& what, const std::vector<std::string>& allowed) const {
+    const toml::array& items = r_.array(raw(key, what), at(key), what, 1);
+    std::vector<Table> out;
+    for (size_t i = 0; i < items.size(); ++i) out.emplace_back(r_, items.get(i), index(at(key), i), allowed);
+    return out;
+  }
+  std::string exactly_one(const std::vector<std::string>& keys) const {
+    std::vector<std::string> present;
+    std::string names;
+    for (const auto& k : keys) {
+      if (has(k)) present.push_back(k);
+      names += (names.empty() ? "'" : ", '") + k + "'";
+    }
+    if (present.empty()) r_.fail(path_.empty() ? "(top level)" : path_, "missing field: expected exactly one of " + names);
+    if (present.size() > 1) r_.fail(at(present[1]), "conflicts with '" + present[0] + "': expected exactly one of " + names);
+    return present[0];
+  }
+  void forbid(const std::string& key, const std::string& because) const {
+    if (has(key)) r_.fail(at(key), "not allowed here: " + because);
+  }
+
+ private:
+  std::string unknown_detail(std::string_view key) const {
+    // the nearest allowed name within 2 edits, and no further than half its length
+    const std::string* best = nullptr;
+    size_t best_d = 3;
+    for (const auto& a : allowed_) {
+      const size_t d = edit_distance(key, a);
+      if (d < best_d && 2 * d <= a.size()) best = &a, best_d = d;
+    }
+    if (best) return "unknown field; did you mean '" + *best + "'?";
+    std::vector<std::string> sorted = allowed_;
+    std::sort(sorted.begin(), sorted.end());
+    std::string list;
+    for (const auto& a : sorted) list += (list.empty() ? "" : ", ") + a;
+    return "unknown field (expected one of: " + list + ")";
+  }
+
+  const Reader& r_;
+  const toml::table* t_ = nullptr;
+  std::string path_;
+  std::vector<std::string> allowed_;
+};
+
+std::vector<double> Reader::values(const Node* v, const std::string& path) const {
+  if (v && v->is_table()) {
+    const Table t(*this, v, path, {"min", "max", "step"});
+    const double lo = t.number("min"), hi = t.number("max"), step = t.number("step", Sign::Positive);
+    return core(path, [&] { return range_values(lo, hi, step); });
+  }
+  const toml::array& items = array(v, path, "an array of numbers or a range table {min, max, step}", 1);
+  std::vector<double> out;
+  for (size_t i = 0; i < items.size(); ++i) out.push_back(number(items.get(i), index(path, i)));
+  return out;
+}
+
+// ------------------------------------------------------------------------------------------- poses
+Pose read_pose(const Reader& r, const Node* v, const std::string& path) {
+  const toml::array* a = v ? v->as_array() : nullptr;
+  if (a && a->size() == 4 && std::all_of(a->begin(), a->end(), [](const Node& row) { return row.is_array(); })) {
+    const Eigen::Matrix4d m = r.matrix(v, path, 4, 4);
+    if ((m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-12)
+      r.fail(index(path, 3), "expected the last row of a homogeneous matrix to be [0, 0, 0, 1]");
+    const Eigen::Matrix3d rot = m.topLeftCorner<3, 3>();
+    if ((rot.transpose() * rot - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-9 || rot.determinant() < 0)
+      r.fail(path, "expected a rotation (orthonormal, det +1) in the 4x4 matrix's top-left 3x3 block");
+    if (std::abs(m(2, 3)) > 1e-12 || (rot.col(2) - Eigen::Vector3d::UnitZ()).cwiseAbs().maxCoeff() > 1e-12)
+      r.fail(path, "expected a planar pose: no translation along z and z axis unchanged");
+    Pose p = Pose::Identity();
+    p.matrix() = m;
+    return p;
+  }
+  if (!a || a->size() != 3) r.fail(path, "expected a planar pose [x, y, theta] or a 4x4 matrix, got " + describe(v));
+  const Eigen::VectorXd x = r.vector(v, path, 3);
+  return planar_pose(x(0), x(1), x(2));
+}
+
+// ------------------------------------------------------------------------------------------- sections
+const std::vector<std::string> kLinkKeys = {"length", "tip", "mass", "com", "inertia", "lower", "upper", "radius"};
+const std::vector<std::string> kFingerKeys = {"name", "mount", "links"};
+
+bool is_symmetric(const Eigen::Matrix3d& m) {
+  return (m - m.transpose()).cwiseAbs().maxCoeff() <= 1e-12 * (1 + m.cwiseAbs().maxCoeff());
+}
+double min_eigenvalue(const Eigen::Matrix3d& m) {
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m).eigenvalues().minCoeff();
+}
+
+Link read_link(const Reader& r, const Table& t) {
+  const std::string key = t.exactly_one({"length", "tip"});
+  double length = 0.0;
+  Eigen::Vector3d tip;
+  if (key == "length") {
+    length = t.number("length", Sign::Positive);
+    tip = Eigen::Vector3d(length, 0.0, 0.0);
+  } else {
+    const Eigen::VectorXd tip2 = t.vector("tip", 2);
+    length = std::hypot(tip2(0), tip2(1));
+    if (!(length > 0)) r.fail(t.at("tip"), "expected a non-zero vector (the link's length must be positive)");
+    tip = lift(tip2);
+  }
+  const double mass = t.number("mass", Sign::Positive);
+  const auto com2 = t.optional_vector("com", 2);
+  const Eigen::Vector3d com = com2 ? lift(*com2) : Eigen::Vector3d(tip / 2.0);
+  Eigen::Matrix3d inertia;
+  const Node* raw = t.get("inertia");
+  const std::string at = t.at("inertia");
+  if (!raw || (raw->is_string() && raw->as_string()->get() == "rod")) {
+    const double i = mass * length * length / 12.0;  // a thin rod along its tip direction, about its centre of mass
+    if (key == "length" && !com2) {
+      inertia = rod_link(length, mass, 0.0, 0.0).inertia;
+    } else {
+      const Eigen::Vector3d u = tip / length;
+      for (int j = 0; j < 3; ++j)
+        for (int k = 0; k < 3; ++k) inertia(j, k) = i * ((j == k ? 1.0 : 0.0) - u(j) * u(k));
+    }
+  } else if (raw->is_array()) {
+    inertia = r.matrix(raw, at, 3, 3);
+    if (!is_symmetric(inertia)) r.fail(at, "expected a symmetric 3x3 matrix");
+    if (min_eigenvalue(inertia) < -1e-15) r.fail(at, "expected a positive semi-definite 3x3 matrix");
+  } else {
+    if (raw->is_string() && !eval_expression(raw->as_string()->get()))
+      r.fail(at, "expected \"rod\", a non-negative number (kg m², about the z axis through the centre of mass) or a 3x3 "
+                 "matrix, got " + describe(raw));
+    const double izz = r.number(raw, at, Sign::NonNegative);
+    inertia = Eigen::Vector3d(0.0, 0.0, izz).asDiagonal();
+  }
+  const double lower = t.number("lower"), upper = t.number("upper");
+  if (lower > upper)
+    r.fail(t.at("lower"), "expected lower <= upper, got lower " + shortest_repr(lower) + " > upper " + shortest_repr(upper) +
+                              " (inverted joint limits)");
+  Link link;
+  link.tip = tip;
+  link.mass = mass;
+  link.com = com;
+  link.inertia = inertia;
+  link.lower = lower;
+  link.upper = upper;
+  link.axis = Eigen::Vector3d::UnitZ();
+  link.radius = t.number("radius", 0.0, Sign::NonNegative);
+  return link;
+}
+
+Hand read_hand(const Reader& r, const Table& t) {
+  const std::vector<Table> fingers_t = t.tables("fingers", "an array of finger tables ([[hand.fingers]])", kFingerKeys);
+  const auto base = t.table("base", {"spacing"}, false);
+  Hand hand;
+  std::optional<SpacedBase> spaced;
+  if (base) {
+    t.forbid("base_segments", "'hand.base' generates the base segment");
+    const double spacing = base->number("spacing", Sign::Positive);
+    if (fingers_t.size() < 2) r.fail(base->at("spacing"), "expected at least 2 fingers for a base of joints 'spacing' apart");
+    spaced = spaced_base(static_cast<int>(fingers_t.size()), spacing);
+    hand.base_segments.push_back(spaced->segment);
+  } else if (t.has("base_segments")) {
+    const toml::array& segs = r.array(t.get("base_segments"), t.at("base_segments"), "an array of segments [[x0, y0], [x1, y1]]");
+    for (size_t i = 0; i < segs.size(); ++i) {
+      const std::string p = index(t.at("base_segments"), i);
+      const toml::array* seg = segs.get(i)->as_array();
+      if (!seg || seg->size() != 2) r.fail(p, "expected a segment [[x0, y0], [x1, y1]], got " + describe(segs.get(i)));
+      const Eigen::VectorXd a = r.vector(seg->get(0), index(p, 0), 2);
+      hand.base_segments.emplace_back(lift(a), lift(r.vector(seg->get(1), index(p, 1), 2)));
+    }
+  }
+  for (size_t i = 0; i < fingers_t.size(); ++i) {
+    const Table& ft = fingers_t[i];
+    const std::string name = ft.string("name", "finger " + std::to_string(i + 1));
+    Pose mount = Pose::Identity();
+    if (spaced) {
+      ft.forbid("mount", "'hand.base' places the fingers' first joints");
+      mount = spaced->mounts[i];
+    } else if (ft.has("mount")) {
+      mount = read_pose(r, ft.get("mount"), ft.at("mount"));
+    }
+    std::vector<Link> links;
+    for (const Table& lt : ft.tables("links", "an array of link tables ([[hand.fingers.links]])", kLinkKeys))
+      links.push_back(read_link(r, lt));
+    hand.fingers.push_back(r.core(ft.path(), [&] { return Finger(links, mount, name); }));
+  }
+  return hand;
+}
+
+std::vector<CandidatePoint> read_candidates(const Reader& r, const Table& t, const std::string& shape, double width,
+                                            double height, const std::vector<Eigen::Vector3d>& vertices) {
+  const std::string what = "an array of {point, normal} tables or a generator table";
+  const Node* raw = t.raw("candidates", what);
+  const std::string path = t.at("candidates");
+  constexpr std::int64_t kMaxPoints = kMaxRangeValues;  // a count that cannot exhaust memory
+  if (raw->is_table()) {
+    const Table g(r, raw, path, {"per_edge", "vertical_sides", "horizontal_sides"});
+    if (g.has("per_edge")) {
+      g.forbid("vertical_sides", "'per_edge' already places points on every edge");
+      g.forbid("horizontal_sides", "'per_edge' already places points on every edge");
+      const auto n = g.integer("per_edge", std::nullopt, 1, kMaxPoints);
+      return per_edge_candidates(vertices, static_cast<int>(n));
+    }
+    if (shape != "rectangle")
+      for (const char* k : {"vertical_sides", "horizontal_sides"}) g.forbid(k, "only for a rectangle (use 'per_edge' for a polygon)");
+    const auto nv = g.integer("vertical_sides", 0, 0, kMaxPoints), nh = g.integer("horizontal_sides", 0, 0, kMaxPoints);
+    if (nv == 0 && nh == 0)
+      r.fail(path, "expected a generator: 'vertical_sides = N', 'horizontal_sides = N' or 'per_edge = N' (N >= 1)");
+    return side_candidates(width, height, static_cast<int>(nv), static_cast<int>(nh));
+  }
+  const toml::array& items = r.array(raw, path, what, 1);
+  std::vector<CandidatePoint> out;
+  for (size_t i = 0; i < items.size(); ++i) {
+    const Table ct(r, items.get(i), index(path, i), {"point", "normal"});
+    const Eigen::VectorXd p = ct.vector("point", 2), n = ct.vector("normal", 2);
+    if (!(std::hypot(n(0), n(1)) > 1e-12)) r.fail(ct.at("normal"), "expected a non-zero vector (the inward normal)");
+    out.push_back({lift(p), lift(n)});
+  }
+  return out;
+}
+
+constexpr double kDefaultG = 9.8;
+
+Object read_object(const Reader& r, const Table& t) {
+  std::string inferred = "rectangle";
+  if (!t.has("shape") && t.exactly_one({"width", "vertices"}) == "vertices") inferred = "polygon";
+  const std::string shape = t.string("shape", inferred, {"rectangle", "polygon"});
+  double width = 0.0, height = 0.0;
+  std::vector<Eigen::Vector3d> vertices;
+  if (shape == "rectangle") {
+    t.forbid("vertices", "shape is 'rectangle' (give width and height)");
+    width = t.number("width", Sign::Positive);
+    height = t.number("height", Sign::Positive);
+    vertices = {{-width / 2, -height / 2, 0.0}, {width / 2, -height / 2, 0.0}, {width / 2, height / 2, 0.0}, {-width / 2, height / 2, 0.0}};
+  } else {
+    for (const char* k : {"width", "height"}) t.forbid(k, "shape is 'polygon' (give vertices)");
+    const toml::array& items = r.array(t.raw("vertices", "an array of [x, y] vertices"), t.at("vertices"),
+                                       "an array of [x, y] vertices (convex, counter-clockwise)", 3);
+    for (size_t i = 0; i < items.size(); ++i) vertices.push_back(lift(r.vector(items.get(i), index(t.at("vertices"), i), 2)));
+    const size_t n = vertices.size();
+    for (size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d e1 = vertices[(i + 1) % n] - vertices[i], e2 = vertices[(i + 2) % n] - vertices[(i + 1) % n];
+      if (e1.x() * e2.y() - e1.y() * e2.x() <= 0)
+        r.fail(t.at("vertices"), "expected a convex polygon listed counter-clockwise (fails at vertex " + std::to_string((i + 1) % n) + ")");
+    }
+  }
+  const std::string key = t.exactly_one({"mass", "weight"});
+  const double g = t.number("g", kDefaultG, Sign::Positive);
+  double mass = 0.0;
+  if (key == "mass") {
+    t.forbid("g", "'g' only turns a weight into a mass");
+    mass = t.number("mass", Sign::Positive);
+  } else {
+    mass = t.number("weight", Sign::Positive) / g;
+  }
+  const double friction = t.number("friction", Sign::NonNegative);
+  std::optional<Eigen::Matrix3d> inertia;
+  if (const Node* raw = t.get("inertia")) {
+    if (raw->is_array()) {
+      inertia = r.matrix(raw, t.at("inertia"), 3, 3);
+      if (!is_symmetric(*inertia) || min_eigenvalue(*inertia) <= 0)
+        r.fail(t.at("inertia"), "expected a symmetric positive definite 3x3 matrix");
+    } else {
+      const double izz = r.number(raw, t.at("inertia"), Sign::Positive);
+      inertia = Eigen::Vector3d(izz / 2, izz / 2, izz).asDiagonal();
+    }
+  }
+  std::vector<CandidatePoint> candidates = read_candidates(r, t, shape, width, height, vertices);
+  return r.core("", [&] {
+    Object o;
+    if (shape == "rectangle" && !inertia) {
+      o = rectangle_object(width, height, mass, friction);
+    } else {
+      o.vertices = vertices;
+      o.mass = mass;
+      o.inertia = inertia ? *inertia : polygon_inertia(vertices, mass);
+      o.friction = friction;
+    }
+    o.candidates = std::move(candidates);
+    validate(o);
+    return o;
+  });
+}
+
+struct Workspace {
+  std::vector<Pose> poses;
+  Pose reference = Pose::Identity();
+  std::optional<Eigen::Vector3d> pivot;
+  bool grid = false;
+};
+
+Workspace read_workspace(const Reader& r, const Table& t) {
+  Workspace w;
+  const std::string key = t.exactly_one({"poses", "rotation", "translation"});
+  if (key == "poses") {
+    const toml::array& items = r.array(t.raw("poses"), t.at("poses"), "an array of poses [x, y, theta]", 1);
+    for (size_t i = 0; i < items.size(); ++i) w.poses.push_back(read_pose(r, items.get(i), index(t.at("poses"), i)));
+  } else if (key == "rotation") {
+    const auto rt = t.table("rotation", {"about", "angles"});
+    w.pivot = lift(rt->vector("about", 2));
+    const auto angles = r.values(rt->raw("angles", "an array of angles or a range {min, max, step}"), rt->at("angles"));
+    w.poses = rotation_workspace(*w.pivot, angles);
+  } else {
+    const auto tt = t.table("translation", {"x", "y", "theta"});
+    const auto xs = r.values(tt->raw("x", "an array of x offsets or a range {min, max, step}"), tt->at("x"));
+    const auto ys = r.values(tt->raw("y", "an array of y offsets or a range {min, max, step}"), tt->at("y"));
+    const double theta = tt->number("theta", 0.0);
+    w.poses = translation_workspace(xs, ys, theta);
+    w.grid = true;
+  }
+  if (t.has("reference_pose")) w.reference = read_pose(r, t.get("reference_pose"), t.at("reference_pose"));
+  return w;
+}
+
+std::vector<Eigen::VectorXd> read_vertex_list(const Reader& r, const Node* v, const std::string& path, int D) {
+  const toml::array& items = r.array(v, path, "an array of " + std::to_string(D) + "-vectors", 1);
+  std::vector<Eigen::VectorXd> out;
+  for (size_t i = 0; i < items.size(); ++i) out.push_back(r.vector(items.get(i), index(path, i), D));
+  return out;
+}
+
+std::vector<std::vector<Eigen::VectorXd>> read_accelerations(const Reader& r, const Table& t, const std::vector<Pose>& poses, int D) {
+  const std::string key = t.exactly_one({"vertices", "rotation", "per_pose"});
+  if (key == "vertices") return std::vector<std::vector<Eigen::VectorXd>>(poses.size(), read_vertex_list(r, t.raw("vertices"), t.at("vertices"), D));
+  if (key == "rotation") {
+    const auto rt = t.table("rotation", {"about", "angular_accelerations"});
+    const Eigen::Vector3d about = lift(rt->vector("about", 2));
+    const std::string what = "an array of angular accelerations (rad/s²)";
+    const std::string at = rt->at("angular_accelerations");
+    const toml::array& items = r.array(rt->raw("angular_accelerations", what), at, what, 1);
+    std::vector<double> alphas;
+    for (size_t i = 0; i < items.size(); ++i) alphas.push_back(r.number(items.get(i), index(at, i)));
+    return rotation_accelerations(poses, about, alphas);
+  }
+  const std::string at = t.at("per_pose");
+  const toml::array& lists = r.array(t.raw("per_pose"), at, "an array (one per pose) of vertex arrays", 1);
+  if (lists.size() != poses.size())
+    r.fail(at, "expected one vertex array per pose (" + std::to_string(poses.size()) + "), got " + std::to_string(lists.size()));
+  std::vector<std::vector<Eigen::VectorXd>> out;
+  for (size_t p = 0; p < lists.size(); ++p) out.push_back(read_vertex_list(r, lists.get(p), index(at, p), D));
+  return out;
+}
+
+std::vector<std::vector<WrenchVertex>> read_wrenches(const Reader& r, const Table& t, size_t n_poses, int D, int d, double mass) {
+  const std::string key = t.exactly_one({"vertices", "half_circle"});
+  std::optional<Eigen::Vector3d> common;
+  if (auto g = t.optional_vector("gravity", d)) common = lift(*g);
+  std::vector<WrenchVertex> verts;
+  if (key == "half_circle") {
+    const auto ht = t.table("half_circle", {"radius", "count"});
+    const double radius = ht->number("radius", Sign::Positive);
+    const auto count = ht->integer("count", std::nullopt, 2, kMaxRangeValues);
+    verts = half_circle_wrenches(radius, static_cast<int>(count), mass, common);
+  } else {
+    const std::string at = t.at("vertices");
+    const toml::array& items = r.array(t.raw("vertices"), at,
+                                       "an array of " + std::to_string(D) + "-vectors or of {wrench, gravity} tables", 1);
+    for (size_t i = 0; i < items.size(); ++i) {
+      const std::string path = index(at, i);
+      Eigen::VectorXd w;
+      std::optional<Eigen::Vector3d> g = common;
+      if (items.get(i)->is_table()) {
+        const Table vt(r, items.get(i), path, {"wrench", "gravity"});
+        w = vt.vector("wrench", D);
+        if (auto own = vt.optional_vector("gravity", d)) g = lift(*own);
+      } else {
+        w = r.vector(items.get(i), path, D);
+      }
+      verts.push_back({w, g ? *g : counteracted_gravity(w, mass)});
+    }
+  }
+  return std::vector<std::vector<WrenchVertex>>(n_poses, verts);
+}
+
+SearchSpace read_search(const Reader& r, const Table& t) {
+  SearchSpace s;
+  if (t.exactly_one({"bases", "base_x"}) == "bases") {
+    t.forbid("base_y", "'bases' lists the base positions");
+    const toml::array& items = r.array(t.raw("bases"), t.at("bases"), "an array of [x, y] base positions", 1);
+    for (size_t i = 0; i < items.size(); ++i) s.bases.push_back(lift(r.vector(items.get(i), index(t.at("bases"), i), 2)));
+  } else {
+    const auto bx = r.values(t.raw("base_x"), t.at("base_x"));
+    const auto by = r.values(t.raw("base_y", "an array of y positions or a range {min, max, step}"), t.at("base_y"));
+    for (double x : bx)
+      for (double y : by) s.bases.emplace_back(x, y, 0.0);
+    s.grid_nx = static_cast<int>(bx.size());
+    s.grid_ny = static_cast<int>(by.size());
+  }
+  s.enveloping_tolerance = t.number("enveloping_tolerance", 0.001, Sign::NonNegative);
+  s.touch_tolerance = t.number("touch_tolerance", 1e-9, Sign::NonNegative);
+  return s;
+}
+
+std::optional<Candidate> read_reference(const Reader& r, const std::optional<Table>& t, size_t n_fingers, size_t n_points) {
+  if (!t) return std::nullopt;
+  Candidate c;
+  c.base = lift(t->vector("base", 2));
+  const std::string at = t->at("points");
+  const toml::array& items = r.array(t->raw("points", "an array of " + std::to_string(n_fingers) + " candidate point indices"),
+                                     at, "an array of candidate point indices");
+  if (items.size() != n_fingers)
+    r.fail(at, "expected one candidate point index per finger (" + std::to_string(n_fingers) + "), got " + std::to_string(items.size()));
+  for (size_t i = 0; i < items.size(); ++i) {
+    const std::int64_t k = r.integer(items.get(i), index(at, i), 0);
+    if (k >= static_cast<std::int64_t>(n_points))
+      r.fail(index(at, i), "expected a candidate point index below " + std::to_string(n_points) + ", got " + std::to_string(k));
+    if (std::find(c.points.begin(), c.points.end(), k) != c.points.end())
+      r.fail(index(at, i), "expected distinct points (one per finger), got " + std::to_string(k) + " twice");
+    c.points.push_back(static_cast<int>(k));
+  }
+  return c;
+}
+
+void read_solver(const std::optional<Table>& t, SolverOptions& opts, ConeModel& cones) {
+  if (!t) return;
+  constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
+  opts.threads = static_cast<int>(t->integer("threads", 0, 0, kIntMax));
+  opts.epsilon = t->number("epsilon", 1e-9, Sign::NonNegative);
+  opts.exhaustive = t->boolean("exhaustive", false);
+  opts.subsample = static_cast<long>(t->integer("subsample", 0, 0, std::numeric_limits<long>::max()));
+  opts.seed = static_cast<std::uint64_t>(t->integer("seed", 0, 0));
+  cones.sides = static_cast<int>(t->integer("cone_sides", 8, 3, kIntMax));
+  cones.approximation = t->string("cone_approximation", "inscribed", {"inscribed", "circumscribed"}) == "inscribed"
+                            ? ConeApproximation::Inscribed
+                            : ConeApproximation::Circumscribed;
+}
+
+// ------------------------------------------------------------------------------------------- files
+std::string utf8_problem(std::string_view s) {
+  // the first invalid sequence, in the words of Python's decoder ("" when valid)
+  const auto* b = reinterpret_cast<const unsigned char*>(s.data());
+  const size_t n = s.size();
+  for (size_t i = 0; i < n;) {
+    const unsigned c = b[i];
+    size_t len = 0;
+    unsigned lo = 0x80, hi = 0xBF;  // the range of the second byte
+    if (c < 0x80) len = 1;
+    else if (c >= 0xC2 && c <= 0xDF) len = 2;
+    else if (c >= 0xE0 && c <= 0xEF) len = 3, lo = c == 0xE0 ? 0xA0 : 0x80, hi = c == 0xED ? 0x9F : 0xBF;
+    else if (c >= 0xF0 && c <= 0xF4) len = 4, lo = c == 0xF0 ? 0x90 : 0x80, hi = c == 0xF4 ? 0x8F : 0xBF;
+    else return "invalid start byte at byte " + std::to_string(i);
+    for (size_t k = 1; k < len; ++k) {
+      if (i + k >= n) return "unexpected end of data at byte " + std::to_string(i);
+      const unsigned x = b[i + k];
+      if (x < (k == 1 ? lo : 0x80) || x > (k == 1 ? hi : 0xBF)) return "invalid continuation byte at byte " + std::to_string(i);
+    }
+    i += len;
+  }
+  return "";
+}
+
+std::string file_stem(const std::string& path) {
+  std::string name = path;
+  while (name.size() > 1 && name.back() == '/') name.pop_back();
+  const size_t slash = name.rfind('/');
+  if (slash != std::string::npos) name = name.substr(slash + 1);
+  const size_t dot = name.rfind('.');
+  return dot == std::string::npos || dot == 0 ? name : name.substr(0, dot);
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------------------- entry points
+LoadedScenario build_scenario(const toml::table& description, const std::string& source, const std::string& default_name) {
+  const Reader r{source};
+  const Table top(r, &description, "",
+                  {"format", "name", "space", "hand", "object", "workspace", "required", "search", "reference", "solver"});
+  const std::string format = top.string("format", kScenarioFormat);
+  if (format != kScenarioFormat) r.fail("format", "expected " + str_repr(kScenarioFormat) + ", got " + str_repr(format));
+  LoadedScenario out;
+  out.source = source;
+  out.description = description;
+  Scenario& s = out.scenario;
+  s.name = top.string("name", default_name);
+  if (s.name.empty()) r.fail("name", "expected a non-empty string");
+  top.string("space", "planar", {"planar"});
+  s.space = Space::Planar;
+  const int D = 3, d = 2;
+  s.hand = read_hand(r, *top.table("hand", {"fingers", "base", "base_segments"}));
+  s.object = read_object(r, *top.table("object", {"shape", "width", "height", "vertices", "mass", "weight", "g", "friction",
+                                                   "inertia", "candidates"}));
+  if (s.object.candidates.size() < s.hand.fingers.size())
+    r.fail("object.candidates", "expected at least one candidate point per finger (" + std::to_string(s.hand.fingers.size()) +
+                                    "), got " + std::to_string(s.object.candidates.size()));
+  Workspace w = read_workspace(r, *top.table("workspace", {"poses", "rotation", "translation", "reference_pose"}));
+  s.poses = std::move(w.poses);
+  s.reference_pose = w.reference;
+  out.pivot = w.pivot;
+  out.translation_grid = w.grid;
+  const auto req = top.table("required", {"accelerations", "wrenches"});
+  s.sets.accelerations = read_accelerations(r, *req->table("accelerations", {"vertices", "rotation", "per_pose"}), s.poses, D);
+  s.sets.wrenches = read_wrenches(r, *req->table("wrenches", {"vertices", "half_circle", "gravity"}), s.poses.size(), D, d,
+                                  s.object.mass);
+  s.search = read_search(r, *top.table("search", {"bases", "base_x", "base_y", "enveloping_tolerance", "touch_tolerance"}));
+  s.reference = read_reference(r, top.table("reference", {"base", "points"}, false), s.hand.fingers.size(),
+                               s.object.candidates.size());
+  read_solver(top.table("solver", {"threads", "epsilon", "exhaustive", "subsample", "seed", "cone_sides", "cone_approximation"}, false),
+              out.solver, s.cones);
+  r.core("", [&] {
+    validate(s);
+    return 0;
+  });
+  return out;
+}
+
+LoadedScenario parse_scenario(std::string_view text, const std::string& source, const std::string& default_name) {
+  toml::table table;
+  try {
+    table = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    const auto& at = e.source().begin;
+    throw ScenarioError(source, "", "not valid TOML: " + std::string(e.description()) + " (at line " + std::to_string(at.line) +
+                                        ", column " + std::to_string(at.column) + ")");
+  }
+  LoadedScenario out = build_scenario(table, source, default_name);
+  return out;
+}
+
+LoadedScenario load_scenario(const std::string& path) {
+  // O_NONBLOCK: opening a FIFO with no writer must not wait; only regular files are read.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    const int err = errno;
+    if (err == ENOENT) throw ScenarioError(path, "", "no such file");
+    if (err == EISDIR) throw ScenarioError(path, "", "is a directory, expected a TOML file");
+    throw ScenarioError(path, "", std::string("cannot be read (") + std::strerror(err) + ")");
+  }
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw ScenarioError(path, "", std::string("cannot be read (") + std::strerror(errno) + ")");
+  if (S_ISDIR(st.st_mode)) throw ScenarioError(path, "", "is a directory, expected a TOML file");
+  if (!S_ISREG(st.st_mode)) throw ScenarioError(path, "", "is not a regular file, expected a TOML file");
+  const std::string too_large = "is larger than " + std::to_string(kMaxScenarioFileBytes >> 20) + " MiB, expected a TOML scenario file";
+  if (static_cast<std::uint64_t>(st.st_size) > kMaxScenarioFileBytes) throw ScenarioError(path, "", too_large);
+  std::string text;
+  char buf[65536];
+  for (;;) {  // the size may change while reading: the cap holds for what is read
+    const ssize_t got = ::read(fd, buf, sizeof buf);
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      throw ScenarioError(path, "", std::string("cannot be read (") + std::strerror(errno) + ")");
+    }
+    if (got == 0) break;
+    text.append(buf, static_cast<size_t>(got));
+    if (text.size() > kMaxScenarioFileBytes) throw ScenarioError(path, "", too_large);
+  }
+  const std::string bad = utf8_problem(text);
+  if (!bad.empty()) throw ScenarioError(path, "", "not UTF-8 text (" + bad + ")");
+  return parse_scenario(text, path, file_stem(path));
+}
+
+}  // namespace graspopt
