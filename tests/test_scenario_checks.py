@@ -66,3 +66,17 @@ def test_bad_search_options():
         graspopt.evaluate(s, graspopt.Candidate(np.array([0.0, -0.08]), [3]))
     with pytest.raises(ValueError, match=r"candidate\.points\[1\]"):
         graspopt.evaluate(s, graspopt.Candidate(np.array([0.0, -0.08]), [3, 99]))
+
+
+def test_core_check_in_a_file_names_its_field():
+    """validate()'s FieldError carries its field: the reader reports it as the file's field, no message parsing."""
+    import tomllib
+    from pathlib import Path
+    d = tomllib.loads((Path(__file__).resolve().parents[1] / "examples" / "paper-case1.toml").read_text())
+    d["object"]["candidates"] = [{"point": [-0.025, 0.0], "normal": [-1.0, 0.0]}, {"point": [0.025, 0.0], "normal": [-1.0, 0.0]}]
+    del d["reference"]
+    with pytest.raises(graspopt.ScenarioError) as info:
+        graspopt.build(d, source="c.toml")
+    assert info.value.field == "object.candidates[0].normal"
+    assert info.value.detail == "must point into the object"
+    assert str(info.value) == "c.toml: object.candidates[0].normal: must point into the object"

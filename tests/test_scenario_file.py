@@ -291,3 +291,197 @@ def test_nothing_half_written_on_error(tmp_path):
     d["required"]["wrenches"]["half_circle"]["radius"] = -4.0
     with pytest.raises(ScenarioError, match=r"required\.wrenches\.half_circle\.radius: expected a positive number"):
         loads(dump(d), source="w.toml")
+
+
+# ----------------------------------------------------------------------------------------------- the core's reader
+# SHA-256 of every number of the paper's scenarios as the Python reader built
+# them before the reader moved into the core (repr of each double, see
+# _numbers): the core's reader must give the same doubles, bit for bit.
+OLD_READER_DIGESTS = {
+    "case1": "dae6a6204c25a7cdbefbaad3fd28725c05128a96fe036a67dffff0f338e28f59",
+    "case2": "c4369c71fd40cf69c7384d03709258b735b3b424c264808da5540abc605d087e",
+}
+
+
+def _numbers(s) -> dict:
+    out = {}
+
+    def put(k, a):
+        out[k] = [repr(float(x)) for x in np.asarray(a, dtype=float).ravel()]
+    for i, f in enumerate(s.hand.fingers):
+        put(f"finger{i}.mount", f.mount)
+        for j, link in enumerate(f.links):
+            for k in ("tip", "mass", "com", "inertia", "lower", "upper", "axis", "radius"):
+                put(f"finger{i}.link{j}.{k}", getattr(link, k))
+    for i, (p, q) in enumerate(s.hand.base_segments):
+        put(f"base_segment{i}", np.concatenate([p, q]))
+    o = s.object
+    put("object.vertices", o.vertices)
+    put("object.mass", o.mass)
+    put("object.inertia", o.inertia)
+    put("object.friction", o.friction)
+    put("object.points", [c.point for c in o.candidates])
+    put("object.normals", [c.normal for c in o.candidates])
+    put("poses", list(s.poses))
+    put("reference_pose", s.reference_pose)
+    put("accelerations", [v for lst in s.sets.accelerations for v in lst])
+    put("wrenches", [w.wrench for lst in s.sets.wrenches for w in lst])
+    put("gravity", [w.gravity for lst in s.sets.wrenches for w in lst])
+    put("bases", s.search.bases)
+    put("search", [s.search.grid_nx, s.search.grid_ny, s.search.enveloping_tolerance, s.search.touch_tolerance,
+                   s.cones.sides, s.candidate_count])
+    put("reference", list(s.reference.base) + list(s.reference.points))
+    return out
+
+
+def _digest(s) -> str:
+    import hashlib
+    import json
+    return hashlib.sha256(json.dumps(_numbers(s), sort_keys=True).encode()).hexdigest()
+
+
+@pytest.mark.parametrize("case", ["case1", "case2"])
+def test_paper_files_bit_for_bit_as_the_old_reader(case):
+    from_file = load(EXAMPLES / f"paper-{case}.toml")
+    assert _digest(from_file) == OLD_READER_DIGESTS[case]
+    assert _digest(getattr(paper, case)()) == OLD_READER_DIGESTS[case]  # paper.py through the generators
+
+
+def test_paper_case1_against_an_independent_computation():
+    """The derived numbers from first principles (exact decimals as ratios of integers, numpy, math)."""
+    s = load(EXAMPLES / "paper-case1.toml")
+    pts = np.array([c.point for c in s.object.candidates])
+    ys = [(50 * k - 475) / 10000 for k in range(20)]  # exact decimals: one correctly rounded division each
+    np.testing.assert_array_equal(pts[:, 1], ys + ys)
+    np.testing.assert_array_equal(pts[:, 0], [-0.025] * 20 + [0.025] * 20)
+    np.testing.assert_array_equal([c.normal for c in s.object.candidates], [[1.0, 0, 0]] * 20 + [[-1.0, 0, 0]] * 20)
+    mass = 4.0 / 9.8
+    for per_pose in s.sets.wrenches:
+        w = np.array([v.wrench for v in per_pose])
+        np.testing.assert_array_equal(w, [[4.0 * math.cos(i * math.pi / 32), 4.0 * math.sin(i * math.pi / 32), 0.0]
+                                          for i in range(33)])
+        np.testing.assert_allclose(w[:, :2], 4.0 * np.c_[np.cos(np.linspace(0, np.pi, 33)), np.sin(np.linspace(0, np.pi, 33))],
+                                   atol=1e-14)
+        np.testing.assert_array_equal(np.array([v.gravity for v in per_pose])[:, :2], -w[:, :2] / mass)
+    bases = np.asarray(s.search.bases)
+    np.testing.assert_array_equal(bases[:, 0], np.repeat([(5 * i - 50) / 1000 for i in range(21)], 21))
+    np.testing.assert_array_equal(bases[:, 1], np.tile([(5 * i - 155) / 1000 for i in range(21)], 21))
+    pivot = np.array([-0.005, -0.065])
+    for pose, theta, ras in zip(s.poses, [-0.2, -0.1, 0.0, 0.1, 0.2], s.sets.accelerations):
+        R = np.array([[math.cos(theta), -math.sin(theta)], [math.sin(theta), math.cos(theta)]])
+        np.testing.assert_allclose(np.asarray(pose)[:2, :2], R, atol=1e-16)
+        o = pivot - R @ pivot
+        np.testing.assert_allclose(np.asarray(pose)[:2, 3], o, atol=1e-17)
+        r = o - pivot
+        np.testing.assert_allclose(ras, [[-a * r[1], a * r[0], a] for a in (0.5, -0.5)], atol=1e-17)
+
+
+def test_round_decimals_is_pythons_round():
+    rng = np.random.default_rng(12)
+    xs = rng.uniform(-1, 1, 50000) * 10.0 ** rng.integers(-6, 8, 50000)
+    xs = np.concatenate([xs, [0.5e-12, 1.5e-12, 2.5e-12, -0.0, 0.0, 1e300, -1e-300]])
+    assert [graspopt.round_decimals(float(x)) for x in xs] == [round(float(x), 12) for x in xs]
+    for lo, hi, step in [(-0.05, 0.05, 0.005), (-0.155, -0.055, 0.005), (-0.01, 0.01, 0.005), (0.005, 0.015, 0.005)]:
+        n = int(round((hi - lo) / step))
+        assert graspopt.range_values(lo, hi, step) == [round(lo + i * step, 12) for i in range(n + 1)]
+    for _ in range(200):
+        lo, step = float(rng.uniform(-10, 10)), float(rng.uniform(1e-4, 1))
+        hi = lo + int(rng.integers(0, 200)) * step
+        n = int(round((hi - lo) / step))
+        assert graspopt.range_values(lo, hi, step) == [round(lo + i * step, 12) for i in range(n + 1)]
+
+
+def test_unknown_field_first_with_the_near_name():
+    d = small_description()
+    d["object"]["frction"] = d["object"].pop("friction")  # a typo: reported as unknown, not as friction missing
+    with pytest.raises(ScenarioError) as info:
+        build(d, source="bad.toml")
+    assert str(info.value) == "bad.toml: object.frction: unknown field; did you mean 'friction'?"
+    assert (info.value.source, info.value.field, info.value.detail) == (
+        "bad.toml", "object.frction", "unknown field; did you mean 'friction'?")
+    d = small_description()
+    d["solver"]["thread"] = 2
+    with pytest.raises(ScenarioError, match=r"^bad\.toml: solver\.thread: unknown field; did you mean 'threads'\?$"):
+        build(d, source="bad.toml")
+    d = small_description()
+    d["hand"]["fingers"][0]["links"][0]["colour"] = "red"
+    with pytest.raises(ScenarioError, match=r"links\[0\]\.colour: unknown field \(expected one of: com, inertia, length, "
+                                            r"lower, mass, radius, tip, upper\)$"):
+        build(d, source="bad.toml")
+    d = small_description()
+    d["object"]["colour"] = "red"
+    del d["object"]["friction"]  # the unknown field is reported before the missing one
+    with pytest.raises(ScenarioError, match=r"object\.colour: unknown field"):
+        build(d, source="bad.toml")
+
+
+def test_scenario_error_is_graspopt_scenario_error():
+    assert graspopt.ScenarioError is ScenarioError and issubclass(ScenarioError, ValueError)
+    with pytest.raises(graspopt.ScenarioError) as info:
+        loads("format = 'graspopt-scenario/2'", source="v.toml")
+    assert (info.value.source, info.value.field) == ("v.toml", "format")
+    assert str(info.value) == "v.toml: format: expected 'graspopt-scenario/1', got 'graspopt-scenario/2'"
+
+
+def test_integers_beyond_the_core_types():
+    d = small_description()
+    d["solver"]["threads"] = 2 ** 31
+    with pytest.raises(ScenarioError, match=r"solver\.threads: expected an integer <= 2147483647, got 2147483648"):
+        build(d, source="big.toml")
+    d["solver"]["threads"] = 2 ** 70
+    with pytest.raises(ScenarioError, match=r"solver\.threads: expected an integer of at most 64 bits"):
+        build(d, source="big.toml")
+    with pytest.raises(ScenarioError, match=r"big\.toml: not valid TOML"):
+        loads(dump(small_description()) + "\n[extra]\nx = 99999999999999999999\n", source="big.toml")
+
+
+def test_deeply_nested_expression_is_an_error():
+    d = small_description()
+    d["hand"]["fingers"][0]["links"][0]["lower"] = "(" * 100000 + "1" + ")" * 100000
+    with pytest.raises(ScenarioError, match=r"hand\.fingers\[0\]\.links\[0\]\.lower: expected a number \(or an expression"):
+        build(d, source="deep.toml")
+    d["hand"]["fingers"][0]["links"][0]["lower"] = "-" * 100000 + "1"
+    with pytest.raises(ScenarioError, match=r"links\[0\]\.lower: expected a number"):
+        build(d, source="deep.toml")
+
+
+def test_files_that_are_not_scenario_files(tmp_path):
+    import os
+    import time
+    with pytest.raises(ScenarioError, match=r": is a directory, expected a TOML file$"):
+        load(tmp_path)
+    with pytest.raises(ScenarioError, match=r"^/dev/zero: is not a regular file"):
+        load("/dev/zero")
+    fifo = tmp_path / "fifo.toml"
+    os.mkfifo(fifo)
+    t0 = time.monotonic()
+    with pytest.raises(ScenarioError, match=r"fifo\.toml: is not a regular file"):
+        load(fifo)
+    assert time.monotonic() - t0 < 5
+    latin1 = tmp_path / "latin1.toml"
+    latin1.write_bytes(b'name = "caf\xe9"\n')
+    with pytest.raises(ScenarioError, match=r"latin1\.toml: not UTF-8 text \(invalid continuation byte at byte 11\)"):
+        load(latin1)
+
+
+def test_numpy_values_are_accepted_in_descriptions():
+    d = small_description()
+    d["workspace"]["rotation"]["about"] = np.array([-0.005, -0.065])
+    d["workspace"]["rotation"]["angles"] = np.array([-0.2, -0.1, 0.0, 0.1, 0.2])
+    d["object"]["friction"] = np.float64(0.5)
+    d["required"]["wrenches"]["half_circle"]["count"] = np.int64(33)
+    assert_same_scenario(build(d), build(small_description()))
+
+
+def test_loaded_scenario_keeps_the_files_extras():
+    loaded = graspopt.load_file(EXAMPLES / "paper-case1.toml")
+    assert loaded.solver == {"threads": 0, "epsilon": 1e-9, "exhaustive": False, "subsample": 0, "seed": 0}
+    np.testing.assert_array_equal(loaded.pivot, [-0.005, -0.065])
+    assert loaded.translation_grid is False
+    assert loaded.source == str(EXAMPLES / "paper-case1.toml")
+    assert loaded.description == tomllib.loads((EXAMPLES / "paper-case1.toml").read_text())
+    assert list(loaded.description) == list(tomllib.loads((EXAMPLES / "paper-case1.toml").read_text()))
+    two = graspopt.load_file(EXAMPLES / "paper-case2.toml")
+    assert two.pivot is None and two.translation_grid is True
+    d = small_description()
+    assert graspopt.scenario_file.build_loaded(d).description is d

@@ -20,3 +20,13 @@ if(NOT GRASPOPT_SANITIZE)
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 endif()
+
+# Scenario files (GoogleTest): the paper's files and the reader's messages.
+if(NOT TARGET GTest::gtest_main)
+  find_package(GTest REQUIRED)
+endif()
+add_executable(test_scenario_file test_scenario_file.cpp)
+target_link_libraries(test_scenario_file PRIVATE graspopt::graspopt GTest::gtest_main)
+target_compile_definitions(test_scenario_file PRIVATE GRASPOPT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+include(GoogleTest)
+gtest_discover_tests(test_scenario_file)

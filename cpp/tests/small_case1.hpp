@@ -1,10 +1,10 @@
 // The small version of the paper's Case I that C++ tests build in code: the
-// paper's hand and object, a 3 × 3 base grid around the enveloping optimum.
+// paper's hand and object, a 3 × 3 base grid around the enveloping optimum,
+// with the core's generators (the same the scenario file reader uses).
 #pragma once
 
+#include <graspopt/generators.hpp>
 #include <graspopt/search.hpp>
-
-#include <cmath>
 
 namespace graspopt_test_scenarios {
 
@@ -14,34 +14,20 @@ inline graspopt::Scenario small_case1() {
   const double l = 0.05, m = 0.025, mass = 4.0 / 9.8;
   graspopt::Scenario s;
   s.name = "consumer-case1";
+  const graspopt::SpacedBase base = graspopt::spaced_base(2, 0.03);
   s.hand.fingers.emplace_back(std::vector<graspopt::Link>{rod_link(l, m, kPi / 2, kPi), rod_link(l, m, -kPi, 0.0)},
-                              graspopt::planar_pose(-0.015, 0.0, 0.0), "finger 1");
+                              base.mounts[0], "finger 1");
   s.hand.fingers.emplace_back(std::vector<graspopt::Link>{rod_link(l, m, 0.0, kPi / 2), rod_link(l, m, 0.0, kPi)},
-                              graspopt::planar_pose(0.015, 0.0, 0.0), "finger 2");
-  s.hand.base_segments.push_back({{-0.015, 0.0, 0.0}, {0.015, 0.0, 0.0}});
+                              base.mounts[1], "finger 2");
+  s.hand.base_segments.push_back(base.segment);
   s.object = graspopt::rectangle_object(0.05, 0.10, mass, 0.5);
-  for (int side = 0; side < 2; ++side)
-    for (int k = 0; k < 20; ++k)
-      s.object.candidates.push_back({{side == 0 ? -0.025 : 0.025, -0.0475 + 0.005 * k, 0.0},
-                                     {side == 0 ? 1.0 : -1.0, 0.0, 0.0}});
+  s.object.candidates = graspopt::side_candidates(0.05, 0.10, 20, 0);
   const Eigen::Vector3d pivot(-0.005, -0.065, 0.0);
-  for (double theta : {-0.2, -0.1, 0.0, 0.1, 0.2}) {
-    graspopt::Pose pose = graspopt::planar_pose(0.0, 0.0, theta);
-    pose.translation() = pivot - pose.linear() * pivot;  // rotation about the pivot
-    s.poses.push_back(pose);
-    const Eigen::Vector3d r = pose.translation() - pivot;
-    std::vector<Eigen::VectorXd> ras;
-    for (double alpha : {0.5, -0.5}) ras.push_back(Eigen::Vector3d(-alpha * r.y(), alpha * r.x(), alpha));
-    s.sets.accelerations.push_back(ras);
-    std::vector<graspopt::WrenchVertex> refs;
-    for (int i = 0; i <= 32; ++i) {
-      const Eigen::Vector3d w(4.0 * std::cos(i * kPi / 32), 4.0 * std::sin(i * kPi / 32), 0.0);
-      refs.push_back({w, Eigen::Vector3d(-w.x() / mass, -w.y() / mass, 0.0)});
-    }
-    s.sets.wrenches.push_back(refs);
-  }
-  for (double bx : {0.005, 0.01, 0.015})
-    for (double by : {-0.07, -0.065, -0.06}) s.search.bases.push_back({bx, by, 0.0});
+  s.poses = graspopt::rotation_workspace(pivot, {-0.2, -0.1, 0.0, 0.1, 0.2});
+  s.sets.accelerations = graspopt::rotation_accelerations(s.poses, pivot, {0.5, -0.5});
+  s.sets.wrenches.assign(s.poses.size(), graspopt::half_circle_wrenches(4.0, 33, mass));
+  for (double bx : graspopt::range_values(0.005, 0.015, 0.005))
+    for (double by : graspopt::range_values(-0.07, -0.06, 0.005)) s.search.bases.push_back({bx, by, 0.0});
   s.search.grid_nx = s.search.grid_ny = 3;
   graspopt::validate(s);
   return s;

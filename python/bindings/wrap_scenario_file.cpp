@@ -57,7 +57,6 @@ toml::array to_array(py::handle seq, const std::string& path, const std::string&
 
 template <class Put>
 void convert(py::handle v, const std::string& path, const std::string& source, Put&& put) {
-  static const py::object np_generic = py::module_::import("numpy").attr("generic");
   PyObject* o = v.ptr();
   if (PyBool_Check(o)) {
     put(o == Py_True);
@@ -74,7 +73,7 @@ void convert(py::handle v, const std::string& path, const std::string& source, P
     put(to_table(v, path, source));
   } else if (PyList_Check(o) || PyTuple_Check(o)) {
     put(to_array(v, path, source));
-  } else if (py::isinstance<py::array>(v) || py::isinstance(v, np_generic)) {
+  } else if (py::isinstance<py::array>(v) || py::isinstance(v, py::module_::import("numpy").attr("generic"))) {
     convert(v.attr("tolist")(), path, source, std::forward<Put>(put));
   } else if (v.is_none()) {
     throw ScenarioError(source, path, "expected a value, got None");

@@ -1,5 +1,6 @@
 """The paper's two numerical examples (Watanabe & Yoshikawa 2003, §5), built in
-code exactly as ``shared/design/paper-examples.md`` fixes them.
+code exactly as ``shared/design/paper-examples.md`` fixes them, with the core's
+generators (graspopt/generators.hpp), the same ones the scenario file reader uses.
 
 Orders that the spec leaves to us (they decide candidate indices and ties):
 - candidate points: the left side (x = -0.025) bottom to top, indices 0-19,
@@ -29,28 +30,23 @@ DELTA = 0.001
 
 
 def grid(lo: float, hi: float, step: float) -> list[float]:
-    """lo, lo + step, …, hi, each rounded to the nearest double of its decimal value."""
-    n = int(round((hi - lo) / step))
-    return [round(lo + i * step, 12) for i in range(n + 1)]
+    """lo, lo + step, …, hi, each rounded to the nearest double of its decimal value (the core's range)."""
+    return list(_core.range_values(lo, hi, step))
 
 
 def hand() -> _core.Hand:
     pi = math.pi
-    half = JOINT_SPACING / 2
+    mounts, segment = _core.spaced_base(2, JOINT_SPACING)
     f1 = _core.Finger([_core.rod_link(LINK_LENGTH, LINK_MASS, pi / 2, pi),
-                       _core.rod_link(LINK_LENGTH, LINK_MASS, -pi, 0.0)],
-                      _core.planar_pose(-half, 0.0, 0.0), "finger 1")
+                       _core.rod_link(LINK_LENGTH, LINK_MASS, -pi, 0.0)], mounts[0], "finger 1")
     f2 = _core.Finger([_core.rod_link(LINK_LENGTH, LINK_MASS, 0.0, pi / 2),
-                       _core.rod_link(LINK_LENGTH, LINK_MASS, 0.0, pi)],
-                      _core.planar_pose(half, 0.0, 0.0), "finger 2")
-    return _core.Hand([f1, f2], [(np.array([-half, 0.0]), np.array([half, 0.0]))])
+                       _core.rod_link(LINK_LENGTH, LINK_MASS, 0.0, pi)], mounts[1], "finger 2")
+    return _core.Hand([f1, f2], [segment])
 
 
 def candidate_points() -> list[_core.CandidatePoint]:
-    ys = [round(-0.0475 + 0.005 * k, 12) for k in range(20)]
-    left = [_core.CandidatePoint(np.array([-WIDTH / 2, y]), np.array([1.0, 0.0])) for y in ys]
-    right = [_core.CandidatePoint(np.array([WIDTH / 2, y]), np.array([-1.0, 0.0])) for y in ys]
-    return left + right
+    """20 points on each vertical side: left bottom to top (0-19), then right (20-39)."""
+    return _core.side_candidates(WIDTH, HEIGHT, 20)
 
 
 def rectangle() -> _core.Object:
@@ -59,11 +55,7 @@ def rectangle() -> _core.Object:
 
 def refs_vertices() -> list[_core.WrenchVertex]:
     """The 33 vertices of the upward half circle of radius 4 N, with g̃_i = -w_i / m_b."""
-    out = []
-    for i in range(33):
-        w = np.array([WEIGHT * math.cos(i * math.pi / 32), WEIGHT * math.sin(i * math.pi / 32), 0.0])
-        out.append(_core.WrenchVertex(w, -w[:2] / MASS))
-    return out
+    return _core.half_circle_wrenches(WEIGHT, 33, MASS)
 
 
 def search_space() -> _core.SearchSpace:
@@ -83,16 +75,8 @@ def rotation_about(point: np.ndarray, theta: float) -> np.ndarray:
 
 
 def case1() -> _core.Scenario:
-    thetas = [-0.2, -0.1, 0.0, 0.1, 0.2]
-    poses = [rotation_about(PIVOT, t) for t in thetas]
-    accelerations = []
-    for pose in poses:
-        o = pose[:2, 3]
-        verts = []
-        for alpha in (0.5, -0.5):
-            r = o - PIVOT
-            verts.append(np.array([-alpha * r[1], alpha * r[0], alpha]))
-        accelerations.append(verts)
+    poses = _core.rotation_workspace(PIVOT, [-0.2, -0.1, 0.0, 0.1, 0.2])
+    accelerations = _core.rotation_accelerations(poses, PIVOT, [0.5, -0.5])
     sets = _core.RequiredSets(accelerations, [refs_vertices() for _ in poses])
     return _core.Scenario("paper-case1", _core.Space.PLANAR, hand(), rectangle(), poses, sets, search_space(),
                           reference=reference_grasp())
@@ -100,7 +84,7 @@ def case1() -> _core.Scenario:
 
 def case2() -> _core.Scenario:
     shifts = grid(-0.01, 0.01, 0.005)
-    poses = [_core.planar_pose(dx, dy, 0.0) for dx in shifts for dy in shifts]
+    poses = _core.translation_workspace(shifts, shifts, 0.0)
     ras = [np.array(v, dtype=float) for v in ((0.5, -0.5, 0), (-0.5, -0.5, 0), (0.5, 0.5, 0), (-0.5, 0.5, 0))]
     sets = _core.RequiredSets([list(ras) for _ in poses], [refs_vertices() for _ in poses])
     return _core.Scenario("paper-case2", _core.Space.PLANAR, hand(), rectangle(), poses, sets, search_space(),
