@@ -123,8 +123,8 @@ TEST(Generators, RangesLandOnTheTypedDecimals) {
   const std::vector<double> y = graspopt::range_values(-0.155, -0.055, 0.005);
   ASSERT_EQ(y.size(), 21u);
   for (int i = 0; i < 21; ++i) EXPECT_EQ(y[i], (5.0 * i - 155) / 1000) << i;
-  EXPECT_EQ(graspopt::round_decimals(-0.155 + 3 * 0.005), -0.14);
-  EXPECT_NE(-0.155 + 3 * 0.005, -0.14);  // the reason for rounding
+  EXPECT_EQ(graspopt::round_decimals(-0.155 + 8 * 0.005), -0.115);
+  EXPECT_NE(-0.155 + 8 * 0.005, -0.115);  // the reason for rounding
   try {
     graspopt::range_values(0.0, 0.01, 0.003);
     ADD_FAILURE() << "no error";
@@ -204,7 +204,7 @@ TEST(Errors, NameTheFileTheFieldAndWhatWasExpected) {
                               "base_x = { min = 0.0, max = 0.01, step = 0.003 }")),
             "t.toml: search.base_x.step: expected (max - min) to be a whole number of steps, got (0.01 - 0.0) / 0.003");
   // the core's own check (validate), as a field of the file
-  EXPECT_EQ(error_of(replaced(good, "candidates = { vertical_sides = 20 }",
+  EXPECT_EQ(error_of(replaced(replaced(good, "points = [10, 30]", "points = [0, 1]"), "candidates = { vertical_sides = 20 }",
                               "candidates = [{ point = [-0.02, 0.0], normal = [1.0, 0.0] }, { point = [0.025, 0.0], normal = [-1.0, 0.0] }]")),
             "t.toml: object.candidates[0].point: must lie on a side of the object's polygon");
   const std::string syntax = error_of(good + "\n[hand\n");
