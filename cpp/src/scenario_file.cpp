@@ -504,16 +504,8 @@ Link read_link(const Reader& r, const Table& t) {
   if (lower > upper)
     r.fail(t.at("lower"), "expected lower <= upper, got lower " + shortest_repr(lower) + " > upper " + shortest_repr(upper) +
                               " (inverted joint limits)");
-  Link link;
-  link.tip = tip;
-  link.mass = mass;
-  link.com = com;
-  link.inertia = inertia;
-  link.lower = lower;
-  link.upper = upper;
-  link.axis = Eigen::Vector3d::UnitZ();
-  link.radius = t.number("radius", 0.0, Sign::NonNegative);
-  return link;
+  const double radius = t.number("radius", 0.0, Sign::NonNegative);
+  return Link{Eigen::Vector3d::UnitZ(), tip, mass, com, inertia, lower, upper, radius};
 }
 
 Hand read_hand(const Reader& r, const Table& t) {

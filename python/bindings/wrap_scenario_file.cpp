@@ -171,7 +171,7 @@ void wrap_scenario_file(py::module_& m) {
       "_build_scenario",
       [](py::object description, const std::string& source, const std::string& default_name) {
         if (!PyDict_Check(description.ptr()))
-          throw ScenarioError(source, "", "expected a description dict (a TOML table), got " +
+          throw ScenarioError(source, "", "expected a table (a description dict), got " +
                                               py::str(description.get_type().attr("__name__")).cast<std::string>());
         const toml::table table = to_table(description, "", source);
         return to_python(graspopt::build_scenario(table, source, default_name), description);

@@ -1,7 +1,8 @@
 // graspopt: scenario files (`graspopt-scenario/1`, TOML): the one reader of
 // the format, for C++ and (through the bindings) Python. docs/scenario-format.md
 // describes every field; every problem is a ScenarioError naming the file, the
-// field as a dotted path and what was expected.
+// field as a dotted path and what was expected. Including this header needs
+// toml++ 3's headers (Debian: libtomlplusplus-dev), used header-only.
 #pragma once
 
 #include "graspopt/errors.hpp"
