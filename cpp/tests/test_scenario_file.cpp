@@ -220,6 +220,19 @@ TEST(Errors, NameTheFileTheFieldAndWhatWasExpected) {
   }
 }
 
+TEST(Errors, ValidateThrowsTheFieldAsData) {
+  graspopt::Scenario s = graspopt::load_scenario(kExamples + "/paper-case1.toml").scenario;
+  s.poses.clear();
+  try {
+    graspopt::validate(s);
+    ADD_FAILURE() << "no error";
+  } catch (const graspopt::FieldError& e) {
+    EXPECT_EQ(e.field(), "poses");
+    EXPECT_EQ(e.detail(), "the workspace needs at least one pose");
+    EXPECT_STREQ(e.what(), "poses: the workspace needs at least one pose");  // the message as before
+  }
+}
+
 TEST(Errors, FilesThatAreNotScenarioFiles) {
   char dir_template[] = "/tmp/graspopt-test-XXXXXX";
   const std::string dir = mkdtemp(dir_template);

@@ -2,10 +2,10 @@
 required wrench and give every required acceleration, over a workspace of poses
 (Watanabe & Yoshikawa 2003).
 
-The compiled core (``graspopt._core``) holds the mechanics, the vertex LP and the
-search; this package re-exports it and adds what is easier in Python: scenario
-files (``load``, ``loads``, ``dump``, ``ScenarioError``), result.json, figures
-and the ``graspopt`` command line.
+The compiled core (``graspopt._core``) holds the mechanics, the vertex LP, the
+search and the scenario file reader; this package re-exports it and adds what
+is easier in Python: scenario file entry points (``load``, ``loads``, ``build``,
+``dump``, ``ScenarioError``), result.json, figures and the ``graspopt`` command line.
 """
 
 from ._core import *  # noqa: F401,F403
