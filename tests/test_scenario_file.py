@@ -485,3 +485,15 @@ def test_loaded_scenario_keeps_the_files_extras():
     assert two.pivot is None and two.translation_grid is True
     d = small_description()
     assert graspopt.scenario_file.build_loaded(d).description is d
+
+
+def test_generator_counts_are_capped():
+    d = small_description()
+    d["object"]["candidates"] = {"per_edge": 5_000_000}
+    d["object"]["shape"] = "rectangle"
+    with pytest.raises(ScenarioError, match=r"object\.candidates\.per_edge: expected at most 10000000 candidate points in all, "
+                                            r"got 20000000"):
+        build(d, source="big.toml")
+    d["object"]["candidates"] = {"vertical_sides": 20_000_000}
+    with pytest.raises(ScenarioError, match=r"object\.candidates\.vertical_sides: expected an integer <= 10000000"):
+        build(d, source="big.toml")

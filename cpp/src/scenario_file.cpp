@@ -559,6 +559,9 @@ std::vector<CandidatePoint> read_candidates(const Reader& r, const Table& t, con
       g.forbid("vertical_sides", "'per_edge' already places points on every edge");
       g.forbid("horizontal_sides", "'per_edge' already places points on every edge");
       const auto n = g.integer("per_edge", std::nullopt, 1, kMaxPoints);
+      if (n * static_cast<std::int64_t>(vertices.size()) > kMaxPoints)
+        r.fail(g.at("per_edge"), "expected at most " + std::to_string(kMaxPoints) + " candidate points in all, got " +
+                                     std::to_string(n * static_cast<std::int64_t>(vertices.size())));
       return per_edge_candidates(vertices, static_cast<int>(n));
     }
     if (shape != "rectangle")
@@ -566,6 +569,8 @@ std::vector<CandidatePoint> read_candidates(const Reader& r, const Table& t, con
     const auto nv = g.integer("vertical_sides", 0, 0, kMaxPoints), nh = g.integer("horizontal_sides", 0, 0, kMaxPoints);
     if (nv == 0 && nh == 0)
       r.fail(path, "expected a generator: 'vertical_sides = N', 'horizontal_sides = N' or 'per_edge = N' (N >= 1)");
+    if (2 * (nv + nh) > kMaxPoints)
+      r.fail(path, "expected at most " + std::to_string(kMaxPoints) + " candidate points in all, got " + std::to_string(2 * (nv + nh)));
     return side_candidates(width, height, static_cast<int>(nv), static_cast<int>(nh));
   }
   const toml::array& items = r.array(raw, path, what, 1);
