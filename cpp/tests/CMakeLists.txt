@@ -1,14 +1,23 @@
-# Each test_*.cpp is one executable and one ctest test.
+# The C++ tests are GoogleTest cases: each TEST(Suite, Case) is its own ctest
+# test named Suite.Case, so `ctest -N` lists them and `ctest -R` picks some.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per test_*.cpp. Discovery runs just before ctest does
+# (PRE_TEST), not at build time: a sanitized executable is slow to start, and
+# the ThreadSanitizer build makes only test_parallel.
 function(graspopt_add_test name)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE graspopt::graspopt)
-  add_test(NAME ${name} COMMAND ${name})
+  target_link_libraries(${name} PRIVATE graspopt::graspopt GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST)
 endfunction()
 
 graspopt_add_test(test_mechanics)
 graspopt_add_test(test_lp)
 graspopt_add_test(test_subproblem2)
 graspopt_add_test(test_parallel)
+graspopt_add_test(test_step1)
+graspopt_add_test(test_search)
 
 # The installed package works for a downstream project: install into a
 # scratch prefix, then configure, build and run cpp/tests/consumer against it.

@@ -1,7 +1,7 @@
 // Tests of the dense simplex (lp::solve) on hand-made LPs with known answers.
 #include "graspopt/lp.hpp"
 
-#include "check.hpp"
+#include "gtest_support.hpp"
 
 #include <atomic>
 #include <cmath>
@@ -69,10 +69,10 @@ double violation(const Problem& p, const VectorXd& x) {
 
 void expect_optimal(const Problem& p, double objective, double tol = 1e-9) {
   const Solution s = graspopt::lp::solve(p);
-  CHECK(s.status == Status::Optimal);
-  CHECK_NEAR(s.objective, objective, tol * std::max(1.0, std::abs(objective)));
-  CHECK(s.x.size() == p.variables());
-  if (s.x.size() == p.variables()) CHECK(violation(p, s.x) <= 1e-9);
+  EXPECT_EQ(s.status, Status::Optimal);
+  EXPECT_NEAR(s.objective, objective, tol * std::max(1.0, std::abs(objective)));
+  EXPECT_EQ(s.x.size(), p.variables());
+  if (s.x.size() == p.variables()) EXPECT_LE(violation(p, s.x), 1e-9);
 }
 
 // A Subproblem-2-shaped LP: variables (q free 4, lambda >= 0 6, phi >= 0),
@@ -120,7 +120,7 @@ void set_rhs(Problem& p, std::mt19937& rng) {
   }
 }
 
-void test_textbook() {
+TEST(Lp, Textbook) {
   // max 3x1 + 5x2 s.t. x1 <= 4, 2x2 <= 12, 3x1 + 2x2 <= 18 (Hillier-Lieberman): 36 at (2, 6).
   MatrixXd A(3, 2);
   A << 1, 0, 0, 2, 3, 2;
@@ -128,8 +128,8 @@ void test_textbook() {
                          VectorXd::Constant(2, kInfinity));
   expect_optimal(p, -36.0);
   const Solution s = graspopt::lp::solve(p);
-  CHECK_NEAR(s.x[0], 2.0, 1e-12);
-  CHECK_NEAR(s.x[1], 6.0, 1e-12);
+  EXPECT_NEAR(s.x[0], 2.0, 1e-12);
+  EXPECT_NEAR(s.x[1], 6.0, 1e-12);
   // The same LP with equality rows through slack variables.
   MatrixXd E(3, 5);
   E << 1, 0, 1, 0, 0, 0, 2, 0, 1, 0, 3, 2, 0, 0, 1;
@@ -138,7 +138,7 @@ void test_textbook() {
                  -36.0);
 }
 
-void test_cycling() {
+TEST(Lp, Cycling) {
   // Beale (1955): Dantzig's rule with the lowest-index tie break cycles.
   MatrixXd A(3, 4);
   A << 0.25, -60, -1.0 / 25, 9, 0.5, -90, -1.0 / 50, 3, 0, 0, 1, 0;
@@ -146,8 +146,8 @@ void test_cycling() {
                          VectorXd::Zero(4), VectorXd::Constant(4, kInfinity));
   expect_optimal(p, -0.05);
   const Solution s = graspopt::lp::solve(p);
-  CHECK_NEAR(s.x[0], 0.04, 1e-12);
-  CHECK_NEAR(s.x[2], 1.0, 1e-12);
+  EXPECT_NEAR(s.x[0], 0.04, 1e-12);
+  EXPECT_NEAR(s.x[2], 1.0, 1e-12);
   // Chvatal's (Linear Programming, 1983, p. 31) cycling example: max 10x1 - 57x2 - 9x3 - 24x4.
   MatrixXd B(3, 4);
   B << 0.5, -5.5, -2.5, 9, 0.5, -1.5, -0.5, 1, 1, 0, 0, 0;
@@ -171,13 +171,13 @@ void test_cycling() {
     b2 << VectorXd::Zero(m), VectorXd::Ones(n);
     const Problem q = make(c, none(n), VectorXd(0), A2, b2, VectorXd::Zero(n), VectorXd::Constant(n, kInfinity));
     const Solution s2 = graspopt::lp::solve(q);
-    CHECK(s2.status == Status::Optimal);
-    if (s2.status == Status::Optimal) CHECK(violation(q, s2.x) <= 1e-9);
-    CHECK(s2.objective <= 1e-12);  // x = 0 is feasible
+    EXPECT_EQ(s2.status, Status::Optimal);
+    if (s2.status == Status::Optimal) EXPECT_LE(violation(q, s2.x), 1e-9);
+    EXPECT_LE(s2.objective, 1e-12);  // x = 0 is feasible
   }
 }
 
-void test_redundant() {
+TEST(Lp, Redundant) {
   // x1 + x2 + x3 = 1, twice and three times; min -x1 - 2 x2 with x1 - x2 <= 0.5: x2 = 1, -2.
   MatrixXd E(3, 3);
   E << 1, 1, 1, 2, 2, 2, 3, 3, 3;
@@ -193,65 +193,65 @@ void test_redundant() {
                          VectorXd::Constant(4, kInfinity));
   // sum x = 7 - 2 x2 - x4 on the equality set; 2 x2 + x4 <= 4 (x1 >= 0): min 3 at x = (0, 2, 1, 0).
   const Solution s = graspopt::lp::solve(q);
-  CHECK(s.status == Status::Optimal);
-  if (s.status == Status::Optimal) CHECK(violation(q, s.x) <= 1e-9);
-  CHECK_NEAR(s.objective, 3.0, 1e-9);
+  EXPECT_EQ(s.status, Status::Optimal);
+  if (s.status == Status::Optimal) EXPECT_LE(violation(q, s.x), 1e-9);
+  EXPECT_NEAR(s.objective, 3.0, 1e-9);
   // Inconsistent redundant rows: infeasible.
   MatrixXd G(2, 2);
   G << 1, 1, 2, 2;
-  CHECK(graspopt::lp::solve(make(vec({1, 1}), G, vec({1, 3}), none(2), VectorXd(0), VectorXd::Zero(2),
+  EXPECT_EQ(graspopt::lp::solve(make(vec({1, 1}), G, vec({1, 3}), none(2), VectorXd(0), VectorXd::Zero(2),
                                  VectorXd::Constant(2, kInfinity)))
-            .status == Status::Infeasible);
+            .status, Status::Infeasible);
   // Inconsistent by 1e-6 (far above the tolerances): infeasible; by 1e-13: feasible.
-  CHECK(graspopt::lp::solve(make(vec({1, 1}), G, vec({1, 2 + 1e-6}), none(2), VectorXd(0),
+  EXPECT_EQ(graspopt::lp::solve(make(vec({1, 1}), G, vec({1, 2 + 1e-6}), none(2), VectorXd(0),
                                  VectorXd::Constant(2, -kInfinity), VectorXd::Constant(2, kInfinity)))
-            .status == Status::Infeasible);
-  CHECK(graspopt::lp::solve(make(vec({1, 0}), G, vec({1, 2 + 1e-13}), none(2), VectorXd(0), VectorXd::Zero(2),
+            .status, Status::Infeasible);
+  EXPECT_EQ(graspopt::lp::solve(make(vec({1, 0}), G, vec({1, 2 + 1e-13}), none(2), VectorXd(0), VectorXd::Zero(2),
                                  VectorXd::Constant(2, kInfinity)))
-            .status == Status::Optimal);
+            .status, Status::Optimal);
   // A zero equality row with zero rhs is harmless; with non-zero rhs infeasible.
   MatrixXd Z = MatrixXd::Zero(2, 2);
   Z(0, 0) = 1;
   expect_optimal(make(vec({1, 1}), Z, vec({2, 0}), none(2), VectorXd(0), VectorXd::Zero(2),
                       VectorXd::Constant(2, kInfinity)),
                  2.0);
-  CHECK(graspopt::lp::solve(make(vec({1, 1}), Z, vec({2, 1}), none(2), VectorXd(0), VectorXd::Zero(2),
+  EXPECT_EQ(graspopt::lp::solve(make(vec({1, 1}), Z, vec({2, 1}), none(2), VectorXd(0), VectorXd::Zero(2),
                                  VectorXd::Constant(2, kInfinity)))
-            .status == Status::Infeasible);
+            .status, Status::Infeasible);
 }
 
-void test_infeasible_unbounded() {
+TEST(Lp, InfeasibleUnbounded) {
   MatrixXd A(1, 2);
   A << 1, 1;
-  CHECK(graspopt::lp::solve(make(vec({1, 1}), none(2), VectorXd(0), A, vec({-1}), VectorXd::Zero(2),
+  EXPECT_EQ(graspopt::lp::solve(make(vec({1, 1}), none(2), VectorXd(0), A, vec({-1}), VectorXd::Zero(2),
                                  VectorXd::Constant(2, kInfinity)))
-            .status == Status::Infeasible);
+            .status, Status::Infeasible);
   // x1 + x2 >= 3 and x1 + x2 <= 2.
   MatrixXd B(2, 2);
   B << -1, -1, 1, 1;
-  CHECK(graspopt::lp::solve(make(vec({0, 0}), none(2), VectorXd(0), B, vec({-3, 2}),
+  EXPECT_EQ(graspopt::lp::solve(make(vec({0, 0}), none(2), VectorXd(0), B, vec({-3, 2}),
                                  VectorXd::Constant(2, -kInfinity), VectorXd::Constant(2, kInfinity)))
-            .status == Status::Infeasible);
+            .status, Status::Infeasible);
   // lower > upper.
-  CHECK(graspopt::lp::solve(make(vec({1}), none(1), VectorXd(0), none(1), VectorXd(0), vec({1}), vec({0})))
-            .status == Status::Infeasible);
+  EXPECT_EQ(graspopt::lp::solve(make(vec({1}), none(1), VectorXd(0), none(1), VectorXd(0), vec({1}), vec({0})))
+            .status, Status::Infeasible);
   // Unbounded: min -x1, x1 - x2 <= 1.
   MatrixXd C(1, 2);
   C << 1, -1;
   const Solution u = graspopt::lp::solve(make(vec({-1, 0}), none(2), VectorXd(0), C, vec({1}), VectorXd::Zero(2),
                                               VectorXd::Constant(2, kInfinity)));
-  CHECK(u.status == Status::Unbounded);
+  EXPECT_EQ(u.status, Status::Unbounded);
   // Unbounded through a free variable with no rows.
-  CHECK(graspopt::lp::solve(make(vec({1}), none(1), VectorXd(0), none(1), VectorXd(0), vec({-kInfinity}),
+  EXPECT_EQ(graspopt::lp::solve(make(vec({1}), none(1), VectorXd(0), none(1), VectorXd(0), vec({-kInfinity}),
                                  vec({kInfinity})))
-            .status == Status::Unbounded);
+            .status, Status::Unbounded);
   // No rows, bounded: the bounds decide.
   expect_optimal(make(vec({1, -2, 0}), none(3), VectorXd(0), none(3), VectorXd(0), vec({-1, 0, -kInfinity}),
                       vec({1, 3, kInfinity})),
                  -7.0);
 }
 
-void test_free_and_boxed() {
+TEST(Lp, FreeAndBoxed) {
   // min t s.t. t >= x - 3, t >= 3 - x, x + y = 5, y in [-1, 1]; x, t free: x in [4, 6], t = 1.
   MatrixXd U(2, 3);
   U << 1, 0, -1, -1, 0, -1;
@@ -275,35 +275,35 @@ void test_free_and_boxed() {
                  -5.0);
 }
 
-void test_scaling() {
+TEST(Lp, Scaling) {
   // The textbook LP with rows scaled by 1e-6 and 1e6.
   MatrixXd A(3, 2);
   A << 1e-6, 0, 0, 2e6, 3e-6, 2e-6;
   const Problem p = make(vec({-3, -5}), none(2), VectorXd(0), A, vec({4e-6, 12e6, 18e-6}), VectorXd::Zero(2),
                          VectorXd::Constant(2, kInfinity));
   const Solution s = graspopt::lp::solve(p);
-  CHECK(s.status == Status::Optimal);
-  CHECK_NEAR(s.objective, -36.0, 1e-9);
+  EXPECT_EQ(s.status, Status::Optimal);
+  EXPECT_NEAR(s.objective, -36.0, 1e-9);
   if (s.x.size() == 2) {
-    CHECK_NEAR(s.x[0], 2.0, 1e-9);
-    CHECK_NEAR(s.x[1], 6.0, 1e-9);
+    EXPECT_NEAR(s.x[0], 2.0, 1e-9);
+    EXPECT_NEAR(s.x[1], 6.0, 1e-9);
   }
   // Scaled equality rows: 1e-6 (x1 + x2) = 1e-6, 1e6 (x1 - x2) = 0.
   MatrixXd E(2, 2);
   E << 1e-6, 1e-6, 1e6, -1e6;
   const Solution t = graspopt::lp::solve(make(vec({1, 2}), E, vec({1e-6, 0}), none(2), VectorXd(0),
                                               VectorXd::Zero(2), VectorXd::Constant(2, kInfinity)));
-  CHECK(t.status == Status::Optimal);
-  CHECK_NEAR(t.objective, 1.5, 1e-9);
+  EXPECT_EQ(t.status, Status::Optimal);
+  EXPECT_NEAR(t.objective, 1.5, 1e-9);
   // Infeasible only by a 1e-6-scaled row: x1 + x2 <= 1 (scaled 1e-6) and x1 + x2 >= 1.001.
   MatrixXd F(2, 2);
   F << 1e-6, 1e-6, -1e6, -1e6;
-  CHECK(graspopt::lp::solve(make(vec({0, 0}), none(2), VectorXd(0), F, vec({1e-6, -1.001e6}), VectorXd::Zero(2),
+  EXPECT_EQ(graspopt::lp::solve(make(vec({0, 0}), none(2), VectorXd(0), F, vec({1e-6, -1.001e6}), VectorXd::Zero(2),
                                  VectorXd::Constant(2, kInfinity)))
-            .status == Status::Infeasible);
+            .status, Status::Infeasible);
 }
 
-void test_warm_start() {
+TEST(Lp, WarmStart) {
   std::mt19937 rng(11);
   int cold_total = 0, warm_total = 0, warm_count = 0;
   for (int matrix = 0; matrix < 20; ++matrix) {
@@ -313,24 +313,25 @@ void test_warm_start() {
       set_rhs(p, rng);
       const Solution cold = graspopt::lp::solve(p);
       const Solution warm = graspopt::lp::solve(p, ws);
-      CHECK(cold.status == warm.status);
+      EXPECT_EQ(cold.status, warm.status);
       if (cold.status == Status::Optimal && warm.status == Status::Optimal) {
-        CHECK_NEAR(warm.objective, cold.objective, 1e-9 * std::max(1.0, std::abs(cold.objective)));
-        CHECK(violation(p, warm.x) <= 1e-9);
+        EXPECT_NEAR(warm.objective, cold.objective, 1e-9 * std::max(1.0, std::abs(cold.objective)));
+        EXPECT_LE(violation(p, warm.x), 1e-9);
       }
-      CHECK(warm.warm_started == (k > 0));
+      EXPECT_EQ(warm.warm_started, (k > 0));
       cold_total += cold.iterations;
       if (k > 0) {
         warm_total += warm.iterations;
         ++warm_count;
       }
     }
-    CHECK(!ws.basis().empty());
-    CHECK(ws.basis().rows == 17 && ws.basis().columns == 11 + 17);
+    EXPECT_FALSE(ws.basis().empty());
+    EXPECT_EQ(ws.basis().rows, 17);
+    EXPECT_EQ(ws.basis().columns, 11 + 17);
   }
   std::printf("warm start: %.2f pivots per cold solve, %.2f per warm solve\n", cold_total / 600.0,
               warm_total / double(warm_count));
-  CHECK(warm_total < cold_total / 2);
+  EXPECT_LT(warm_total, cold_total / 2);
 
   // A warm solve of an unchanged problem takes no pivot; clear() makes it cold.
   Problem p = subproblem2_like(rng);
@@ -338,15 +339,17 @@ void test_warm_start() {
   Workspace ws;
   const Solution first = graspopt::lp::solve(p, ws);
   const Solution again = graspopt::lp::solve(p, ws);
-  CHECK(again.warm_started && again.iterations == 0);
-  CHECK_NEAR(again.objective, first.objective, 1e-12);
+  EXPECT_TRUE(again.warm_started);
+  EXPECT_EQ(again.iterations, 0) << "pivots in a warm solve of an unchanged problem";
+  EXPECT_NEAR(again.objective, first.objective, 1e-12);
   ws.clear();
-  CHECK(ws.basis().empty());
+  EXPECT_TRUE(ws.basis().empty());
   const Solution cleared = graspopt::lp::solve(p, ws);
-  CHECK(!cleared.warm_started && cleared.iterations == first.iterations);
+  EXPECT_FALSE(cleared.warm_started);
+  EXPECT_EQ(cleared.iterations, first.iterations) << "a cleared workspace solves as the first cold solve did";
   Options no_warm;
   no_warm.warm_start = false;
-  CHECK(!graspopt::lp::solve(p, ws, no_warm).warm_started);
+  EXPECT_FALSE(graspopt::lp::solve(p, ws, no_warm).warm_started);
 
   // A warm solve after the matrix changed (caller broke the contract) is still right.
   for (int trial = 0; trial < 50; ++trial) {
@@ -358,10 +361,10 @@ void test_warm_start() {
     graspopt::lp::solve(a, w);
     const Solution warm = graspopt::lp::solve(b, w);
     const Solution cold = graspopt::lp::solve(b);
-    CHECK(warm.warm_started);
-    CHECK(warm.status == cold.status);
+    EXPECT_TRUE(warm.warm_started);
+    EXPECT_EQ(warm.status, cold.status);
     if (warm.status == Status::Optimal && cold.status == Status::Optimal)
-      CHECK_NEAR(warm.objective, cold.objective, 1e-9 * std::max(1.0, std::abs(cold.objective)));
+      EXPECT_NEAR(warm.objective, cold.objective, 1e-9 * std::max(1.0, std::abs(cold.objective)));
   }
   // The stored basis is singular for the new matrix: columns that were basic become zero.
   {
@@ -375,8 +378,9 @@ void test_warm_start() {
     b.b_eq.head(3).setZero();
     const Solution warm = graspopt::lp::solve(b, w);
     const Solution cold = graspopt::lp::solve(b);
-    CHECK(warm.status == Status::Optimal && cold.status == Status::Optimal);
-    CHECK_NEAR(warm.objective, cold.objective, 1e-9 * std::max(1.0, std::abs(cold.objective)));
+    EXPECT_EQ(warm.status, Status::Optimal);
+    EXPECT_EQ(cold.status, Status::Optimal);
+    EXPECT_NEAR(warm.objective, cold.objective, 1e-9 * std::max(1.0, std::abs(cold.objective)));
   }
   // Different shape: cold start.
   {
@@ -389,8 +393,8 @@ void test_warm_start() {
     const Solution s = graspopt::lp::solve(make(vec({-3, -5}), none(2), VectorXd(0), A, vec({4, 12, 18}),
                                                 VectorXd::Zero(2), VectorXd::Constant(2, kInfinity)),
                                            w);
-    CHECK(!s.warm_started);
-    CHECK_NEAR(s.objective, -36.0, 1e-9);
+    EXPECT_FALSE(s.warm_started);
+    EXPECT_NEAR(s.objective, -36.0, 1e-9);
   }
   // Warm start after a change of the bounds and of the costs.
   {
@@ -405,14 +409,14 @@ void test_warm_start() {
     b.upper.head(4).setConstant(3.0);
     const Solution warm = graspopt::lp::solve(b, w);
     const Solution cold = graspopt::lp::solve(b);
-    CHECK(warm.warm_started);
-    CHECK(warm.status == cold.status);
+    EXPECT_TRUE(warm.warm_started);
+    EXPECT_EQ(warm.status, cold.status);
     if (warm.status == Status::Optimal && cold.status == Status::Optimal)
-      CHECK_NEAR(warm.objective, cold.objective, 1e-9 * std::max(1.0, std::abs(cold.objective)));
+      EXPECT_NEAR(warm.objective, cold.objective, 1e-9 * std::max(1.0, std::abs(cold.objective)));
   }
 }
 
-void test_cutoff() {
+TEST(Lp, Cutoff) {
   std::mt19937 rng(5);
   int early = 0;
   for (int matrix = 0; matrix < 10; ++matrix) {
@@ -425,35 +429,36 @@ void test_cutoff() {
       Options below;
       below.cutoff = 0.5 * exact.objective;
       const Solution cut = graspopt::lp::solve(p, ws_cut, below);
-      CHECK(cut.status == Status::CutOff);
-      CHECK(cut.objective > below.cutoff);
-      CHECK(cut.objective <= exact.objective + 1e-9);
+      EXPECT_EQ(cut.status, Status::CutOff);
+      EXPECT_GT(cut.objective, below.cutoff);
+      EXPECT_LE(cut.objective, exact.objective + 1e-9);
       if (cut.iterations < exact.iterations) ++early;
       Options above;
       above.cutoff = exact.objective + 1e-6;
       const Solution opt = graspopt::lp::solve(p, above);
-      CHECK(opt.status == Status::Optimal);
-      CHECK_NEAR(opt.objective, exact.objective, 1e-9);
+      EXPECT_EQ(opt.status, Status::Optimal);
+      EXPECT_NEAR(opt.objective, exact.objective, 1e-9);
       Options at;
       at.cutoff = exact.objective;
-      CHECK(graspopt::lp::solve(p, at).status == Status::Optimal);
+      EXPECT_EQ(graspopt::lp::solve(p, at).status, Status::Optimal);
     }
   }
-  CHECK(early > 0);
+  EXPECT_GT(early, 0);
 }
 
-void test_determinism_and_limits() {
+TEST(Lp, DeterminismAndLimits) {
   std::mt19937 rng(3);
   Problem p = subproblem2_like(rng);
   set_rhs(p, rng);
   const Solution a = graspopt::lp::solve(p);
   const Solution b = graspopt::lp::solve(p);
-  CHECK(a.iterations == b.iterations);
-  CHECK(a.x.size() == b.x.size() && a.x == b.x);
-  CHECK(a.objective == b.objective);
+  EXPECT_EQ(a.iterations, b.iterations);
+  ASSERT_EQ(a.x.size(), b.x.size());
+  EXPECT_TRUE(a.x == b.x) << "two solves of one LP differ in x:\n" << a.x.transpose() << "\nvs\n" << b.x.transpose();
+  EXPECT_EQ(a.objective, b.objective);
   Options one;
   one.max_iterations = 1;
-  CHECK(graspopt::lp::solve(p, one).status == Status::IterationLimit);
+  EXPECT_EQ(graspopt::lp::solve(p, one).status, Status::IterationLimit);
   // No allocation in a warm solve of the same matrix, except the returned x.
   Workspace ws;
   graspopt::lp::solve(p, ws);
@@ -461,78 +466,65 @@ void test_determinism_and_limits() {
   const long before = g_allocations.load();
   const Solution w = graspopt::lp::solve(p, ws);
   const long allocations = g_allocations.load() - before;
-  CHECK(w.warm_started);
+  EXPECT_TRUE(w.warm_started);
 #ifdef GRASPOPT_COUNT_MALLOC
-  CHECK(allocations == 1);  // the returned x
+  EXPECT_EQ(allocations, 1);  // the returned x
 #endif
   std::printf("allocations in a warm solve: %ld\n", allocations);
-  CHECK(std::string(graspopt::lp::to_string(Status::Optimal)) == "optimal");
-  CHECK(std::string(graspopt::lp::to_string(Status::Infeasible)) == "infeasible");
-  CHECK(std::string(graspopt::lp::to_string(Status::Unbounded)) == "unbounded");
-  CHECK(std::string(graspopt::lp::to_string(Status::CutOff)) == "cutoff");
-  CHECK(std::string(graspopt::lp::to_string(Status::IterationLimit)) == "iteration_limit");
+  EXPECT_EQ(std::string(graspopt::lp::to_string(Status::Optimal)), "optimal");
+  EXPECT_EQ(std::string(graspopt::lp::to_string(Status::Infeasible)), "infeasible");
+  EXPECT_EQ(std::string(graspopt::lp::to_string(Status::Unbounded)), "unbounded");
+  EXPECT_EQ(std::string(graspopt::lp::to_string(Status::CutOff)), "cutoff");
+  EXPECT_EQ(std::string(graspopt::lp::to_string(Status::IterationLimit)), "iteration_limit");
   // Workspaces move.
   Workspace moved = std::move(ws);
-  CHECK(!moved.basis().empty());
-  CHECK(graspopt::lp::solve(p, moved).warm_started);
+  EXPECT_FALSE(moved.basis().empty());
+  EXPECT_TRUE(graspopt::lp::solve(p, moved).warm_started);
 }
 
-void test_bad_input() {
+TEST(Lp, BadInput) {
   MatrixXd A(3, 2);
   A << 1, 0, 0, 2, 3, 2;
   const Problem good = make(vec({-3, -5}), MatrixXd(0, 2), VectorXd(0), A, vec({4, 12, 18}), VectorXd::Zero(2),
                             VectorXd::Constant(2, kInfinity));
   Problem p = good;
   p.b_ub = vec({4, 12});
-  CHECK_INVALID(graspopt::lp::solve(p), "lp::Problem.b_ub");
+  EXPECT_INVALID(graspopt::lp::solve(p), "lp::Problem.b_ub");
   p = good;
   p.A_eq = MatrixXd::Ones(2, 3);
   p.b_eq = vec({1, 1});
-  CHECK_INVALID(graspopt::lp::solve(p), "lp::Problem.A_eq");
+  EXPECT_INVALID(graspopt::lp::solve(p), "lp::Problem.A_eq");
   p = good;
   p.A_eq = MatrixXd::Ones(2, 2);
   p.b_eq = vec({1, 1, 1});
-  CHECK_INVALID(graspopt::lp::solve(p), "lp::Problem.b_eq: expected 2 components, got 3");
+  EXPECT_INVALID(graspopt::lp::solve(p), "lp::Problem.b_eq: expected 2 components, got 3");
   p = good;
   p.lower = VectorXd::Zero(3);
-  CHECK_INVALID(graspopt::lp::solve(p), "lp::Problem.lower");
+  EXPECT_INVALID(graspopt::lp::solve(p), "lp::Problem.lower");
   p = good;
   p.upper = VectorXd::Zero(1);
-  CHECK_INVALID(graspopt::lp::solve(p), "lp::Problem.upper");
+  EXPECT_INVALID(graspopt::lp::solve(p), "lp::Problem.upper");
   p = good;
   p.c[1] = std::nan("");
-  CHECK_INVALID(graspopt::lp::solve(p), "lp::Problem.c");
+  EXPECT_INVALID(graspopt::lp::solve(p), "lp::Problem.c");
   p = good;
   p.A_ub(1, 1) = kInfinity;
-  CHECK_INVALID(graspopt::lp::solve(p), "lp::Problem.A_ub");
+  EXPECT_INVALID(graspopt::lp::solve(p), "lp::Problem.A_ub");
   p = good;
   p.b_ub[0] = std::nan("");
-  CHECK_INVALID(graspopt::lp::solve(p), "lp::Problem.b_ub");
+  EXPECT_INVALID(graspopt::lp::solve(p), "lp::Problem.b_ub");
   p = good;
   p.lower[0] = std::nan("");
-  CHECK_INVALID(graspopt::lp::solve(p), "lp::Problem.lower");
+  EXPECT_INVALID(graspopt::lp::solve(p), "lp::Problem.lower");
   p = good;
   p.upper[0] = -kInfinity;
-  CHECK_INVALID(graspopt::lp::solve(p), "lp::Problem.upper");
+  EXPECT_INVALID(graspopt::lp::solve(p), "lp::Problem.upper");
   // A 0x0 matrix means "no rows".
   p = good;
   p.A_eq = MatrixXd();
   p.b_eq = VectorXd();
-  CHECK(graspopt::lp::solve(p).status == Status::Optimal);
+  EXPECT_EQ(graspopt::lp::solve(p).status, Status::Optimal);
 }
 
 }  // namespace
 
-int main() {
-  test_textbook();
-  test_cycling();
-  test_redundant();
-  test_infeasible_unbounded();
-  test_free_and_boxed();
-  test_scaling();
-  test_warm_start();
-  test_cutoff();
-  test_determinism_and_limits();
-  test_bad_input();
-  return graspopt_test::finish("test_lp");
-}

@@ -3,7 +3,7 @@
 // caller; a background task runs beside the caller while loops use the other
 // threads. And the search gives the same answer, bit for bit, on any number
 // of threads (with 2 or more, a helper works beside its sequential part).
-#include "check.hpp"
+#include "gtest_support.hpp"
 #include "small_case1.hpp"
 
 #include <graspopt/parallel.hpp>
@@ -11,7 +11,9 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -33,16 +35,17 @@ bool covers_once(Workers& w, long n, long chunk) {
   return !bad_thread.load();
 }
 
-void test_loops() {
+TEST(Parallel, Loops) {
   for (int threads = 1; threads <= 4; ++threads) {
     Workers w(threads);
-    CHECK(w.threads() == threads);
+    EXPECT_EQ(w.threads(), threads);
     for (long n : {0L, 1L, 3L, 64L, 1000L, 4097L})
-      for (long chunk : {1L, 7L, 64L, 5000L}) CHECK(covers_once(w, n, chunk));
+      for (long chunk : {1L, 7L, 64L, 5000L})
+        EXPECT_TRUE(covers_once(w, n, chunk)) << threads << " threads, " << n << " items, chunks of " << chunk;
     // Many short loops in a row on one team (the search runs a dozen).
     bool all = true;
     for (int k = 0; k < 300; ++k) all = all && covers_once(w, 50, 1);
-    CHECK(all);
+    EXPECT_TRUE(all) << "300 short loops on one team of " << threads;
   }
   // The threads do share the work: with 2 threads and items that wait for
   // each other, both threads must be in the loop at once.
@@ -55,19 +58,19 @@ void test_loops() {
     while (arrived.load() < 2 && std::chrono::steady_clock::now() < end) std::this_thread::yield();
     if (arrived.load() == 2) met.store(true);
   }, 1);
-  CHECK(met.load());
+  EXPECT_TRUE(met.load()) << "the two items of a loop on 2 threads never ran at once";
   // A zero or negative count is one thread.
-  CHECK(Workers(0).threads() == 1);
-  CHECK(Workers(-3).threads() == 1);
+  EXPECT_EQ(Workers(0).threads(), 1);
+  EXPECT_EQ(Workers(-3).threads(), 1);
   // The loop of a single run of threads.
   std::vector<int> once(100, 0);
   graspopt::parallel_for(100, 3, [&](long i, int) { ++once[static_cast<size_t>(i)]; }, 8);
   bool each = true;
   for (int c : once) each = each && c == 1;
-  CHECK(each);
+  EXPECT_TRUE(each) << "graspopt::parallel_for ran an item other than once";
 }
 
-void test_errors() {
+TEST(Parallel, Errors) {
   Workers w(3);
   bool caught = false;
   try {
@@ -77,29 +80,29 @@ void test_errors() {
   } catch (const std::runtime_error& e) {
     caught = std::string(e.what()) == "item 517";
   }
-  CHECK(caught);
-  CHECK(covers_once(w, 1000, 4));  // the team still works
+  EXPECT_TRUE(caught) << "the item's std::runtime_error(\"item 517\") should reach the caller";
+  EXPECT_TRUE(covers_once(w, 1000, 4));  // the team still works
   bool nested = false;
   try {
     w.parallel_for(10, [&](long, int) { w.parallel_for(10, [](long, int) {}, 1); }, 1);
   } catch (const std::logic_error&) {
     nested = true;
   }
-  CHECK(nested);
-  CHECK(covers_once(w, 100, 1));
+  EXPECT_TRUE(nested) << "a nested parallel_for should throw std::logic_error";
+  EXPECT_TRUE(covers_once(w, 100, 1));
 }
 
-void test_background() {
+TEST(Parallel, Background) {
   Workers one(1);
   bool ran = false;
-  CHECK(!one.start_background([&](int) { ran = true; }));
-  CHECK(!ran);
+  EXPECT_FALSE(one.start_background([&](int) { ran = true; }));
+  EXPECT_FALSE(ran);
   one.finish_background();  // nothing to wait for
 
   Workers two(2);
   std::atomic<bool> go{false}, done{false};
   std::atomic<int> task_thread{-1};
-  CHECK(two.start_background([&](int thread) {
+  EXPECT_TRUE(two.start_background([&](int thread) {
     task_thread.store(thread);
     const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
     while (!go.load() && std::chrono::steady_clock::now() < end) std::this_thread::yield();
@@ -111,19 +114,19 @@ void test_background() {
   two.parallel_for(200, [&](long, int thread) {
     if (thread != 0) only_caller.store(false);
   }, 1);
-  CHECK(only_caller.load());
+  EXPECT_TRUE(only_caller.load()) << "with its helper busy, a loop ran on a thread other than the caller";
   bool twice = false;
   try {
     two.start_background([](int) {});
   } catch (const std::logic_error&) {
     twice = true;
   }
-  CHECK(twice);
+  EXPECT_TRUE(twice) << "a second background task should throw std::logic_error";
   go.store(true);
   two.finish_background();
-  CHECK(done.load());
-  CHECK(task_thread.load() == 1);
-  CHECK(covers_once(two, 500, 3));  // both threads again
+  EXPECT_TRUE(done.load()) << "the background task ended before the caller let it";
+  EXPECT_EQ(task_thread.load(), 1);
+  EXPECT_TRUE(covers_once(two, 500, 3));  // both threads again
 
   Workers three(3);
   three.start_background([](int) { throw std::runtime_error("from the task"); });
@@ -133,7 +136,7 @@ void test_background() {
   } catch (const std::runtime_error& e) {
     rethrown = std::string(e.what()) == "from the task";
   }
-  CHECK(rethrown);
+  EXPECT_TRUE(rethrown) << "finish_background() should rethrow the task's error";
   // With its last helper busy, a loop of three uses the caller and helper 1.
   std::atomic<bool> hold{true};
   three.start_background([&](int) {
@@ -143,58 +146,63 @@ void test_background() {
   three.parallel_for(300, [&](long, int thread) {
     if (thread == 2) third_used.store(true);
   }, 1);
-  CHECK(!third_used.load());
+  EXPECT_FALSE(third_used.load()) << "the loop used the helper that runs the background task";
   hold.store(false);
   three.finish_background();
 }
 
-// The search on 1 to 4 threads: the same answer, the same LPs, the same
-// evaluation of the optimum to the bit (with 2 or more threads the helper
+// Bit for bit what the search on 1 thread gave: the answer, the LP count,
+// the bound's eliminations, and the optimum's evaluation (every φ, the worst
+// vertex, every torque there).
+void expect_identical(const graspopt::SearchResult& r, const graspopt::SearchResult& one) {
+  EXPECT_EQ(r.status, one.status);
+  EXPECT_EQ(r.optimum_index, one.optimum_index);
+  EXPECT_EQ(r.rho, one.rho);
+  EXPECT_EQ(r.stats.lp_solves, one.stats.lp_solves);
+  EXPECT_EQ(r.stats.eliminated, one.stats.eliminated);
+  EXPECT_EQ(r.stats.feasible, one.stats.feasible);
+  ASSERT_EQ(r.optimum.values.size(), one.optimum.values.size());
+  for (size_t k = 0; k < r.optimum.values.size(); ++k)
+    if (!(std::isnan(r.optimum.values[k]) && std::isnan(one.optimum.values[k])))
+      EXPECT_EQ(r.optimum.values[k], one.optimum.values[k]) << "φ of the optimum at pose × vertex " << k;
+  EXPECT_TRUE(r.optimum.result.worst == one.optimum.result.worst) << "the optimum's worst vertex";
+  const Eigen::VectorXd &tau = r.optimum.result.at_worst.tau, &tau_one = one.optimum.result.at_worst.tau;
+  ASSERT_EQ(tau.size(), tau_one.size());
+  for (Eigen::Index k = 0; k < tau.size(); ++k) EXPECT_EQ(tau[k], tau_one[k]) << "τ_" << k << " at the worst vertex";
+}
+
+// The search on 1 to 4 threads, by branch and bound and by exhaustive
+// search: the same result to the bit (with 2 or more threads the helper
 // makes LP blocks beside the refinement, and the optimum is swept on all),
 // and branch and bound = exhaustive search.
-void test_search_threads() {
+TEST(Parallel, SearchThreads) {
   const graspopt::Scenario s = graspopt_test_scenarios::small_case1();
   graspopt::SearchOptions o;
-  o.threads = 1;
-  const graspopt::SearchResult one = graspopt::solve(s, o);
-  CHECK(one.status == graspopt::SearchStatus::Optimal);
-  for (int threads = 2; threads <= 4; ++threads) {
-    o.threads = threads;
-    const graspopt::SearchResult r = graspopt::solve(s, o);
-    CHECK(r.status == one.status);
-    CHECK(r.optimum_index == one.optimum_index);
-    CHECK(r.rho == one.rho);
-    CHECK(r.stats.lp_solves == one.stats.lp_solves);
-    CHECK(r.stats.feasible == one.stats.feasible);
-    CHECK(r.optimum.values.size() == one.optimum.values.size());
-    bool same_values = r.optimum.values.size() == one.optimum.values.size();
-    for (size_t k = 0; same_values && k < r.optimum.values.size(); ++k)
-      same_values = (r.optimum.values[k] == one.optimum.values[k]) ||
-                    (std::isnan(r.optimum.values[k]) && std::isnan(one.optimum.values[k]));
-    CHECK(same_values);
-    CHECK(r.optimum.result.worst == one.optimum.result.worst);
-    CHECK(r.optimum.result.at_worst.tau == one.optimum.result.at_worst.tau);
+  graspopt::SearchResult one, ex;
+  for (bool exhaustive : {false, true}) {
+    o.exhaustive = exhaustive;
+    o.threads = 1;
+    const graspopt::SearchResult first = graspopt::solve(s, o);
+    EXPECT_EQ(first.status, graspopt::SearchStatus::Optimal);
+    for (int threads = 2; threads <= 4; ++threads) {
+      SCOPED_TRACE(std::string(exhaustive ? "exhaustive" : "branch and bound") + " on " + std::to_string(threads) +
+                   " threads vs 1");
+      o.threads = threads;
+      expect_identical(graspopt::solve(s, o), first);
+    }
+    (exhaustive ? ex : one) = first;
   }
-  o.threads = 2;
-  o.exhaustive = true;
-  const graspopt::SearchResult ex = graspopt::solve(s, o);
-  CHECK(ex.optimum_index == one.optimum_index);
-  CHECK(std::abs(ex.rho - one.rho) <= 1e-12);
+  EXPECT_EQ(ex.optimum_index, one.optimum_index);
+  EXPECT_LE(std::abs(ex.rho - one.rho), 1e-12);
   // evaluate() on a team kept by the caller, used again and again.
   Workers w(2);
   const graspopt::Candidate c = graspopt::candidate_at(s, one.optimum_index);
   for (int k = 0; k < 3; ++k) {
     const graspopt::Evaluation e = graspopt::evaluate(s, c, w);
-    CHECK(e.feasible && e.result.rho == one.rho);
+    EXPECT_TRUE(e.feasible) << "evaluation " << k;
+    EXPECT_EQ(e.result.rho, one.rho) << "evaluation " << k << " on a kept team vs solve()";
   }
 }
 
 }  // namespace
 
-int main() {
-  test_loops();
-  test_errors();
-  test_background();
-  test_search_threads();
-  return graspopt_test::finish("test_parallel");
-}

@@ -4,7 +4,7 @@
 // enveloping finger that can follow a rotation about its first joint but not a
 // translation, warm starts against cold solves, and bad input.
 // tests/test_subproblem2.py compares the LP with the paper's own form solved by HiGHS.
-#include "check.hpp"
+#include "gtest_support.hpp"
 
 #include "graspopt/contact.hpp"
 #include "graspopt/finger.hpp"
@@ -124,7 +124,8 @@ Grasp symmetric(double by, double y0, double mu) {
   const Vector2d p1(-kWidth / 2, y0), p2(kWidth / 2, y0);
   const IkResult ik1 = inverse_kinematics_planar(fingers[0], base, Vector3d(p1.x(), p1.y(), 0));
   const IkResult ik2 = inverse_kinematics_planar(fingers[1], base, Vector3d(p2.x(), p2.y(), 0));
-  CHECK(ik1.status == IkStatus::Ok && ik2.status == IkStatus::Ok);
+  EXPECT_EQ(ik1.status, IkStatus::Ok) << "finger 1 reaching (" << p1.transpose() << ")";
+  EXPECT_EQ(ik2.status, IkStatus::Ok) << "finger 2 reaching (" << p2.transpose() << ")";
   return build(fingers, base, {ik1.q, ik2.q},
                {{contact(0, 1, p1, Vector2d(1, 0), mu)}, {contact(1, 1, p2, Vector2d(-1, 0), mu)}});
 }
@@ -147,54 +148,54 @@ double symmetric_phi(const std::vector<VectorXd>& q, double mu, bool gravity) {
   return minimax_1d(a, b, kW / (2 * mu));
 }
 
-void test_symmetric_by_hand() {
+TEST(Subproblem2, SymmetricByHand) {
   const double cases[][2] = {{-0.08, 0.0025}, {-0.1, -0.0175}, {-0.07, 0.0225}};
   for (const auto& c : cases) {
     for (double mu : {0.25, 0.5, 1.0}) {
       Grasp g = symmetric(c[0], c[1], mu);
       // mirror image: finger 2 at (π − q11, −q12)
-      CHECK_NEAR(g.q[1][0], kPi - g.q[0][0], 1e-9);
-      CHECK_NEAR(g.q[1][1], -g.q[0][1], 1e-9);
+      EXPECT_NEAR(g.q[1][0], kPi - g.q[0][0], 1e-9);
+      EXPECT_NEAR(g.q[1][1], -g.q[0][1], 1e-9);
       for (bool gravity : {false, true}) {
         const VectorXd grav = gravity ? vec({0, -kG}) : vec({0, 0});
         const VertexResult r = solve_vertex(g.instance, VectorXd::Zero(3), vec({0, kW, 0}), grav);
-        CHECK(r.status == VertexStatus::Optimal);
+        EXPECT_EQ(r.status, VertexStatus::Optimal);
         const double expected = symmetric_phi(g.q, mu, gravity);
-        CHECK_NEAR(r.phi, expected, 1e-9 * expected);
-        CHECK_NEAR(r.force[1], kW / 2, 1e-9);
-        CHECK_NEAR(r.force[3], kW / 2, 1e-9);
-        CHECK(r.force[0] >= kW / (2 * mu) - 1e-9);
-        CHECK_NEAR(r.force[0], -r.force[2], 1e-9);
-        CHECK(r.qdd.cwiseAbs().maxCoeff() < 1e-9);
-        CHECK_NEAR(r.tau.cwiseAbs().maxCoeff(), r.phi, 1e-12 + 1e-9 * r.phi);
+        EXPECT_NEAR(r.phi, expected, 1e-9 * expected);
+        EXPECT_NEAR(r.force[1], kW / 2, 1e-9);
+        EXPECT_NEAR(r.force[3], kW / 2, 1e-9);
+        EXPECT_GE(r.force[0], kW / (2 * mu) - 1e-9);
+        EXPECT_NEAR(r.force[0], -r.force[2], 1e-9);
+        EXPECT_LT(r.qdd.cwiseAbs().maxCoeff(), 1e-9);
+        EXPECT_NEAR(r.tau.cwiseAbs().maxCoeff(), r.phi, 1e-12 + 1e-9 * r.phi);
         // τ = J_iᵀ f_i + g_r,i
         for (int i = 0; i < 2; ++i) {
           const Vector2d gr = gravity ? gravity_torque(g.q[i]) : Vector2d::Zero();
           const Vector2d tau = tip_jacobian(g.q[i]).transpose() * r.force.segment<2>(2 * i) + gr;
-          CHECK((tau - r.tau.segment<2>(2 * i)).cwiseAbs().maxCoeff() < 1e-10);
+          EXPECT_LT((tau - r.tau.segment<2>(2 * i)).cwiseAbs().maxCoeff(), 1e-10);
         }
       }
     }
   }
 }
 
-void test_no_equilibrium() {
+TEST(Subproblem2, NoEquilibrium) {
   // μ = 0 on the two vertical sides: contact forces horizontal, no f_y.
   Grasp g = symmetric(-0.08, 0.0025, 0.0);
   VertexResult r = solve_vertex(g.instance, VectorXd::Zero(3), vec({0, kW, 0}), vec({0, 0}));
-  CHECK(r.status == VertexStatus::NoEquilibrium);
-  CHECK(!r.feasible());
+  EXPECT_EQ(r.status, VertexStatus::NoEquilibrium);
+  EXPECT_FALSE(r.feasible());
   // (W, 0, 0) at y0 ≠ 0: the moment −y0 (n_1 − n_2) = −y0 W ≠ 0
   r = solve_vertex(g.instance, VectorXd::Zero(3), vec({kW, 0, 0}), vec({0, 0}));
-  CHECK(r.status == VertexStatus::NoEquilibrium);
+  EXPECT_EQ(r.status, VertexStatus::NoEquilibrium);
   // no wrench at all is feasible without friction
   r = solve_vertex(g.instance, VectorXd::Zero(3), VectorXd::Zero(3), vec({0, -kG}));
-  CHECK(r.status == VertexStatus::Optimal);
+  EXPECT_EQ(r.status, VertexStatus::Optimal);
   // any μ > 0 gives an equilibrium (squeeze n ≥ W / (2μ))
   Grasp h = symmetric(-0.08, 0.0025, 1e-3);
   r = solve_vertex(h.instance, VectorXd::Zero(3), vec({0, kW, 0}), vec({0, 0}));
-  CHECK(r.status == VertexStatus::Optimal);
-  CHECK_NEAR(r.phi, symmetric_phi(h.q, 1e-3, false), 1e-9 * r.phi);
+  EXPECT_EQ(r.status, VertexStatus::Optimal);
+  EXPECT_NEAR(r.phi, symmetric_phi(h.q, 1e-3, false), 1e-9 * r.phi);
 }
 
 // Finger 1 with its first joint at the pivot (−0.005, −0.065) and link 1 through
@@ -215,24 +216,25 @@ Enveloping enveloping() {
   const double a12 = std::acos((-kWidth / 2 - elbow.x()) / kL);
   const VectorXd q1 = vec({q11, a12 - q11});
   const Vector2d tip1 = elbow + kL * Vector2d(std::cos(a12), std::sin(a12));
-  CHECK(fingers[0].within_limits(q1, 1e-12));
+  EXPECT_TRUE(fingers[0].within_limits(q1, 1e-12));
   Vector2d n(-d.y(), d.x());
   n.normalize();
   if (n.dot(-v) < 0) n = -n;
   const Vector2d tip2(kWidth / 2, 0.0025);
   const IkResult ik2 = inverse_kinematics_planar(fingers[1], base, Vector3d(tip2.x(), tip2.y(), 0));
-  CHECK(ik2.status == IkStatus::Ok);
+  EXPECT_EQ(ik2.status, IkStatus::Ok);
   Enveloping e;
   e.contacts = {{contact(0, 1, tip1, Vector2d(1, 0), kMu), contact(0, 0, v, n, kMu, ContactKind::Enveloping)},
                 {contact(1, 1, tip2, Vector2d(-1, 0), kMu)}};
   e.grasp = build(fingers, base, {q1, ik2.q}, e.contacts);
   // J row of the link-1 contact: [ẑ × (v − j1), 0]
   const MatrixXd& J = e.grasp.states[0].jacobian;
-  CHECK(J.rows() == 4 && J.cols() == 2);
-  CHECK_NEAR(J(2, 0), -d.y(), 1e-12);
-  CHECK_NEAR(J(3, 0), d.x(), 1e-12);
-  CHECK_NEAR(J(2, 1), 0.0, 1e-12);
-  CHECK_NEAR(J(3, 1), 0.0, 1e-12);
+  EXPECT_EQ(J.rows(), 4);
+  EXPECT_EQ(J.cols(), 2);
+  EXPECT_NEAR(J(2, 0), -d.y(), 1e-12);
+  EXPECT_NEAR(J(3, 0), d.x(), 1e-12);
+  EXPECT_NEAR(J(2, 1), 0.0, 1e-12);
+  EXPECT_NEAR(J(3, 1), 0.0, 1e-12);
   return e;
 }
 
@@ -259,94 +261,96 @@ void for_each_vertex(std::initializer_list<double> alphas, int steps, const F& f
   }
 }
 
-void test_enveloping_pair() {
+TEST(Subproblem2, EnvelopingPair) {
   Enveloping e = enveloping();
   const GraspInstance& inst = e.grasp.instance;
   const VectorXd w = vec({0, kW, 0}), g = vec({0, -kG});
   // follows a rotation about its own first joint: q̈_1 = (α, 0), the only one
   for (double alpha : {0.5, -0.5, 2.0}) {
     const VertexResult r = solve_vertex(inst, rotation_about(kPivot, alpha), w, g);
-    CHECK(r.status == VertexStatus::Optimal);
-    CHECK_NEAR(r.qdd[0], alpha, 1e-9);
-    CHECK_NEAR(r.qdd[1], 0.0, 1e-9);
+    EXPECT_EQ(r.status, VertexStatus::Optimal);
+    EXPECT_NEAR(r.qdd[0], alpha, 1e-9);
+    EXPECT_NEAR(r.qdd[1], 0.0, 1e-9);
     // J q̈ = Gᵀ r̈ holds exactly (overdetermined, compatible)
     const VectorXd acc = rotation_about(kPivot, alpha);
-    CHECK((inst.J * r.qdd - inst.G.transpose() * acc).cwiseAbs().maxCoeff() < 1e-12);
-    CHECK((inst.G * r.force - inst.object_inertia * acc - w).cwiseAbs().maxCoeff() < 1e-9);
+    EXPECT_LT((inst.J * r.qdd - inst.G.transpose() * acc).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((inst.G * r.force - inst.object_inertia * acc - w).cwiseAbs().maxCoeff(), 1e-9);
   }
   // cannot follow a translation, nor a rotation about the centre or the corner
   const VectorXd bad[] = {vec({0.5, 0, 0}), vec({0, 0.5, 0}), vec({0.5, -0.5, 0}), rotation_about(Vector2d(0, 0), 0.5),
                           rotation_about(Vector2d(-kWidth / 2, -kHeight / 2), 0.5)};
   for (const VectorXd& acc : bad) {
     const VertexResult r = solve_vertex(inst, acc, w, g);
-    CHECK(r.status == VertexStatus::KinematicallyIncompatible);
-    CHECK(!r.feasible());
+    EXPECT_EQ(r.status, VertexStatus::KinematicallyIncompatible);
+    EXPECT_FALSE(r.feasible());
   }
   // without its enveloping contact the same finger follows anything
   const auto fingers = paper_fingers();
   Grasp tips = build(fingers, planar_pose(0.01, -0.065, 0.0), e.grasp.q, {{e.contacts[0][0]}, e.contacts[1]});
-  for (const VectorXd& acc : bad) CHECK(solve_vertex(tips.instance, acc, w, g).status == VertexStatus::Optimal);
+  for (const VectorXd& acc : bad) EXPECT_EQ(solve_vertex(tips.instance, acc, w, g).status, VertexStatus::Optimal);
 }
 
-void test_warm_and_cutoff() {
+TEST(Subproblem2, WarmAndCutoff) {
   Enveloping e = enveloping();
   const GraspInstance& inst = e.grasp.instance;
   VertexLp lp;
   lp.prepare(inst);
-  CHECK(lp.prepared());
+  EXPECT_TRUE(lp.prepared());
   int warm = 0, cold = 0, n = 0;
   for_each_vertex({0.5, -0.5}, 32, [&](const VectorXd& acc, const VectorXd& w, const VectorXd& g) {
     const VertexResult rw = lp.solve(acc, w, g);
     const VertexResult rc = solve_vertex(inst, acc, w, g);
-    CHECK(rw.status == VertexStatus::Optimal && rc.status == VertexStatus::Optimal);
-    CHECK_NEAR(rw.phi, rc.phi, 1e-9 * rc.phi);
+    EXPECT_EQ(rw.status, VertexStatus::Optimal);
+    EXPECT_EQ(rc.status, VertexStatus::Optimal);
+    EXPECT_NEAR(rw.phi, rc.phi, 1e-9 * rc.phi);
     warm += rw.iterations;
     cold += rc.iterations;
     ++n;
     // cut-off below φ: a lower bound above the cut-off; above φ: the optimum
     const VertexResult below = lp.solve(acc, w, g, 0.9 * rc.phi);
-    CHECK(below.status == VertexStatus::CutOff && below.feasible());
-    CHECK(below.phi > 0.9 * rc.phi && below.phi <= rc.phi * (1 + 1e-9));
+    EXPECT_EQ(below.status, VertexStatus::CutOff);
+    EXPECT_TRUE(below.feasible());
+    EXPECT_GT(below.phi, 0.9 * rc.phi) << "a cut-off solve's bound is above the cut-off";
+    EXPECT_LE(below.phi, rc.phi * (1 + 1e-9)) << "and at most the optimum";
     const VertexResult above = solve_vertex(inst, acc, w, g, {}, 1.01 * rc.phi);
-    CHECK(above.status == VertexStatus::Optimal);
-    CHECK_NEAR(above.phi, rc.phi, 1e-9 * rc.phi);
+    EXPECT_EQ(above.status, VertexStatus::Optimal);
+    EXPECT_NEAR(above.phi, rc.phi, 1e-9 * rc.phi);
     // an incompatible vertex in between does not spoil the next warm solve
-    CHECK(lp.solve(vec({0.5, 0, 0}), w, g).status == VertexStatus::KinematicallyIncompatible);
+    EXPECT_EQ(lp.solve(vec({0.5, 0, 0}), w, g).status, VertexStatus::KinematicallyIncompatible);
   });
-  CHECK(n == 66);
-  CHECK(warm < cold);
+  EXPECT_EQ(n, 66);
+  EXPECT_LT(warm, cold);
 }
 
-void test_bad_input() {
+TEST(Subproblem2, BadInput) {
   Grasp g = symmetric(-0.08, 0.0025, kMu);
   const VectorXd w = vec({0, kW, 0}), grav = vec({0, -kG});
-  CHECK_INVALID(solve_vertex(g.instance, VectorXd::Zero(2), w, grav), "acceleration");
-  CHECK_INVALID(solve_vertex(g.instance, VectorXd::Zero(6), w, grav), "acceleration");
-  CHECK_INVALID(solve_vertex(g.instance, VectorXd::Zero(3), VectorXd::Zero(2), grav), "wrench");
-  CHECK_INVALID(solve_vertex(g.instance, VectorXd::Zero(3), VectorXd::Zero(6), grav), "wrench");
-  CHECK_INVALID(solve_vertex(g.instance, vec({0, kNaN, 0}), w, grav), "acceleration");
-  CHECK_INVALID(solve_vertex(g.instance, VectorXd::Zero(3), vec({kNaN, 0, 0}), grav), "wrench");
-  CHECK_INVALID(solve_vertex(g.instance, VectorXd::Zero(3), vec({0, std::numeric_limits<double>::infinity(), 0}), grav),
+  EXPECT_INVALID(solve_vertex(g.instance, VectorXd::Zero(2), w, grav), "acceleration");
+  EXPECT_INVALID(solve_vertex(g.instance, VectorXd::Zero(6), w, grav), "acceleration");
+  EXPECT_INVALID(solve_vertex(g.instance, VectorXd::Zero(3), VectorXd::Zero(2), grav), "wrench");
+  EXPECT_INVALID(solve_vertex(g.instance, VectorXd::Zero(3), VectorXd::Zero(6), grav), "wrench");
+  EXPECT_INVALID(solve_vertex(g.instance, vec({0, kNaN, 0}), w, grav), "acceleration");
+  EXPECT_INVALID(solve_vertex(g.instance, VectorXd::Zero(3), vec({kNaN, 0, 0}), grav), "wrench");
+  EXPECT_INVALID(solve_vertex(g.instance, VectorXd::Zero(3), vec({0, std::numeric_limits<double>::infinity(), 0}), grav),
                 "wrench");
-  CHECK_INVALID(solve_vertex(g.instance, VectorXd::Zero(3), w, vec({kNaN, 0})), "gravity");
-  CHECK_INVALID(solve_vertex(g.instance, VectorXd::Zero(3), w, VectorXd::Zero(4)), "gravity");
+  EXPECT_INVALID(solve_vertex(g.instance, VectorXd::Zero(3), w, vec({kNaN, 0})), "gravity");
+  EXPECT_INVALID(solve_vertex(g.instance, VectorXd::Zero(3), w, VectorXd::Zero(4)), "gravity");
   VertexLp lp;
-  CHECK_INVALID(lp.solve(VectorXd::Zero(3), w, grav), "prepare");
+  EXPECT_INVALID(lp.solve(VectorXd::Zero(3), w, grav), "prepare");
   GraspInstance broken = g.instance;
   broken.J = MatrixXd::Zero(3, 4);
-  CHECK_INVALID(lp.prepare(broken), "J");
+  EXPECT_INVALID(lp.prepare(broken), "J");
   broken = g.instance;
   broken.G = MatrixXd::Zero(3, 5);
-  CHECK_INVALID(lp.prepare(broken), "G");
+  EXPECT_INVALID(lp.prepare(broken), "G");
 }
-
 
 // The LP built from per-finger blocks (the search's path) is the LP built
 // from the assembled instance: the same φ and τ at every vertex, the same
 // status; value-only solves give the same φ; one VertexLp reused for grasps
 // of other shapes (storage kept from the last prepare) gives what a fresh one
 // does. The blocks themselves: J⁺ J = I and the residual I − J J⁺ annihilates J.
-void test_blocks_path() {
+TEST(Subproblem2, BlocksPath) {
   Enveloping e = enveloping();
   Grasp tips = symmetric(-0.08, 0.0025, kMu);
   VertexLp reused;
@@ -357,19 +361,19 @@ void test_blocks_path() {
     for (size_t i = 0; i < blocks.size(); ++i) {
       const FingerLpBlocks& b = blocks[i];
       const FingerState& f = grasp->states[i];
-      CHECK((MatrixXd(b[FingerLpBlocks::Jacobian]) - f.jacobian).cwiseAbs().maxCoeff() == 0.0);
-      CHECK((MatrixXd(b[FingerLpBlocks::Inertia]) - f.inertia).cwiseAbs().maxCoeff() == 0.0);
-      CHECK(b.determined());  // fingertip-only and enveloping planar fingers off a singularity
+      EXPECT_EQ((MatrixXd(b[FingerLpBlocks::Jacobian]) - f.jacobian).cwiseAbs().maxCoeff(), 0.0);
+      EXPECT_EQ((MatrixXd(b[FingerLpBlocks::Inertia]) - f.inertia).cwiseAbs().maxCoeff(), 0.0);
+      EXPECT_TRUE(b.determined());  // fingertip-only and enveloping planar fingers off a singularity
       const MatrixXd JpJ = MatrixXd(b[FingerLpBlocks::PseudoInverse]) * f.jacobian;
-      CHECK((JpJ - MatrixXd::Identity(b.joints(), b.joints())).cwiseAbs().maxCoeff() < 1e-10);
+      EXPECT_LT((JpJ - MatrixXd::Identity(b.joints(), b.joints())).cwiseAbs().maxCoeff(), 1e-10);
       if (b.rows() > b.joints()) {
-        CHECK((MatrixXd(b[FingerLpBlocks::Residual]) * f.jacobian).cwiseAbs().maxCoeff() < 1e-10);
+        EXPECT_LT((MatrixXd(b[FingerLpBlocks::Residual]) * f.jacobian).cwiseAbs().maxCoeff(), 1e-10);
       } else {
-        CHECK(b[FingerLpBlocks::Residual].size() == 0);
+        EXPECT_EQ(b[FingerLpBlocks::Residual].size(), 0);
       }
       const MatrixXd GE = MatrixXd(b[FingerLpBlocks::GraspGenerators]);
       const MatrixXd G_i = MatrixXd(b[FingerLpBlocks::GraspTranspose]).transpose();
-      CHECK((GE - G_i * MatrixXd(b[FingerLpBlocks::Generators])).cwiseAbs().maxCoeff() < 1e-15);
+      EXPECT_LT((GE - G_i * MatrixXd(b[FingerLpBlocks::Generators])).cwiseAbs().maxCoeff(), 1e-15);
     }
     std::vector<const FingerLpBlocks*> pointers;
     for (const auto& b : blocks) pointers.push_back(&b);
@@ -380,28 +384,31 @@ void test_blocks_path() {
       const VertexResult a = reused.solve(acc, w, g);
       const VertexResult b = from_instance.solve(acc, w, g);
       const VertexResult v = solve_vertex(grasp->instance, acc, w, g, {}, lp::kInfinity);
-      CHECK(a.status == b.status && a.status == v.status);
+      EXPECT_EQ(a.status, b.status) << "from blocks vs from the instance";
+      EXPECT_EQ(a.status, v.status) << "from blocks vs solve_vertex";
       if (a.status != VertexStatus::Optimal) return;
-      CHECK_NEAR(a.phi, b.phi, 1e-12 * (1 + b.phi));
-      CHECK((a.tau - b.tau).cwiseAbs().maxCoeff() < 1e-12 * (1 + b.tau.cwiseAbs().maxCoeff()));
-      CHECK((a.force - b.force).cwiseAbs().maxCoeff() < 1e-12 * (1 + b.force.cwiseAbs().maxCoeff()));
+      EXPECT_NEAR(a.phi, b.phi, 1e-12 * (1 + b.phi));
+      EXPECT_LT((a.tau - b.tau).cwiseAbs().maxCoeff(), 1e-12 * (1 + b.tau.cwiseAbs().maxCoeff()));
+      EXPECT_LT((a.force - b.force).cwiseAbs().maxCoeff(), 1e-12 * (1 + b.force.cwiseAbs().maxCoeff()));
       const VertexResult value = reused.solve(acc, w, g, lp::kInfinity, VertexOutput::ValueOnly);
-      CHECK(value.status == VertexStatus::Optimal);
-      CHECK_NEAR(value.phi, a.phi, 1e-12 * (1 + a.phi));  // re-solved warm: equal up to rounding
-      CHECK(value.tau.size() == 0 && value.force.size() == 0 && value.qdd.size() == 0);
+      EXPECT_EQ(value.status, VertexStatus::Optimal);
+      EXPECT_NEAR(value.phi, a.phi, 1e-12 * (1 + a.phi));  // re-solved warm: equal up to rounding
+      EXPECT_EQ(value.tau.size(), 0);
+      EXPECT_EQ(value.force.size(), 0);
+      EXPECT_EQ(value.qdd.size(), 0);
     });
   }
   // blocks of another space are refused
   Grasp g = symmetric(-0.08, 0.0025, kMu);
   const FingerLpBlocks planar = finger_lp_blocks(Space::Planar, g.states[0], Vector3d::Zero(), ConeModel{});
   VertexLp lp;
-  CHECK_INVALID(lp.prepare(Space::Spatial, {&planar}, MatrixXd::Identity(6, 6)), "fingers[0]");
+  EXPECT_INVALID(lp.prepare(Space::Spatial, {&planar}, MatrixXd::Identity(6, 6)), "fingers[0]");
 }
 
 // complete() after a value-only solve forms exactly what a Full solve forms
 // (two LPs with the same history, bit for bit), and refuses after a solve
 // that was not optimal.
-void test_complete() {
+TEST(Subproblem2, Complete) {
   const double m_b = kW / kG;
   Enveloping e = enveloping();
   Grasp tips = symmetric(-0.08, 0.0025, kMu);
@@ -412,36 +419,29 @@ void test_complete() {
     for_each_vertex({0.5, -0.5}, 16, [&](const VectorXd& acc, const VectorXd& w, const VectorXd& g) {
       const VertexResult a = full.solve(acc, w, g);
       VertexResult b = later.solve(acc, w, g, lp::kInfinity, VertexOutput::ValueOnly);
-      CHECK(a.status == b.status && a.phi == b.phi);
+      EXPECT_EQ(a.status, b.status) << "Full vs ValueOnly";
+      EXPECT_EQ(a.phi, b.phi) << "Full vs ValueOnly";
       if (a.status != VertexStatus::Optimal) return;
-      CHECK(b.tau.size() == 0);
+      EXPECT_EQ(b.tau.size(), 0);
       later.complete(b);
-      CHECK(a.tau == b.tau && a.force == b.force && a.qdd == b.qdd);
+      EXPECT_TRUE(a.tau == b.tau) << "τ of a Full solve vs completed";
+      EXPECT_TRUE(a.force == b.force) << "f of a Full solve vs completed";
+      EXPECT_TRUE(a.qdd == b.qdd) << "q̈ of a Full solve vs completed";
     });
     // A cut-off solve has no solution to complete.
     const VectorXd acc = rotation_about(kPivot, 0.5);
     const VectorXd w = vec({0, -kW, 0});
     VertexResult cut = later.solve(acc, w, -w.head(2) / m_b, 0.0);
-    CHECK(cut.status == VertexStatus::CutOff);
+    EXPECT_EQ(cut.status, VertexStatus::CutOff);
     bool refused = false;
     try {
       later.complete(cut);
     } catch (const std::logic_error&) {
       refused = true;
     }
-    CHECK(refused);
+    EXPECT_TRUE(refused) << "complete() after a cut-off solve should throw std::logic_error";
   }
 }
 
 }  // namespace
 
-int main() {
-  test_symmetric_by_hand();
-  test_no_equilibrium();
-  test_enveloping_pair();
-  test_warm_and_cutoff();
-  test_bad_input();
-  test_blocks_path();
-  test_complete();
-  return graspopt_test::finish("test_subproblem2");
-}
