@@ -22,7 +22,7 @@ echo "== C++ threads under ThreadSanitizer =="
 cmake -S . -B build/tsan -DGRASPOPT_BUILD_TESTS=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DGRASPOPT_SANITIZE=thread >/dev/null
 cmake --build build/tsan -j "$JOBS" --target test_parallel
-TSAN_OPTIONS=halt_on_error=1 ctest --test-dir build/tsan --output-on-failure -R test_parallel
+TSAN_OPTIONS=halt_on_error=1 ctest --test-dir build/tsan --output-on-failure -R '^Parallel\.'
 
 echo "== Python tests =="
 python3 -m pytest -q "$@"
