@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <random>
+#include <string>
 #include <vector>
 
 // Count heap allocations (Eigen allocates with malloc), to check that a warm
@@ -158,6 +159,7 @@ TEST(Lp, Cycling) {
   std::mt19937 rng(7);
   std::uniform_int_distribution<int> small(-3, 3);
   for (int trial = 0; trial < 50; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
     const int n = 8, m = 20;
     MatrixXd D(m, n);
     for (int i = 0; i < m; ++i)
@@ -353,6 +355,7 @@ TEST(Lp, WarmStart) {
 
   // A warm solve after the matrix changed (caller broke the contract) is still right.
   for (int trial = 0; trial < 50; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
     Problem a = subproblem2_like(rng);
     set_rhs(a, rng);
     Problem b = subproblem2_like(rng);

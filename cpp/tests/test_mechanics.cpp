@@ -155,6 +155,7 @@ VectorXd hand_gravity(const Finger& f, const Pose& base, const VectorXd& q, cons
 
 TEST_F(Mechanics, LinkPointsMatchForwardKinematics) {
   for (int trial = 0; trial < 40; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
     const bool planar = trial % 2 == 0;
     const Finger f = random_finger(planar, uniform_int(1, 6));
     FingerWorkspace ws(f);
@@ -174,6 +175,7 @@ TEST_F(Mechanics, LinkPointsMatchForwardKinematics) {
 TEST_F(Mechanics, PointJacobianFiniteDifferences) {
   const double h = 1e-6;
   for (int trial = 0; trial < 60; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
     const bool planar = trial % 3 == 0;
     const Finger f = random_finger(planar, uniform_int(1, 6));
     FingerWorkspace ws(f);
@@ -205,6 +207,7 @@ TEST_F(Mechanics, PointJacobianFiniteDifferences) {
 TEST_F(Mechanics, FingertipJacobianVsLinkPoints) {
   const double h = 1e-6;
   for (int trial = 0; trial < 20; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
     const bool planar = trial % 2 == 1;
     const Finger f = random_finger(planar, uniform_int(1, 6));
     FingerWorkspace ws(f);
@@ -227,6 +230,7 @@ TEST_F(Mechanics, FingertipJacobianVsLinkPoints) {
 
 TEST_F(Mechanics, JointInertiaSpdAndByHand) {
   for (int trial = 0; trial < 40; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
     const bool planar = trial % 2 == 0;
     const Finger f = random_finger(planar, uniform_int(1, 6));
     FingerWorkspace ws(f);
@@ -248,6 +252,7 @@ TEST_F(Mechanics, JointInertiaSpdAndByHand) {
 
 TEST_F(Mechanics, GravityBasisAndByHand) {
   for (int trial = 0; trial < 40; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
     const bool planar = trial % 2 == 1;
     const Finger f = random_finger(planar, uniform_int(1, 6));
     FingerWorkspace ws(f);
@@ -273,6 +278,7 @@ TEST_F(Mechanics, TwoRodClosedForms) {
   FingerWorkspace ws(f);
   EXPECT_TRUE(f.planar());
   for (int trial = 0; trial < 25; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
     const VectorXd q = random_q(2);
     const double c2 = std::cos(q[1]);
     const MatrixXd M = joint_inertia(f, ws, q);
@@ -299,6 +305,7 @@ TEST_F(Mechanics, TwoRodClosedForms) {
 // unmounted one, for positions, Jacobians, inertia and gravity.
 TEST_F(Mechanics, MountAndBaseConsistency) {
   for (int trial = 0; trial < 20; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
     const bool planar = trial % 2 == 0;
     const Finger bare(random_finger(planar, uniform_int(1, 5)).links());  // mount = identity
     const Pose mount = random_pose(planar), base = random_pose(planar);
@@ -368,6 +375,7 @@ TEST_F(Mechanics, IkRoundTripPaperFingers) {
     const Finger f = paper_finger(which);
     FingerWorkspace ws(f);
     for (int trial = 0; trial < 100; ++trial) {
+      SCOPED_TRACE("trial " + std::to_string(trial));
       const Pose base = trial < 50 ? Pose::Identity() : random_pose(true);
       Eigen::Vector2d q(uniform(f.links()[0].lower, f.links()[0].upper), uniform(f.links()[1].lower, f.links()[1].upper));
       const Vector3d x = link_points(f, ws, base, q).back();
@@ -396,6 +404,7 @@ TEST_F(Mechanics, IkGeneralLinksRoundTrip) {
   // Links with tips off the x axis and different lengths, full limits: both
   // elbows appear and both reach the target.
   for (int trial = 0; trial < 30; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
     Link a = random_link(true), b = random_link(true);
     const Finger f({a, b}, random_pose(true));
     FingerWorkspace ws(f);
@@ -463,6 +472,7 @@ TEST_F(Mechanics, IkUnreachableAndOutsideLimits) {
 
 TEST_F(Mechanics, GraspMatrixBlocks) {
   for (int trial = 0; trial < 20; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
     const Vector3d p = random_vector(0.1), o = random_vector(0.1);
     const MatrixXd Gp = grasp_matrix_block(Space::Planar, p, o);
     MatrixXd want_p(3, 2);
@@ -480,6 +490,7 @@ TEST_F(Mechanics, GraspMatrixBlocks) {
 
 TEST_F(Mechanics, GraspMatrixResultant) {
   for (int trial = 0; trial < 20; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
     for (Space space : {Space::Planar, Space::Spatial}) {
       const bool planar = space == Space::Planar;
       const int L = uniform_int(1, 5), d = point_dim(space);
@@ -515,6 +526,7 @@ TEST_F(Mechanics, GraspMatrixResultant) {
 
 TEST_F(Mechanics, ContactJacobianStructure) {
   for (int trial = 0; trial < 10; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
     for (Space space : {Space::Planar, Space::Spatial}) {
       const bool planar = space == Space::Planar;
       const int d = point_dim(space);
@@ -585,6 +597,7 @@ double angle_between(const Vector3d& a, const Vector3d& b) { return std::atan2(a
 
 TEST_F(Mechanics, ConeGeneratorsPlanar) {
   for (int trial = 0; trial < 20; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
     const double mu = uniform(0.0, 1.5), th = uniform(-kPi, kPi);
     const Vector3d n(std::cos(th), std::sin(th), 0.0);
     const MatrixXd E = friction_cone_generators(Space::Planar, n * uniform(0.5, 3.0), mu);
@@ -602,6 +615,7 @@ TEST_F(Mechanics, ConeGeneratorsPlanar) {
 
 TEST_F(Mechanics, ConeGeneratorsSpatial) {
   for (int trial = 0; trial < 20; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
     const double mu = uniform(0.05, 1.5);
     const Vector3d n = random_unit();
     const int m = uniform_int(3, 12);

@@ -130,9 +130,14 @@ TEST(Step1, ReachOfAStraightTwoLinkFinger) {
   const Vector3d base = pivot - s.hand.fingers[0].mount().translation();
   const double l1 = s.hand.fingers[0].links()[0].tip.x(), l2 = s.hand.fingers[0].links()[1].tip.x();
   for (const graspopt::Link& l : s.hand.fingers[0].links()) ASSERT_EQ(l.tip.tail<2>().norm(), 0.0) << "straight links";
-  const int right_point = 30;  // finger 2's: any point other than finger 1's
+  // Finger 1 on the left side (normals +x); finger 2 on any point of the right.
+  const int P = static_cast<int>(s.object.candidates.size());
+  int right_point = 0;
+  while (right_point < P && s.object.candidates[right_point].normal.x() > 0) ++right_point;
+  ASSERT_LT(right_point, P) << "no point on the right side";
   int reachable = 0, unreachable = 0, allowed = 0;
-  for (int p = 0; p < 20; ++p) {  // the left side
+  for (int p = 0; p < P; ++p) {
+    if (!(s.object.candidates[p].normal.x() > 0)) continue;
     const double r = (s.object.candidates[p].point - pivot).norm();
     ASSERT_GT(std::abs(r - (l1 + l2)), 1e-6) << "point " << p << " too near the boundary to tell";
     const graspopt::FingerTrack f1 = graspopt::evaluate(s, Candidate{base, {p, right_point}}).fingers.at(0);
