@@ -1,14 +1,23 @@
-# Each test_*.cpp is one executable and one ctest test.
+# The C++ tests are GoogleTest cases: each TEST(Suite, Case) is its own ctest
+# test named Suite.Case, so `ctest -N` lists them and `ctest -R` picks some.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per test_*.cpp. Discovery runs just before ctest does
+# (PRE_TEST), not at build time: a sanitized executable is slow to start, and
+# the ThreadSanitizer build makes only test_parallel.
 function(graspopt_add_test name)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE graspopt::graspopt)
-  add_test(NAME ${name} COMMAND ${name})
+  target_link_libraries(${name} PRIVATE graspopt::graspopt GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST)
 endfunction()
 
 graspopt_add_test(test_mechanics)
 graspopt_add_test(test_lp)
 graspopt_add_test(test_subproblem2)
 graspopt_add_test(test_parallel)
+graspopt_add_test(test_step1)
+graspopt_add_test(test_search)
 
 # The installed package works for a downstream project: install into a
 # scratch prefix, then configure, build and run cpp/tests/consumer against it.
@@ -21,12 +30,6 @@ if(NOT GRASPOPT_SANITIZE)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 endif()
 
-# Scenario files (GoogleTest): the paper's files and the reader's messages.
-if(NOT TARGET GTest::gtest_main)
-  find_package(GTest REQUIRED)
-endif()
-add_executable(test_scenario_file test_scenario_file.cpp)
-target_link_libraries(test_scenario_file PRIVATE graspopt::graspopt GTest::gtest_main)
+# Scenario files: the paper's files and the reader's messages.
+graspopt_add_test(test_scenario_file)
 target_compile_definitions(test_scenario_file PRIVATE GRASPOPT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
-include(GoogleTest)
-gtest_discover_tests(test_scenario_file)
