@@ -2,6 +2,7 @@
 
 #include "graspopt/errors.hpp"
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -22,7 +23,12 @@ Object rectangle_object(double width, double height, double mass, double frictio
   return o;
 }
 
-void validate(Object& object) {
+void normalize_normals(Object& object) {
+  for (CandidatePoint& c : object.candidates)
+    if (std::isfinite(c.normal.norm()) && c.normal.norm() >= 1e-12) c.normal.normalize();
+}
+
+void validate(const Object& object) {
   if (object.vertices.size() < 3) throw FieldError("object.vertices", "a polygon needs at least 3 vertices");
   for (size_t i = 0; i < object.vertices.size(); ++i)
     check::finite(object.vertices[i], "object.vertices[" + std::to_string(i) + "]");
@@ -40,12 +46,13 @@ void validate(Object& object) {
     throw FieldError("object.inertia", "must be symmetric positive definite");
   check::non_negative(object.friction, "object.friction");
   for (size_t i = 0; i < object.candidates.size(); ++i) {
-    CandidatePoint& c = object.candidates[i];
+    const CandidatePoint& c = object.candidates[i];
     const std::string name = "object.candidates[" + std::to_string(i) + "]";
     check::finite(c.point, name + ".point");
     check::finite(c.normal, name + ".normal");
     if (c.normal.norm() < 1e-12) throw FieldError(name + ".normal", "must not be zero");
-    c.normal.normalize();
+    if (std::abs(c.normal.norm() - 1.0) > 1e-12)
+      throw FieldError(name + ".normal", "must be a unit vector (normalize_normals makes it one)");
   }
 }
 

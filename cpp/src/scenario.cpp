@@ -8,7 +8,7 @@
 
 namespace graspopt {
 
-void validate(Scenario& s) {
+void validate(const Scenario& s) {
   if (s.hand.fingers.empty()) throw FieldError("hand.fingers", "a hand needs at least one finger");
   for (size_t i = 0; i < s.hand.base_segments.size(); ++i) {
     check::finite(s.hand.base_segments[i].first, "hand.base_segments[" + std::to_string(i) + "]");

@@ -642,6 +642,7 @@ Object read_object(const Reader& r, const Table& t) {
       o.friction = friction;
     }
     o.candidates = std::move(candidates);
+    normalize_normals(o);
     validate(o);
     return o;
   });

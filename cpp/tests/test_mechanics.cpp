@@ -684,6 +684,7 @@ TEST_F(Mechanics, Object) {
   EXPECT_NEAR(area, 0.04 * 0.02, 1e-16);
   Object copy = o;
   copy.candidates.push_back({Vector3d(0.02, 0, 0), Vector3d(-3, 0, 0)});
+  normalize_normals(copy);  // validate only checks
   validate(copy);
   EXPECT_LT((copy.candidates[0].normal - Vector3d(-1, 0, 0)).norm(), 1e-16);
   const Pose pose = planar_pose(0.1, 0.2, kPi / 2);
@@ -806,6 +807,19 @@ TEST_F(Mechanics, BadInput) {
     Object o = rectangle_object(0.04, 0.02, 0.1, 0.5);
     o.candidates.push_back({Vector3d(0.02, 0, 0), Vector3d::Zero()});
     EXPECT_INVALID(validate(o), "object.candidates[0].normal");
+    normalize_normals(o);  // a zero normal stays zero: still refused
+    EXPECT_INVALID(validate(o), "object.candidates[0].normal");
+  }
+  {
+    // validate only checks: a normal of length 2 is refused until
+    // normalize_normals makes it (−1, 0, 0), which validate then accepts.
+    Object o = rectangle_object(0.04, 0.02, 0.1, 0.5);
+    o.candidates.push_back({Vector3d(0.02, 0, 0), Vector3d(-2, 0, 0)});
+    EXPECT_INVALID(validate(o), "object.candidates[0].normal");
+    EXPECT_EQ(o.candidates[0].normal, Vector3d(-2, 0, 0)) << "validate must not change what it checks";
+    normalize_normals(o);
+    EXPECT_EQ(o.candidates[0].normal, Vector3d(-1, 0, 0));
+    EXPECT_NO_THROW(validate(o));
   }
   {
     Object o = rectangle_object(0.04, 0.02, 0.1, 0.5);

@@ -114,7 +114,8 @@ TEST(Step1, FarBaseIsUnreachable) {
   const Evaluation e = graspopt::evaluate(s, Candidate{base, {0, 25}});
   EXPECT_FALSE(e.feasible);
   EXPECT_EQ(e.rejection, Rejection::Unreachable);
-  EXPECT_EQ(e.reason, "step 1: unreachable");
+  // The first finger (in check_candidate's order) fails already at B_r.
+  EXPECT_EQ(e.reason, "step 1: unreachable (finger 1 on point 0, at the reference pose B_r)");
   EXPECT_TRUE(std::isinf(e.result.rho)) << "a grasp step 1 rejects has no ρ";
 }
 

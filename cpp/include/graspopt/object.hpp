@@ -28,9 +28,14 @@ struct Object {
 /// with no candidate points yet.
 Object rectangle_object(double width, double height, double mass, double friction);
 
-/// \brief Check an object; normalises candidate normals.
-/// \throws std::invalid_argument naming the field that is wrong.
-void validate(Object& object);
+/// \brief Make each candidate's normal a unit vector (a zero normal is left
+/// for validate to refuse). Run it on an object made from user input,
+/// before validate.
+void normalize_normals(Object& object);
+
+/// \brief Check an object (it only checks: normalize_normals fills in).
+/// \throws FieldError (a std::invalid_argument) naming the field that is wrong.
+void validate(const Object& object);
 
 /// \brief M_B of eq. (6) (D × D): diag(m, m, m, I) restricted to `space`.
 Eigen::MatrixXd object_mass_matrix(const Object& object, Space space);

@@ -68,6 +68,6 @@ struct Scenario {
 };
 
 /// \brief Check a scenario; throws std::invalid_argument naming the field.
-void validate(Scenario& scenario);
+void validate(const Scenario& scenario);
 
 }  // namespace graspopt
