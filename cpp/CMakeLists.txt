@@ -17,6 +17,7 @@ set(GRASPOPT_SOURCES
   src/parallel.cpp
   src/subproblem1.cpp
   src/search.cpp
+  src/grasp_quality.cpp
 )
 
 add_library(graspopt ${GRASPOPT_SOURCES})

@@ -171,7 +171,35 @@ void wrap_search(py::module_& m) {
       .def_property_readonly("torques", [](const Evaluation& e) { return e.result.at_worst.tau; })
       .def_property_readonly("forces", [](const Evaluation& e) { return e.result.at_worst.force; })
       .def_property_readonly("lp_solves", [](const Evaluation& e) { return e.result.lp_solves; })
-      .def_readonly("values", &Evaluation::values)
+      .def_readonly("values", &Evaluation::values, "φ of every [pose][RAS vertex][REFS vertex], flattened (NaN: infeasible).")
+      .def(
+          "values_by_pose",
+          [](const Evaluation& e, const Scenario& s) -> py::object {
+            // The counts per pose live in the scenario, not in the evaluation.
+            const auto& a = s.sets.accelerations;
+            const auto& w = s.sets.wrenches;
+            if (e.values.empty()) return py::none();  // not swept (infeasible at step 1)
+            size_t total = 0;
+            bool equal = true;
+            for (size_t p = 0; p < a.size(); ++p) {
+              total += a[p].size() * w[p].size();
+              equal = equal && a[p].size() == a[0].size() && w[p].size() == w[0].size();
+            }
+            if (total != e.values.size())
+              throw std::invalid_argument("scenario: its sets have " + std::to_string(total) + " vertex pairs, the "
+                                          "evaluation " + std::to_string(e.values.size()) + " values");
+            if (equal && !a.empty())
+              return py::array_t<double>(std::vector<py::ssize_t>{py::ssize_t(a.size()), py::ssize_t(a[0].size()), py::ssize_t(w[0].size())},
+                                         e.values.data());
+            py::list per;
+            const double* v = e.values.data();
+            for (size_t p = 0; p < a.size(); v += a[p].size() * w[p].size(), ++p)
+              per.append(py::array_t<double>(std::vector<py::ssize_t>{py::ssize_t(a[p].size()), py::ssize_t(w[p].size())}, v));
+            return per;
+          },
+          py::arg("scenario"),
+          "The values as a (poses, RAS vertices, REFS vertices) array, or a list of one 2-D array per pose when the "
+          "counts differ between poses; None when nothing was swept.")
       .def_readonly("fingers", &Evaluation::fingers)
       .def_property_readonly("enveloping", &Evaluation::enveloping);
 
