@@ -1,16 +1,28 @@
 #!/usr/bin/env bash
 # Install what graspopt needs on Debian 12 and build it; quick when all is there.
-#   Debian packages (apt-get): the C++ libraries of the design card.
-#   Python packages (pip): build tools, numpy, and the test-only references.
-#   graspopt itself: `pip install .`, skipped when the sources are unchanged.
+#   setup.sh         what the main job (scripts/paper.sh) runs: the C++ libraries
+#                    (apt-get), the build tools, numpy and matplotlib (pip), graspopt.
+#   setup.sh --test  the same, and the test-only packages (scripts/test.sh).
+# graspopt itself: `pip install .`, skipped when the sources are unchanged.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+TEST=0
+for arg in "$@"; do
+  case "$arg" in
+    --test) TEST=1 ;;
+    *) echo "setup: unknown option '$arg' (expected: --test, for the test-only packages too)" >&2; exit 2 ;;
+  esac
+done
 
 PYTHON=${PYTHON:-python3}
 DEBIAN_PACKAGES=(g++ libeigen3-dev liborocos-kdl-dev libfcl-dev libnlopt-cxx-dev)
 command -v cmake >/dev/null 2>&1 || DEBIAN_PACKAGES+=(cmake)
-PYTHON_PACKAGES=(numpy pybind11 scikit-build-core pytest highspy pin jsonschema matplotlib)
-PYTHON_MODULES=(numpy pybind11 scikit_build_core pytest highspy pinocchio jsonschema matplotlib)
+# pip name:module name. The main job: building graspopt and what its command line imports.
+PYTHON_PACKAGES=(numpy:numpy matplotlib:matplotlib pybind11:pybind11 scikit-build-core:scikit_build_core build:build)
+# The tests only: pytest and the independent references the tests check against.
+TEST_PACKAGES=(pytest:pytest highspy:highspy pin:pinocchio jsonschema:jsonschema)
+[ "$TEST" -eq 1 ] && PYTHON_PACKAGES+=("${TEST_PACKAGES[@]}")
 
 missing=()
 for p in "${DEBIAN_PACKAGES[@]}"; do
@@ -23,13 +35,16 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}" >/dev/null
 fi
 
-need_pip=()
-for i in "${!PYTHON_MODULES[@]}"; do
-  "$PYTHON" -c "import ${PYTHON_MODULES[$i]}" >/dev/null 2>&1 || need_pip+=("${PYTHON_PACKAGES[$i]}")
-done
+# One interpreter looks every module up without importing it (importing
+# matplotlib or pinocchio alone takes a second).
+read -r -a need_pip <<<"$("$PYTHON" - "${PYTHON_PACKAGES[@]}" <<'EOF'
+import importlib.util, sys
+print(" ".join(a.split(":")[0] for a in sys.argv[1:] if importlib.util.find_spec(a.split(":")[1]) is None))
+EOF
+)"
 if [ ${#need_pip[@]} -gt 0 ]; then
   echo "setup: installing Python packages: ${need_pip[*]}"
-  "$PYTHON" -m pip install -q "${need_pip[@]}"
+  "$PYTHON" -m pip install "${need_pip[@]}"
 fi
 
 # Rebuild the Python package only when a source file changed since the last install.
@@ -38,7 +53,22 @@ sources_hash=$(find CMakeLists.txt pyproject.toml cmake cpp python -type f \( -n
   -o -name '*.py' -o -name '*.txt' -o -name '*.in' -o -name '*.cmake' -o -name '*.toml' -o -name '*.pyi' \) \
   -not -path 'cpp/tests/*' -print0 | sort -z | xargs -0 sha1sum | sha1sum | cut -d' ' -f1)
 if [ "$(cat "$stamp" 2>/dev/null)" != "$sources_hash" ] || ! "$PYTHON" -c "import graspopt._core" >/dev/null 2>&1; then
-  echo "setup: building and installing graspopt (pip install .)"
-  "$PYTHON" -m pip install -q --no-build-isolation --no-deps .
-  mkdir -p build && echo "$sources_hash" > "$stamp"
+  echo "setup: building and installing graspopt: the C++ core and its Python module (pip install .)."
+  echo "       A first build compiles ~20 C++ files, a few minutes; later ones only what changed."
+  mkdir -p build
+  log=build/pip-install.log
+  # pip -v passes on scikit-build-core's steps (***) and Ninja's [done/total]
+  # lines; everything else goes only to the log.
+  set +e
+  "$PYTHON" -m pip install -v --no-build-isolation --no-deps . 2>&1 | tee "$log" \
+    | grep --line-buffered -E '^[[:space:]]*(\*\*\* |\[[0-9]+/[0-9]+\] )' | sed -u 's/^[[:space:]]*/  /'
+  status=${PIPESTATUS[0]}
+  set -e
+  if [ "$status" -ne 0 ]; then
+    echo "setup: building graspopt failed (pip exit status $status); the end of $log:" >&2
+    tail -n 40 "$log" >&2
+    exit "$status"
+  fi
+  echo "$sources_hash" > "$stamp"
+  echo "setup: graspopt installed (full log: $log)"
 fi

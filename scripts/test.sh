@@ -4,7 +4,7 @@
 # ThreadSanitizer), then pytest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+bash scripts/setup.sh --test
 JOBS=${JOBS:-$(nproc)}
 
 echo "== C++ tests (Release) =="
