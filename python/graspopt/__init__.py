@@ -11,3 +11,4 @@ and the ``graspopt`` command line.
 from ._core import *  # noqa: F401,F403
 from ._core import __version__, evaluate, solve  # noqa: F401
 from .scenario_file import ScenarioError, build, dump, load, load_file, loads  # noqa: F401
+from . import paper  # noqa: E402,F401  (graspopt.paper.case1() after a plain import graspopt)

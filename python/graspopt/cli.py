@@ -1,7 +1,7 @@
 """The ``graspopt`` command line.
 
     graspopt solve FILE [--out DIR] [--threads N] [--exhaustive] [--subsample N --seed S] [--quiet] [--no-figures]
-    graspopt evaluate FILE --base X Y --points I J ... [--out DIR]
+    graspopt evaluate FILE --base X Y --points I J ... [--out DIR] [--quiet] [--no-figures]
 
 Exit status: 0 success, 1 no candidate feasible (result.json still written),
 2 a bad scenario file or option, 130 interrupted (Ctrl-C).
@@ -66,17 +66,18 @@ def make_parser() -> argparse.ArgumentParser:
     s.add_argument("--exhaustive", action="store_true", default=None, help="solve every feasible candidate instead of branch and bound")
     s.add_argument("--subsample", type=_non_negative_int, metavar="N", help="search only N candidates drawn at random")
     s.add_argument("--seed", type=_non_negative_int, metavar="S", help="seed of the subsample")
-    s.add_argument("--epsilon", type=_finite_float, metavar="E", help="tie tolerance of the bound (default 1e-9)")
+    s.add_argument("--epsilon", type=_finite_float, metavar="E", help="tie tolerance of the bound (default: the file's solver.epsilon, itself 1e-9 by default)")
     s.add_argument("--quiet", action="store_true", help="no progress bar and no summary (errors still go to stderr)")
     s.add_argument("--no-figures", action="store_true", help="write result.json only")
 
     e = sub.add_parser("evaluate", help="evaluate one candidate grasp (step 1 and Subproblem 1)")
-    e.add_argument("file", metavar="FILE")
+    e.add_argument("file", metavar="FILE", help="scenario file (TOML, see docs/scenario-format.md)")
     e.add_argument("--base", type=_finite_float, nargs=2, metavar=("X", "Y"), required=True, help="base position")
     e.add_argument("--points", type=_non_negative_int, nargs="+", metavar="I", required=True,
                    help="candidate point index per finger")
-    e.add_argument("--out", metavar="DIR", help="write DIR/result.json (default: none)")
-    e.add_argument("--quiet", action="store_true")
+    e.add_argument("--out", metavar="DIR", help="write DIR/result.json, grasp.png and worst_case.png (default: nothing written)")
+    e.add_argument("--quiet", action="store_true", help="no summary (errors still go to stderr)")
+    e.add_argument("--no-figures", action="store_true", help="with --out: write result.json only")
     return p
 
 
@@ -150,7 +151,7 @@ def _stats_line(st: dict) -> str:
     rej = ", ".join(f"{k} {v}" for k, v in sorted(st["rejected"].items()))
     return (f"  {st['candidates']} candidates, {st['feasible']} feasible ({st['enveloping']} enveloping), "
             f"rejected: {rej or 'none'}; {st['lp_solves']} LPs, {st['eliminated']} eliminated by the bound; "
-            f"{st['method']}, {st['threads']} threads, {st['seconds']:.2f} s")
+            f"{st['method']}, {st['threads']} thread{'' if st['threads'] == 1 else 's'}, {st['seconds']:.2f} s")
 
 
 def _say(quiet: bool, text: str = ""):
@@ -203,21 +204,14 @@ def _cmd_solve(args) -> int:
     data = result_dict(sc, result, source=str(args.file), reference=ref, options=opts)
     path = write_json_atomic(out_dir / "result.json", data)
 
-    figures = []
-    if not args.no_figures:
-        try:
-            from . import figures as figs  # matplotlib only when drawing
-        except ImportError as e:  # matplotlib is an optional dependency (graspopt[figures])
-            print(f"graspopt: warning: no figures ({e}); install matplotlib or pass --no-figures", file=sys.stderr)
-        else:
-            figures = figs.write_all(loaded, result, out_dir, threads=opts["threads"])
+    figures = [] if args.no_figures else _draw(lambda figs: figs.write_all(loaded, result, out_dir, threads=opts["threads"]))
 
     q = args.quiet
     if result.status == "optimal":
         ev = result.optimum
         kind = "enveloping grasp" if ev.enveloping else "fingertip grasp (one contact per finger)"
         _say(q, f"{sc.name}: ρ = {result.rho:.6f} N·m, optimum: candidate {result.optimum_index}, {kind}")
-        _say_grasp(q, sc, ev)
+        _say_grasp(q, sc, ev, data["optimum"]["epsilon_quality"])
     else:
         _say(q, f"{sc.name}: infeasible: {result.reason or 'no candidate is feasible'}")
     ref_json, _ = ref
@@ -231,10 +225,14 @@ def _cmd_solve(args) -> int:
     return EXIT_OK if result.status == "optimal" else EXIT_INFEASIBLE
 
 
-def _say_grasp(quiet: bool, sc, ev) -> None:
-    """The grasp in words, then where its worst case is."""
+def _say_grasp(quiet: bool, sc, ev, epsilon: Optional[float]) -> None:
+    """The grasp in words, where its worst case is, and its Ferrari–Canny ε."""
     for line in describe_grasp(sc, ev) + _worst_lines(sc, ev):
         _say(quiet, line)
+    eps = "not computed (too many primitive wrenches for the exact hull)" if epsilon is None else (
+        f"{epsilon:.4g}" + (" (no force closure)" if epsilon == 0 else ""))
+    _say(quiet, f"  Ferrari–Canny ε (L1, torques divided by the object's largest radius): {eps}; "
+                "for reference, not what is optimised")
 
 
 def _cmd_evaluate(args) -> int:
@@ -258,7 +256,7 @@ def _cmd_evaluate(args) -> int:
     if data["status"] == "optimal":
         kind = "enveloping grasp" if ev.enveloping else "fingertip grasp"
         _say(q, f"{sc.name}: candidate feasible, φ = {ev.rho:.6f} N·m ({kind})")
-        _say_grasp(q, sc, ev)
+        _say_grasp(q, sc, ev, data["optimum"]["epsilon_quality"])
     else:
         _say(q, f"{sc.name}: candidate infeasible: {data['reason']}")
     ref_json = data["reference"]
@@ -267,8 +265,20 @@ def _cmd_evaluate(args) -> int:
              else f"  reference grasp: infeasible ({ref_json.get('reason', '')})")
     if args.out:
         path = write_json_atomic(Path(args.out) / "result.json", data)
-        _say(q, f"  wrote {path}")
+        figures = [] if args.no_figures or not ev.feasible else _draw(
+            lambda figs: figs.write_evaluation(loaded, ev, args.out))
+        _say(q, f"  wrote {path}" + (", " + ", ".join(str(f.name) for f in figures) if figures else ""))
     return EXIT_OK if data["status"] == "optimal" else EXIT_INFEASIBLE
+
+
+def _draw(write) -> list:
+    """write(the figures module) -> the paths it wrote; nothing, with a warning, without matplotlib."""
+    try:
+        from . import figures as figs  # matplotlib only when drawing
+    except ImportError as e:  # matplotlib is an optional dependency (graspopt[figures])
+        print(f"graspopt: warning: no figures ({e}); install matplotlib or pass --no-figures", file=sys.stderr)
+        return []
+    return write(figs)
 
 
 class _OptionError(Exception):

@@ -1,14 +1,16 @@
-"""Figures of a solve (matplotlib, Agg backend: no display needed).
+"""Figures of a solve or of one evaluated grasp (matplotlib, Agg backend: no display needed).
 
-- ``grasp.png``: the optimal grasp at B_r and drawn at every pose of S_B (object
-  outlines, fingers as thick links with joints as dots, contact points, the pivot
-  "X" of a rotation workspace or the object centres of a translation grid), like
-  the paper's Fig. 3 and 4.
+- ``grasp.png``: the grasp at B_r (object, candidate points, base, fingers as
+  thick links with joints as dots, contacts, the pivot "X" of a rotation
+  workspace), and beside it one small panel per pose of S_B, each named by its
+  motion, the worst-case pose framed in red (the paper's Fig. 3 and 4).
 - ``base_map.png``: over the base grid, the best ρ reachable from each base
-  position (a solve restricted to that base), blank where nothing is feasible,
-  the optimum marked.
+  position, blank where nothing is feasible, the optimum marked.
 - ``worst_case.png``: the joint torques at the worst case, and the contact
-  forces there with their friction cones.
+  forces there with their friction cones and a force scale.
+
+``draw_grasp``, ``draw_worst_case`` and ``draw_base_map`` return the matplotlib
+Figure (tests inspect it); ``write_all`` and ``write_evaluation`` save them.
 """
 
 from __future__ import annotations
@@ -23,12 +25,15 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.patches import Polygon  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import FancyArrowPatch, Patch, Polygon  # noqa: E402
 
 from . import _core  # noqa: E402
-from .result_json import split_per_finger  # noqa: E402
+from .result_json import point_dim, split_per_finger  # noqa: E402
 
 FINGER_COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink"]
+CONTACT_COLOUR = "red"
+DPI = 120
 
 
 def _colour(i: int) -> str:
@@ -39,92 +44,247 @@ def _finger_name(scenario, i: int) -> str:
     return scenario.hand.fingers[i].name or f"finger {i + 1}"
 
 
+# ----------------------------------------------------------------------------------------------- text
+def _clean(v) -> np.ndarray:
+    """The vector with round-off (|x| below 1e-9 of its largest entry, e.g. cos(π/2)·4) shown as 0."""
+    v = np.asarray(v, dtype=float).ravel()
+    tol = 1e-9 * max(1.0, float(np.abs(v).max(initial=0.0)))
+    return np.where(np.abs(v) < tol, 0.0, v) + 0.0  # + 0.0: no "-0"
+
+
+def _num(x: float) -> str:
+    return f"{x:.3g}"
+
+
+def _split_text(v, d: int, linear: str, angular: str) -> str:
+    """A wrench or an acceleration: its d linear entries, then the rest, each with its unit."""
+    v = _clean(v)
+    lin, ang = v[:d], v[d:]
+    fmt = ", ".join(_num(x) for x in lin)
+    out = f"({fmt}) {linear}"
+    if ang.size:
+        out += f", {_num(ang[0]) if ang.size == 1 else '(' + ', '.join(_num(x) for x in ang) + ')'} {angular}"
+    return out
+
+
+def wrench_text(scenario, w) -> str:
+    """w_d = (f) N, m N·m."""
+    return _split_text(w, point_dim(scenario), "N", "N·m")
+
+
+def acceleration_text(scenario, a) -> str:
+    """r̈_d = (linear) m/s², angular rad/s²."""
+    return _split_text(a, point_dim(scenario), "m/s²", "rad/s²")
+
+
+# ----------------------------------------------------------------------------------------------- labels
+def _place_labels(ax, items, avoid_xy=(), fontsize=8):
+    """Place text labels near their anchors without overlapping each other,
+    the points in ``avoid_xy`` (markers) or the axes' edge.
+
+    items: (anchor (x, y), text, preferred direction (dx, dy), colour). Greedy:
+    the first of 16 offsets (8 directions from the preferred one outwards, 2
+    distances) whose box is clear; the last tried when none is. The axes'
+    limits and position must be final (call after the layout)."""
+    fig = ax.figure
+    renderer = fig.canvas.get_renderer()
+    ax.apply_aspect()
+    to_px = ax.transData.transform
+    keep_out = [to_px(np.asarray(p, float)[:2]) for p in avoid_xy]
+    frame = ax.get_window_extent(renderer)
+    placed = []
+    texts = []
+    for anchor, text, prefer, colour in items:
+        a = np.asarray(anchor, float)[:2]
+        base_angle = math.atan2(prefer[1], prefer[0]) if np.linalg.norm(prefer) > 0 else math.pi / 4
+        tries = []
+        for dist in (10, 22):
+            for k in (0, 1, -1, 2, -2, 3, -3, 4):
+                ang = base_angle + k * math.pi / 4
+                tries.append((dist * math.cos(ang), dist * math.sin(ang)))
+        t = None
+        for dx, dy in tries:
+            if t is not None:
+                t.remove()
+            ha = "left" if dx > 3 else "right" if dx < -3 else "center"
+            va = "bottom" if dy > 3 else "top" if dy < -3 else "center"
+            t = ax.annotate(text, a, xytext=(dx, dy), textcoords="offset points", ha=ha, va=va, fontsize=fontsize,
+                            color=colour, zorder=9, annotation_clip=False,
+                            bbox=dict(boxstyle="round,pad=0.15", facecolor="white", alpha=0.85, lw=0))
+            box = t.get_window_extent(renderer).expanded(1.05, 1.1)
+            clear = (frame.contains(box.x0, box.y0) and frame.contains(box.x1, box.y1)
+                     and not any(box.overlaps(b) for b in placed)
+                     and not any(box.x0 - 4 <= p[0] <= box.x1 + 4 and box.y0 - 4 <= p[1] <= box.y1 + 4 for p in keep_out))
+            if clear:
+                break
+        placed.append(t.get_window_extent(renderer))
+        texts.append(t)
+    return texts
+
+
+# ----------------------------------------------------------------------------------------------- drawing parts
 def _draw_object(ax, scenario, pose, **kw):
     v = np.asarray(scenario.object.placed_vertices(pose))[:, :2]
     ax.add_patch(Polygon(v, closed=True, **kw))
+    return v
 
 
-def _draw_base(ax, scenario, base, **kw):
+def _draw_base(ax, scenario, base, lw=6.0, alpha=1.0, marker=True):
     b = np.asarray(base)[:2]
     for p0, p1 in scenario.hand.base_segments:
         p0, p1 = np.asarray(p0)[:2] + b, np.asarray(p1)[:2] + b
-        ax.plot([p0[0], p1[0]], [p0[1], p1[1]], color="black", solid_capstyle="butt", **kw)
+        ax.plot([p0[0], p1[0]], [p0[1], p1[1]], color="black", solid_capstyle="butt", lw=lw, alpha=alpha, zorder=3)
+    if marker:  # on top of the bar, white on black so the bar does not hide it
+        ax.plot([b[0]], [b[1]], "o", mfc="white", mec="black", ms=6, mew=1.2, zorder=7, alpha=alpha)
 
 
 def _draw_finger(ax, points, colour, lw=4.0, alpha=1.0, joints=True):
     pts = np.asarray(points)[:, :2]
-    ax.plot(pts[:, 0], pts[:, 1], color=colour, lw=lw, alpha=alpha, solid_capstyle="round", zorder=3)
+    ax.plot(pts[:, 0], pts[:, 1], color=colour, lw=lw, alpha=alpha, solid_capstyle="round", zorder=4)
     if joints:
-        ax.plot(pts[:-1, 0], pts[:-1, 1], "o", color="black", ms=lw * 1.1, alpha=alpha, zorder=4)
+        ax.plot(pts[:-1, 0], pts[:-1, 1], "o", color="black", ms=max(2.5, lw * 1.1), alpha=alpha, zorder=5)
+    return pts
 
 
-def _draw_pivot(ax, pivot):
+def _draw_pivot(ax, pivot, ms=10):
     if pivot is not None:
-        ax.plot([pivot[0]], [pivot[1]], "x", color="red", ms=10, mew=2.5, zorder=6, label='pivot "X"')
+        ax.plot([pivot[0]], [pivot[1]], "x", color="red", ms=ms, mew=2.5, zorder=8)
 
 
-def _draw_grasp(ax, scenario, ev, pose_index: Optional[int], alpha=1.0, contacts=True, lw=4.0):
-    """One configuration: the object, the base and the fingers at B_r (pose_index None) or at a pose."""
+def _contact_marker(kind) -> str:
+    return "s" if kind == _core.ContactKind.ENVELOPING else "o"
+
+
+def _draw_grasp(ax, scenario, ev, pose_index: Optional[int], alpha=1.0, contacts=True, lw=4.0, base_marker=True):
+    """One configuration: the object, the base and the fingers at B_r (pose_index None) or at a pose.
+    Returns the points drawn as markers (joints, contacts), for the labels to avoid."""
     pose = scenario.reference_pose if pose_index is None else scenario.poses[pose_index]
-    _draw_object(ax, scenario, pose, facecolor=(0.85, 0.85, 0.85, 0.5 * alpha), edgecolor=(0, 0, 0, alpha), lw=1.2)
-    _draw_base(ax, scenario, ev.candidate.base, lw=lw * 1.5, alpha=alpha)
+    _draw_object(ax, scenario, pose, facecolor=(0.85, 0.85, 0.85, 0.6 * alpha), edgecolor=(0, 0, 0, alpha), lw=1.2)
+    _draw_base(ax, scenario, ev.candidate.base, lw=lw * 1.5, alpha=alpha, marker=base_marker)
+    markers = [np.asarray(ev.candidate.base)[:2]]
     for i, track in enumerate(ev.fingers):
         fp = track.reference if pose_index is None else track.poses[pose_index]
-        _draw_finger(ax, fp.points, _colour(i), lw=lw, alpha=alpha)
-        if contacts:
-            for c in fp.contacts:
-                marker = "s" if c.kind == _core.ContactKind.ENVELOPING else "o"
-                ax.plot([c.point[0]], [c.point[1]], marker, color="red", ms=6, zorder=5, alpha=alpha)
+        pts = _draw_finger(ax, fp.points, _colour(i), lw=lw, alpha=alpha)
+        markers.extend(pts[:-1])
+        for c in fp.contacts if contacts else []:
+            ax.plot([c.point[0]], [c.point[1]], _contact_marker(c.kind), color=CONTACT_COLOUR, ms=6, zorder=6, alpha=alpha)
+            markers.append(np.asarray(c.point)[:2])
+    return markers
 
 
-def _finish_axes(ax, title):
+def _finish_axes(ax, title, labels=True):
     ax.set_aspect("equal")
     ax.set_title(title, fontsize=10)
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
+    if labels:
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
     ax.grid(True, lw=0.3, alpha=0.5)
 
 
-def grasp_figure(loaded, result, path):
-    """The optimal grasp at B_r (with the candidate points) and at every pose."""
+def _outward(p, centre):
+    d = np.asarray(p, float)[:2] - np.asarray(centre, float)[:2]
+    n = np.linalg.norm(d)
+    return d / n if n > 0 else np.array([1.0, 1.0])
+
+
+def _legend_handles(scenario, ev, pivot, candidates=False, base=True):
+    h = []
+    if candidates:
+        h.append(Line2D([], [], ls="", marker=".", color="grey", ms=6, label="candidate contact points"))
+    kinds = {c.kind for t in ev.fingers for c in t.reference.contacts}
+    if _core.ContactKind.FINGERTIP in kinds:
+        h.append(Line2D([], [], ls="", marker="o", color=CONTACT_COLOUR, ms=6, label="fingertip contact"))
+    if _core.ContactKind.ENVELOPING in kinds:
+        h.append(Line2D([], [], ls="", marker="s", color=CONTACT_COLOUR, ms=6, label="enveloping contact (link on a vertex)"))
+    h.append(Line2D([], [], ls="", marker="o", color="black", ms=4, label="joint"))
+    if base:
+        b = np.asarray(ev.candidate.base)[:2]
+        h.append(Line2D([], [], color="black", lw=5, marker="o", mfc="white", mec="black", ms=6,
+                        label=f"hand base, centre ({b[0]:.3f}, {b[1]:.3f})"))
+    if pivot is not None:
+        h.append(Line2D([], [], ls="", marker="x", color="red", ms=8, mew=2.5, label='pivot "X" of the rotations'))
+    return h
+
+
+def _pose_label(loaded, p: int) -> str:
+    """How pose p moves the object from B_r: the angle about the pivot, or the offset."""
     sc = loaded.scenario
-    ev = result.optimum
-    fig, (a0, a1) = plt.subplots(1, 2, figsize=(11, 5.5))
+    ref = np.asarray(sc.reference_pose)
+    P = np.asarray(sc.poses[p])
+    rel = P @ np.linalg.inv(ref)
+    theta = math.atan2(rel[1, 0], rel[0, 0])
+    parts = []
+    if abs(theta) > 1e-12 or (loaded.pivot is not None and not loaded.translation_grid):
+        parts.append(f"θ = {theta:+.2f} rad" if abs(theta) > 1e-12 else "θ = 0")
+    if loaded.pivot is None or loaded.translation_grid:
+        dx, dy = _clean((P[:2, 3] - ref[:2, 3]) * 1000.0)
+        parts.append(f"Δ = ({dx:+.3g}, {dy:+.3g}) mm")
+    return f"pose {p}: " + ", ".join(parts)
+
+
+# ----------------------------------------------------------------------------------------------- grasp.png
+def draw_grasp(loaded, ev, rho: Optional[float] = None):
+    """The grasp at B_r, with its candidate points and labels, and one small panel per pose."""
+    sc = loaded.scenario
+    rho = ev.rho if rho is None else rho
+    n = len(sc.poses)
+    cols = min(5, max(1, math.ceil(math.sqrt(n))))
+    rows = max(1, math.ceil(n / cols))
+    fig = plt.figure(figsize=(6.0 + 1.9 * cols, max(6.0, 1.9 * rows + 1.0)))
+    outer = fig.add_gridspec(1, 2, width_ratios=[6.0, 1.9 * cols], wspace=0.12)
+    a0 = fig.add_subplot(outer[0])
+    grid = outer[1].subgridspec(rows, cols, wspace=0.06, hspace=0.3)
+
     cand = np.array([np.asarray(c.point)[:2] for c in sc.object.candidates])
-    a0.plot(cand[:, 0], cand[:, 1], ".", color="grey", ms=3, zorder=2, label="candidate points")
-    _draw_grasp(a0, sc, ev, None)
+    a0.plot(cand[:, 0], cand[:, 1], ".", color="grey", ms=3, zorder=2)
+    markers = _draw_grasp(a0, sc, ev, None)
+    _draw_pivot(a0, loaded.pivot)
+    if loaded.pivot is not None:
+        markers.append(np.asarray(loaded.pivot)[:2])
+    centre = np.asarray(sc.reference_pose)[:2, 3]
+    items = []
     for i, k in enumerate(ev.candidate.points):
         p = np.asarray(sc.object.candidates[k].point)[:2]
-        a0.annotate(f"{_finger_name(sc, i)}: point {k}", p, xytext=(6 if p[0] > 0 else -6, 4), textcoords="offset points",
-                    ha="left" if p[0] > 0 else "right", fontsize=8)
+        items.append((p, f"{_finger_name(sc, i)}: point {k}", _outward(p, centre), "black"))
     for i, track in enumerate(ev.fingers):
         for link, v in enumerate(track.reference.enveloping):
             if v >= 0:
-                vv = np.asarray(sc.object.vertices[v])[:2]
-                a0.annotate(f"link {link + 1} envelops vertex {v}", vv, xytext=(8, -12), textcoords="offset points",
-                            fontsize=8, color="red")
-    b = np.asarray(ev.candidate.base)
-    a0.plot([b[0]], [b[1]], "+", color="black", ms=10, label=f"base ({b[0]:.3f}, {b[1]:.3f})")
-    _draw_pivot(a0, loaded.pivot)
-    a0.legend(fontsize=7, loc="upper right")
-    _finish_axes(a0, f"{sc.name}: optimum at B_r, ρ = {result.rho:.4f} N·m")
+                vv = np.asarray(sc.object.placed_vertices(sc.reference_pose)[v])[:2]
+                items.append((vv, f"{_finger_name(sc, i)}, link {link + 1}: envelops vertex {v}", _outward(vv, centre),
+                              CONTACT_COLOUR))
+    _finish_axes(a0, f"{sc.name}: the grasp at B_r, ρ = {rho:.4f} N·m")
+    a0.legend(handles=_legend_handles(sc, ev, loaded.pivot, candidates=True), fontsize=7, loc="upper left",
+              bbox_to_anchor=(0.0, -0.1), ncol=2, frameon=False)
+    a0.margins(0.12)
 
-    n = len(sc.poses)
+    worst = int(ev.worst[0])
+    axes = []
+    ref_outline = np.asarray(sc.object.placed_vertices(sc.reference_pose))[:, :2]
     for p in range(n):
-        _draw_grasp(a1, sc, ev, p, alpha=0.25 + 0.6 / max(1, n) if n > 1 else 1.0, contacts=False, lw=3.0)
-    _draw_grasp(a1, sc, ev, None, alpha=1.0, lw=2.0)
-    if loaded.translation_grid or loaded.pivot is None:
-        o = np.array([np.asarray(P)[:2, 3] for P in sc.poses])
-        a1.plot(o[:, 0], o[:, 1], ".", color="black", ms=4, zorder=6, label="object centre at each pose")
-    _draw_pivot(a1, loaded.pivot)
-    a1.legend(fontsize=7, loc="upper right")
-    _finish_axes(a1, f"the grasp at all {n} poses of S_B (B_r bold)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return Path(path)
+        ax = fig.add_subplot(grid[p // cols, p % cols], sharex=axes[0] if axes else None,
+                             sharey=axes[0] if axes else None)
+        ax.add_patch(Polygon(ref_outline, closed=True, fill=False, ls=":", lw=0.8, edgecolor="0.4", zorder=1))
+        _draw_grasp(ax, sc, ev, p, lw=2.0, base_marker=False)
+        _draw_pivot(ax, loaded.pivot, ms=6)
+        ax.set_title(_pose_label(loaded, p), fontsize=7, pad=2, color="red" if p == worst else "black")
+        ax.set_aspect("equal")
+        ax.tick_params(labelbottom=False, labelleft=False, length=0)
+        if p == worst:
+            for s in ax.spines.values():
+                s.set_edgecolor("red")
+                s.set_linewidth(2)
+        axes.append(ax)
+    if axes:
+        axes[0].margins(0.08)
+        fig.text(0.5 + 0.5 * 6.0 / (6.0 + 1.9 * cols), 0.97,
+                 f"at each of the {n} poses of S_B (dotted: the object at B_r; red frame: the worst case)",
+                 ha="center", va="top", fontsize=9)
+    fig.subplots_adjust(left=0.07, right=0.99, top=0.9, bottom=0.2)
+    _place_labels(a0, items, avoid_xy=markers)
+    return fig
 
 
+# ----------------------------------------------------------------------------------------------- base_map.png
 def _restricted(sc, base):
     s = sc.search
     space = _core.SearchSpace(np.array([np.asarray(base)[:2]]), 1, 1, s.enveloping_tolerance, s.touch_tolerance)
@@ -132,9 +292,21 @@ def _restricted(sc, base):
                           reference_pose=sc.reference_pose, reference=sc.reference)
 
 
-def base_map_values(scenario, threads: int = 0, epsilon: float = 1e-9) -> np.ndarray:
-    """Per base of the search space, the best ρ of the candidates on that base (NaN: none feasible)."""
+def base_map_values(scenario, result=None, threads: int = 0, epsilon: float = 1e-9) -> np.ndarray:
+    """Per base of the search space, the best ρ of the candidates on that base (NaN: none feasible).
+
+    From the solve itself when its SearchResult has ``base_best`` (one value per
+    base in the order of ``scenario.search.bases``: that base's best ρ_C, NaN
+    where no candidate is feasible): no extra work. Without it (an older core),
+    one solve restricted to each base, on ``threads`` threads (0: every core):
+    a few times the cost of the solve."""
     bases = np.asarray(scenario.search.bases)
+    per_base = getattr(result, "base_best", None) if result is not None else None
+    if per_base is not None:
+        vals = np.asarray(per_base, dtype=float)
+        if vals.shape != (len(bases),):
+            raise ValueError(f"result.base_best: expected {len(bases)} values (one per base), got shape {vals.shape}")
+        return vals
 
     def one(b):
         r = _core.solve(_restricted(scenario, b), threads=1, epsilon=epsilon)
@@ -145,15 +317,16 @@ def base_map_values(scenario, threads: int = 0, epsilon: float = 1e-9) -> np.nda
         return np.array(list(pool.map(one, bases)), dtype=float)
 
 
-def base_map_figure(loaded, result, path, threads: int = 0, values: Optional[np.ndarray] = None):
+def draw_base_map(loaded, result, threads: int = 0, values: Optional[np.ndarray] = None):
     sc = loaded.scenario
     bases = np.asarray(sc.search.bases)[:, :2]
-    vals = base_map_values(sc, threads) if values is None else values
-    fig, ax = plt.subplots(figsize=(7, 6))
+    vals = base_map_values(sc, result, threads) if values is None else np.asarray(values, dtype=float)
+    fig, ax = plt.subplots(figsize=(7.5, 6.5))
     nx, ny = sc.search.grid_nx, sc.search.grid_ny
     finite = np.isfinite(vals)
     vmin = np.nanmin(vals) if finite.any() else 0.0
     vmax = np.nanmax(vals) if finite.any() else 1.0
+    cmap = plt.get_cmap("viridis_r")
     if nx * ny == len(bases) and nx > 0:
         xs = bases[::ny, 0]
         ys = bases[:ny, 1]
@@ -161,36 +334,56 @@ def base_map_figure(loaded, result, path, threads: int = 0, values: Optional[np.
         dx = (xs[1] - xs[0]) if nx > 1 else 0.005
         dy = (ys[1] - ys[0]) if ny > 1 else 0.005
         extent = [xs[0] - dx / 2, xs[-1] + dx / 2, ys[0] - dy / 2, ys[-1] + dy / 2]
-        cmap = plt.get_cmap("viridis_r")
         cmap = cmap.with_extremes(bad="white") if hasattr(cmap, "with_extremes") else cmap
         im = ax.imshow(grid, origin="lower", extent=extent, cmap=cmap, vmin=vmin, vmax=vmax, interpolation="nearest")
-        ax.plot(bases[~finite, 0], bases[~finite, 1], ".", color="0.8", ms=2)
+        ms = 2
     else:
-        ax.plot(bases[~finite, 0], bases[~finite, 1], ".", color="0.8", ms=3)
-        im = ax.scatter(bases[finite, 0], bases[finite, 1], c=vals[finite], cmap="viridis_r", vmin=vmin, vmax=vmax, s=40)
+        im = ax.scatter(bases[finite, 0], bases[finite, 1], c=vals[finite], cmap=cmap, vmin=vmin, vmax=vmax, s=40)
+        ms = 3
+    handles = []
+    if (~finite).any():
+        ax.plot(bases[~finite, 0], bases[~finite, 1], ".", color="0.6", ms=ms)
+        handles.append(Line2D([], [], ls="", marker=".", color="0.6", ms=6, label="base with no feasible candidate"))
     if finite.any():
-        fig.colorbar(im, ax=ax, label="best ρ from this base [N·m]")
+        fig.colorbar(im, ax=ax, label="best ρ from this base [N·m]", shrink=0.8)
     _draw_object(ax, sc, sc.reference_pose, facecolor=(0.85, 0.85, 0.85, 0.6), edgecolor="black", lw=1.0)
+    handles.append(Patch(facecolor=(0.85, 0.85, 0.85), edgecolor="black", label="object at B_r"))
     if result.status == "optimal":
         b = np.asarray(result.optimum.candidate.base)
-        ax.plot([b[0]], [b[1]], "*", color="red", ms=16, mec="white", label=f"optimum ρ = {result.rho:.4f}")
-        ax.legend(fontsize=8, loc="upper right")
+        ax.plot([b[0]], [b[1]], "*", color="red", ms=16, mec="white", zorder=7)
+        handles.append(Line2D([], [], ls="", marker="*", color="red", mec="white", ms=12,
+                              label=f"optimum's base, ρ = {result.rho:.4f} N·m"))
     _draw_pivot(ax, loaded.pivot)
+    if loaded.pivot is not None:
+        handles.append(Line2D([], [], ls="", marker="x", color="red", ms=8, mew=2.5, label='pivot "X" of the rotations'))
     n_ok = int(finite.sum())
     _finish_axes(ax, f"{sc.name}: best ρ per base position ({n_ok} of {len(bases)} bases feasible)")
     ax.set_aspect("equal", adjustable="datalim")
+    ax.legend(handles=handles, fontsize=8, loc="upper left", bbox_to_anchor=(0.0, -0.1), ncol=2, frameon=False)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return Path(path)
+    return fig
 
 
-def worst_case_figure(loaded, result, path):
+# ----------------------------------------------------------------------------------------------- worst_case.png
+def _nice(x: float) -> float:
+    """1, 2 or 5 × 10^k, the largest not above x."""
+    if x <= 0:
+        return 1.0
+    e = 10.0 ** math.floor(math.log10(x))
+    return max(m * e for m in (1, 2, 5) if m * e <= x * (1 + 1e-12))
+
+
+def draw_worst_case(loaded, ev, rho: Optional[float] = None):
+    """The torques at the worst case (bars, ±ρ dashed) and the contact forces there with their cones."""
     sc = loaded.scenario
-    ev = result.optimum
-    pose, a, w = ev.worst
+    rho = ev.rho if rho is None else rho
+    pose, a, w = (int(x) for x in ev.worst)
     torques, forces, contacts = split_per_finger(sc, ev)
-    fig, (a0, a1) = plt.subplots(1, 2, figsize=(12, 5.5), gridspec_kw={"width_ratios": [1, 1.3]})
+    fig = plt.figure(figsize=(14, 6.2))
+    gs = fig.add_gridspec(1, 3, width_ratios=[1, 1.25, 0.7], wspace=0.22)
+    a0, a1, side = fig.add_subplot(gs[0]), fig.add_subplot(gs[1]), fig.add_subplot(gs[2])
+    side.axis("off")
+
     labels, vals, cols = [], [], []
     for i, ts in enumerate(torques):
         for j, t in enumerate(ts):
@@ -198,23 +391,31 @@ def worst_case_figure(loaded, result, path):
             vals.append(t)
             cols.append(_colour(i))
     a0.bar(range(len(vals)), vals, color=cols)
-    a0.axhline(result.rho, color="red", ls="--", lw=1, label=f"±ρ = ±{result.rho:.4f} N·m")
-    a0.axhline(-result.rho, color="red", ls="--", lw=1)
+    for k, v in enumerate(vals):
+        a0.annotate(f"{v:+.3f}", (k, v), xytext=(0, 3 if v >= 0 else -3), textcoords="offset points", ha="center",
+                    va="bottom" if v >= 0 else "top", fontsize=8)
+    a0.axhline(rho, color="red", ls="--", lw=1, label=f"±ρ = ±{rho:.4f} N·m")
+    a0.axhline(-rho, color="red", ls="--", lw=1)
     a0.axhline(0, color="black", lw=0.6)
     a0.set_xticks(range(len(vals)), labels, fontsize=8)
     a0.set_ylabel("joint torque τ [N·m]")
-    a0.legend(fontsize=8)
-    acc = np.asarray(sc.sets.accelerations[pose][a])
-    wr = np.asarray(sc.sets.wrenches[pose][w].wrench)
-    a0.set_title(f"torques at the worst case: pose {pose}, RAS vertex {a}, REFS vertex {w}", fontsize=9)
+    a0.set_ylim(-1.15 * rho, 1.15 * rho)
+    a0.legend(fontsize=8, loc="lower right")
+    a0.set_title(f"joint torques at the worst case (pose {pose})", fontsize=10)
     a0.grid(True, axis="y", lw=0.3)
 
     _draw_grasp(a1, sc, ev, pose, contacts=False)
-    mu = sc.object.friction
+    verts = np.asarray(sc.object.placed_vertices(sc.poses[pose]))[:, :2]
+    extent = np.ptp(verts, axis=0)
+    # Cones reach 0.3 of the object's narrower side (0.34 at their rim): two
+    # from opposite sides never meet.
+    size = 0.3 * float(extent.min())
     fmax = max([float(np.linalg.norm(f)) for per in forces for f in per] + [1e-12])
-    size = 0.35 * float(np.ptp(np.asarray(sc.object.vertices)[:, :2], axis=0).max())
-    scale = size / fmax
+    scale = 0.8 * float(extent.min()) / fmax  # metres of arrow per newton
+    mu = sc.object.friction
     half = math.atan(mu)
+    markers, items, tips = [], [], []
+    centre = verts.mean(axis=0)
     for i, (per_c, per_f) in enumerate(zip(contacts, forces)):
         for c, f in zip(per_c, per_f):
             p = np.asarray(c.point)[:2]
@@ -222,22 +423,82 @@ def worst_case_figure(loaded, result, path):
             ang = math.atan2(n[1], n[0])
             wedge = [p] + [p + size * np.array([math.cos(ang + s), math.sin(ang + s)]) / math.cos(half)
                            for s in np.linspace(-half, half, 12)]
-            a1.add_patch(Polygon(np.array(wedge), closed=True, facecolor=(1, 0.6, 0.6, 0.25), edgecolor=(0.8, 0, 0, 0.6),
-                                 lw=0.8, zorder=4))
+            a1.add_patch(Polygon(np.array(wedge), closed=True, facecolor=matplotlib.colors.to_rgba(_colour(i), 0.18),
+                                 edgecolor=_colour(i), lw=0.9, ls="--", zorder=4))
             fv = np.asarray(f)[:2] * scale
-            a1.annotate("", xy=p + fv, xytext=p, arrowprops=dict(arrowstyle="-|>", color=_colour(i), lw=2), zorder=7)
-            a1.plot([p[0]], [p[1]], "o", color="red", ms=5, zorder=8)
-            a1.annotate(f"{np.linalg.norm(f):.2f} N", p + fv, fontsize=8, xytext=(3, 3), textcoords="offset points")
-    # the wrench w_d to resist and the acceleration to give, as text
-    a1.text(0.02, 0.98, f"w_d = {np.array2string(wr, precision=3)}\nr̈_d = {np.array2string(acc, precision=3)}\n"
-                        f"μ = {mu:g} (cones: half-angle atan μ)", transform=a1.transAxes, fontsize=8, va="top",
-            bbox=dict(facecolor="white", alpha=0.8, lw=0))
+            if np.linalg.norm(f) > 1e-9:
+                a1.add_patch(FancyArrowPatch(p, p + fv, arrowstyle="-|>", mutation_scale=14, color=_colour(i), lw=2.2,
+                                             zorder=7))
+            a1.plot([p[0]], [p[1]], _contact_marker(c.kind), color=CONTACT_COLOUR, ms=6, zorder=8)
+            markers.append(p)
+            tips.append(p + fv)
+            # the label beside the arrow's middle, on the side away from the object's centre
+            mid = p + 0.55 * fv
+            side_dir = np.array([-fv[1], fv[0]]) if np.linalg.norm(fv) > 0 else _outward(p, centre)
+            if np.dot(side_dir, mid - centre) < 0:
+                side_dir = -side_dir
+            items.append((mid if np.linalg.norm(fv) > 0 else p, f"{np.linalg.norm(f):.2f} N", side_dir, _colour(i)))
     _draw_pivot(a1, loaded.pivot)
-    _finish_axes(a1, f"contact forces and friction cones at pose {pose} (arrow: force on the object)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
+
+    # the force scale: a reference arrow of a round number of newtons, under the grasp
+    xs = np.concatenate([verts[:, 0], [t[0] for t in tips]])
+    ys = np.concatenate([verts[:, 1], [t[1] for t in tips]])
+    a1.autoscale_view()
+    x0, x1 = a1.get_xlim()
+    y0, y1 = a1.get_ylim()
+    x0, x1 = min(x0, xs.min()), max(x1, xs.max())
+    y0, y1 = min(y0, ys.min()), max(y1, ys.max())
+    pad = 0.06 * max(x1 - x0, y1 - y0)
+    ref_newtons = _nice(0.5 * fmax)
+    strip = 0.12 * (y1 - y0)
+    sy = y0 - strip / 2
+    sx = x0 + pad
+    a1.add_patch(FancyArrowPatch((sx, sy), (sx + ref_newtons * scale, sy), arrowstyle="-|>", mutation_scale=14,
+                                 color="black", lw=2.2, zorder=7, gid="force-scale"))
+    a1.annotate(f"force scale: {_num(ref_newtons)} N", (sx + ref_newtons * scale, sy), xytext=(6, 0),
+                textcoords="offset points", va="center", fontsize=8, gid="force-scale-label")
+    a1.set_xlim(x0 - pad, x1 + pad)
+    a1.set_ylim(y0 - strip - pad, y1 + pad)
+    _finish_axes(a1, f"contact forces on the object at pose {pose}")
+
+    # what is resisted and given, and the legend, beside the axes (never over the object)
+    acc = sc.sets.accelerations[pose][a]
+    wr = sc.sets.wrenches[pose][w].wrench
+    info = (f"worst case: {_pose_label(loaded, pose)}\n"
+            f"RAS vertex {a}, the acceleration to give:\n  r̈_d = {acceleration_text(sc, acc)}\n"
+            f"REFS vertex {w}, the wrench to resist:\n  w_d = {wrench_text(sc, wr)}\n"
+            f"μ = {mu:g}: cones of half-angle atan μ = {math.degrees(half):.1f}°\n"
+            f"ρ = {rho:.4f} N·m: the largest |τ| over\nevery pose × RAS vertex × REFS vertex")
+    side.text(0.0, 1.0, info, transform=side.transAxes, fontsize=8, va="top", ha="left", gid="info-box",
+              bbox=dict(facecolor="white", edgecolor="0.7", boxstyle="round,pad=0.4"))
+    handles = [Line2D([], [], color=_colour(i), lw=2.2, marker=">", ms=5, label=f"{_finger_name(sc, i)}: force on the object")
+               for i in range(len(contacts))]
+    handles.append(Patch(facecolor=(0.5, 0.5, 0.5, 0.18), edgecolor="0.3", ls="--", label="friction cone (allowed forces)"))
+    handles.append(Line2D([], [], color="black", lw=2.2, marker=">", ms=5, label=f"force scale: {_num(ref_newtons)} N"))
+    handles += _legend_handles(sc, ev, loaded.pivot, candidates=False)
+    side.legend(handles=handles, fontsize=8, loc="lower left", bbox_to_anchor=(0.0, 0.0), frameon=False)
+    fig.subplots_adjust(left=0.06, right=0.99, top=0.92, bottom=0.12)
+    _place_labels(a1, items, avoid_xy=markers + tips)
+    return fig
+
+
+# ----------------------------------------------------------------------------------------------- files
+def _save(fig, path) -> Path:
+    fig.savefig(path, dpi=DPI)
     plt.close(fig)
     return Path(path)
+
+
+def grasp_figure(loaded, result, path) -> Path:
+    return _save(draw_grasp(loaded, result.optimum, result.rho), path)
+
+
+def worst_case_figure(loaded, result, path) -> Path:
+    return _save(draw_worst_case(loaded, result.optimum, result.rho), path)
+
+
+def base_map_figure(loaded, result, path, threads: int = 0, values: Optional[np.ndarray] = None) -> Path:
+    return _save(draw_base_map(loaded, result, threads, values), path)
 
 
 def write_all(loaded, result, out_dir, threads: int = 0) -> list[Path]:
@@ -251,3 +512,10 @@ def write_all(loaded, result, out_dir, threads: int = 0) -> list[Path]:
     if result.status == "optimal":
         paths.append(worst_case_figure(loaded, result, out / "worst_case.png"))
     return paths
+
+
+def write_evaluation(loaded, ev, out_dir) -> list[Path]:
+    """grasp.png and worst_case.png of one evaluated (feasible) grasp in out_dir; no base map (one base)."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    return [_save(draw_grasp(loaded, ev), out / "grasp.png"), _save(draw_worst_case(loaded, ev), out / "worst_case.png")]

@@ -68,6 +68,21 @@ def split_per_finger(scenario, evaluation):
     return torques, forces, contacts
 
 
+def epsilon_quality(scenario, ev) -> Optional[float]:
+    """The Ferrari–Canny ε (L1) of the grasp's contacts at B_r, torques about the
+    object's reference point divided by its largest radius (GraspIt!'s choices,
+    docs/decisions.md). For reference only: the search optimises ρ. None when
+    the exact hull has too many primitive wrenches to enumerate."""
+    contacts = [c for track in ev.fingers for c in track.reference.contacts]
+    pose = np.asarray(scenario.reference_pose)
+    reference = pose[:3, 3]
+    radius = _core.max_radius(list(scenario.object.placed_vertices(pose)), reference)
+    try:
+        return _num(_core.epsilon_quality(scenario.space, contacts, reference, radius, scenario.cones.sides))
+    except ValueError:
+        return None
+
+
 def optimum_json(scenario, ev) -> dict:
     d = point_dim(scenario)
     fingertips, angles, contacts, envelops = [], [], [], []
@@ -85,6 +100,7 @@ def optimum_json(scenario, ev) -> dict:
         "contacts": contacts,
         "enveloping": bool(ev.enveloping),
         "enveloped_vertices": envelops,
+        "epsilon_quality": epsilon_quality(scenario, ev),
     }
 
 
@@ -103,13 +119,9 @@ def worst_json(scenario, ev) -> dict:
 
 
 def values_summary(scenario, ev) -> dict:
-    """The largest φ per pose (over its RAS × REFS vertices), from Evaluation.values."""
-    vals = np.asarray(ev.values, dtype=float)
-    out, k = [], 0
-    for p in range(len(scenario.poses)):
-        n = len(scenario.sets.accelerations[p]) * len(scenario.sets.wrenches[p])
-        chunk = vals[k:k + n]
-        k += n
+    """The largest φ per pose (over its RAS × REFS vertices), from Evaluation.values_by_pose."""
+    out = []
+    for chunk in ev.values_by_pose(scenario):  # a 3-D array or a list of 2-D ones: either way one 2-D per pose
         out.append(_num(np.nanmax(chunk)) if chunk.size and not np.all(np.isnan(chunk)) else None)
     return {"max_per_pose": out}
 
