@@ -19,7 +19,7 @@ from typing import Optional, Sequence
 import numpy as np
 
 from . import _core
-from .result_json import (evaluation_dict, point_dim, reference_json, result_dict, split_per_finger,
+from .result_json import (clean, evaluation_dict, point_dim, reference_json, result_dict, split_per_finger,
                           write_json_atomic)
 from .scenario_file import ScenarioError, load_file
 
@@ -116,7 +116,7 @@ class _ProgressBar:
 
 # ----------------------------------------------------------------------------------------------- summary
 def _fmt_vec(v) -> str:
-    return "(" + ", ".join(f"{x:.4g}" for x in v) + ")"
+    return "(" + ", ".join(f"{x:.4g}" for x in clean(v)) + ")"
 
 
 def describe_grasp(scenario, ev, indent: str = "  ") -> list[str]:

@@ -29,7 +29,7 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import FancyArrowPatch, Patch, Polygon  # noqa: E402
 
 from . import _core  # noqa: E402
-from .result_json import point_dim, split_per_finger  # noqa: E402
+from .result_json import clean as _clean, point_dim, split_per_finger  # noqa: E402
 
 FINGER_COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink"]
 CONTACT_COLOUR = "red"
@@ -45,13 +45,6 @@ def _finger_name(scenario, i: int) -> str:
 
 
 # ----------------------------------------------------------------------------------------------- text
-def _clean(v) -> np.ndarray:
-    """The vector with round-off (|x| below 1e-9 of its largest entry, e.g. cos(π/2)·4) shown as 0."""
-    v = np.asarray(v, dtype=float).ravel()
-    tol = 1e-9 * max(1.0, float(np.abs(v).max(initial=0.0)))
-    return np.where(np.abs(v) < tol, 0.0, v) + 0.0  # + 0.0: no "-0"
-
-
 def _num(x: float) -> str:
     return f"{x:.3g}"
 

@@ -30,6 +30,14 @@ def _vec(v, dim: Optional[int] = None) -> list[float]:
     return [float(x) for x in a]
 
 
+def clean(v) -> np.ndarray:
+    """The vector with round-off shown as 0: entries below 1e-9 of its largest
+    (or of 1), e.g. 4 cos(π/2) = 2.4e-16. For display only; result.json keeps the values."""
+    v = np.asarray(v, dtype=float).ravel()
+    tol = 1e-9 * max(1.0, float(np.abs(v).max(initial=0.0)))
+    return np.where(np.abs(v) < tol, 0.0, v) + 0.0  # + 0.0: no "-0"
+
+
 def point_dim(scenario) -> int:
     return _core.point_dim(scenario.space)
 
