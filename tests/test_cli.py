@@ -207,3 +207,93 @@ def test_paper_files_through_cli(tmp_path, case):
 def test_docs_show_the_case1_file():
     doc = (REPO / "docs" / "scenario-format.md").read_text()
     assert (REPO / "examples" / "paper-case1.toml").read_text().strip() in doc
+
+
+# ----------------------------------------------------------------------------------------------- the first hour
+def test_one_thread_is_singular(tmp_path, capsys):
+    path = small_toml(tmp_path)
+    assert cli.main(["solve", str(path), "--out", str(tmp_path / "o1"), "--threads", "1", "--no-figures"]) == 0
+    out = capsys.readouterr().out
+    assert ", 1 thread, " in out and "1 threads" not in out
+    assert cli.main(["solve", str(path), "--out", str(tmp_path / "o2"), "--threads", "2", "--no-figures"]) == 0
+    assert ", 2 threads, " in capsys.readouterr().out
+
+
+def test_help_texts(capsys):
+    with pytest.raises(SystemExit):
+        cli.main(["solve", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "solver.epsilon" in text and "(default 1e-9)" not in text
+    with pytest.raises(SystemExit):
+        cli.main(["evaluate", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "FILE scenario file" in text
+    assert "--quiet no summary" in text
+    assert "grasp.png and worst_case.png" in text
+
+
+def test_evaluate_draws_the_grasp_figures(tmp_path, capsys):
+    path = small_toml(tmp_path)
+    out = tmp_path / "ev"
+    assert cli.main(["evaluate", str(path), "--base", "0.01", "-0.065", "--points", "12", "29", "--out", str(out)]) == 0
+    assert sorted(p.name for p in out.iterdir()) == ["grasp.png", "result.json", "worst_case.png"]
+    said = capsys.readouterr().out
+    assert "wrote" in said and "grasp.png" in said and "worst_case.png" in said
+    out2 = tmp_path / "ev2"
+    assert cli.main(["evaluate", str(path), "--base", "0.01", "-0.065", "--points", "12", "29", "--out", str(out2),
+                     "--no-figures"]) == 0
+    assert sorted(p.name for p in out2.iterdir()) == ["result.json"]
+
+
+def test_paper_module_after_plain_import():
+    code = "import graspopt; s = graspopt.paper.case1(); print(len(s.poses))"
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=str(REPO.parent))
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == "5"
+
+
+def test_epsilon_quality_in_result_and_summary(solved, capsys):
+    path, out, code = solved
+    data = json.loads((out / "result.json").read_text())
+    validate(data)
+    from graspopt.result_json import epsilon_quality
+    sc = load(path)
+    r = graspopt.solve(sc, threads=1)
+    assert data["optimum"]["epsilon_quality"] == epsilon_quality(sc, r.optimum) > 0
+    cli.main(["solve", str(path), "--out", str(out.parent / "again"), "--no-figures"])
+    said = capsys.readouterr().out
+    assert f"Ferrari–Canny ε (L1, torques divided by the object's largest radius): {data['optimum']['epsilon_quality']:.4g}" in said
+
+
+def test_summary_has_no_round_off(tmp_path, capsys):
+    path = small_toml(tmp_path)
+    cli.main(["solve", str(path), "--out", str(tmp_path / "o"), "--no-figures"])
+    said = capsys.readouterr().out
+    assert "e-16" not in said and "e-17" not in said
+    assert "wrench vertex 32 (-4, 0, 0)" in said
+
+
+def test_values_by_pose(case1):
+    """(poses, RAS, REFS) when every pose has the same counts: the flat values in that order; else one
+    2-D array per pose; result.json's max_per_pose from either."""
+    from graspopt.result_json import values_summary
+    ev = graspopt.evaluate(case1, case1.reference)
+    v = ev.values_by_pose(case1)
+    assert v.shape == (5, 2, 33)
+    np.testing.assert_array_equal(v.ravel(), np.asarray(ev.values))
+    assert values_summary(case1, ev)["max_per_pose"] == [float(np.nanmax(v[p])) for p in range(5)]
+    assert max(values_summary(case1, ev)["max_per_pose"]) == ev.rho
+    # pose 0 keeps one RAS vertex: the counts differ, so a list
+    sets = case1.sets
+    acc = [list(a) for a in sets.accelerations]
+    acc[0] = acc[0][:1]
+    ragged = graspopt.Scenario(case1.name, case1.space, case1.hand, case1.object, case1.poses,
+                               graspopt.RequiredSets(acc, [list(w) for w in sets.wrenches]), case1.search,
+                               cones=case1.cones, reference_pose=case1.reference_pose, reference=case1.reference)
+    er = graspopt.evaluate(ragged, ragged.reference)
+    per = er.values_by_pose(ragged)
+    assert isinstance(per, list) and [p.shape for p in per] == [(1, 33)] + [(2, 33)] * 4
+    np.testing.assert_array_equal(np.concatenate([p.ravel() for p in per]), np.asarray(er.values))
+    np.testing.assert_array_equal(per[0][0], v[0][0])  # the kept vertex: the same values
+    with pytest.raises(ValueError, match="vertex pairs"):
+        ev.values_by_pose(ragged)
