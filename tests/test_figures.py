@@ -113,18 +113,37 @@ def test_grasp_figure(solved):
             assert any(entry in t for t in legend), (entry, legend)
         assert any("pivot" in t for t in legend) == (loaded.pivot is not None)
         assert any("enveloping contact" in t for t in legend) == bool(ev.enveloping)
-        # one small panel per pose, named by its motion, the worst one in red
-        main, panels = fig.axes[0], fig.axes[1:]
-        assert len(panels) == len(sc.poses)
+        # one tile per pose, named by its motion, the worst one in red
+        (tiles,) = [ax for ax in fig.axes if not ax.axison]
+        (main,) = [ax for ax in fig.axes if ax.axison]
+        names = {t.get_gid(): t for t in tiles.texts if (t.get_gid() or "").startswith("pose-")}
+        assert len(names) == len(sc.poses)
         worst = ev.worst[0]
-        for p, ax in enumerate(panels):
-            title = ax.get_title()
-            assert title.startswith(f"pose {p}: ")
+        for p in range(len(sc.poses)):
+            t = names[f"pose-{p}"]
+            title = t.get_text()
+            assert title.startswith(f"pose {p}\n")
             assert ("θ = " in title) if name == "case1" else ("Δ = (" in title and "mm" in title)
-            assert matplotlib.colors.same_color(ax.title.get_color(), "red") == (p == worst)
+            assert matplotlib.colors.same_color(t.get_color(), "red") == (p == worst)
+        frames = [r for r in tiles.patches if isinstance(r, matplotlib.patches.Rectangle)]
+        assert len(frames) == len(sc.poses)
+        assert [matplotlib.colors.same_color(r.get_edgecolor(), "red") for r in frames].count(True) == 1
+        if name == "case1":
+            assert names["pose-2"].get_text() == "pose 2\nθ = 0, B_r"
         if name == "case2":  # Case II: Δx outer, Δy inner, 5 mm steps
-            assert panels[0].get_title() == "pose 0: Δ = (-10, -10) mm"
-            assert panels[7].get_title() == "pose 7: Δ = (-5, +0) mm"
+            assert names["pose-0"].get_text() == "pose 0\nΔ = (-10, -10) mm"
+            assert names["pose-7"].get_text() == "pose 7\nΔ = (-5, 0) mm"
+        # the tiles do not overlap: every tile's drawing stays inside its frame
+        renderer = fig.canvas.get_renderer()
+        boxes = [r.get_window_extent(renderer) for r in frames]
+        for i, a in enumerate(boxes):
+            for b in boxes[i + 1:]:
+                assert not a.overlaps(b)
+        for line in tiles.lines:
+            x, y = line.get_data()
+            xy = tiles.transData.transform(np.column_stack([x, y]))
+            assert any(b.x0 <= xy[:, 0].min() and xy[:, 0].max() <= b.x1 and b.y0 <= xy[:, 1].min()
+                       and xy[:, 1].max() <= b.y1 for b in boxes)
         # every fingertip named; labels clear of each other and of contacts, joints and the base
         texts = [t.get_text() for t in main.texts]
         for i, k in enumerate(ev.candidate.points):

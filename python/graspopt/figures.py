@@ -2,7 +2,7 @@
 
 - ``grasp.png``: the grasp at B_r (object, candidate points, base, fingers as
   thick links with joints as dots, contacts, the pivot "X" of a rotation
-  workspace), and beside it one small panel per pose of S_B, each named by its
+  workspace), and beside it one small tile per pose of S_B, each named by its
   motion, the worst-case pose framed in red (the paper's Fig. 3 and 4).
 - ``base_map.png``: over the base grid, the best ρ reachable from each base
   position, blank where nothing is feasible, the optimum marked.
@@ -26,7 +26,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
-from matplotlib.patches import FancyArrowPatch, Patch, Polygon  # noqa: E402
+from matplotlib.patches import FancyArrowPatch, Patch, Polygon, Rectangle  # noqa: E402
 
 from . import _core  # noqa: E402
 from .result_json import clean as _clean, point_dim, split_per_finger  # noqa: E402
@@ -159,6 +159,8 @@ def _draw_grasp(ax, scenario, ev, pose_index: Optional[int], alpha=1.0, contacts
         fp = track.reference if pose_index is None else track.poses[pose_index]
         pts = _draw_finger(ax, fp.points, _colour(i), lw=lw, alpha=alpha)
         markers.extend(pts[:-1])
+        # points along the links, so that labels keep off them too
+        markers.extend(p0 + t * (p1 - p0) for p0, p1 in zip(pts[:-1], pts[1:]) for t in np.linspace(0.1, 0.9, 9))
         for c in fp.contacts if contacts else []:
             ax.plot([c.point[0]], [c.point[1]], _contact_marker(c.kind), color=CONTACT_COLOUR, ms=6, zorder=6, alpha=alpha)
             markers.append(np.asarray(c.point)[:2])
@@ -208,25 +210,79 @@ def _pose_label(loaded, p: int) -> str:
     theta = math.atan2(rel[1, 0], rel[0, 0])
     parts = []
     if abs(theta) > 1e-12 or (loaded.pivot is not None and not loaded.translation_grid):
-        parts.append(f"θ = {theta:+.2f} rad" if abs(theta) > 1e-12 else "θ = 0")
+        parts.append(f"θ = {theta:+.2f} rad" if abs(theta) > 1e-12 else "θ = 0, B_r")
     if loaded.pivot is None or loaded.translation_grid:
         dx, dy = _clean((P[:2, 3] - ref[:2, 3]) * 1000.0)
-        parts.append(f"Δ = ({dx:+.3g}, {dy:+.3g}) mm")
+        parts.append("Δ = (" + ", ".join("0" if v == 0 else f"{v:+.3g}" for v in (dx, dy)) + ") mm")
     return f"pose {p}: " + ", ".join(parts)
 
 
 # ----------------------------------------------------------------------------------------------- grasp.png
+def _pose_tiles(ax, loaded, ev):
+    """Small multiples in one axes (25 axes cost seconds to draw): the grasp at
+    each pose in its own framed tile, named by its motion, the worst pose's
+    frame red, the object at B_r dotted for comparison."""
+    sc = loaded.scenario
+    n = len(sc.poses)
+    cols = min(5, max(1, math.ceil(math.sqrt(n))))
+    worst = int(ev.worst[0])
+    # one tile holds what is drawn at any pose
+    pts = [np.asarray(sc.object.placed_vertices(P))[:, :2] for P in sc.poses + [sc.reference_pose]]
+    pts += [np.asarray(t.poses[p].points)[:, :2] for t in ev.fingers for p in range(n)]
+    b = np.asarray(ev.candidate.base)[:2]
+    pts += [np.asarray(seg)[:, :2] + b for seg in sc.hand.base_segments] + [b[None, :]]
+    if loaded.pivot is not None:
+        pts.append(np.asarray(loaded.pivot)[None, :2])
+    pts = np.concatenate(pts)
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    size = hi - lo
+    pad = 0.08 * float(size.max())
+    tw, th = size[0] + 2 * pad, size[1] + 5.5 * pad  # room for the tile's name above
+    ref_outline = np.asarray(sc.object.placed_vertices(sc.reference_pose))[:, :2]
+    for p in range(n):
+        r, c = divmod(p, cols)
+        x0, y0 = c * tw, -r * th  # the tile's lower left corner
+        shift = np.array([x0 + pad, y0 + pad]) - lo
+        first_line, first_patch = len(ax.lines), len(ax.patches)
+        ax.add_patch(Polygon(ref_outline, closed=True, fill=False, ls=":", lw=0.8, edgecolor="0.4", zorder=1))
+        _draw_grasp(ax, sc, ev, p, lw=2.0, base_marker=False)
+        _draw_pivot(ax, loaded.pivot, ms=6)
+        for line in ax.lines[first_line:]:
+            x, y = line.get_data()
+            line.set_data(np.asarray(x) + shift[0], np.asarray(y) + shift[1])
+        for patch in ax.patches[first_patch:]:
+            patch.set_xy(patch.get_xy() + shift)
+        red = p == worst
+        ax.add_patch(Rectangle((x0 + 0.15 * pad, y0 + 0.15 * pad), tw - 0.3 * pad, th - 0.3 * pad, fill=False,
+                               edgecolor="red" if red else "0.6", lw=2.0 if red else 0.8, zorder=0))
+        ax.text(x0 + tw / 2, y0 + th - 0.6 * pad, _pose_label(loaded, p).replace(": ", "\n", 1), ha="center",
+                va="top", fontsize=7, linespacing=1.1,
+                color="red" if red else "black", gid=f"pose-{p}")
+    rows = math.ceil(n / cols)
+    ax.set_xlim(0, cols * tw)
+    ax.set_ylim(-(rows - 1) * th, th)
+    ax.set_aspect("equal")
+    ax.axis("off")
+    ax.set_title(f"the grasp at each of the {n} poses of S_B\n(dotted: the object at B_r; red frame: the worst case)",
+                 fontsize=9)
+    return cols, rows, tw / th
+
+
 def draw_grasp(loaded, ev, rho: Optional[float] = None):
-    """The grasp at B_r, with its candidate points and labels, and one small panel per pose."""
+    """The grasp at B_r, with its candidate points and labels, and one tile per pose."""
     sc = loaded.scenario
     rho = ev.rho if rho is None else rho
     n = len(sc.poses)
-    cols = min(5, max(1, math.ceil(math.sqrt(n))))
-    rows = max(1, math.ceil(n / cols))
-    fig = plt.figure(figsize=(6.0 + 1.9 * cols, max(6.0, 1.9 * rows + 1.0)))
-    outer = fig.add_gridspec(1, 2, width_ratios=[6.0, 1.9 * cols], wspace=0.12)
-    a0 = fig.add_subplot(outer[0])
-    grid = outer[1].subgridspec(rows, cols, wspace=0.06, hspace=0.3)
+    # Laid out in inches: the tiles as tall as their aspect needs, beside the B_r panel.
+    fig = plt.figure()
+    a1 = fig.add_axes([0, 0, 1, 1])
+    cols, rows, aspect = _pose_tiles(a1, loaded, ev)
+    left, right = 6.0, 1.3 * cols
+    tiles = right * rows / (cols * aspect)
+    width, height = left + right + 0.3, max(6.0, tiles + 0.9)
+    fig.set_size_inches(width, height)
+    a1.set_position([(left + 0.1) / width, (height - 0.5 - tiles) / 2 / height, right / width, tiles / height])
+    a0 = fig.add_axes([0.75 / width, 1.4 / height, (left - 1.0) / width, (height - 2.0) / height])
 
     cand = np.array([np.asarray(c.point)[:2] for c in sc.object.candidates])
     a0.plot(cand[:, 0], cand[:, 1], ".", color="grey", ms=3, zorder=2)
@@ -249,30 +305,6 @@ def draw_grasp(loaded, ev, rho: Optional[float] = None):
     a0.legend(handles=_legend_handles(sc, ev, loaded.pivot, candidates=True), fontsize=7, loc="upper left",
               bbox_to_anchor=(0.0, -0.1), ncol=2, frameon=False)
     a0.margins(0.12)
-
-    worst = int(ev.worst[0])
-    axes = []
-    ref_outline = np.asarray(sc.object.placed_vertices(sc.reference_pose))[:, :2]
-    for p in range(n):
-        ax = fig.add_subplot(grid[p // cols, p % cols], sharex=axes[0] if axes else None,
-                             sharey=axes[0] if axes else None)
-        ax.add_patch(Polygon(ref_outline, closed=True, fill=False, ls=":", lw=0.8, edgecolor="0.4", zorder=1))
-        _draw_grasp(ax, sc, ev, p, lw=2.0, base_marker=False)
-        _draw_pivot(ax, loaded.pivot, ms=6)
-        ax.set_title(_pose_label(loaded, p), fontsize=7, pad=2, color="red" if p == worst else "black")
-        ax.set_aspect("equal")
-        ax.tick_params(labelbottom=False, labelleft=False, length=0)
-        if p == worst:
-            for s in ax.spines.values():
-                s.set_edgecolor("red")
-                s.set_linewidth(2)
-        axes.append(ax)
-    if axes:
-        axes[0].margins(0.08)
-        fig.text(0.5 + 0.5 * 6.0 / (6.0 + 1.9 * cols), 0.97,
-                 f"at each of the {n} poses of S_B (dotted: the object at B_r; red frame: the worst case)",
-                 ha="center", va="top", fontsize=9)
-    fig.subplots_adjust(left=0.07, right=0.99, top=0.9, bottom=0.2)
     _place_labels(a0, items, avoid_xy=markers)
     return fig
 
@@ -397,7 +429,7 @@ def draw_worst_case(loaded, ev, rho: Optional[float] = None):
     a0.set_title(f"joint torques at the worst case (pose {pose})", fontsize=10)
     a0.grid(True, axis="y", lw=0.3)
 
-    _draw_grasp(a1, sc, ev, pose, contacts=False)
+    markers = _draw_grasp(a1, sc, ev, pose, contacts=False)
     verts = np.asarray(sc.object.placed_vertices(sc.poses[pose]))[:, :2]
     extent = np.ptp(verts, axis=0)
     # Cones reach 0.3 of the object's narrower side (0.34 at their rim): two
@@ -407,7 +439,7 @@ def draw_worst_case(loaded, ev, rho: Optional[float] = None):
     scale = 0.8 * float(extent.min()) / fmax  # metres of arrow per newton
     mu = sc.object.friction
     half = math.atan(mu)
-    markers, items, tips = [], [], []
+    items, tips = [], []
     centre = verts.mean(axis=0)
     for i, (per_c, per_f) in enumerate(zip(contacts, forces)):
         for c, f in zip(per_c, per_f):
