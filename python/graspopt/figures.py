@@ -271,6 +271,7 @@ def _pose_tiles(ax, loaded, ev):
 def draw_grasp(loaded, ev, rho: Optional[float] = None):
     """The grasp at B_r, with its candidate points and labels, and one tile per pose."""
     sc = loaded.scenario
+    sym = "φ" if rho is None else "ρ"  # one evaluated candidate's value is its φ; ρ is the optimum's
     rho = ev.rho if rho is None else rho
     n = len(sc.poses)
     # Laid out in inches: the tiles as tall as their aspect needs, beside the B_r panel.
@@ -301,7 +302,7 @@ def draw_grasp(loaded, ev, rho: Optional[float] = None):
                 vv = np.asarray(sc.object.placed_vertices(sc.reference_pose)[v])[:2]
                 items.append((vv, f"{_finger_name(sc, i)}, link {link + 1}: envelops vertex {v}", _outward(vv, centre),
                               CONTACT_COLOUR))
-    _finish_axes(a0, f"{sc.name}: the grasp at B_r, ρ = {rho:.4f} N·m")
+    _finish_axes(a0, f"{sc.name}: the grasp at B_r, {sym} = {rho:.4f} N·m")
     a0.legend(handles=_legend_handles(sc, ev, loaded.pivot, candidates=True), fontsize=7, loc="upper left",
               bbox_to_anchor=(0.0, -0.1), ncol=2, frameon=False)
     a0.margins(0.12)
@@ -401,6 +402,7 @@ def _nice(x: float) -> float:
 def draw_worst_case(loaded, ev, rho: Optional[float] = None):
     """The torques at the worst case (bars, ±ρ dashed) and the contact forces there with their cones."""
     sc = loaded.scenario
+    sym = "φ" if rho is None else "ρ"  # one evaluated candidate's value is its φ; ρ is the optimum's
     rho = ev.rho if rho is None else rho
     pose, a, w = (int(x) for x in ev.worst)
     torques, forces, contacts = split_per_finger(sc, ev)
@@ -419,7 +421,7 @@ def draw_worst_case(loaded, ev, rho: Optional[float] = None):
     for k, v in enumerate(vals):
         a0.annotate(f"{v:+.3f}", (k, v), xytext=(0, 3 if v >= 0 else -3), textcoords="offset points", ha="center",
                     va="bottom" if v >= 0 else "top", fontsize=8)
-    a0.axhline(rho, color="red", ls="--", lw=1, label=f"±ρ = ±{rho:.4f} N·m")
+    a0.axhline(rho, color="red", ls="--", lw=1, label=f"±{sym} = ±{rho:.4f} N·m")
     a0.axhline(-rho, color="red", ls="--", lw=1)
     a0.axhline(0, color="black", lw=0.6)
     a0.set_xticks(range(len(vals)), labels, fontsize=8)
@@ -456,7 +458,7 @@ def draw_worst_case(loaded, ev, rho: Optional[float] = None):
                                              zorder=7))
             a1.plot([p[0]], [p[1]], _contact_marker(c.kind), color=CONTACT_COLOUR, ms=6, zorder=8)
             markers.append(p)
-            tips.append(p + fv)
+            tips.extend(p + t * fv for t in np.linspace(0.2, 1.0, 9))  # the arrow, for the labels to avoid
             # the label beside the arrow's middle, on the side away from the object's centre
             mid = p + 0.55 * fv
             side_dir = np.array([-fv[1], fv[0]]) if np.linalg.norm(fv) > 0 else _outward(p, centre)
@@ -493,7 +495,7 @@ def draw_worst_case(loaded, ev, rho: Optional[float] = None):
             f"RAS vertex {a}, the acceleration to give:\n  r̈_d = {acceleration_text(sc, acc)}\n"
             f"REFS vertex {w}, the wrench to resist:\n  w_d = {wrench_text(sc, wr)}\n"
             f"μ = {mu:g}: cones of half-angle atan μ = {math.degrees(half):.1f}°\n"
-            f"ρ = {rho:.4f} N·m: the largest |τ| over\nevery pose × RAS vertex × REFS vertex")
+            f"{sym} = {rho:.4f} N·m: the largest |τ| over\nevery pose × RAS vertex × REFS vertex")
     side.text(0.0, 1.0, info, transform=side.transAxes, fontsize=8, va="top", ha="left", gid="info-box",
               bbox=dict(facecolor="white", edgecolor="0.7", boxstyle="round,pad=0.4"))
     handles = [Line2D([], [], color=_colour(i), lw=2.2, marker=">", ms=5, label=f"{_finger_name(sc, i)}: force on the object")
