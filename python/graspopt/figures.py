@@ -144,6 +144,10 @@ def _draw_pivot(ax, pivot, ms=10):
         ax.plot([pivot[0]], [pivot[1]], "x", color="red", ms=ms, mew=2.5, zorder=8)
 
 
+def _pivot_handle():
+    return Line2D([], [], ls="", marker="x", color="red", ms=8, mew=2.5, label='pivot "X" of the rotations')
+
+
 def _contact_marker(kind) -> str:
     return "s" if kind == _core.ContactKind.ENVELOPING else "o"
 
@@ -197,7 +201,7 @@ def _legend_handles(scenario, ev, pivot, candidates=False, base=True):
         h.append(Line2D([], [], color="black", lw=5, marker="o", mfc="white", mec="black", ms=6,
                         label=f"hand base, centre ({b[0]:.3f}, {b[1]:.3f})"))
     if pivot is not None:
-        h.append(Line2D([], [], ls="", marker="x", color="red", ms=8, mew=2.5, label='pivot "X" of the rotations'))
+        h.append(_pivot_handle())
     return h
 
 
@@ -381,7 +385,7 @@ def draw_base_map(loaded, result, threads: int = 0, values: Optional[np.ndarray]
                               label=f"optimum's base, ρ = {result.rho:.4f} N·m"))
     _draw_pivot(ax, loaded.pivot)
     if loaded.pivot is not None:
-        handles.append(Line2D([], [], ls="", marker="x", color="red", ms=8, mew=2.5, label='pivot "X" of the rotations'))
+        handles.append(_pivot_handle())
     n_ok = int(finite.sum())
     _finish_axes(ax, f"{sc.name}: best ρ per base position ({n_ok} of {len(bases)} bases feasible)")
     ax.set_aspect("equal", adjustable="datalim")
