@@ -87,7 +87,9 @@ def epsilon_quality(scenario, ev) -> Optional[float]:
     radius = _core.max_radius(list(scenario.object.placed_vertices(pose)), reference)
     try:
         return _num(_core.epsilon_quality(scenario.space, contacts, reference, radius, scenario.cones.sides))
-    except ValueError:
+    except ValueError as e:
+        if "too many for the exact hull" not in str(e):
+            raise
         return None
 
 
