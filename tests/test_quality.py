@@ -206,3 +206,21 @@ def test_result_json_reports_epsilon_of_the_optimum_at_B_r(case1):
     assert expected > 0
     assert epsilon_quality(case1, r.optimum) == pytest.approx(expected, rel=1e-12)
     assert support_min_refined(W, sphere(20_000, 3)) == pytest.approx(expected, abs=1e-6)
+
+
+def test_result_json_epsilon_is_null_only_for_too_large_hulls(case1, monkeypatch):
+    from graspopt import result_json
+    ev = graspopt.evaluate(case1, case1.reference)
+
+    def too_many(*a, **k):
+        raise ValueError("wrenches: 60 points in 6-D give 5e7 subsets to try, more than 5e6: too many for the exact hull")
+
+    monkeypatch.setattr(result_json._core, "epsilon_quality", too_many)
+    assert result_json.epsilon_quality(case1, ev) is None
+
+    def broken(*a, **k):
+        raise ValueError("torque_scale: must be positive")
+
+    monkeypatch.setattr(result_json._core, "epsilon_quality", broken)
+    with pytest.raises(ValueError, match="torque_scale"):
+        result_json.epsilon_quality(case1, ev)
