@@ -26,6 +26,7 @@ set(GRASPOPT_SOURCES
   src/search.cpp
   src/generators.cpp
   src/scenario_file.cpp
+  src/grasp_quality.cpp
 )
 
 add_library(graspopt ${GRASPOPT_SOURCES})

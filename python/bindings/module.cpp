@@ -9,6 +9,7 @@ void wrap_lp(py::module_& m);
 void wrap_subproblem2(py::module_& m);
 void wrap_search(py::module_& m);
 void wrap_scenario_file(py::module_& m);
+void wrap_quality(py::module_& m);
 }  // namespace graspopt_python
 
 PYBIND11_MODULE(_core, m) {
@@ -19,4 +20,5 @@ PYBIND11_MODULE(_core, m) {
   graspopt_python::wrap_subproblem2(m);
   graspopt_python::wrap_search(m);
   graspopt_python::wrap_scenario_file(m);
+  graspopt_python::wrap_quality(m);
 }

@@ -151,6 +151,7 @@ void wrap_mechanics(py::module_& m) {
              o.inertia = inertia;
              o.friction = friction;
              o.candidates = std::move(candidates);
+             normalize_normals(o);
              validate(o);
              return o;
            }),
@@ -182,6 +183,7 @@ void wrap_mechanics(py::module_& m) {
       [](double width, double height, double mass, double friction, std::vector<CandidatePoint> candidates) {
         Object o = rectangle_object(width, height, mass, friction);
         o.candidates = std::move(candidates);
+        normalize_normals(o);
         validate(o);
         return o;
       },
