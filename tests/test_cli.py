@@ -297,3 +297,45 @@ def test_values_by_pose(case1):
     np.testing.assert_array_equal(per[0][0], v[0][0])  # the kept vertex: the same values
     with pytest.raises(ValueError, match="vertex pairs"):
         ev.values_by_pose(ragged)
+
+
+def test_top_k_and_values_csv(tmp_path, capsys):
+    """--top 3 lists the three least ρ_C of Subproblem 1 candidate by candidate
+    (evaluate), best first; --values writes every feasible candidate, the exact
+    ones equal to evaluate's ρ_C and the bounds never above it."""
+    import csv
+
+    path = small_toml(tmp_path)
+    s = load(path)
+    brute = {}
+    for k in range(s.candidate_count):
+        e = graspopt.evaluate(s, s.candidate_at(k))
+        if e.feasible:
+            brute[k] = e.rho
+    ranked, left = [], dict(brute)
+    while len(ranked) < 3:  # the tie rule: the lowest index within 1e-9 of the least value left
+        least = min(left.values())
+        ranked.append(min(k for k, v in left.items() if v <= least + 1e-9))
+        del left[ranked[-1]]
+    out, table = tmp_path / "o", tmp_path / "values.csv"
+    assert cli.main(["solve", str(path), "--out", str(out), "--top", "3", "--values", str(table), "--no-figures"]) == 0
+    data = json.loads((out / "result.json").read_text())
+    validate(data)
+    assert [t["index"] for t in data["top"]] == ranked and [t["rank"] for t in data["top"]] == [1, 2, 3]
+    assert [t["rho"] for t in data["top"]] == pytest.approx([brute[k] for k in ranked], abs=1e-12)
+    assert data["top"][0]["index"] == data["optimum_index"]
+    printed = capsys.readouterr().out
+    assert f"#2: ρ = {brute[ranked[1]]:.6f} N·m, candidate {ranked[1]}" in printed
+    rows = list(csv.DictReader(table.open()))
+    assert len(rows) == data["stats"]["feasible"] and list(rows[0])[:4] == ["index", "base_x", "base_y", "point_1"]
+    for row in rows:
+        k = int(row["index"])
+        c = s.candidate_at(k)
+        assert [float(row["base_x"]), float(row["base_y"])] == list(c.base[:2])
+        assert [int(row["point_1"]), int(row["point_2"])] == list(c.points)
+        if row["kind"] == "exact":
+            assert float(row["value"]) == pytest.approx(brute[k], abs=1e-12)
+        elif row["kind"] == "lower_bound":  # (a candidate with an infeasible LP elsewhere has no ρ_C)
+            assert k not in brute or float(row["value"]) <= brute[k] + 1e-12
+        else:
+            assert row["kind"] == "infeasible" and row["value"] == "" and k not in brute

@@ -20,7 +20,7 @@ import numpy as np
 
 from . import _core
 from .result_json import (clean, evaluation_dict, point_dim, reference_json, result_dict, split_per_finger,
-                          write_json_atomic)
+                          write_json_atomic, write_values_csv)
 from .scenario_file import ScenarioError, load_file
 
 EXIT_OK, EXIT_INFEASIBLE, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
@@ -40,6 +40,13 @@ def _non_negative_int(text: str) -> int:
     if v < 0:
         raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {v}")
     return v
+
+
+def _positive_int(text: str) -> int:
+    value = _non_negative_int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}")
+    return value
 
 
 def _finite_float(text: str) -> float:
@@ -69,6 +76,10 @@ def make_parser() -> argparse.ArgumentParser:
     s.add_argument("--epsilon", type=_finite_float, metavar="E", help="tie tolerance of the bound (default: the file's solver.epsilon, itself 1e-9 by default)")
     s.add_argument("--quiet", action="store_true", help="no progress bar and no summary (errors still go to stderr)")
     s.add_argument("--no-figures", action="store_true", help="write result.json only")
+    s.add_argument("--top", type=_positive_int, metavar="K", default=1,
+                   help="prove the K best grasps, not only the optimum (result.json's 'top'; default 1)")
+    s.add_argument("--values", metavar="CSV",
+                   help="write every feasible candidate's value ρ_C, or the bound that ruled it out, to this CSV file")
 
     e = sub.add_parser("evaluate", help="evaluate one candidate grasp (step 1 and Subproblem 1)")
     e.add_argument("file", metavar="FILE", help="scenario file (TOML, see docs/scenario-format.md)")
@@ -92,7 +103,12 @@ class _ProgressBar:
         self.shown = False
         self.last = 0.0
 
-    def __call__(self, done: int, total: int, incumbent: float) -> bool:
+    # What `done` counts in each phase of a solve (the core's Progress::phase).
+    UNITS = {"step 1": "step 1: finger tracks and bases worked out",
+             "probe": "probe: feasible candidates bounded",
+             "search": "feasible candidates settled"}
+
+    def __call__(self, done: int, total: int, incumbent: float, phase: str = "search") -> bool:
         if not self.enabled:
             return True
         now = time.monotonic()
@@ -103,7 +119,8 @@ class _ProgressBar:
         width = 30
         fill = int(round(frac * width))
         inc = f"  ρ̂ = {incumbent:.4f} N·m" if math.isfinite(incumbent) else ""
-        self.stream.write(f"\r[{'#' * fill}{'.' * (width - fill)}] {done}/{total} feasible candidates settled{inc}  ")
+        what = self.UNITS.get(phase, phase)
+        self.stream.write(f"\r[{'#' * fill}{'.' * (width - fill)}] {done}/{total} {what}{inc}  ")
         self.stream.flush()
         self.shown = True
         return True
@@ -194,7 +211,8 @@ def _cmd_solve(args) -> int:
     bar = _ProgressBar(enabled=not args.quiet)
     try:
         result = _core.solve(sc, threads=opts["threads"], exhaustive=opts["exhaustive"], epsilon=opts["epsilon"],
-                             subsample=opts["subsample"], seed=opts["seed"], progress=bar)
+                             subsample=opts["subsample"], seed=opts["seed"], progress=bar, top=args.top,
+                             keep_values=args.values is not None)
     finally:
         bar.close()
     if result.status == "interrupted":
@@ -203,6 +221,8 @@ def _cmd_solve(args) -> int:
     ref = reference_json(sc)
     data = result_dict(sc, result, source=str(args.file), reference=ref, options=opts)
     path = write_json_atomic(out_dir / "result.json", data)
+    if args.values is not None:
+        write_values_csv(args.values, sc, result)
 
     figures = [] if args.no_figures else _draw(lambda figs: figs.write_all(loaded, result, out_dir, threads=opts["threads"]))
 
@@ -212,6 +232,9 @@ def _cmd_solve(args) -> int:
         kind = "enveloping grasp" if ev.enveloping else "fingertip grasp (one contact per finger)"
         _say(q, f"{sc.name}: ρ = {result.rho:.6f} N·m, optimum: candidate {result.optimum_index}, {kind}")
         _say_grasp(q, sc, ev, data["optimum"]["epsilon_quality"])
+        for rank, (index, other) in enumerate(zip(result.top_index[1:], result.top[1:]), start=2):
+            _say(q, f"  #{rank}: ρ = {other.rho:.6f} N·m, candidate {index}, base {_fmt_vec(other.candidate.base[:2])},"
+                    f" points {' '.join(str(p) for p in other.candidate.points)}")
     else:
         _say(q, f"{sc.name}: infeasible: {result.reason or 'no candidate is feasible'}")
     ref_json, _ = ref
@@ -257,6 +280,9 @@ def _cmd_evaluate(args) -> int:
         kind = "enveloping grasp" if ev.enveloping else "fingertip grasp"
         _say(q, f"{sc.name}: candidate feasible, φ = {ev.rho:.6f} N·m ({kind})")
         _say_grasp(q, sc, ev, data["optimum"]["epsilon_quality"])
+        for rank, (index, other) in enumerate(zip(result.top_index[1:], result.top[1:]), start=2):
+            _say(q, f"  #{rank}: ρ = {other.rho:.6f} N·m, candidate {index}, base {_fmt_vec(other.candidate.base[:2])},"
+                    f" points {' '.join(str(p) for p in other.candidate.points)}")
     else:
         _say(q, f"{sc.name}: candidate infeasible: {data['reason']}")
     ref_json = data["reference"]

@@ -4,6 +4,7 @@ planar points and vectors have 2 entries (x, y)."""
 
 from __future__ import annotations
 
+import csv
 import json
 import math
 import os
@@ -178,6 +179,11 @@ def result_dict(scenario, result, *, source: Optional[str] = None, reference: An
         out["optimum"] = optimum_json(scenario, ev)
         out["worst"] = worst_json(scenario, ev)
         out["values"] = values_summary(scenario, ev)
+        if len(result.top) > 1:  # the k best, proved (solve with top=k)
+            out["top"] = [{"rank": k + 1, "index": int(i), "rho": float(e.rho),
+                           "base": _vec(e.candidate.base, point_dim(scenario)),
+                           "points": [int(p) for p in e.candidate.points], "worst": worst_json(scenario, e)}
+                          for k, (i, e) in enumerate(zip(result.top_index, result.top))]
     else:
         out["optimum"] = None
         out["worst"] = None
@@ -198,6 +204,11 @@ def evaluation_dict(scenario, ev, *, source: Optional[str] = None, seconds: floa
         out["optimum"] = optimum_json(scenario, ev)
         out["worst"] = worst_json(scenario, ev)
         out["values"] = values_summary(scenario, ev)
+        if len(result.top) > 1:  # the k best, proved (solve with top=k)
+            out["top"] = [{"rank": k + 1, "index": int(i), "rho": float(e.rho),
+                           "base": _vec(e.candidate.base, point_dim(scenario)),
+                           "points": [int(p) for p in e.candidate.points], "worst": worst_json(scenario, e)}
+                          for k, (i, e) in enumerate(zip(result.top_index, result.top))]
     else:
         out["reason"] = ev.reason or ev.rejection
         out["rho"] = None
@@ -216,6 +227,36 @@ def evaluation_dict(scenario, ev, *, source: Optional[str] = None, seconds: floa
 
 def write_json_atomic(path, data: dict) -> Path:
     """Write JSON to path through a temporary file in the same folder and os.replace: never half-written."""
+    def write(f):
+        json.dump(data, f, indent=2, allow_nan=False)
+        f.write("\n")
+    return _write_atomic(path, write)
+
+
+def write_values_csv(path, scenario, result) -> Path:
+    """Every feasible candidate of a solve made with keep_values=True, one row each in index order:
+    its index, base, points, and ``value`` with its ``kind``: exact (ρ_C), lower_bound (ρ_C ≥ value, what
+    ruled it out), infeasible (a vertex LP has no solution) or unknown (the search stopped first)."""
+    values = result.values
+    if values is None:
+        raise ValueError("result has no values: solve with keep_values=True")
+    d = point_dim(scenario)
+    fingers = len(scenario.hand.fingers)
+    header = ["index"] + ["base_" + "xyz"[k] for k in range(d)] + [f"point_{i + 1}" for i in range(fingers)]
+    header += ["value", "kind"]
+
+    def write(f):
+        out = csv.writer(f, lineterminator="\n")
+        out.writerow(header)
+        for index, value, kind in zip(values["index"], values["value"], values["kind"]):
+            c = scenario.candidate_at(int(index))
+            out.writerow([int(index)] + [repr(float(x)) for x in np.asarray(c.base)[:d]] + [int(p) for p in c.points]
+                         + ["" if math.isnan(value) else repr(float(value)), kind])
+    return _write_atomic(path, write)
+
+
+def _write_atomic(path, write) -> Path:
+    """write(file) into a temporary file in path's folder, then os.replace: never half-written."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
@@ -223,9 +264,8 @@ def write_json_atomic(path, data: dict) -> Path:
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            json.dump(data, f, indent=2, allow_nan=False)
-            f.write("\n")
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
+            write(f)
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, path)
