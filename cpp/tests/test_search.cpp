@@ -56,7 +56,7 @@ TEST(Search, EvaluatingTheOptimumGivesItsRho) {
   const graspopt::Evaluation e = graspopt::evaluate(s, r.optimum.candidate);
   EXPECT_TRUE(e.feasible) << e.reason;
   EXPECT_EQ(e.rejection, graspopt::Rejection::None);
-  EXPECT_EQ(e.result.rho, r.rho);
+  EXPECT_EQ(e.rho(), r.rho) << "Evaluation::rho() is the value, as in Python";
   EXPECT_EQ(r.optimum.result.rho, r.rho);
 }
 

@@ -117,6 +117,7 @@ TEST(Step1, FarBaseIsUnreachable) {
   // The first finger (in check_candidate's order) fails already at B_r.
   EXPECT_EQ(e.reason, "step 1: unreachable (finger 1 on point 0, at the reference pose B_r)");
   EXPECT_TRUE(std::isinf(e.result.rho)) << "a grasp step 1 rejects has no ρ";
+  EXPECT_TRUE(std::isinf(e.rho()));
 }
 
 // Finger 1's first joint on the pivot of Case I's rotations: every pose

@@ -204,11 +204,6 @@ def evaluation_dict(scenario, ev, *, source: Optional[str] = None, seconds: floa
         out["optimum"] = optimum_json(scenario, ev)
         out["worst"] = worst_json(scenario, ev)
         out["values"] = values_summary(scenario, ev)
-        if len(result.top) > 1:  # the k best, proved (solve with top=k)
-            out["top"] = [{"rank": k + 1, "index": int(i), "rho": float(e.rho),
-                           "base": _vec(e.candidate.base, point_dim(scenario)),
-                           "points": [int(p) for p in e.candidate.points], "worst": worst_json(scenario, e)}
-                          for k, (i, e) in enumerate(zip(result.top_index, result.top))]
     else:
         out["reason"] = ev.reason or ev.rejection
         out["rho"] = None

@@ -84,6 +84,8 @@ struct Evaluation {
   std::vector<double> values;            ///< φ of every [pose][j][ξ], flattened (NaN: infeasible)
   std::vector<FingerTrack> fingers;      ///< configuration and contacts at B_r and every pose
   bool enveloping() const;
+  /// ρ_C (as Python's Evaluation.rho); infinite when not feasible.
+  double rho() const { return feasible ? result.rho : lp::kInfinity; }
 };
 
 /// \brief What the search proved of one feasible candidate.
