@@ -1,5 +1,5 @@
 """The paper's two numerical examples (Watanabe & Yoshikawa 2003, §5), built in
-code exactly as ``shared/design/paper-examples.md`` fixes them, with the core's
+code exactly as ``docs/paper-examples.md`` fixes them, with the core's
 generators (graspopt/generators.hpp), the same ones the scenario file reader uses.
 
 Orders that the spec leaves to us (they decide candidate indices and ties):
