@@ -326,7 +326,8 @@ def test_top_k_and_values_csv(tmp_path, capsys):
     assert data["top"][0]["index"] == data["optimum_index"]
     printed = capsys.readouterr().out
     assert f"#2: ρ = {brute[ranked[1]]:.6f} N·m, candidate {ranked[1]}" in printed
-    rows = list(csv.DictReader(table.open()))
+    with table.open() as f:
+        rows = list(csv.DictReader(f))
     assert len(rows) == data["stats"]["feasible"] and list(rows[0])[:4] == ["index", "base_x", "base_y", "point_1"]
     for row in rows:
         k = int(row["index"])

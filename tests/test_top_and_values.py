@@ -93,3 +93,24 @@ def test_values_equal_subproblem1(seed):
 def test_top_must_be_positive():
     with pytest.raises(ValueError, match="top"):
         go.solve(random_scenario(0), top=0)
+
+
+@pytest.mark.parametrize("seed", [0, 3, 7])
+def test_base_best_equals_the_least_value_on_each_base(seed):
+    """per_base=True: each base's best ρ_C equals the least of Subproblem 1
+    over that base's candidates (evaluate, candidate by candidate), NaN where
+    none has a value; the main answer and its statistics stay as without it."""
+    s = random_scenario(seed)
+    per_base = len(s.search.bases)
+    tuples = s.candidate_count // per_base
+    expected = [math.nan] * per_base
+    for rho, k in brute_force(s):
+        b = k // tuples
+        expected[b] = rho if math.isnan(expected[b]) else min(expected[b], rho)
+    plain = go.solve(s, threads=2)
+    r = go.solve(s, threads=2, per_base=True)
+    assert plain.base_best is None
+    np.testing.assert_allclose(np.asarray(r.base_best, float), expected, rtol=0, atol=1e-12, equal_nan=True)
+    assert r.optimum_index == plain.optimum_index and r.stats["lp_solves"] == plain.stats["lp_solves"]
+    if r.status == "optimal":
+        assert np.nanmin(r.base_best) == pytest.approx(r.rho, abs=1e-12)

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <numeric>
 #include <stdexcept>
@@ -61,6 +62,39 @@ std::vector<size_t> rank_best(const std::vector<double>& rho, size_t k, double e
     }
   }
   return ranked;
+}
+
+// Per base, the least ρ_C of its candidates: the branch and bound again on
+// each base's feasible candidates alone, over the same finger tracks (their
+// LP blocks, once made, serve every base's search). Its own statistics and
+// threads' counts: the main search's stay as they are.
+std::vector<double> best_per_base(const Scenario& s, const SearchOptions& options, Workers& workers,
+                                  detail::Step1Table& table, const std::vector<detail::FeasibleCandidate>& candidates,
+                                  const std::vector<FingerTrack*>& tracks, const std::vector<size_t>& candidate_tracks) {
+  const int fingers = table.fingers();
+  std::vector<double> best(s.search.bases.size(), std::numeric_limits<double>::quiet_NaN());
+  SearchOptions quiet = options;  // no progress callback, the optimum alone
+  quiet.progress = nullptr;
+  quiet.top = 1;
+  std::vector<detail::ThreadState> per_thread(static_cast<size_t>(workers.threads()));
+  for (size_t begin = 0; begin < candidates.size();) {
+    const long base = candidates[begin].index / table.per_base();
+    size_t end = begin;
+    while (end < candidates.size() && candidates[end].index / table.per_base() == base) ++end;
+    const std::vector<detail::FeasibleCandidate> own(candidates.begin() + begin, candidates.begin() + end);
+    const std::vector<size_t> own_tracks(candidate_tracks.begin() + begin * fingers,
+                                         candidate_tracks.begin() + end * fingers);
+    detail::LpBlockCache blocks(s, table, tracks, own_tracks);
+    detail::SearchProgress progress(quiet);
+    progress.begin_search(static_cast<long>(own.size()));
+    SearchStats stats;
+    detail::SearchContext context{s, quiet, workers, own, blocks, per_thread, progress, stats};
+    const detail::MethodResult found = detail::BranchAndBound(context).run();
+    const std::vector<size_t> chosen = rank_best(found.rho, 1, options.epsilon);  // the optimum's tie rule
+    if (!chosen.empty()) best[base] = found.rho[chosen[0]];
+    begin = end;
+  }
+  return best;
 }
 
 std::vector<CandidateValue> candidate_values(const std::vector<detail::FeasibleCandidate>& candidates,
@@ -204,7 +238,11 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   detail::SearchProgress progress(options);
   detail::Step1Table table(s, *step1, list.empty() ? nullptr : &list, workers, progress);
   detail::FeasibleSet feasible = detail::gather_feasible(table, workers);
-  detail::LpBlockCache blocks(s, table, std::move(feasible.tracks), std::move(feasible.candidate_tracks));
+  // (kept for the per-base searches when they are asked for, else moved)
+  detail::LpBlockCache blocks = options.per_base
+                                    ? detail::LpBlockCache(s, table, feasible.tracks, feasible.candidate_tracks)
+                                    : detail::LpBlockCache(s, table, std::move(feasible.tracks),
+                                                           std::move(feasible.candidate_tracks));
   for (size_t r = 1; r < table.rejected().size(); ++r)
     if (table.rejected()[r] > 0) out.stats.rejected[to_string(static_cast<Rejection>(r))] = table.rejected()[r];
   out.stats.feasible = static_cast<long>(feasible.candidates.size());
@@ -226,6 +264,9 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   std::vector<size_t> ranked = rank_best(found.rho, static_cast<size_t>(options.top), options.epsilon);
   const long chosen = ranked.empty() ? -1 : feasible.candidates[ranked[0]].index;
   if (options.keep_values) out.values = candidate_values(feasible.candidates, found);
+  if (options.per_base && !progress.interrupted())
+    out.base_best = best_per_base(s, options, workers, table, feasible.candidates, feasible.tracks,
+                                  feasible.candidate_tracks);
   if (progress.interrupted()) {
     out.status = SearchStatus::Interrupted;
     out.reason = "stopped before the optimum was proved";

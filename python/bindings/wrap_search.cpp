@@ -216,6 +216,13 @@ void wrap_search(py::module_& m) {
       .def_readonly("top", &SearchResult::top, "The `top` best candidates, best first, each evaluated.")
       .def_readonly("top_index", &SearchResult::top_index)
       .def_property_readonly(
+          "base_best",
+          [](const SearchResult& r) -> py::object {
+            if (r.base_best.empty()) return py::none();
+            return py::cast(r.base_best);
+          },
+          "With per_base=True: per base of the search space, the least rho_C of its candidates (NaN: none); else None.")
+      .def_property_readonly(
           "values",
           [](const SearchResult& r) -> py::object {
             if (r.values.empty()) return py::none();
@@ -246,8 +253,9 @@ void wrap_search(py::module_& m) {
   m.def(
       "solve",
       [](const Scenario& s, int threads, bool exhaustive, double epsilon, long subsample, std::uint64_t seed,
-         std::optional<py::function> progress, int top, bool keep_values) {
+         std::optional<py::function> progress, int top, bool keep_values, bool per_base) {
         SearchOptions o;
+        o.per_base = per_base;
         o.top = top;
         o.keep_values = keep_values;
         o.threads = threads;
@@ -303,7 +311,7 @@ void wrap_search(py::module_& m) {
       },
       py::arg("scenario"), py::arg("threads") = 0, py::arg("exhaustive") = false, py::arg("epsilon") = 1e-9,
       py::arg("subsample") = 0, py::arg("seed") = 0, py::arg("progress") = std::nullopt, py::arg("top") = 1,
-      py::arg("keep_values") = false,
+      py::arg("keep_values") = false, py::arg("per_base") = false,
       "Solve eq. (13): the branch and bound (or exhaustive search) over the candidates.");
 }
 

@@ -212,7 +212,7 @@ def _cmd_solve(args) -> int:
     try:
         result = _core.solve(sc, threads=opts["threads"], exhaustive=opts["exhaustive"], epsilon=opts["epsilon"],
                              subsample=opts["subsample"], seed=opts["seed"], progress=bar, top=args.top,
-                             keep_values=args.values is not None)
+                             keep_values=args.values is not None, per_base=not args.no_figures)
     finally:
         bar.close()
     if result.status == "interrupted":
@@ -280,9 +280,6 @@ def _cmd_evaluate(args) -> int:
         kind = "enveloping grasp" if ev.enveloping else "fingertip grasp"
         _say(q, f"{sc.name}: candidate feasible, φ = {ev.rho:.6f} N·m ({kind})")
         _say_grasp(q, sc, ev, data["optimum"]["epsilon_quality"])
-        for rank, (index, other) in enumerate(zip(result.top_index[1:], result.top[1:]), start=2):
-            _say(q, f"  #{rank}: ρ = {other.rho:.6f} N·m, candidate {index}, base {_fmt_vec(other.candidate.base[:2])},"
-                    f" points {' '.join(str(p) for p in other.candidate.points)}")
     else:
         _say(q, f"{sc.name}: candidate infeasible: {data['reason']}")
     ref_json = data["reference"]

@@ -49,6 +49,9 @@ struct SearchOptions {
   /// Keep every feasible candidate's value or the bound that ruled it out
   /// (SearchResult::values).
   bool keep_values = false;
+  /// Also prove the best ρ_C of each base (SearchResult::base_best, for a
+  /// base map): one branch and bound per base over the same step 1.
+  bool per_base = false;
   long subsample = 0;       ///< > 0: search only this many candidates drawn at random
   std::uint64_t seed = 0;   ///< of the subsample
   /// Called now and then from the calling thread; return false to stop
@@ -115,6 +118,9 @@ struct SearchResult {
   std::vector<long> top_index;  ///< their candidate indices
   /// With SearchOptions::keep_values: every feasible candidate, in index order.
   std::vector<CandidateValue> values;
+  /// With SearchOptions::per_base: per base of the search space, the least
+  /// ρ_C of its candidates (NaN where none has a value).
+  std::vector<double> base_best;
   SearchStats stats;
 };
 
