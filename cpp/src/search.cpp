@@ -65,9 +65,10 @@ std::vector<size_t> rank_best(const std::vector<double>& rho, size_t k, double e
 }
 
 // Per base, the least ρ_C of its candidates: the branch and bound again on
-// each base's feasible candidates alone, over the same finger tracks (their
-// LP blocks, once made, serve every base's search). Its own statistics and
-// threads' counts: the main search's stay as they are.
+// each base's feasible candidates alone, over the same finger tracks (each
+// base has tracks of its own). Bases are searched side by side, each on one
+// thread with the table's workspaces of that thread; each search keeps its
+// own statistics, so the main search's stay as they are.
 std::vector<double> best_per_base(const Scenario& s, const SearchOptions& options, Workers& workers,
                                   detail::Step1Table& table, const std::vector<detail::FeasibleCandidate>& candidates,
                                   const std::vector<FingerTrack*>& tracks, const std::vector<size_t>& candidate_tracks) {
@@ -76,24 +77,36 @@ std::vector<double> best_per_base(const Scenario& s, const SearchOptions& option
   SearchOptions quiet = options;  // no progress callback, the optimum alone
   quiet.progress = nullptr;
   quiet.top = 1;
-  std::vector<detail::ThreadState> per_thread(static_cast<size_t>(workers.threads()));
-  for (size_t begin = 0; begin < candidates.size();) {
+  std::vector<size_t> first{0};  // each base's candidates: [first[k], first[k + 1])
+  for (size_t i = 1; i <= candidates.size(); ++i)
+    if (i == candidates.size() || candidates[i].index / table.per_base() != candidates[i - 1].index / table.per_base())
+      first.push_back(i);
+  if (candidates.empty()) return best;
+  workers.parallel_for(static_cast<long>(first.size()) - 1, [&](long k, int thread) {
+    const size_t begin = first[k], end = first[k + 1];
     const long base = candidates[begin].index / table.per_base();
-    size_t end = begin;
-    while (end < candidates.size() && candidates[end].index / table.per_base() == base) ++end;
     const std::vector<detail::FeasibleCandidate> own(candidates.begin() + begin, candidates.begin() + end);
-    const std::vector<size_t> own_tracks(candidate_tracks.begin() + begin * fingers,
-                                         candidate_tracks.begin() + end * fingers);
-    detail::LpBlockCache blocks(s, table, tracks, own_tracks);
+    // The base's own tracks only, renumbered: a cache sized by every track
+    // would cost more to set up than the base's search.
+    std::vector<size_t> own_tracks(candidate_tracks.begin() + begin * fingers,
+                                   candidate_tracks.begin() + end * fingers);
+    std::vector<size_t> used(own_tracks);
+    std::sort(used.begin(), used.end());
+    used.erase(std::unique(used.begin(), used.end()), used.end());
+    std::vector<FingerTrack*> local;
+    for (size_t t : used) local.push_back(tracks[t]);
+    for (size_t& t : own_tracks) t = static_cast<size_t>(std::lower_bound(used.begin(), used.end(), t) - used.begin());
+    Workers alone(1);
+    detail::LpBlockCache blocks(s, table, std::move(local), std::move(own_tracks), thread);
     detail::SearchProgress progress(quiet);
     progress.begin_search(static_cast<long>(own.size()));
     SearchStats stats;
-    detail::SearchContext context{s, quiet, workers, own, blocks, per_thread, progress, stats};
+    std::vector<detail::ThreadState> per_thread(1);
+    detail::SearchContext context{s, quiet, alone, own, blocks, per_thread, progress, stats};
     const detail::MethodResult found = detail::BranchAndBound(context).run();
     const std::vector<size_t> chosen = rank_best(found.rho, 1, options.epsilon);  // the optimum's tie rule
     if (!chosen.empty()) best[base] = found.rho[chosen[0]];
-    begin = end;
-  }
+  }, 1);
   return best;
 }
 

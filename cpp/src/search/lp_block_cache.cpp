@@ -6,9 +6,9 @@ namespace graspopt {
 namespace detail {
 
 LpBlockCache::LpBlockCache(const Scenario& s, Step1Table& table, std::vector<FingerTrack*> tracks,
-                           std::vector<size_t> candidate_tracks)
+                           std::vector<size_t> candidate_tracks, int first_workspace)
     : table_(table), tracks_(std::move(tracks)), candidate_tracks_(std::move(candidate_tracks)),
-      fingers_(table.fingers()), poses_(static_cast<int>(s.poses.size())),
+      fingers_(table.fingers()), poses_(static_cast<int>(s.poses.size())), first_workspace_(first_workspace),
       state_(new std::atomic<unsigned char>[tracks_.size() * static_cast<size_t>(poses_)]),
       maker_(tracks_.size() * static_cast<size_t>(poses_), 0) {
   for (size_t i = 0; i < tracks_.size() * static_cast<size_t>(poses_); ++i) state_[i].store(kMissing);
@@ -28,7 +28,7 @@ void LpBlockCache::make_missing(size_t track, int pose, int thread, bool wait) {
     if (seen == kMissing && state.compare_exchange_strong(seen, kMaking, std::memory_order_acq_rel)) {
       try {
         FingerTrack& t = *tracks_[track];
-        table_.step1().add_lp_blocks_at(table_.workspace(thread, t.finger), t, pose);
+        table_.step1().add_lp_blocks_at(table_.workspace(thread + first_workspace_, t.finger), t, pose);
       } catch (...) {
         state.store(kMissing, std::memory_order_release);
         throw;

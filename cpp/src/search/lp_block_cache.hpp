@@ -17,9 +17,11 @@ namespace detail {
 class LpBlockCache {
  public:
   /// `feasible`: the tracks the search uses and each candidate's fingers'
-  /// tracks (gather_feasible); the table makes the blocks.
+  /// tracks (gather_feasible); the table makes the blocks, a search thread t
+  /// on the table's workspaces of thread t + `first_workspace` (searches run
+  /// side by side on one thread each use workspaces of their own).
   LpBlockCache(const Scenario& scenario, Step1Table& table, std::vector<FingerTrack*> tracks,
-               std::vector<size_t> candidate_tracks);
+               std::vector<size_t> candidate_tracks, int first_workspace = 0);
 
   /// Every track's blocks at `pose`, in parallel.
   void make_all(Workers& workers, int pose);
@@ -54,6 +56,7 @@ class LpBlockCache {
   std::vector<size_t> candidate_tracks_;
   int fingers_;
   int poses_;
+  int first_workspace_;
   std::unique_ptr<std::atomic<unsigned char>[]> state_;
   std::vector<unsigned char> maker_;  // per (track, pose): the thread that made its blocks
 };
