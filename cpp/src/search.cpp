@@ -206,8 +206,9 @@ Evaluation evaluate(const Scenario& s, const Candidate& candidate, Workers& work
     // Which finger, and where: the first finger whose own track fails
     // (check_candidate's order), else the rule is the base's or the pair's.
     e.reason = std::string("step 1: ") + to_string(e.rejection);
+    const bool finger_rule = e.rejection != Rejection::BaseObject && e.rejection != Rejection::FingerFinger;
     for (const FingerTrack& t : e.fingers) {
-      if (t.feasible()) continue;
+      if (!finger_rule || t.feasible()) continue;
       e.reason += " (finger " + std::to_string(t.finger + 1) + " on point " + std::to_string(t.point) +
                   (t.failed_pose < 0 ? std::string(", at the reference pose B_r)")
                                      : ", at pose " + std::to_string(t.failed_pose) + ")");
