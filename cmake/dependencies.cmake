@@ -4,3 +4,6 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(orocos_kdl REQUIRED)   # no imported target: orocos_kdl_LIBRARIES names the library
 find_package(fcl REQUIRED)
 find_package(NLopt REQUIRED)        # link ${NLOPT_LIBRARIES}: the target's name differs between configs
+# URDF hands (urdf_hand.cpp): Debian's liburdfdom-dev; graspopt converts the
+# model to KDL itself (no kdl_parser).
+find_package(urdfdom REQUIRED)      # target urdfdom::urdfdom_model

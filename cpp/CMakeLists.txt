@@ -24,6 +24,10 @@ set(GRASPOPT_SOURCES
   src/parallel.cpp
   src/subproblem1.cpp
   src/search.cpp
+  # Hands from URDF and the general inverse kinematics (docs/decisions.md,
+  # "Hands from URDF, and inverse kinematics").
+  src/urdf_hand.cpp
+  src/general_ik.cpp
 )
 
 add_library(graspopt ${GRASPOPT_SOURCES})
@@ -33,6 +37,7 @@ target_include_directories(graspopt PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(graspopt PUBLIC Eigen3::Eigen ${orocos_kdl_LIBRARIES} fcl ${NLOPT_LIBRARIES})
+target_link_libraries(graspopt PRIVATE urdfdom::urdfdom_model)  # urdf_hand.cpp only; no urdfdom in the headers
 target_compile_features(graspopt PUBLIC cxx_std_17)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(graspopt PRIVATE -Wall -Wextra -Wpedantic)

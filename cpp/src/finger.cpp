@@ -9,11 +9,15 @@
 #include <kdl/jntspaceinertiamatrix.hpp>
 
 #include <array>
+#include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
 namespace graspopt {
 namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 KDL::Vector to_kdl(const Eigen::Vector3d& v) { return KDL::Vector(v.x(), v.y(), v.z()); }
 Eigen::Vector3d from_kdl(const KDL::Vector& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
@@ -95,24 +99,53 @@ Finger::Finger(std::vector<Link> links, const Pose& mount, std::string name)
     chain->addSegment(KDL::Segment(joint, f_tip, inertia));
   }
   chain_ = std::move(chain);
+  lower_.resize(joints());
+  upper_.resize(joints());
+  for (int k = 0; k < joints(); ++k) lower_[k] = links_[k].lower, upper_[k] = links_[k].upper;
+  effort_.setConstant(joints(), std::numeric_limits<double>::infinity());
 }
 
-Eigen::VectorXd Finger::lower_limits() const {
-  Eigen::VectorXd v(joints());
-  for (int k = 0; k < joints(); ++k) v[k] = links_[k].lower;
-  return v;
-}
-
-Eigen::VectorXd Finger::upper_limits() const {
-  Eigen::VectorXd v(joints());
-  for (int k = 0; k < joints(); ++k) v[k] = links_[k].upper;
-  return v;
+Finger::Finger(const KDL::Chain& chain, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+               const Eigen::VectorXd& effort_limits, const Pose& mount, std::string name)
+    : mount_(mount), name_(std::move(name)), lower_(lower), upper_(upper), effort_(effort_limits) {
+  const int n = static_cast<int>(chain.getNrOfJoints());
+  if (n == 0) throw std::invalid_argument("chain: a finger needs at least one joint");
+  if (chain.getNrOfSegments() != chain.getNrOfJoints())
+    throw std::invalid_argument("chain: every segment must have exactly one revolute joint (fold fixed ones)");
+  check::finite(Eigen::MatrixXd(mount_.matrix()), "mount");
+  check::size(lower_, n, "lower");
+  check::size(upper_, n, "upper");
+  if (effort_.size() == 0) effort_.setConstant(n, std::numeric_limits<double>::infinity());
+  check::size(effort_, n, "effort_limits");
+  bool planar = std::abs(mount_.translation().z()) <= 1e-12 &&
+                (mount_.linear() * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()).norm() <= 1e-12;
+  for (int k = 0; k < n; ++k) {
+    const KDL::Segment& seg = chain.getSegment(k);
+    const KDL::Joint& j = seg.getJoint();
+    const std::string what = "joint " + std::to_string(k) + " ('" + j.getName() + "')";
+    if (j.getType() != KDL::Joint::RotAxis && j.getType() != KDL::Joint::RotX && j.getType() != KDL::Joint::RotY &&
+        j.getType() != KDL::Joint::RotZ)
+      throw std::invalid_argument("chain: " + what + " is not revolute");
+    if (from_kdl(j.JointOrigin()).norm() > 1e-12)
+      throw std::invalid_argument("chain: " + what + " must sit at its segment's origin");
+    if (std::isnan(lower_[k]) || std::isnan(upper_[k]) || lower_[k] > upper_[k] || lower_[k] == kInf ||
+        upper_[k] == -kInf)
+      throw std::invalid_argument("lower/upper: " + what + " has limits that are NaN or inverted");
+    if (!(effort_[k] > 0.0)) throw std::invalid_argument("effort_limits: " + what + " must be positive");
+    // Planar as for links: z axes, tips in the plane, and no rotation the Link model lacks.
+    Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(seg.getFrameToTip().M.data);
+    if ((from_kdl(j.JointAxis()) - Eigen::Vector3d::UnitZ()).norm() > 1e-12 ||
+        std::abs(seg.getFrameToTip().p.z()) > 1e-12 || (R - Eigen::Matrix3d::Identity()).norm() > 1e-12)
+      planar = false;
+  }
+  planar_ = planar;
+  chain_ = std::make_shared<const KDL::Chain>(chain);
 }
 
 bool Finger::within_limits(const Eigen::VectorXd& q, double tolerance) const {
   if (q.size() != joints()) return false;
   for (int k = 0; k < joints(); ++k)
-    if (!(q[k] >= links_[k].lower - tolerance && q[k] <= links_[k].upper + tolerance)) return false;  // NaN: outside
+    if (!(q[k] >= lower_[k] - tolerance && q[k] <= upper_[k] + tolerance)) return false;  // NaN: outside
   return true;
 }
 

@@ -1,5 +1,7 @@
 #include "graspopt/inverse_kinematics.hpp"
 
+#include <kdl/chain.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -38,6 +40,7 @@ const char* to_string(IkStatus status) {
     case IkStatus::Ok: return "ok";
     case IkStatus::Unreachable: return "unreachable";
     case IkStatus::OutsideLimits: return "outside_limits";
+    case IkStatus::NoConvergence: return "no_convergence";
   }
   return "?";
 }
@@ -45,14 +48,17 @@ const char* to_string(IkStatus status) {
 PlanarTwoLinkIk::PlanarTwoLinkIk(const Finger& finger) {
   if (finger.joints() != 2 || !finger.planar())
     throw std::invalid_argument("finger: planar inverse kinematics needs a planar finger of two links");
-  const Link& a = finger.links()[0];
-  const Link& b = finger.links()[1];
+  // From the chain, so a finger built from a KDL chain works too; for one
+  // built from links these are the links' own tips and limits.
+  const KDL::Vector a = finger.chain().getSegment(0).getFrameToTip().p;
+  const KDL::Vector b = finger.chain().getSegment(1).getFrameToTip().p;
   mount_ = finger.mount();
-  l1_ = a.tip.head<2>().norm();
-  l2_ = b.tip.head<2>().norm();
-  beta1_ = std::atan2(a.tip.y(), a.tip.x());
-  beta2_ = std::atan2(b.tip.y(), b.tip.x());
-  lower1_ = a.lower, upper1_ = a.upper, lower2_ = b.lower, upper2_ = b.upper;
+  l1_ = Eigen::Vector2d(a.x(), a.y()).norm();  // as the links' tip.head<2>().norm(), bit for bit
+  l2_ = Eigen::Vector2d(b.x(), b.y()).norm();
+  beta1_ = std::atan2(a.y(), a.x());
+  beta2_ = std::atan2(b.y(), b.x());
+  lower1_ = finger.lower_limits()[0], upper1_ = finger.upper_limits()[0];
+  lower2_ = finger.lower_limits()[1], upper2_ = finger.upper_limits()[1];
 }
 
 IkStatus PlanarTwoLinkIk::solve(const Pose& base, const Eigen::Vector3d& target, Eigen::Vector2d (&out)[2],

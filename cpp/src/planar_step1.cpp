@@ -4,7 +4,7 @@
 #include "planar_step1.hpp"
 
 #include "graspopt/geometry.hpp"
-#include "graspopt/inverse_kinematics.hpp"
+#include "graspopt/general_ik.hpp"
 
 #include <cmath>
 #include <limits>
@@ -43,7 +43,7 @@ Eigen::Vector3d normal_toward(const Eigen::Vector3d& a, const Eigen::Vector3d& b
 
 // One finger at one pose; Rejection::None and `out` filled when it is allowed.
 // `to_finger`: hand frame → the finger's frame (ik.finger_frame of the base).
-Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, const PlanarTwoLinkIk& ik, const Pose& to_finger,
+Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, const PlanarFingerIk& ik, const Pose& to_finger,
                          int finger_index, const Eigen::Vector3d& base, int point, FingerWorkspace& ws,
                          FingerPose& out) {
   // Geometry only: the mechanics come from add_mechanics or
@@ -52,10 +52,10 @@ Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, const Plana
   const CandidatePoint& cp = s.object.candidates[point];
   const Eigen::Vector3d target = obj.pose * cp.point;
   const Pose base_pose = translation(base);
-  Eigen::Vector2d q;
+  PlanarFingerIk::StepQ q;
   const IkStatus found = ik.solve_local(to_finger * target, q);
-  if (found == IkStatus::Unreachable) return Rejection::Unreachable;
   if (found == IkStatus::OutsideLimits) return Rejection::JointLimits;
+  if (found != IkStatus::Ok) return Rejection::Unreachable;  // NoConvergence too: no configuration found
 
   const int links = finger.joints();
   out.q = q;
@@ -240,7 +240,7 @@ class PlanarStep1 final : public Step1 {
   const Scenario& s_;
   PlacedObject reference_;
   std::vector<PlacedObject> poses_;
-  std::vector<PlanarTwoLinkIk> ik_;  // per finger
+  std::vector<PlanarFingerIk> ik_;  // per finger
 };
 
 }  // namespace

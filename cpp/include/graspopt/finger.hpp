@@ -48,13 +48,24 @@ class Finger {
   /// \param[in] mount placement of the first joint relative to the hand base.
   /// \throws std::invalid_argument naming the link and field that is wrong.
   explicit Finger(std::vector<Link> links, const Pose& mount = Pose::Identity(), std::string name = "");
+  /// \brief A finger from a ready KDL chain (e.g. a URDF's, see urdf_hand.hpp):
+  /// one revolute joint per segment, each at its segment's origin; segment k's
+  /// inertia in its tip frame (KDL's convention). `links()` is then empty.
+  /// \param[in] lower, upper joint limits (rad), one per joint; ±inf for an unbounded joint.
+  /// \param[in] effort_limits τ_max per joint (N m), > 0; +inf where there is none; empty: none at all.
+  /// \throws std::invalid_argument naming the joint and what is wrong.
+  Finger(const KDL::Chain& chain, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+         const Eigen::VectorXd& effort_limits, const Pose& mount = Pose::Identity(), std::string name = "");
 
   int joints() const { return static_cast<int>(links_.size()); }
+  /// The links it was built from; empty for a finger built from a KDL chain.
   const std::vector<Link>& links() const { return links_; }
   const Pose& mount() const { return mount_; }
   const std::string& name() const { return name_; }
-  Eigen::VectorXd lower_limits() const;
-  Eigen::VectorXd upper_limits() const;
+  const Eigen::VectorXd& lower_limits() const { return lower_; }
+  const Eigen::VectorXd& upper_limits() const { return upper_; }
+  /// Per-joint torque limits τ_max (N m); +inf where the model gives none.
+  const Eigen::VectorXd& effort_limits() const { return effort_; }
   /// All joint angles within their limits, up to `tolerance` (rad).
   bool within_limits(const Eigen::VectorXd& q, double tolerance) const;
   /// True when every axis is z and every link lies in the x-y plane.
@@ -67,6 +78,8 @@ class Finger {
   std::vector<Link> links_;
   Pose mount_;
   std::string name_;
+  // The one home of the joint limits (a Link-built finger copies them from its links).
+  Eigen::VectorXd lower_, upper_, effort_;
   bool planar_ = false;
   std::shared_ptr<const KDL::Chain> chain_;
 };

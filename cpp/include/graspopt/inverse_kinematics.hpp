@@ -1,4 +1,5 @@
-// graspopt: inverse kinematics of a planar two-link fingertip under joint limits.
+// graspopt: inverse kinematics of a planar two-link fingertip under joint limits
+// (closed form; any other finger: general_ik.hpp).
 #pragma once
 
 #include "graspopt/finger.hpp"
@@ -10,7 +11,9 @@ namespace graspopt {
 /// Joint angles within this much of a limit count as within it (rad).
 constexpr double kJointLimitTolerance = 1e-9;
 
-enum class IkStatus { Ok, Unreachable, OutsideLimits };
+/// NoConvergence: only from the general solver (general_ik.hpp), when its
+/// starts neither reach the target nor settle where it is unreachable.
+enum class IkStatus { Ok, Unreachable, OutsideLimits, NoConvergence };
 const char* to_string(IkStatus status);
 
 /// \brief What inverse kinematics found. Not an error when unreachable.
