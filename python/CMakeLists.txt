@@ -8,6 +8,7 @@ python_add_library(_core MODULE
   bindings/wrap_lp.cpp
   bindings/wrap_subproblem2.cpp
   bindings/wrap_search.cpp
+  bindings/wrap_urdf.cpp
   WITH_SOABI)
 target_link_libraries(_core PRIVATE graspopt::graspopt pybind11::headers)
 target_compile_definitions(_core PRIVATE GRASPOPT_VERSION="${PROJECT_VERSION}")

@@ -7,10 +7,12 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 PYTHON=${PYTHON:-python3}
-DEBIAN_PACKAGES=(g++ libeigen3-dev liborocos-kdl-dev libfcl-dev libnlopt-cxx-dev)
+DEBIAN_PACKAGES=(g++ libeigen3-dev liborocos-kdl-dev libfcl-dev libnlopt-cxx-dev liburdfdom-dev libgtest-dev)
 command -v cmake >/dev/null 2>&1 || DEBIAN_PACKAGES+=(cmake)
-PYTHON_PACKAGES=(numpy pybind11 scikit-build-core pytest highspy pin jsonschema matplotlib)
-PYTHON_MODULES=(numpy pybind11 scikit_build_core pytest highspy pinocchio jsonschema matplotlib)
+# example-robot-data (test only: the Allegro hand's URDF) ships data, no module: its check is its distribution.
+PYTHON_PACKAGES=(numpy pybind11 scikit-build-core pytest highspy pin jsonschema matplotlib example-robot-data)
+PYTHON_MODULES=(numpy pybind11 scikit_build_core pytest highspy pinocchio jsonschema matplotlib
+  "importlib.metadata; importlib.metadata.distribution('example-robot-data')")
 
 missing=()
 for p in "${DEBIAN_PACKAGES[@]}"; do

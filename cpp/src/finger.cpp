@@ -81,7 +81,7 @@ Link rod_link(double length, double mass, double lower, double upper) {
 }
 
 Finger::Finger(std::vector<Link> links, const Pose& mount, std::string name)
-    : links_(std::move(links)), mount_(mount), name_(std::move(name)) {
+    : links_(std::move(links)), joints_(static_cast<int>(links_.size())), mount_(mount), name_(std::move(name)) {
   if (links_.empty()) throw std::invalid_argument("links: a finger needs at least one link");
   check::finite(Eigen::MatrixXd(mount_.matrix()), "mount");
   for (int k = 0; k < joints(); ++k) validate_link(links_[k], k);
@@ -107,8 +107,9 @@ Finger::Finger(std::vector<Link> links, const Pose& mount, std::string name)
 
 Finger::Finger(const KDL::Chain& chain, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                const Eigen::VectorXd& effort_limits, const Pose& mount, std::string name)
-    : mount_(mount), name_(std::move(name)), lower_(lower), upper_(upper), effort_(effort_limits) {
-  const int n = static_cast<int>(chain.getNrOfJoints());
+    : joints_(static_cast<int>(chain.getNrOfJoints())), mount_(mount), name_(std::move(name)), lower_(lower),
+      upper_(upper), effort_(effort_limits) {
+  const int n = joints_;
   if (n == 0) throw std::invalid_argument("chain: a finger needs at least one joint");
   if (chain.getNrOfSegments() != chain.getNrOfJoints())
     throw std::invalid_argument("chain: every segment must have exactly one revolute joint (fold fixed ones)");

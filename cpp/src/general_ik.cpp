@@ -217,6 +217,19 @@ struct GeneralIk::Impl {
     Eigen::VectorXd y = x;
     run(opt, y);
     descend(e, y, as_vector(lower), as_vector(upper));
+    // SLSQP stops ~1e-6 rad short of optimal; finish with tangent steps
+    // (q − q_rest projected on J's null space), each put back on the target.
+    for (int it = 0; it < 5; ++it) {
+      Eigen::MatrixXd Jr;
+      e.residual(y.data(), &Jr);
+      const Eigen::MatrixXd P = Eigen::MatrixXd::Identity(n, n) - Jr.completeOrthogonalDecomposition().pseudoInverse() * Jr;
+      const Eigen::VectorXd z0 = y - P * (y - rest);
+      if ((z0 - y).norm() <= 1e-13 || (z0.array() < lower.array()).any() || (z0.array() > upper.array()).any()) break;
+      Eigen::VectorXd z = z0;
+      descend(e, z, as_vector(lower), as_vector(upper));
+      if (e.error(z) > options.tolerance || (z - rest).norm() >= (y - rest).norm()) break;
+      y = z;
+    }
     // Keep the move only if it still meets the target and is nearer the rest.
     if (e.error(y) <= options.tolerance && finger.within_limits(y, 0.0) && (y - rest).norm() < (x - rest).norm())
       x = y;

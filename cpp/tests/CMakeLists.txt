@@ -20,3 +20,10 @@ if(NOT GRASPOPT_SANITIZE)
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 endif()
+
+# URDF hands and the general IK (GoogleTest, Debian's libgtest-dev).
+find_package(GTest REQUIRED)
+add_executable(test_urdf test_urdf.cpp)
+target_link_libraries(test_urdf PRIVATE graspopt::graspopt GTest::gtest_main)
+target_compile_definitions(test_urdf PRIVATE GRASPOPT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+add_test(NAME test_urdf COMMAND test_urdf)

@@ -8,6 +8,7 @@ void wrap_mechanics(py::module_& m);
 void wrap_lp(py::module_& m);
 void wrap_subproblem2(py::module_& m);
 void wrap_search(py::module_& m);
+void wrap_urdf(py::module_& m);
 }  // namespace graspopt_python
 
 PYBIND11_MODULE(_core, m) {
@@ -17,4 +18,5 @@ PYBIND11_MODULE(_core, m) {
   graspopt_python::wrap_lp(m);
   graspopt_python::wrap_subproblem2(m);
   graspopt_python::wrap_search(m);
+  graspopt_python::wrap_urdf(m);
 }

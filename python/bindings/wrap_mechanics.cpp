@@ -118,7 +118,8 @@ void wrap_mechanics(py::module_& m) {
   py::enum_<IkStatus>(m, "IkStatus")
       .value("OK", IkStatus::Ok)
       .value("UNREACHABLE", IkStatus::Unreachable)
-      .value("OUTSIDE_LIMITS", IkStatus::OutsideLimits);
+      .value("OUTSIDE_LIMITS", IkStatus::OutsideLimits)
+      .value("NO_CONVERGENCE", IkStatus::NoConvergence);  // the general IK only (wrap_urdf.cpp)
   py::class_<IkResult>(m, "IkResult")
       .def_readonly("status", &IkResult::status)
       .def_readonly("q", &IkResult::q)

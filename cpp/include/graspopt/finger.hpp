@@ -57,7 +57,7 @@ class Finger {
   Finger(const KDL::Chain& chain, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
          const Eigen::VectorXd& effort_limits, const Pose& mount = Pose::Identity(), std::string name = "");
 
-  int joints() const { return static_cast<int>(links_.size()); }
+  int joints() const { return joints_; }
   /// The links it was built from; empty for a finger built from a KDL chain.
   const std::vector<Link>& links() const { return links_; }
   const Pose& mount() const { return mount_; }
@@ -76,6 +76,7 @@ class Finger {
 
  private:
   std::vector<Link> links_;
+  int joints_ = 0;
   Pose mount_;
   std::string name_;
   // The one home of the joint limits (a Link-built finger copies them from its links).
