@@ -219,16 +219,19 @@ struct GeneralIk::Impl {
     descend(e, y, as_vector(lower), as_vector(upper));
     // SLSQP stops ~1e-6 rad short of optimal; finish with tangent steps
     // (q − q_rest projected on J's null space), each put back on the target.
-    for (int it = 0; it < 5; ++it) {
+    for (int it = 0; it < 10; ++it) {
       Eigen::MatrixXd Jr;
       e.residual(y.data(), &Jr);
       const Eigen::MatrixXd P = Eigen::MatrixXd::Identity(n, n) - Jr.completeOrthogonalDecomposition().pseudoInverse() * Jr;
-      const Eigen::VectorXd z0 = y - P * (y - rest);
-      if ((z0 - y).norm() <= 1e-13 || (z0.array() < lower.array()).any() || (z0.array() > upper.array()).any()) break;
-      Eigen::VectorXd z = z0;
-      descend(e, z, as_vector(lower), as_vector(upper));
-      if (e.error(z) > options.tolerance || (z - rest).norm() >= (y - rest).norm()) break;
-      y = z;
+      const Eigen::VectorXd step = -P * (y - rest);
+      if (step.norm() <= 1e-13) break;
+      bool moved = false;
+      for (double alpha = 1.0; alpha >= 1.0 / 16 && !moved; alpha /= 2) {  // backtracking: the set curves
+        Eigen::VectorXd z = (y + alpha * step).cwiseMax(lower).cwiseMin(upper);
+        descend(e, z, as_vector(lower), as_vector(upper));
+        if (e.error(z) <= options.tolerance && (z - rest).norm() < (y - rest).norm()) y = z, moved = true;
+      }
+      if (!moved) break;
     }
     // Keep the move only if it still meets the target and is nearer the rest.
     if (e.error(y) <= options.tolerance && finger.within_limits(y, 0.0) && (y - rest).norm() < (x - rest).norm())
@@ -274,13 +277,13 @@ struct GeneralIk::Impl {
     const bool redundant = n > dims;
     const auto lo = as_vector(lower), hi = as_vector(upper);
     double best_error = kInf;
-    for (size_t i = 0; i < starts.size(); ++i) {
-      Eigen::VectorXd x = starts[i];
+    // A start's local solution within the limits, offered to the rule.
+    auto offer = [&](Eigen::VectorXd x, int index) {
       descend(e, x, lo, hi);
       x = x.cwiseMax(lower).cwiseMin(upper);  // exactly within: the solvers keep to the bounds up to rounding
       const double err = e.error(x);
       best_error = std::min(best_error, err);
-      if (err > options.tolerance) continue;
+      if (err > options.tolerance) return;
       if (redundant && options.solver == IkSolver::Slsqp) nearest_to_rest(e, x, rest);
       // The redundancy rule (and, for a non-redundant finger, the choice
       // among its branches): nearest q_rest; the earlier start on a tie.
@@ -288,35 +291,54 @@ struct GeneralIk::Impl {
         result.status = IkStatus::Ok;
         result.q = x;
         result.error = e.error(x);
-        result.start = static_cast<int>(i);
+        result.start = index;
       }
-    }
+    };
+    for (size_t i = 0; i < starts.size(); ++i) offer(starts[i], static_cast<int>(i));
     if (result.status == IkStatus::Ok) return result;
 
-    // Nothing within the limits: without them, is the target reachable at all?
+    // Nothing within the limits from the fixed starts: solve without them.
+    // Each solution found is wrapped by 2π and clamped into the limits and
+    // offered as a further start (in the same order), since a bounded descent
+    // can stall on a bound next to a solution; if none of those reaches the
+    // target within the limits, the target is reachable only outside them.
     const std::vector<double> free_lo(n, -kInf), free_hi(n, kInf);
     bool all_stationary = true;
+    double free_error = kInf;
+    std::vector<Eigen::VectorXd> outside;
     for (size_t i = 0; i < starts.size(); ++i) {
       Eigen::VectorXd x = starts[i];
       descend(e, x, free_lo, free_hi);
-      const double err = e.error(x);
-      if (err <= options.tolerance) {
-        result.status = IkStatus::OutsideLimits;
-        result.error = best_error;
-        why << "reachable only outside the joint limits (e.g. q = " << x.transpose() << "); within them the error stays "
-            << best_error << " m";
-        result.reason = why.str();
-        return result;
-      }
-      all_stationary = all_stationary && stationary(e, x);
+      free_error = std::min(free_error, e.error(x));
+      if (e.error(x) <= options.tolerance)
+        outside.push_back(x);
+      else
+        all_stationary = all_stationary && stationary(e, x);
     }
-    result.error = best_error;
+    for (size_t i = 0; i < outside.size(); ++i) {
+      Eigen::VectorXd x = outside[i];
+      for (int k = 0; k < n; ++k) {
+        if (!std::isfinite(lower[k]) || !std::isfinite(upper[k])) continue;
+        x[k] -= 2.0 * kPi * std::round((x[k] - mid[k]) / (2.0 * kPi));  // nearest the middle
+      }
+      offer(x, static_cast<int>(starts.size() + i));
+    }
+    if (result.status == IkStatus::Ok) return result;
+    if (!outside.empty()) {
+      result.status = IkStatus::OutsideLimits;
+      result.error = best_error;
+      why << "reachable only outside the joint limits (e.g. q = " << outside.front().transpose()
+          << "); within them the error stays " << best_error << " m";
+      result.reason = why.str();
+      return result;
+    }
+    result.error = std::min(best_error, free_error);
     if (all_stationary) {
       result.status = IkStatus::Unreachable;
-      why << "every start settles " << best_error << " m or more from the target, at a stationary point of the error";
+      why << "every start settles " << result.error << " m or more from the target, at a stationary point of the error";
     } else {
       result.status = IkStatus::NoConvergence;
-      why << "no start converged within " << options.max_evaluations << " evaluations; least error " << best_error
+      why << "no start converged within " << options.max_evaluations << " evaluations; least error " << result.error
           << " m";
     }
     result.reason = why.str();
