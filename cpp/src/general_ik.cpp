@@ -133,6 +133,7 @@ struct GeneralIk::Impl {
 
   Impl(const Finger& f, const IkOptions& o) : finger(f), options(o), dims(f.planar() ? 2 : 3) {
     if (o.starts < 1) throw std::invalid_argument("options.starts: expected at least 1");
+    if (o.more_starts < 0) throw std::invalid_argument("options.more_starts: expected at least 0");
     if (!(o.tolerance > 0.0)) throw std::invalid_argument("options.tolerance: must be positive");
     if (o.max_evaluations < 1) throw std::invalid_argument("options.max_evaluations: expected at least 1");
     const int n = f.joints();
@@ -145,7 +146,7 @@ struct GeneralIk::Impl {
     }
     static const int primes[] = {2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53};
     starts.push_back(mid);
-    for (int i = 1; i < o.starts; ++i) {
+    for (int i = 1; i < o.starts + o.more_starts; ++i) {
       Eigen::VectorXd s(n);
       for (int k = 0; k < n; ++k) s[k] = lo[k] + (hi[k] - lo[k]) * radical_inverse(i, primes[k % 16]);
       starts.push_back(s);
@@ -294,7 +295,9 @@ struct GeneralIk::Impl {
         result.start = index;
       }
     };
-    for (size_t i = 0; i < starts.size(); ++i) offer(starts[i], static_cast<int>(i));
+    const size_t first = static_cast<size_t>(options.starts);
+    for (size_t i = 0; i < first; ++i) offer(starts[i], static_cast<int>(i));
+    for (size_t i = first; i < starts.size() && result.status != IkStatus::Ok; ++i) offer(starts[i], static_cast<int>(i));
     if (result.status == IkStatus::Ok) return result;
 
     // Nothing within the limits from the fixed starts: solve without them.
@@ -306,7 +309,7 @@ struct GeneralIk::Impl {
     bool all_stationary = true;
     double free_error = kInf;
     std::vector<Eigen::VectorXd> outside;
-    for (size_t i = 0; i < starts.size(); ++i) {
+    for (size_t i = 0; i < first; ++i) {
       Eigen::VectorXd x = starts[i];
       descend(e, x, free_lo, free_hi);
       free_error = std::min(free_error, e.error(x));

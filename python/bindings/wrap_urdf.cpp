@@ -28,13 +28,15 @@ void wrap_urdf(py::module_& m) {
 
   py::enum_<IkSolver>(m, "IkSolver").value("SLSQP", IkSolver::Slsqp).value("LMA", IkSolver::Lma);
   py::class_<IkOptions>(m, "IkOptions")
-      .def(py::init([](IkSolver solver, int starts, double tolerance, int max_evaluations) {
-             return IkOptions{solver, starts, tolerance, max_evaluations};
+      .def(py::init([](IkSolver solver, int starts, int more_starts, double tolerance, int max_evaluations) {
+             return IkOptions{solver, starts, more_starts, tolerance, max_evaluations};
            }),
            py::arg("solver") = IkSolver::Slsqp, py::arg("starts") = IkOptions{}.starts,
+           py::arg("more_starts") = IkOptions{}.more_starts,
            py::arg("tolerance") = IkOptions{}.tolerance, py::arg("max_evaluations") = IkOptions{}.max_evaluations)
       .def_readwrite("solver", &IkOptions::solver)
       .def_readwrite("starts", &IkOptions::starts)
+      .def_readwrite("more_starts", &IkOptions::more_starts)
       .def_readwrite("tolerance", &IkOptions::tolerance)
       .def_readwrite("max_evaluations", &IkOptions::max_evaluations);
   py::class_<GeneralIkResult>(m, "GeneralIkResult")

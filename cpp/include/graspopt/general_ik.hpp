@@ -22,7 +22,8 @@ const char* to_string(IkSolver solver);
 
 struct IkOptions {
   IkSolver solver = IkSolver::Slsqp;
-  int starts = 8;             ///< the limits' midpoint, then a Halton sequence over the limits
+  int starts = 8;             ///< the limits' midpoint, then a Halton sequence over the limits: all run
+  int more_starts = 56;       ///< when none of those converges: the sequence goes on, up to the first that does
   double tolerance = 1e-10;   ///< m: converged when ‖p(q) − target‖ ≤ this
   int max_evaluations = 400;  ///< per start and phase
 };
