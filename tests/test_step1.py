@@ -703,12 +703,13 @@ def test_unreachable_or_outside_limits_only_at_a_pose():
 
 
 def test_step1_refuses_fingers_it_cannot_place():
-    """Step 1 keeps a finger's geometry inline for at most 4 links and solves
-    inverse kinematics for two: other fingers are refused with a message that
-    says so, by solve() and evaluate() alike, before anything is computed."""
+    """Step 1 keeps a finger's geometry inline for at most 4 links (fingers of
+    1, 3 or 4 links go through the general IK, tests/test_urdf.py): longer
+    fingers are refused with a message that says so, by solve() and
+    evaluate() alike, before anything is computed."""
     d = fingertip_design()
     rods = lambda n: [go.rod_link(0.1 / n, 0.025, -PI, PI) for _ in range(n)]  # noqa: E731
-    for n, message in ((5, "at most 4 links"), (3, "two links")):
+    for n, message in ((5, "at most 4 links"),):
         finger = go.Finger(rods(n), go.planar_pose(0.0, 0.0, 0.0), f"{n} links")
         s = scenario([finger], [side_point(d.tip)])
         with pytest.raises(ValueError, match=message):

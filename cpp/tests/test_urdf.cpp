@@ -168,24 +168,15 @@ TEST(UrdfHand, JacobianMatchesCentralDifferences) {
 // ≥ 1,000 reachable targets per finger: made by FK of random in-limit q.
 TEST(GeneralIk, ReachesRandomTargetsWithinLimits) {
   for (const Finger& f : hand()) {
-    FingerWorkspace ws(f);
     const GeneralIk ik(f);
     const Vector3d point(0.002, -0.001, 0.004);  // fixed in the tip link
     int ok = 0, n = 1000;
     for (int trial = 0; trial < n; ++trial) {
       const VectorXd q = random_q(f);
-      // The point in the palm frame: the tip frame's origin plus its rotation of `point`.
-      const Vector3d tip = tip_point(f, ws, q);
-      const MatrixXd Jz = point_jacobian(f, ws, Pose::Identity(), q, f.joints() - 1, tip);
-      (void)Jz;
-      KDL::Frame F;
-      {
-        // Tip frame from a one-off KDL FK on the finger's own chain.
-        KDL::Chain c = f.chain();
-        KDL::Frame acc = KDL::Frame::Identity();
-        for (int k = 0; k < f.joints(); ++k) acc = acc * c.getSegment(k).pose(q[k]);
-        F = acc;
-      }
+      // The point in the palm frame: the tip frame (segment poses multiplied
+      // out here, not by KDL's solver) applied to `point`, then the mount.
+      KDL::Frame F = KDL::Frame::Identity();
+      for (int k = 0; k < f.joints(); ++k) F = F * f.chain().getSegment(k).pose(q[k]);
       const Pose mount = f.mount();
       const Vector3d target =
           mount * (Vector3d(F.p.x(), F.p.y(), F.p.z()) +
