@@ -24,6 +24,9 @@ set(GRASPOPT_SOURCES
   src/parallel.cpp
   src/subproblem1.cpp
   src/search.cpp
+  src/generators.cpp
+  src/scenario_file.cpp
+  src/grasp_quality.cpp
   # Hands from URDF and the general inverse kinematics (docs/decisions.md,
   # "Hands from URDF, and inverse kinematics").
   src/urdf_hand.cpp
@@ -37,6 +40,9 @@ target_include_directories(graspopt PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(graspopt PUBLIC Eigen3::Eigen ${orocos_kdl_LIBRARIES} fcl ${NLOPT_LIBRARIES})
+# toml++ header-only (its headers only; scenario_file.hpp includes them): the
+# Debian target would link its shared library instead.
+target_include_directories(graspopt PUBLIC $<BUILD_INTERFACE:${TOMLPLUSPLUS_INCLUDE_DIRS}>)
 target_link_libraries(graspopt PRIVATE urdfdom::urdfdom_model)  # urdf_hand.cpp only; no urdfdom in the headers
 target_compile_features(graspopt PUBLIC cxx_std_17)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <numeric>
 #include <stdexcept>
@@ -41,6 +42,76 @@ std::vector<long> subsample(long n, long k, std::uint64_t seed) {
   return idx;
 }
 
+// The positions of the k best solved values (NaN: not solved), best first:
+// each time the lowest position within ε of the least value left.
+std::vector<size_t> rank_best(const std::vector<double>& rho, size_t k, double epsilon) {
+  std::vector<char> taken(rho.size(), 0);
+  std::vector<size_t> ranked;
+  while (ranked.size() < k) {
+    double best = lp::kInfinity;
+    bool any = false;
+    for (size_t i = 0; i < rho.size(); ++i)
+      if (!taken[i] && !std::isnan(rho[i])) best = std::min(best, rho[i]), any = true;
+    if (!any) break;
+    for (size_t i = 0; i < rho.size(); ++i) {
+      if (!taken[i] && !std::isnan(rho[i]) && rho[i] <= best + epsilon) {
+        taken[i] = 1;
+        ranked.push_back(i);
+        break;
+      }
+    }
+  }
+  return ranked;
+}
+
+// Per base, the least ρ_C of its candidates: the branch and bound again on
+// each base's feasible candidates alone, over the same finger tracks (their
+// LP blocks, once made, serve every base's search). Its own statistics and
+// threads' counts: the main search's stay as they are.
+std::vector<double> best_per_base(const Scenario& s, const SearchOptions& options, Workers& workers,
+                                  detail::Step1Table& table, const std::vector<detail::FeasibleCandidate>& candidates,
+                                  const std::vector<FingerTrack*>& tracks, const std::vector<size_t>& candidate_tracks) {
+  const int fingers = table.fingers();
+  std::vector<double> best(s.search.bases.size(), std::numeric_limits<double>::quiet_NaN());
+  SearchOptions quiet = options;  // no progress callback, the optimum alone
+  quiet.progress = nullptr;
+  quiet.top = 1;
+  std::vector<detail::ThreadState> per_thread(static_cast<size_t>(workers.threads()));
+  for (size_t begin = 0; begin < candidates.size();) {
+    const long base = candidates[begin].index / table.per_base();
+    size_t end = begin;
+    while (end < candidates.size() && candidates[end].index / table.per_base() == base) ++end;
+    const std::vector<detail::FeasibleCandidate> own(candidates.begin() + begin, candidates.begin() + end);
+    const std::vector<size_t> own_tracks(candidate_tracks.begin() + begin * fingers,
+                                         candidate_tracks.begin() + end * fingers);
+    detail::LpBlockCache blocks(s, table, tracks, own_tracks);
+    detail::SearchProgress progress(quiet);
+    progress.begin_search(static_cast<long>(own.size()));
+    SearchStats stats;
+    detail::SearchContext context{s, quiet, workers, own, blocks, per_thread, progress, stats};
+    const detail::MethodResult found = detail::BranchAndBound(context).run();
+    const std::vector<size_t> chosen = rank_best(found.rho, 1, options.epsilon);  // the optimum's tie rule
+    if (!chosen.empty()) best[base] = found.rho[chosen[0]];
+    begin = end;
+  }
+  return best;
+}
+
+std::vector<CandidateValue> candidate_values(const std::vector<detail::FeasibleCandidate>& candidates,
+                                             const detail::MethodResult& found) {
+  std::vector<CandidateValue> out(candidates.size());
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    CandidateValue& v = out[i];
+    v.index = candidates[i].index;
+    v.value = found.lower[i];
+    v.kind = found.infeasible[i]           ? CandidateValue::Kind::Infeasible
+             : !std::isnan(found.rho[i])     ? CandidateValue::Kind::Exact
+             : !std::isnan(found.lower[i]) ? CandidateValue::Kind::LowerBound
+                                           : CandidateValue::Kind::Unknown;
+  }
+  return out;
+}
+
 }  // namespace
 
 const char* to_string(SearchStatus status) {
@@ -48,6 +119,16 @@ const char* to_string(SearchStatus status) {
     case SearchStatus::Optimal: return "optimal";
     case SearchStatus::Infeasible: return "infeasible";
     case SearchStatus::Interrupted: return "interrupted";
+  }
+  return "?";
+}
+
+const char* to_string(CandidateValue::Kind kind) {
+  switch (kind) {
+    case CandidateValue::Kind::Exact: return "exact";
+    case CandidateValue::Kind::LowerBound: return "lower_bound";
+    case CandidateValue::Kind::Infeasible: return "infeasible";
+    case CandidateValue::Kind::Unknown: return "unknown";
   }
   return "?";
 }
@@ -139,6 +220,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   if (!(options.epsilon >= 0.0) || !std::isfinite(options.epsilon))
     throw std::invalid_argument("epsilon: must be a finite non-negative number");
   if (options.subsample < 0) throw std::invalid_argument("subsample: must not be negative");
+  if (options.top < 1) throw std::invalid_argument("top: expected at least 1, got " + std::to_string(options.top));
   const int threads = resolve_threads(options.threads);
   Workers workers(threads);
   SearchResult out;
@@ -153,9 +235,14 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
 
   // Step 1: the LIST of feasible candidates, in index order.
   const std::unique_ptr<const Step1> step1 = make_step1(s);
-  detail::Step1Table table(s, *step1, list.empty() ? nullptr : &list, workers);
+  detail::SearchProgress progress(options);
+  detail::Step1Table table(s, *step1, list.empty() ? nullptr : &list, workers, progress);
   detail::FeasibleSet feasible = detail::gather_feasible(table, workers);
-  detail::LpBlockCache blocks(s, table, std::move(feasible.tracks), std::move(feasible.candidate_tracks));
+  // (kept for the per-base searches when they are asked for, else moved)
+  detail::LpBlockCache blocks = options.per_base
+                                    ? detail::LpBlockCache(s, table, feasible.tracks, feasible.candidate_tracks)
+                                    : detail::LpBlockCache(s, table, std::move(feasible.tracks),
+                                                           std::move(feasible.candidate_tracks));
   for (size_t r = 1; r < table.rejected().size(); ++r)
     if (table.rejected()[r] > 0) out.stats.rejected[to_string(static_cast<Rejection>(r))] = table.rejected()[r];
   out.stats.feasible = static_cast<long>(feasible.candidates.size());
@@ -164,7 +251,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
 
   // Steps 2-7: the candidates' values, as far as the optimum needs them.
   std::vector<detail::ThreadState> per_thread(static_cast<size_t>(threads));
-  detail::SearchProgress progress(options, out.stats.feasible);
+  progress.begin_search(out.stats.feasible);
   detail::SearchContext context{s, options, workers, feasible.candidates, blocks, per_thread, progress, out.stats};
   detail::MethodResult found =
       options.exhaustive ? detail::solve_exhaustive(context) : detail::BranchAndBound(context).run();
@@ -172,13 +259,14 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   out.stats.search_seconds = detail::since(t0) - out.stats.step1_seconds;
   for (const detail::ThreadState& t : per_thread) out.stats.lp_solves += t.solves;
 
-  // The optimum: the lowest-index candidate within ε of the best value.
-  double best = lp::kInfinity;
-  for (double rho : found.rho)
-    if (!std::isnan(rho)) best = std::min(best, rho);
-  long chosen = -1;
-  for (size_t i = 0; i < found.rho.size() && chosen < 0; ++i)
-    if (!std::isnan(found.rho[i]) && found.rho[i] <= best + options.epsilon) chosen = feasible.candidates[i].index;
+  // The optimum: the lowest-index candidate within ε of the best value;
+  // the k best: the same rule again among those left.
+  std::vector<size_t> ranked = rank_best(found.rho, static_cast<size_t>(options.top), options.epsilon);
+  const long chosen = ranked.empty() ? -1 : feasible.candidates[ranked[0]].index;
+  if (options.keep_values) out.values = candidate_values(feasible.candidates, found);
+  if (options.per_base && !progress.interrupted())
+    out.base_best = best_per_base(s, options, workers, table, feasible.candidates, feasible.tracks,
+                                  feasible.candidate_tracks);
   if (progress.interrupted()) {
     out.status = SearchStatus::Interrupted;
     out.reason = "stopped before the optimum was proved";
@@ -194,6 +282,17 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     out.optimum = done_already != found.evaluations.end() ? std::move(done_already->second)
                                                           : evaluate(s, candidate_at(s, chosen), workers);
     out.rho = out.optimum.result.rho;
+    for (size_t k = 0; k < ranked.size(); ++k) {
+      const long index = feasible.candidates[ranked[k]].index;
+      out.top_index.push_back(index);
+      if (k == 0) {
+        out.top.push_back(out.optimum);
+        continue;
+      }
+      const auto done = found.evaluations.find(index);
+      out.top.push_back(done != found.evaluations.end() ? std::move(done->second)
+                                                        : evaluate(s, candidate_at(s, index), workers));
+    }
   }
   // The search's tracks and blocks, freed here so that the timed solve
   // includes it, each by the thread that made it (docs/decisions.md, "Speed").

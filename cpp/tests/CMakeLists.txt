@@ -1,14 +1,23 @@
-# Each test_*.cpp is one executable and one ctest test.
+# The C++ tests are GoogleTest cases: each TEST(Suite, Case) is its own ctest
+# test named Suite.Case, so `ctest -N` lists them and `ctest -R` picks some.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per test_*.cpp. Discovery runs just before ctest does
+# (PRE_TEST), not at build time: a sanitized executable is slow to start, and
+# the ThreadSanitizer build makes only test_parallel.
 function(graspopt_add_test name)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE graspopt::graspopt)
-  add_test(NAME ${name} COMMAND ${name})
+  target_link_libraries(${name} PRIVATE graspopt::graspopt GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST)
 endfunction()
 
 graspopt_add_test(test_mechanics)
 graspopt_add_test(test_lp)
 graspopt_add_test(test_subproblem2)
 graspopt_add_test(test_parallel)
+graspopt_add_test(test_step1)
+graspopt_add_test(test_search)
 
 # The installed package works for a downstream project: install into a
 # scratch prefix, then configure, build and run cpp/tests/consumer against it.
@@ -18,12 +27,14 @@ if(NOT GRASPOPT_SANITIZE)
       -DGRASPOPT_BUILD_DIR=${PROJECT_BINARY_DIR}
       -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+      -DEXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 endif()
 
-# URDF hands and the general IK (GoogleTest, Debian's libgtest-dev).
-find_package(GTest REQUIRED)
-add_executable(test_urdf test_urdf.cpp)
-target_link_libraries(test_urdf PRIVATE graspopt::graspopt GTest::gtest_main)
+# Scenario files: the paper's files and the reader's messages.
+graspopt_add_test(test_scenario_file)
+target_compile_definitions(test_scenario_file PRIVATE GRASPOPT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+
+# URDF hands and the general IK.
+graspopt_add_test(test_urdf)
 target_compile_definitions(test_urdf PRIVATE GRASPOPT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
-add_test(NAME test_urdf COMMAND test_urdf)

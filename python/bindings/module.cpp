@@ -8,6 +8,8 @@ void wrap_mechanics(py::module_& m);
 void wrap_lp(py::module_& m);
 void wrap_subproblem2(py::module_& m);
 void wrap_search(py::module_& m);
+void wrap_scenario_file(py::module_& m);
+void wrap_quality(py::module_& m);
 void wrap_urdf(py::module_& m);
 }  // namespace graspopt_python
 
@@ -18,5 +20,7 @@ PYBIND11_MODULE(_core, m) {
   graspopt_python::wrap_lp(m);
   graspopt_python::wrap_subproblem2(m);
   graspopt_python::wrap_search(m);
+  graspopt_python::wrap_scenario_file(m);
+  graspopt_python::wrap_quality(m);
   graspopt_python::wrap_urdf(m);
 }

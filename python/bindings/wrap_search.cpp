@@ -4,6 +4,7 @@
 
 #include <pybind11/eigen.h>
 #include <pybind11/functional.h>
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
@@ -171,7 +172,35 @@ void wrap_search(py::module_& m) {
       .def_property_readonly("torques", [](const Evaluation& e) { return e.result.at_worst.tau; })
       .def_property_readonly("forces", [](const Evaluation& e) { return e.result.at_worst.force; })
       .def_property_readonly("lp_solves", [](const Evaluation& e) { return e.result.lp_solves; })
-      .def_readonly("values", &Evaluation::values)
+      .def_readonly("values", &Evaluation::values, "φ of every [pose][RAS vertex][REFS vertex], flattened (NaN: infeasible).")
+      .def(
+          "values_by_pose",
+          [](const Evaluation& e, const Scenario& s) -> py::object {
+            // The counts per pose live in the scenario, not in the evaluation.
+            const auto& a = s.sets.accelerations;
+            const auto& w = s.sets.wrenches;
+            if (e.values.empty()) return py::none();  // not swept (infeasible at step 1)
+            size_t total = 0;
+            bool equal = true;
+            for (size_t p = 0; p < a.size(); ++p) {
+              total += a[p].size() * w[p].size();
+              equal = equal && a[p].size() == a[0].size() && w[p].size() == w[0].size();
+            }
+            if (total != e.values.size())
+              throw std::invalid_argument("scenario: its sets have " + std::to_string(total) + " vertex pairs, the "
+                                          "evaluation " + std::to_string(e.values.size()) + " values");
+            if (equal && !a.empty())
+              return py::array_t<double>(std::vector<py::ssize_t>{py::ssize_t(a.size()), py::ssize_t(a[0].size()), py::ssize_t(w[0].size())},
+                                         e.values.data());
+            py::list per;
+            const double* v = e.values.data();
+            for (size_t p = 0; p < a.size(); v += a[p].size() * w[p].size(), ++p)
+              per.append(py::array_t<double>(std::vector<py::ssize_t>{py::ssize_t(a[p].size()), py::ssize_t(w[p].size())}, v));
+            return per;
+          },
+          py::arg("scenario"),
+          "The values as a (poses, RAS vertices, REFS vertices) array, or a list of one 2-D array per pose when the "
+          "counts differ between poses; None when nothing was swept.")
       .def_readonly("fingers", &Evaluation::fingers)
       .def_property_readonly("enveloping", &Evaluation::enveloping);
 
@@ -184,6 +213,38 @@ void wrap_search(py::module_& m) {
       })
       .def_readonly("optimum_index", &SearchResult::optimum_index)
       .def_readonly("optimum", &SearchResult::optimum)
+      .def_readonly("top", &SearchResult::top, "The `top` best candidates, best first, each evaluated.")
+      .def_readonly("top_index", &SearchResult::top_index)
+      .def_property_readonly(
+          "base_best",
+          [](const SearchResult& r) -> py::object {
+            if (r.base_best.empty()) return py::none();
+            return py::cast(r.base_best);
+          },
+          "With per_base=True: per base of the search space, the least rho_C of its candidates (NaN: none); else None.")
+      .def_property_readonly(
+          "values",
+          [](const SearchResult& r) -> py::object {
+            if (r.values.empty()) return py::none();
+            const py::ssize_t n = static_cast<py::ssize_t>(r.values.size());
+            py::array_t<long long> index(n);
+            py::array_t<double> value(n);
+            py::list kind;
+            auto ix = index.mutable_unchecked<1>();
+            auto vx = value.mutable_unchecked<1>();
+            for (py::ssize_t i = 0; i < n; ++i) {
+              ix(i) = r.values[static_cast<size_t>(i)].index;
+              vx(i) = r.values[static_cast<size_t>(i)].value;
+              kind.append(to_string(r.values[static_cast<size_t>(i)].kind));
+            }
+            py::dict d;
+            d["index"] = index;
+            d["value"] = value;
+            d["kind"] = kind;
+            return std::move(d);
+          },
+          "With keep_values=True: every feasible candidate (dict of index, value, kind: \"exact\" "
+          "(value is rho_C), \"lower_bound\" (rho_C >= value), \"infeasible\", \"unknown\"); else None.")
       .def_property_readonly("stats", [](const SearchResult& r) { return stats_dict(r.stats); });
 
   m.def("evaluate", py::overload_cast<const Scenario&, const Candidate&, int>(&evaluate), py::arg("scenario"), py::arg("candidate"), py::arg("threads") = 1,
@@ -192,8 +253,11 @@ void wrap_search(py::module_& m) {
   m.def(
       "solve",
       [](const Scenario& s, int threads, bool exhaustive, double epsilon, long subsample, std::uint64_t seed,
-         std::optional<py::function> progress) {
+         std::optional<py::function> progress, int top, bool keep_values, bool per_base) {
         SearchOptions o;
+        o.per_base = per_base;
+        o.top = top;
+        o.keep_values = keep_values;
         o.threads = threads;
         o.exhaustive = exhaustive;
         o.epsilon = epsilon;
@@ -203,12 +267,31 @@ void wrap_search(py::module_& m) {
         // search cleanly; the KeyboardInterrupt is raised once it returned.
         bool python_error = false;
         py::object saved_type, saved_value, saved_trace;
+        // A callback of four positional parameters also hears the phases
+        // before the search proper (step 1, the probe) and their names; one
+        // of three hears the search's phase only, as before.
+        bool with_phase = false;
+        if (progress) {
+          try {
+            const py::object kinds = py::module_::import("inspect").attr("Parameter");
+            int positional = 0;
+            for (const auto& item : py::module_::import("inspect").attr("signature")(*progress).attr("parameters").attr("values")()) {
+              const py::object kind = item.attr("kind");
+              if (kind.equal(kinds.attr("VAR_POSITIONAL"))) positional += 4;
+              if (kind.equal(kinds.attr("POSITIONAL_ONLY")) || kind.equal(kinds.attr("POSITIONAL_OR_KEYWORD"))) ++positional;
+            }
+            with_phase = positional >= 4;
+          } catch (py::error_already_set&) {  // no signature to read (a builtin): three arguments
+          }
+        }
         o.progress = [&](const Progress& p) {
           py::gil_scoped_acquire gil;
           try {
             if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-            if (progress) {
-              py::object keep = (*progress)(p.done, p.total, p.incumbent);
+            const bool search_phase = std::string(p.phase) == "search";
+            if (progress && (with_phase || search_phase)) {
+              py::object keep = with_phase ? (*progress)(p.done, p.total, p.incumbent, p.phase)
+                                           : (*progress)(p.done, p.total, p.incumbent);
               if (!keep.is_none() && !keep.cast<bool>()) return false;
             }
           } catch (py::error_already_set& e) {
@@ -227,7 +310,8 @@ void wrap_search(py::module_& m) {
         return r;
       },
       py::arg("scenario"), py::arg("threads") = 0, py::arg("exhaustive") = false, py::arg("epsilon") = 1e-9,
-      py::arg("subsample") = 0, py::arg("seed") = 0, py::arg("progress") = std::nullopt,
+      py::arg("subsample") = 0, py::arg("seed") = 0, py::arg("progress") = std::nullopt, py::arg("top") = 1,
+      py::arg("keep_values") = false, py::arg("per_base") = false,
       "Solve eq. (13): the branch and bound (or exhaustive search) over the candidates.");
 }
 

@@ -2,12 +2,13 @@
 required wrench and give every required acceleration, over a workspace of poses
 (Watanabe & Yoshikawa 2003).
 
-The compiled core (``graspopt._core``) holds the mechanics, the vertex LP and the
-search; this package re-exports it and adds what is easier in Python: scenario
-files (``load``, ``loads``, ``dump``, ``ScenarioError``), result.json, figures
-and the ``graspopt`` command line.
+The compiled core (``graspopt._core``) holds the mechanics, the vertex LP, the
+search and the scenario file reader; this package re-exports it and adds what
+is easier in Python: scenario file entry points (``load``, ``loads``, ``build``,
+``dump``, ``ScenarioError``), result.json, figures and the ``graspopt`` command line.
 """
 
 from ._core import *  # noqa: F401,F403
 from ._core import __version__, evaluate, solve  # noqa: F401
 from .scenario_file import ScenarioError, build, dump, load, load_file, loads  # noqa: F401
+from . import paper  # noqa: E402,F401  (graspopt.paper.case1() after a plain import graspopt)

@@ -4,6 +4,7 @@ planar points and vectors have 2 entries (x, y)."""
 
 from __future__ import annotations
 
+import csv
 import json
 import math
 import os
@@ -28,6 +29,14 @@ def _vec(v, dim: Optional[int] = None) -> list[float]:
     if dim is not None:
         a = a[:dim]
     return [float(x) for x in a]
+
+
+def clean(v) -> np.ndarray:
+    """The vector with round-off shown as 0: entries below 1e-9 of its largest
+    (or of 1), e.g. 4 cos(π/2) = 2.4e-16. For display only; result.json keeps the values."""
+    v = np.asarray(v, dtype=float).ravel()
+    tol = 1e-9 * max(1.0, float(np.abs(v).max(initial=0.0)))
+    return np.where(np.abs(v) < tol, 0.0, v) + 0.0  # + 0.0: no "-0"
 
 
 def point_dim(scenario) -> int:
@@ -68,6 +77,23 @@ def split_per_finger(scenario, evaluation):
     return torques, forces, contacts
 
 
+def epsilon_quality(scenario, ev) -> Optional[float]:
+    """The Ferrari–Canny ε (L1) of the grasp's contacts at B_r, torques about the
+    object's reference point divided by its largest radius (GraspIt!'s choices,
+    docs/decisions.md). For reference only: the search optimises ρ. None when
+    the exact hull has too many primitive wrenches to enumerate."""
+    contacts = [c for track in ev.fingers for c in track.reference.contacts]
+    pose = np.asarray(scenario.reference_pose)
+    reference = pose[:3, 3]
+    radius = _core.max_radius(list(scenario.object.placed_vertices(pose)), reference)
+    try:
+        return _num(_core.epsilon_quality(scenario.space, contacts, reference, radius, scenario.cones.sides))
+    except ValueError as e:
+        if "too many for the exact hull" not in str(e):
+            raise
+        return None
+
+
 def optimum_json(scenario, ev) -> dict:
     d = point_dim(scenario)
     fingertips, angles, contacts, envelops = [], [], [], []
@@ -85,6 +111,7 @@ def optimum_json(scenario, ev) -> dict:
         "contacts": contacts,
         "enveloping": bool(ev.enveloping),
         "enveloped_vertices": envelops,
+        "epsilon_quality": epsilon_quality(scenario, ev),
     }
 
 
@@ -103,13 +130,9 @@ def worst_json(scenario, ev) -> dict:
 
 
 def values_summary(scenario, ev) -> dict:
-    """The largest φ per pose (over its RAS × REFS vertices), from Evaluation.values."""
-    vals = np.asarray(ev.values, dtype=float)
-    out, k = [], 0
-    for p in range(len(scenario.poses)):
-        n = len(scenario.sets.accelerations[p]) * len(scenario.sets.wrenches[p])
-        chunk = vals[k:k + n]
-        k += n
+    """The largest φ per pose (over its RAS × REFS vertices), from Evaluation.values_by_pose."""
+    out = []
+    for chunk in ev.values_by_pose(scenario):  # a 3-D array or a list of 2-D ones: either way one 2-D per pose
         out.append(_num(np.nanmax(chunk)) if chunk.size and not np.all(np.isnan(chunk)) else None)
     return {"max_per_pose": out}
 
@@ -156,6 +179,11 @@ def result_dict(scenario, result, *, source: Optional[str] = None, reference: An
         out["optimum"] = optimum_json(scenario, ev)
         out["worst"] = worst_json(scenario, ev)
         out["values"] = values_summary(scenario, ev)
+        if len(result.top) > 1:  # the k best, proved (solve with top=k)
+            out["top"] = [{"rank": k + 1, "index": int(i), "rho": float(e.rho),
+                           "base": _vec(e.candidate.base, point_dim(scenario)),
+                           "points": [int(p) for p in e.candidate.points], "worst": worst_json(scenario, e)}
+                          for k, (i, e) in enumerate(zip(result.top_index, result.top))]
     else:
         out["optimum"] = None
         out["worst"] = None
@@ -194,6 +222,36 @@ def evaluation_dict(scenario, ev, *, source: Optional[str] = None, seconds: floa
 
 def write_json_atomic(path, data: dict) -> Path:
     """Write JSON to path through a temporary file in the same folder and os.replace: never half-written."""
+    def write(f):
+        json.dump(data, f, indent=2, allow_nan=False)
+        f.write("\n")
+    return _write_atomic(path, write)
+
+
+def write_values_csv(path, scenario, result) -> Path:
+    """Every feasible candidate of a solve made with keep_values=True, one row each in index order:
+    its index, base, points, and ``value`` with its ``kind``: exact (ρ_C), lower_bound (ρ_C ≥ value, what
+    ruled it out), infeasible (a vertex LP has no solution) or unknown (the search stopped first)."""
+    values = result.values
+    if values is None:
+        raise ValueError("result has no values: solve with keep_values=True")
+    d = point_dim(scenario)
+    fingers = len(scenario.hand.fingers)
+    header = ["index"] + ["base_" + "xyz"[k] for k in range(d)] + [f"point_{i + 1}" for i in range(fingers)]
+    header += ["value", "kind"]
+
+    def write(f):
+        out = csv.writer(f, lineterminator="\n")
+        out.writerow(header)
+        for index, value, kind in zip(values["index"], values["value"], values["kind"]):
+            c = scenario.candidate_at(int(index))
+            out.writerow([int(index)] + [repr(float(x)) for x in np.asarray(c.base)[:d]] + [int(p) for p in c.points]
+                         + ["" if math.isnan(value) else repr(float(value)), kind])
+    return _write_atomic(path, write)
+
+
+def _write_atomic(path, write) -> Path:
+    """write(file) into a temporary file in path's folder, then os.replace: never half-written."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
@@ -201,9 +259,8 @@ def write_json_atomic(path, data: dict) -> Path:
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            json.dump(data, f, indent=2, allow_nan=False)
-            f.write("\n")
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
+            write(f)
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, path)

@@ -18,9 +18,13 @@ namespace graspopt {
 
 /// \brief Where a solve stands, for progress bars.
 struct Progress {
-  long done = 0;                    ///< feasible candidates settled (solved or eliminated)
-  long total = 0;                   ///< feasible candidates
+  long done = 0;                    ///< of `total`, in this phase
+  long total = 0;
   double incumbent = lp::kInfinity;  ///< ρ̂, the best value proved so far
+  /// "step 1" (done: finger tracks and bases worked out), "probe" (done:
+  /// feasible candidates given their first bound) or "search" (done:
+  /// feasible candidates settled, solved or eliminated).
+  const char* phase = "search";
 };
 
 /// How a search ended.
@@ -39,6 +43,15 @@ struct SearchOptions {
   int threads = 0;         ///< 0: every core
   bool exhaustive = false;  ///< Subproblem 1 of every feasible candidate instead of branch and bound
   double epsilon = 1e-9;    ///< values within ε of the best are ties, broken by candidate index
+  /// Prove the `top` best candidates (the k least ρ_C, ties by candidate
+  /// index), not only the optimum: SearchResult::top. 1: the optimum alone.
+  int top = 1;
+  /// Keep every feasible candidate's value or the bound that ruled it out
+  /// (SearchResult::values).
+  bool keep_values = false;
+  /// Also prove the best ρ_C of each base (SearchResult::base_best, for a
+  /// base map): one branch and bound per base over the same step 1.
+  bool per_base = false;
   long subsample = 0;       ///< > 0: search only this many candidates drawn at random
   std::uint64_t seed = 0;   ///< of the subsample
   /// Called now and then from the calling thread; return false to stop
@@ -74,7 +87,23 @@ struct Evaluation {
   std::vector<double> values;            ///< φ of every [pose][j][ξ], flattened (NaN: infeasible)
   std::vector<FingerTrack> fingers;      ///< configuration and contacts at B_r and every pose
   bool enveloping() const;
+  /// ρ_C (as Python's Evaluation.rho); infinite when not feasible.
+  double rho() const { return feasible ? result.rho : lp::kInfinity; }
 };
+
+/// \brief What the search proved of one feasible candidate.
+struct CandidateValue {
+  enum class Kind {
+    Exact,       ///< `value` is ρ_C
+    LowerBound,  ///< ρ_C ≥ `value`: enough to rule it out
+    Infeasible,  ///< a vertex LP of it has no solution (`value` NaN)
+    Unknown,     ///< nothing proved before the search stopped (`value` NaN)
+  };
+  long index = 0;  ///< candidate index
+  double value = 0.0;
+  Kind kind = Kind::Unknown;
+};
+const char* to_string(CandidateValue::Kind kind);
 
 /// \brief The search's answer.
 struct SearchResult {
@@ -83,6 +112,15 @@ struct SearchResult {
   double rho = lp::kInfinity;
   long optimum_index = -1;  ///< in the fixed candidate order (candidates.hpp)
   Evaluation optimum;       ///< the optimal candidate, evaluated
+  /// The SearchOptions::top best candidates, best first (top[0] is the
+  /// optimum), each evaluated; fewer when fewer are feasible.
+  std::vector<Evaluation> top;
+  std::vector<long> top_index;  ///< their candidate indices
+  /// With SearchOptions::keep_values: every feasible candidate, in index order.
+  std::vector<CandidateValue> values;
+  /// With SearchOptions::per_base: per base of the search space, the least
+  /// ρ_C of its candidates (NaN where none has a value).
+  std::vector<double> base_best;
   SearchStats stats;
 };
 

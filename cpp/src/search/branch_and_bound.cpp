@@ -36,15 +36,23 @@ MethodResult BranchAndBound::run() {
   ctx_.progress.report();
   refine();
   MethodResult out;
-  out.rho.assign(nodes_.size(), std::numeric_limits<double>::quiet_NaN());
-  for (size_t i = 0; i < nodes_.size(); ++i)
-    if (nodes_[i].alive && nodes_[i].solved) out.rho[i] = nodes_[i].rho;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  out.rho.assign(nodes_.size(), nan);
+  out.lower.assign(nodes_.size(), nan);
+  out.infeasible.assign(nodes_.size(), 0);
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    const Node& n = nodes_[i];
+    out.infeasible[i] = n.infeasible;
+    if (n.alive && n.solved) out.rho[i] = n.rho;
+    if (!n.infeasible && n.lower > -lp::kInfinity) out.lower[i] = n.solved ? n.rho : n.lower;
+  }
   out.evaluations = std::move(evaluations_);
   return out;
 }
 
 void BranchAndBound::drop(Node& n, bool infeasible) {
   n.alive = false;
+  n.infeasible = infeasible;
   ctx_.progress.settle();
   ++(infeasible ? ctx_.stats.lp_infeasible : ctx_.stats.eliminated);
 }
@@ -102,7 +110,7 @@ void BranchAndBound::order_from_seed() {
 void BranchAndBound::probe() {
   ctx_.blocks.make_all(ctx_.workers, all_[x0_].pose);
   std::vector<char> infeasible(nodes_.size(), 0);
-  ctx_.workers.parallel_for(static_cast<long>(nodes_.size()), [&](long i, int thread) {
+  ctx_.progress.parallel_for(ctx_.workers, static_cast<long>(nodes_.size()), [&](long i, int thread) {
     Node& n = nodes_[i];
     if (!n.alive) return;
     ThreadState& t = ctx_.per_thread[thread];
@@ -116,7 +124,7 @@ void BranchAndBound::probe() {
     n.lower = r.phi;  // the rest of what is known is set up if it is ever refined
     n.solved_count = 1;
     n.worst_slot = x0_;
-  }, 32);
+  }, 32, "probe", 0, static_cast<long>(nodes_.size()));
   for (size_t i = 0; i < nodes_.size(); ++i)
     if (infeasible[i]) drop(nodes_[i], true);
 }
