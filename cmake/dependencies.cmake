@@ -8,3 +8,6 @@ find_package(NLopt REQUIRED)        # link ${NLOPT_LIBRARIES}: the target's name
 # not the target, whose Debian config links the shared library.
 find_package(tomlplusplus REQUIRED)
 get_target_property(TOMLPLUSPLUS_INCLUDE_DIRS tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
+# URDF hands (urdf_hand.cpp): Debian's liburdfdom-dev; graspopt converts the
+# model to KDL itself (no kdl_parser).
+find_package(urdfdom REQUIRED)      # target urdfdom::urdfdom_model

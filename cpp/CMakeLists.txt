@@ -27,6 +27,10 @@ set(GRASPOPT_SOURCES
   src/generators.cpp
   src/scenario_file.cpp
   src/grasp_quality.cpp
+  # Hands from URDF and the general inverse kinematics (docs/decisions.md,
+  # "Hands from URDF, and inverse kinematics").
+  src/urdf_hand.cpp
+  src/general_ik.cpp
 )
 
 add_library(graspopt ${GRASPOPT_SOURCES})
@@ -39,6 +43,7 @@ target_link_libraries(graspopt PUBLIC Eigen3::Eigen ${orocos_kdl_LIBRARIES} fcl 
 # toml++ header-only (its headers only; scenario_file.hpp includes them): the
 # Debian target would link its shared library instead.
 target_include_directories(graspopt PUBLIC $<BUILD_INTERFACE:${TOMLPLUSPLUS_INCLUDE_DIRS}>)
+target_link_libraries(graspopt PRIVATE urdfdom::urdfdom_model)  # urdf_hand.cpp only; no urdfdom in the headers
 target_compile_features(graspopt PUBLIC cxx_std_17)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(graspopt PRIVATE -Wall -Wextra -Wpedantic)

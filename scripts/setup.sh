@@ -16,7 +16,7 @@ for arg in "$@"; do
 done
 
 PYTHON=${PYTHON:-python3}
-DEBIAN_PACKAGES=(g++ libeigen3-dev liborocos-kdl-dev libfcl-dev libnlopt-cxx-dev libtomlplusplus-dev)
+DEBIAN_PACKAGES=(g++ libeigen3-dev liborocos-kdl-dev libfcl-dev libnlopt-cxx-dev libtomlplusplus-dev liburdfdom-dev)
 command -v cmake >/dev/null 2>&1 || DEBIAN_PACKAGES+=(cmake)
 # The C++ tests' framework.
 TEST_DEBIAN_PACKAGES=(libgtest-dev)
@@ -45,6 +45,10 @@ import importlib.util, sys
 print(" ".join(a.split(":")[0] for a in sys.argv[1:] if importlib.util.find_spec(a.split(":")[1]) is None))
 EOF
 )"
+# example-robot-data (tests: the Allegro hand's URDF) ships data and no module: look for its distribution.
+if [ "$TEST" -eq 1 ] && ! "$PYTHON" -c "import importlib.metadata as m; m.distribution('example-robot-data')" 2>/dev/null; then
+  need_pip+=(example-robot-data)
+fi
 if [ ${#need_pip[@]} -gt 0 ]; then
   echo "setup: installing Python packages: ${need_pip[*]}"
   "$PYTHON" -m pip install "${need_pip[@]}"

@@ -34,3 +34,7 @@ endif()
 # Scenario files: the paper's files and the reader's messages.
 graspopt_add_test(test_scenario_file)
 target_compile_definitions(test_scenario_file PRIVATE GRASPOPT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+
+# URDF hands and the general IK.
+graspopt_add_test(test_urdf)
+target_compile_definitions(test_urdf PRIVATE GRASPOPT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")

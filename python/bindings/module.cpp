@@ -10,6 +10,7 @@ void wrap_subproblem2(py::module_& m);
 void wrap_search(py::module_& m);
 void wrap_scenario_file(py::module_& m);
 void wrap_quality(py::module_& m);
+void wrap_urdf(py::module_& m);
 }  // namespace graspopt_python
 
 PYBIND11_MODULE(_core, m) {
@@ -21,4 +22,5 @@ PYBIND11_MODULE(_core, m) {
   graspopt_python::wrap_search(m);
   graspopt_python::wrap_scenario_file(m);
   graspopt_python::wrap_quality(m);
+  graspopt_python::wrap_urdf(m);
 }
