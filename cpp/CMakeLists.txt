@@ -27,6 +27,7 @@ set(GRASPOPT_SOURCES
   src/generators.cpp
   src/scenario_file.cpp
   src/grasp_quality.cpp
+  src/diagnose.cpp
   # Hands from URDF and the general inverse kinematics (docs/decisions.md,
   # "Hands from URDF, and inverse kinematics").
   src/urdf_hand.cpp

@@ -24,6 +24,7 @@ The rules under test:
 """
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -249,6 +250,30 @@ def test_tip_reachable_only_outside_the_joint_limits():
     # At a limit exactly: accepted.
     s, c = one_finger(d, [side_point(d.tip)], limits=((0.0, d.q[0]), (d.q[1], PI)))
     assert verdict(s, c) == "none"
+
+
+@pytest.mark.parametrize("limits", [((0.0, math.radians(55)), (0.0, PI)), ((0.0, PI / 2), (-PI, 0.0))])
+def test_evaluate_names_the_joint_outside_its_limits_and_by_how_much(limits):
+    """evaluate's reason: the joint, its angle and its excess, of the elbow solution least outside the
+    limits. Both elbows by hand (equal links: the mirror elbow is q1' = q1 + q2, q2' = −q2)."""
+    d = fingertip_design()
+    s, c = one_finger(d, [side_point(d.tip)], limits=limits)
+    ev = go.evaluate(s, c)
+    assert ev.rejection == "joint_limits"
+    best = None
+    for q in ((d.q[0], d.q[1]), (d.q[0] + d.q[1], -d.q[1])):
+        excess = [max(lo - x, x - hi, 0.0) for x, (lo, hi) in zip(q, limits)]
+        k = int(np.argmax(excess))
+        if best is None or excess[k] < best[2]:
+            best = (k, q[k], excess[k])
+    k, q, by = best
+    m = re.search(r"finger 1 on point 0, at the reference pose B_r\): joint (\d) would need q = (\S+) rad, (\S+) rad "
+                  r"(above its upper|below its lower) limit", ev.reason)
+    assert m, ev.reason
+    assert int(m.group(1)) == k + 1
+    assert float(m.group(2)) == pytest.approx(q, abs=1e-5)
+    assert float(m.group(3)) == pytest.approx(by, abs=1e-5)
+    assert m.group(4) == ("above its upper" if q > limits[k][1] else "below its lower")
 
 
 # ------------------------------------------------------------------ link 1 and the object

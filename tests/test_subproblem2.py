@@ -100,8 +100,9 @@ def cone_rows(space, normal, mu, sides=8, approximation=None):
     return np.array(rows)
 
 
-def paper_form(model, acc, wrench, gravity, sides=8, approximation=None):
+def paper_form(model, acc, wrench, gravity, sides=8, approximation=None, limits=None):
     """φ of the paper's LP over (τ, f, φ); returns (status, φ, τ, f).
+    With ``limits`` (τ_max per joint) φ is max_k |τ_k| / τ_max,k: −τ_max,k φ ≤ τ_k ≤ τ_max,k φ.
 
     model: dict with space, points, normals, mus, origin, J, M (M_r), B
     (gravity basis, g_r = B g̃), MB (M_B)."""
@@ -137,7 +138,7 @@ def paper_form(model, acc, wrench, gravity, sides=8, approximation=None):
     tau_rows = np.zeros((2 * nj, nv))
     tau_rows[:nj, :nj] = np.eye(nj)
     tau_rows[nj:, :nj] = -np.eye(nj)
-    tau_rows[:, -1] = -1.0
+    tau_rows[:, -1] = -1.0 if limits is None else -np.concatenate([limits, limits])
     ub.append(tau_rows)
     A_ub = np.vstack(ub)
     b_ub = np.zeros(A_ub.shape[0])
@@ -990,3 +991,59 @@ def test_spatial_lp_refuses_a_pyramid_of_fewer_than_three_sides():
             graspopt.VertexLp().prepare(inst, graspopt.ConeModel(sides, graspopt.ConeApproximation.INSCRIBED))
     assert graspopt.solve_vertex(inst, acc, w, g, graspopt.ConeModel(3, graspopt.ConeApproximation.INSCRIBED)).status in (
         S.OPTIMAL, S.NO_EQUILIBRIUM, S.KINEMATICALLY_INCOMPATIBLE)
+
+
+# ================================================ per-joint torque limits in the objective
+def test_torque_limits_against_paper_form(case1, case1_instances):
+    """φ = max_k |τ_k| / τ_max,k: the vertex LP with per-joint limits equals HiGHS on the paper's
+    form with −τ_max,k φ ≤ τ_k ≤ τ_max,k φ, and its τ meet them with φ attained."""
+    rng = np.random.default_rng(5)
+    compared = 0
+    for item in case1_instances:
+        inst, model = item["inst"], item["model"]
+        limits = rng.uniform(0.2, 3.0, size=inst.inertia.shape[0])
+        inst.torque_limits = limits
+        lp = graspopt.VertexLp()
+        lp.prepare(inst)
+        p = item["pose"]
+        for acc in case1.sets.accelerations[p]:
+            for wv in case1.sets.wrenches[p]:
+                r = lp.solve(acc, wv.wrench, wv.gravity)
+                status, phi, _, _ = paper_form(model, np.asarray(acc), np.asarray(wv.wrench),
+                                               np.asarray(wv.gravity), limits=limits)
+                assert_same_phi(r, status, phi, f"candidate {item['k']}")
+                if status == "optimal":
+                    tau = np.asarray(r.tau)
+                    assert np.max(np.abs(tau) / limits) == pytest.approx(r.phi, rel=1e-9, abs=1e-12)
+                    compared += 1
+        inst.torque_limits = np.zeros(0)  # the fixture's instances are shared: back to the paper's objective
+    assert compared >= 50
+
+
+def test_equal_torque_limits_divide_the_papers_value(case1_instances):
+    """All limits equal to c: φ is the paper's φ / c (docs/decisions.md), at every vertex."""
+    item = case1_instances[0]
+    inst = item["inst"]
+    plain = graspopt.VertexLp()
+    plain.prepare(inst)
+    c = 2.5
+    inst.torque_limits = np.full(inst.inertia.shape[0], c)
+    scaled = graspopt.VertexLp()
+    scaled.prepare(inst)
+    acc, wv = np.array([0.0, 0.0, 1.0]), np.array([0.0, -2.0, 0.0])
+    a, b = plain.solve(acc, wv, np.array([0.0, -9.8])), scaled.solve(acc, wv, np.array([0.0, -9.8]))
+    assert a.status == b.status == S.OPTIMAL
+    inst.torque_limits = np.zeros(0)
+    assert b.phi == pytest.approx(a.phi / c, rel=1e-12)
+
+
+@pytest.mark.parametrize("bad", [[1.0, 1.0, 1.0], [1.0, 0.0, 1.0, 1.0], [1.0, float("nan"), 1.0, 1.0],
+                                 [1.0, float("inf"), 1.0, 1.0]])
+def test_torque_limits_refused(case1_instances, bad):
+    inst = case1_instances[0]["inst"]
+    inst.torque_limits = np.array(bad)
+    try:
+        with pytest.raises(ValueError, match="torque_limits"):
+            graspopt.VertexLp().prepare(inst)
+    finally:
+        inst.torque_limits = np.zeros(0)

@@ -43,6 +43,8 @@ void validate_link(Link& link, int k) {
   if (!(link.tip.norm() > 0.0))
     throw FieldError(link_name(k, "tip"), "link length must be positive");
   check::positive(link.mass, link_name(k, "mass"));
+  if (!(link.torque_limit > 0.0))  // +inf (none) passes; NaN does not
+    throw FieldError(link_name(k, "torque_limit"), "must be positive (N m), or +inf for none");
   if (link.lower > link.upper) {
     std::ostringstream msg;
     msg << "joint limits inverted (lower " << link.lower << " > upper " << link.upper << ")";
@@ -103,7 +105,8 @@ Finger::Finger(std::vector<Link> links, const Pose& mount, std::string name)
   lower_.resize(joints());
   upper_.resize(joints());
   for (int k = 0; k < joints(); ++k) lower_[k] = links_[k].lower, upper_[k] = links_[k].upper;
-  effort_.setConstant(joints(), std::numeric_limits<double>::infinity());
+  effort_.resize(joints());
+  for (int k = 0; k < joints(); ++k) effort_[k] = links_[k].torque_limit;
 }
 
 Finger::Finger(const KDL::Chain& chain, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,

@@ -8,10 +8,12 @@
 #include <kdl/jntarray.hpp>
 #include <nlopt.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace graspopt {
 namespace {
@@ -85,6 +87,25 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
   const Eigen::Vector3d r = e.residual(x, grad ? &Jr : nullptr);
   if (grad) Eigen::Map<Eigen::VectorXd>(grad, n) = Jr.transpose() * r.head(e.dims);
   return 0.5 * r.squaredNorm();
+}
+
+// Of solutions that meet the target outside the limits, the one whose worst
+// joint is least outside (each joint wrapped by 2π nearest the middle, so a
+// turn is never counted as a violation): what a user needs to move a limit.
+void least_outside(const std::vector<Eigen::VectorXd>& solutions, const Eigen::VectorXd& lower,
+                   const Eigen::VectorXd& upper, const Eigen::VectorXd& mid, GeneralIkResult& out) {
+  for (Eigen::VectorXd x : solutions) {
+    int worst = -1;
+    double by = 0.0;
+    for (Eigen::Index k = 0; k < x.size(); ++k) {
+      if (std::isfinite(lower[k]) && std::isfinite(upper[k]))
+        x[k] -= 2.0 * kPi * std::round((x[k] - mid[k]) / (2.0 * kPi));
+      const double excess = std::max(lower[k] - x[k], x[k] - upper[k]);
+      if (excess > by) worst = static_cast<int>(k), by = excess;
+    }
+    if (worst >= 0 && (out.outside_joint < 0 || by < out.outside_by))
+      out.outside_q = x, out.outside_joint = worst, out.outside_by = by;
+  }
 }
 
 double rest_distance(unsigned n, const double* x, double* grad, void* data) {
@@ -330,8 +351,12 @@ struct GeneralIk::Impl {
     if (!outside.empty()) {
       result.status = IkStatus::OutsideLimits;
       result.error = best_error;
-      why << "reachable only outside the joint limits (e.g. q = " << outside.front().transpose()
-          << "); within them the error stays " << best_error << " m";
+      least_outside(outside, lower, upper, mid, result);
+      why << "reachable only outside the joint limits";
+      if (result.outside_joint >= 0)
+        why << ": at best joint " << result.outside_joint << " by " << result.outside_by
+            << " rad (q = " << result.outside_q.transpose() << ")";
+      why << "; within them the error stays " << best_error << " m";
       result.reason = why.str();
       return result;
     }

@@ -8,8 +8,28 @@
 
 namespace graspopt {
 
+const char* to_string(Objective objective) {
+  return objective == Objective::MaxTorque ? "max_torque" : "max_torque_ratio";
+}
+
+Eigen::VectorXd objective_torque_limits(const Scenario& s) {
+  if (s.objective == Objective::MaxTorque) return Eigen::VectorXd();
+  int joints = 0;
+  for (const Finger& f : s.hand.fingers) joints += f.joints();
+  Eigen::VectorXd limits(joints);
+  int at = 0;
+  for (const Finger& f : s.hand.fingers) limits.segment(at, f.joints()) = f.effort_limits(), at += f.joints();
+  return limits;
+}
+
 void validate(const Scenario& s) {
   if (s.hand.fingers.empty()) throw FieldError("hand.fingers", "a hand needs at least one finger");
+  if (s.objective == Objective::MaxTorqueRatio)
+    for (size_t i = 0; i < s.hand.fingers.size(); ++i)
+      for (int k = 0; k < s.hand.fingers[i].joints(); ++k)
+        if (!std::isfinite(s.hand.fingers[i].effort_limits()[k]))
+          throw FieldError("hand.fingers[" + std::to_string(i) + "].links[" + std::to_string(k) + "].torque_limit",
+                           "the objective max_torque_ratio needs a torque limit on every joint");
   for (size_t i = 0; i < s.hand.base_segments.size(); ++i) {
     check::finite(s.hand.base_segments[i].first, "hand.base_segments[" + std::to_string(i) + "]");
     check::finite(s.hand.base_segments[i].second, "hand.base_segments[" + std::to_string(i) + "]");

@@ -451,7 +451,8 @@ Pose read_pose(const Reader& r, const Node* v, const std::string& path) {
 }
 
 // ------------------------------------------------------------------------------------------- sections
-const std::vector<std::string> kLinkKeys = {"length", "tip", "mass", "com", "inertia", "lower", "upper", "radius"};
+const std::vector<std::string> kLinkKeys = {"length", "tip", "mass", "com", "inertia", "lower", "upper", "radius",
+                                            "torque_limit"};
 const std::vector<std::string> kFingerKeys = {"name", "mount", "links"};
 
 bool is_symmetric(const Eigen::Matrix3d& m) {
@@ -505,7 +506,8 @@ Link read_link(const Reader& r, const Table& t) {
     r.fail(t.at("lower"), "expected lower <= upper, got lower " + shortest_repr(lower) + " > upper " + shortest_repr(upper) +
                               " (inverted joint limits)");
   const double radius = t.number("radius", 0.0, Sign::NonNegative);
-  return Link{Eigen::Vector3d::UnitZ(), tip, mass, com, inertia, lower, upper, radius};
+  const double torque_limit = t.number("torque_limit", std::numeric_limits<double>::infinity(), Sign::Positive);
+  return Link{Eigen::Vector3d::UnitZ(), tip, mass, com, inertia, lower, upper, radius, torque_limit};
 }
 
 Hand read_hand(const Reader& r, const Table& t) {
@@ -777,8 +779,9 @@ std::optional<Candidate> read_reference(const Reader& r, const std::optional<Tab
   return c;
 }
 
-void read_solver(const std::optional<Table>& t, SolverOptions& opts, ConeModel& cones) {
+void read_solver(const std::optional<Table>& t, SolverOptions& opts, Scenario& s) {
   if (!t) return;
+  ConeModel& cones = s.cones;
   constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
   opts.threads = static_cast<int>(t->integer("threads", 0, 0, kIntMax));
   opts.epsilon = t->number("epsilon", 1e-9, Sign::NonNegative);
@@ -789,6 +792,9 @@ void read_solver(const std::optional<Table>& t, SolverOptions& opts, ConeModel& 
   cones.approximation = t->string("cone_approximation", "inscribed", {"inscribed", "circumscribed"}) == "inscribed"
                             ? ConeApproximation::Inscribed
                             : ConeApproximation::Circumscribed;
+  s.objective = t->string("objective", "max_torque", {"max_torque", "max_torque_ratio"}) == "max_torque"
+                    ? Objective::MaxTorque
+                    : Objective::MaxTorqueRatio;
 }
 
 // ------------------------------------------------------------------------------------------- files
@@ -860,8 +866,10 @@ LoadedScenario build_scenario(const toml::table& description, const std::string&
   s.search = read_search(r, *top.table("search", {"bases", "base_x", "base_y", "enveloping_tolerance", "touch_tolerance"}));
   s.reference = read_reference(r, top.table("reference", {"base", "points"}, false), s.hand.fingers.size(),
                                s.object.candidates.size());
-  read_solver(top.table("solver", {"threads", "epsilon", "exhaustive", "subsample", "seed", "cone_sides", "cone_approximation"}, false),
-              out.solver, s.cones);
+  read_solver(top.table("solver", {"threads", "epsilon", "exhaustive", "subsample", "seed", "cone_sides", "cone_approximation",
+                                   "objective"},
+                        false),
+              out.solver, s);
   r.core("", [&] {
     validate(s);
     return 0;

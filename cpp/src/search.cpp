@@ -3,6 +3,7 @@
 // optimum evaluated. Each part is a file of its own under search/.
 #include "graspopt/search.hpp"
 
+#include "graspopt/diagnose.hpp"
 #include "graspopt/parallel.hpp"
 #include "search/branch_and_bound.hpp"
 #include "search/exhaustive.hpp"
@@ -18,6 +19,7 @@
 #include <stdexcept>
 
 namespace graspopt {
+
 namespace {
 
 // A deterministic subsample of k of n indices, sorted (splitmix64 and a
@@ -212,6 +214,10 @@ Evaluation evaluate(const Scenario& s, const Candidate& candidate, Workers& work
       e.reason += " (finger " + std::to_string(t.finger + 1) + " on point " + std::to_string(t.point) +
                   (t.failed_pose < 0 ? std::string(", at the reference pose B_r)")
                                      : ", at pose " + std::to_string(t.failed_pose) + ")");
+      if (t.rejection == Rejection::JointLimits) {
+        const std::string detail = joint_limits_detail(s, t.finger, t.base, t.point, t.failed_pose);
+        if (!detail.empty()) e.reason += ": " + detail;
+      }
       break;
     }
     return e;

@@ -168,11 +168,11 @@ void VertexLp::prepare(const GraspInstance& instance, const ConeModel& cones) {
     throw std::invalid_argument("instance.contacts: must be grouped by finger, in finger order, with finger indices 0.." +
                                 std::to_string(fingers - 1));
   for (const FingerLpBlocks& b : blocks) pointers.push_back(&b);
-  prepare(instance.space, pointers, instance.object_inertia);
+  prepare(instance.space, pointers, instance.object_inertia, instance.torque_limits);
 }
 
 void VertexLp::prepare(Space space, const std::vector<const FingerLpBlocks*>& fingers,
-                       const Eigen::MatrixXd& object_inertia) {
+                       const Eigen::MatrixXd& object_inertia, const Eigen::VectorXd& torque_limits) {
   space_ = space;
   wrench_ = wrench_dim(space_);
   check::size(object_inertia, wrench_, wrench_, "object_inertia");
@@ -199,6 +199,12 @@ void VertexLp::prepare(Space space, const std::vector<const FingerLpBlocks*>& fi
   }
   object_inertia_ = object_inertia;
   J_decomposed_ = false;
+  if (torque_limits.size() != 0) {
+    check::size(torque_limits, joints_, "torque_limits");
+    for (int k = 0; k < joints_; ++k)
+      if (!(torque_limits[k] > 0.0 && torque_limits[k] < lp::kInfinity))
+        throw std::invalid_argument("torque_limits[" + std::to_string(k) + "]: must be positive and finite (N m)");
+  }
 
   // min φ over (free q̈, λ, φ):  [J_free 0 0; 0 G E 0] x = b_eq,  ±[M_free Jᵀ E] x − φ ≤ ∓ held.
   const int nq = free_joints_, nk = free_rows_;
@@ -222,7 +228,12 @@ void VertexLp::prepare(Space space, const std::vector<const FingerLpBlocks*>& fi
     problem_.A_ub.block(at.joint, at.free_joint, f.joints(), f.joints()) = f[B::Inertia];
     problem_.A_ub.block(joints_ + at.joint, at.free_joint, f.joints(), f.joints()) = -f[B::Inertia];
   }
-  problem_.A_ub.col(phi).setConstant(-1.0);
+  if (torque_limits.size() == 0) {
+    problem_.A_ub.col(phi).setConstant(-1.0);
+  } else {
+    problem_.A_ub.col(phi).head(joints_) = -torque_limits;
+    problem_.A_ub.col(phi).tail(joints_) = -torque_limits;
+  }
   problem_.lower.setZero(n);
   problem_.lower.head(nq).setConstant(-lp::kInfinity);
   problem_.upper.setConstant(n, lp::kInfinity);

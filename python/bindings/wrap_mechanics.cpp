@@ -31,7 +31,7 @@ void wrap_mechanics(py::module_& m) {
   py::class_<Link>(m, "Link", "One link of a finger and the revolute joint at its start (link-frame vectors).")
       .def(py::init([](const Eigen::Vector3d& tip, double mass, const Eigen::Vector3d& com,
                        const Eigen::Matrix3d& inertia, double lower, double upper, const Eigen::Vector3d& axis,
-                       double radius) {
+                       double radius, double torque_limit) {
              Link l;
              l.tip = tip;
              l.mass = mass;
@@ -41,10 +41,12 @@ void wrap_mechanics(py::module_& m) {
              l.upper = upper;
              l.axis = axis;
              l.radius = radius;
+             l.torque_limit = torque_limit;
              return l;
            }),
            py::arg("tip"), py::arg("mass"), py::arg("com"), py::arg("inertia"), py::arg("lower"), py::arg("upper"),
-           py::arg("axis") = Eigen::Vector3d::UnitZ(), py::arg("radius") = 0.0)
+           py::arg("axis") = Eigen::Vector3d::UnitZ(), py::arg("radius") = 0.0,
+           py::arg("torque_limit") = std::numeric_limits<double>::infinity())
       .def_readwrite("axis", &Link::axis)
       .def_readwrite("tip", &Link::tip)
       .def_readwrite("mass", &Link::mass)
@@ -53,6 +55,7 @@ void wrap_mechanics(py::module_& m) {
       .def_readwrite("lower", &Link::lower)
       .def_readwrite("upper", &Link::upper)
       .def_readwrite("radius", &Link::radius)
+      .def_readwrite("torque_limit", &Link::torque_limit, "τ_max of the joint (N m); inf: none")
       .def("__repr__", [](const Link& l) {
         return "Link(length=" + std::to_string(l.tip.norm()) + ", mass=" + std::to_string(l.mass) + ")";
       });

@@ -1,4 +1,5 @@
 // Python bindings of the scenario, step 1, Subproblem 1 and the search.
+#include "graspopt/diagnose.hpp"
 #include "graspopt/search.hpp"
 #include "pose_cast.hpp"
 
@@ -100,10 +101,15 @@ void wrap_search(py::module_& m) {
         return "Candidate(base=(" + std::to_string(c.base.x()) + ", " + std::to_string(c.base.y()) + "), points=[" + p + "])";
       });
 
+  py::enum_<Objective>(m, "Objective", "What Subproblem 2 minimises at a vertex.")
+      .value("MAX_TORQUE", Objective::MaxTorque, "max_k |τ_k| (N m): the paper's")
+      .value("MAX_TORQUE_RATIO", Objective::MaxTorqueRatio, "max_k |τ_k| / τ_max,k")
+      .def_property_readonly("label", [](Objective o) { return std::string(to_string(o)); });
+
   py::class_<Scenario>(m, "Scenario", "Everything a search needs (validated on construction).")
       .def(py::init([](std::string name, Space space, Hand hand, Object object, std::vector<Eigen::Matrix4d> poses,
                        RequiredSets sets, SearchSpace search, ConeModel cones, const Eigen::Matrix4d& reference_pose,
-                       std::optional<Candidate> reference) {
+                       std::optional<Candidate> reference, Objective objective) {
              Scenario s;
              s.name = std::move(name);
              s.space = space;
@@ -115,12 +121,13 @@ void wrap_search(py::module_& m) {
              s.cones = cones;
              s.reference_pose = to_pose(reference_pose);
              s.reference = std::move(reference);
+             s.objective = objective;
              validate(s);
              return s;
            }),
            py::arg("name"), py::arg("space"), py::arg("hand"), py::arg("object"), py::arg("poses"), py::arg("sets"),
            py::arg("search"), py::arg("cones") = ConeModel{}, py::arg("reference_pose") = Eigen::Matrix4d::Identity(),
-           py::arg("reference") = std::nullopt)
+           py::arg("reference") = std::nullopt, py::arg("objective") = Objective::MaxTorque)
       .def_readonly("name", &Scenario::name)
       .def_readonly("space", &Scenario::space)
       .def_readonly("hand", &Scenario::hand)
@@ -135,6 +142,9 @@ void wrap_search(py::module_& m) {
       .def_readonly("sets", &Scenario::sets)
       .def_readonly("search", &Scenario::search)
       .def_readonly("cones", &Scenario::cones)
+      .def_readonly("objective", &Scenario::objective)
+      .def_property_readonly("torque_limits", &objective_torque_limits,
+                             "τ_max per joint (fingers in order) when the objective is MAX_TORQUE_RATIO; empty otherwise")
       .def_readonly("reference", &Scenario::reference)
       .def_property_readonly("candidate_count", &count_candidates)
       .def("candidate_at", &candidate_at, py::arg("index"), "The candidate with this index in the fixed order.");
@@ -247,6 +257,44 @@ void wrap_search(py::module_& m) {
           "(value is rho_C), \"lower_bound\" (rho_C >= value), \"infeasible\", \"unknown\"); else None.")
       .def_property_readonly("stats", [](const SearchResult& r) { return stats_dict(r.stats); });
 
+  m.def(
+      "diagnose",
+      [](const Scenario& s, int examples, bool count_candidates) {
+        Step1Diagnosis d;
+        {
+          py::gil_scoped_release release;
+          d = diagnose_step1(s, examples, count_candidates);
+        }
+        py::dict tracks, candidates;
+        for (size_t r = 0; r < kRejectionKinds; ++r) {
+          const char* name = to_string(static_cast<Rejection>(r));
+          tracks[name] = d.tracks[r];
+          if (count_candidates) candidates[name] = d.candidates[r];
+        }
+        py::list examples_out;
+        for (const Step1Example& e : d.examples) {
+          py::dict x;
+          x["rule"] = to_string(e.rule);
+          x["base"] = e.base;
+          x["finger"] = e.finger;
+          x["points"] = e.points;
+          x["pose"] = e.pose;
+          x["detail"] = e.detail;
+          examples_out.append(x);
+        }
+        py::dict out;
+        out["bases"] = d.bases;
+        out["bases_touching"] = d.bases_touching;
+        out["tracks"] = tracks;
+        out["candidates"] = count_candidates ? py::object(candidates) : py::none();
+        out["examples"] = examples_out;
+        return out;
+      },
+      py::arg("scenario"), py::arg("examples") = 3, py::arg("count_candidates") = true,
+      "Step 1 counted rule by rule: why candidates fail. tracks[rule][finger][pose + 1] counts finger tracks "
+      "(base clear of the object x candidate point) first failing that rule at that pose (column 0: B_r; "
+      "tracks['none'][finger][0]: feasible tracks); candidates[rule]: candidates first failing it; "
+      "examples: a few failures per rule (finger -1: the base's or the pair's rule; pose -1: B_r).");
   m.def("evaluate", py::overload_cast<const Scenario&, const Candidate&, int>(&evaluate), py::arg("scenario"), py::arg("candidate"), py::arg("threads") = 1,
         py::call_guard<py::gil_scoped_release>(),
         "Step 1 and Subproblem 1 of one candidate (its poses swept on `threads` threads, 0: every core).");

@@ -37,7 +37,9 @@ void wrap_subproblem2(py::module_& m) {
       .def_readonly("J", &GraspInstance::J)
       .def_readonly("inertia", &GraspInstance::inertia)
       .def_readonly("gravity_basis", &GraspInstance::gravity_basis)
-      .def_readonly("object_inertia", &GraspInstance::object_inertia);
+      .def_readonly("object_inertia", &GraspInstance::object_inertia)
+      .def_readwrite("torque_limits", &GraspInstance::torque_limits,
+                     "τ_max per joint for the objective max_k |τ_k| / τ_max,k; empty: max_k |τ_k|");
   m.def(
       "assemble_grasp",
       [](Space s, const std::vector<FingerState>& fingers, const Object& object, const Eigen::Matrix4d& pose) {

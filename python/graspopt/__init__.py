@@ -9,6 +9,6 @@ is easier in Python: scenario file entry points (``load``, ``loads``, ``build``,
 """
 
 from ._core import *  # noqa: F401,F403
-from ._core import __version__, evaluate, solve  # noqa: F401
+from ._core import __version__, diagnose, evaluate, solve  # noqa: F401
 from .scenario_file import ScenarioError, build, dump, load, load_file, loads  # noqa: F401
 from . import paper  # noqa: E402,F401  (graspopt.paper.case1() after a plain import graspopt)

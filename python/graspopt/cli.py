@@ -19,8 +19,8 @@ from typing import Optional, Sequence
 import numpy as np
 
 from . import _core
-from .result_json import (clean, evaluation_dict, point_dim, reference_json, result_dict, split_per_finger,
-                          write_json_atomic, write_values_csv)
+from .result_json import (clean, evaluation_dict, point_dim, reference_json, result_dict, rho_unit, split_per_finger,
+                          torque_ratios, write_json_atomic, write_values_csv)
 from .scenario_file import ScenarioError, load_file
 
 EXIT_OK, EXIT_INFEASIBLE, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
@@ -89,6 +89,12 @@ def make_parser() -> argparse.ArgumentParser:
     e.add_argument("--out", metavar="DIR", help="write DIR/result.json, grasp.png and worst_case.png (default: nothing written)")
     e.add_argument("--quiet", action="store_true", help="no summary (errors still go to stderr)")
     e.add_argument("--no-figures", action="store_true", help="with --out: write result.json only")
+
+    d = sub.add_parser("diagnose", help="why candidates fail step 1: counts by rule x finger x pose, with examples")
+    d.add_argument("file", metavar="FILE", help="scenario file (TOML, see docs/scenario-format.md)")
+    d.add_argument("--examples", type=_non_negative_int, default=3, metavar="K",
+                   help="example failures shown per rule (default 3)")
+    d.add_argument("--json", metavar="PATH", help="also write the counts and examples as JSON to PATH")
     return p
 
 
@@ -96,8 +102,9 @@ def make_parser() -> argparse.ArgumentParser:
 class _ProgressBar:
     """A progress bar on stderr, shown only once a solve has run for a second and stderr is a terminal."""
 
-    def __init__(self, enabled: bool, stream=None):
+    def __init__(self, enabled: bool, stream=None, unit: str = "N·m"):
         self.stream = stream or sys.stderr
+        self.unit = unit
         self.enabled = enabled and hasattr(self.stream, "isatty") and self.stream.isatty()
         self.start = time.monotonic()
         self.shown = False
@@ -118,7 +125,7 @@ class _ProgressBar:
         frac = done / total if total > 0 else 0.0
         width = 30
         fill = int(round(frac * width))
-        inc = f"  ρ̂ = {incumbent:.4f} N·m" if math.isfinite(incumbent) else ""
+        inc = f"  ρ̂ = {incumbent:.4f} {self.unit}" if math.isfinite(incumbent) else ""
         what = self.UNITS.get(phase, phase)
         self.stream.write(f"\r[{'#' * fill}{'.' * (width - fill)}] {done}/{total} {what}{inc}  ")
         self.stream.flush()
@@ -160,8 +167,14 @@ def _worst_lines(scenario, ev) -> list[str]:
     wr = np.asarray(scenario.sets.wrenches[pose][w].wrench)
     tau = "; ".join(f"{f.name or i + 1}: " + ", ".join(f"{t:+.4f}" for t in ts)
                     for i, (f, ts) in enumerate(zip(scenario.hand.fingers, torques)))
-    return [f"  worst case: pose {pose}, acceleration vertex {a} {_fmt_vec(acc)}, wrench vertex {w} {_fmt_vec(wr)}",
-            f"  torques there (N·m): {tau}"]
+    lines = [f"  worst case: pose {pose}, acceleration vertex {a} {_fmt_vec(acc)}, wrench vertex {w} {_fmt_vec(wr)}",
+             f"  torques there (N·m): {tau}"]
+    ratios = torque_ratios(scenario, torques)
+    if ratios is not None:
+        lines.append("  |τ| / τ_max there: " + "; ".join(
+            f"{f.name or i + 1}: " + ", ".join("no limit" if r is None else f"{r:.4f}" for r in rs)
+            for i, (f, rs) in enumerate(zip(scenario.hand.fingers, ratios))))
+    return lines
 
 
 def _stats_line(st: dict) -> str:
@@ -208,7 +221,7 @@ def _cmd_solve(args) -> int:
     if out_dir.exists() and not out_dir.is_dir():
         raise _OptionError(f"--out: {out_dir} exists and is not a folder")
 
-    bar = _ProgressBar(enabled=not args.quiet)
+    bar = _ProgressBar(enabled=not args.quiet, unit=rho_unit(sc))
     try:
         result = _core.solve(sc, threads=opts["threads"], exhaustive=opts["exhaustive"], epsilon=opts["epsilon"],
                              subsample=opts["subsample"], seed=opts["seed"], progress=bar, top=args.top,
@@ -230,17 +243,19 @@ def _cmd_solve(args) -> int:
     if result.status == "optimal":
         ev = result.optimum
         kind = "enveloping grasp" if ev.enveloping else "fingertip grasp (one contact per finger)"
-        _say(q, f"{sc.name}: ρ = {result.rho:.6f} N·m, optimum: candidate {result.optimum_index}, {kind}")
+        _say(q, f"{sc.name}: ρ = {result.rho:.6f} {rho_unit(sc)}, optimum: candidate {result.optimum_index}, {kind}")
         _say_grasp(q, sc, ev, data["optimum"]["epsilon_quality"])
         for rank, (index, other) in enumerate(zip(result.top_index[1:], result.top[1:]), start=2):
-            _say(q, f"  #{rank}: ρ = {other.rho:.6f} N·m, candidate {index}, base {_fmt_vec(other.candidate.base[:2])},"
+            _say(q, f"  #{rank}: ρ = {other.rho:.6f} {rho_unit(sc)}, candidate {index}, base {_fmt_vec(other.candidate.base[:2])},"
                     f" points {' '.join(str(p) for p in other.candidate.points)}")
     else:
         _say(q, f"{sc.name}: infeasible: {result.reason or 'no candidate is feasible'}")
+        if data["stats"]["feasible"] == 0:
+            _say(q, f"  to see which step-1 rules reject the candidates, and where: graspopt diagnose {args.file}")
     ref_json, _ = ref
     if ref_json is not None:
         if ref_json["feasible"]:
-            _say(q, f"  reference grasp: ρ = {ref_json['rho']:.6f} N·m")
+            _say(q, f"  reference grasp: ρ = {ref_json['rho']:.6f} {rho_unit(sc)}")
         else:
             _say(q, f"  reference grasp: infeasible ({ref_json.get('reason', '')})")
     _say(q, _stats_line(data["stats"]))
@@ -278,13 +293,13 @@ def _cmd_evaluate(args) -> int:
     q = args.quiet
     if data["status"] == "optimal":
         kind = "enveloping grasp" if ev.enveloping else "fingertip grasp"
-        _say(q, f"{sc.name}: candidate feasible, φ = {ev.rho:.6f} N·m ({kind})")
+        _say(q, f"{sc.name}: candidate feasible, φ = {ev.rho:.6f} {rho_unit(sc)} ({kind})")
         _say_grasp(q, sc, ev, data["optimum"]["epsilon_quality"])
     else:
         _say(q, f"{sc.name}: candidate infeasible: {data['reason']}")
     ref_json = data["reference"]
     if ref_json is not None:
-        _say(q, f"  reference grasp: ρ = {ref_json['rho']:.6f} N·m" if ref_json["feasible"]
+        _say(q, f"  reference grasp: ρ = {ref_json['rho']:.6f} {rho_unit(sc)}" if ref_json["feasible"]
              else f"  reference grasp: infeasible ({ref_json.get('reason', '')})")
     if args.out:
         path = write_json_atomic(Path(args.out) / "result.json", data)
@@ -292,6 +307,69 @@ def _cmd_evaluate(args) -> int:
             lambda figs: figs.write_evaluation(loaded, ev, args.out))
         _say(q, f"  wrote {path}" + (", " + ", ".join(str(f.name) for f in figures) if figures else ""))
     return EXIT_OK if data["status"] == "optimal" else EXIT_INFEASIBLE
+
+
+def _where(pose: int) -> str:
+    return "B_r" if pose < 0 else f"pose {pose}"
+
+
+def diagnosis_lines(scenario, d: dict) -> list[str]:
+    """graspopt.diagnose()'s counts in words: the tracks table by rule × finger, the poses where each
+    rule bites most, the candidates by rule, and the examples."""
+    names = [f.name or f"finger {i + 1}" for i, f in enumerate(scenario.hand.fingers)]
+    points, poses = len(scenario.object.candidates), len(scenario.poses)
+    clear = d["bases"] - d["bases_touching"]
+    lines = [f"{scenario.name}: step 1 over {d['bases']} bases x {points} candidate points x {len(names)} fingers, "
+             f"at B_r and {poses} poses",
+             f"  bases: {d['bases']}, of which {d['bases_touching']} put the hand base on the object (base_object)",
+             f"  finger tracks (one finger from one of the {clear} clear bases to one point), by first failing rule:"]
+    width = max(12, *(len(n) for n in names))
+    lines.append("    " + "rule".ljust(16) + "".join(n.rjust(width + 2) for n in names))
+    for rule, per_finger in d["tracks"].items():
+        totals = [sum(c) for c in per_finger]
+        if rule != "none" and not any(totals):
+            continue
+        lines.append("    " + ("feasible" if rule == "none" else rule).ljust(16) + "".join(str(t).rjust(width + 2) for t in totals))
+    for rule, per_finger in d["tracks"].items():
+        if rule == "none":
+            continue
+        for name, counts in zip(names, per_finger):
+            where = sorted(((c, p - 1) for p, c in enumerate(counts) if c), key=lambda x: (-x[0], x[1]))
+            if where:
+                shown = ", ".join(f"{_where(p)}: {c}" for c, p in where[:6])
+                more = f", and {len(where) - 6} more poses" if len(where) > 6 else ""
+                lines.append(f"    {rule}, {name}: first fails at {shown}{more}")
+    if d["candidates"] is not None:
+        total = sum(d["candidates"].values())
+        parts = ", ".join(f"{'feasible' if r == 'none' else r} {n}" for r, n in d["candidates"].items() if n or r == "none")
+        lines.append(f"  candidates ({total}) by first failing rule: {parts}")
+    if d["examples"]:
+        lines.append("  examples:")
+    for x in d["examples"]:
+        base = _fmt_vec(np.asarray(x["base"])[:point_dim(scenario)])
+        if x["finger"] >= 0:
+            text = (f"    {x['rule']}: {names[x['finger']]} from base {base} to point {x['points'][0]}, "
+                    f"first at {_where(x['pose'])}")
+        elif x["points"]:
+            text = f"    {x['rule']}: base {base}, points {' '.join(str(p) for p in x['points'])}"
+        else:
+            text = f"    {x['rule']}: base {base}"
+        lines.append(text + (f": {x['detail']}" if x["detail"] else ""))
+    return lines
+
+
+def _cmd_diagnose(args) -> int:
+    loaded = _load(args.file)
+    sc = loaded.scenario
+    d = _core.diagnose(sc, examples=args.examples)
+    for line in diagnosis_lines(sc, d):
+        print(line)
+    if args.json:
+        data = dict(d, scenario=str(args.file),
+                    examples=[dict(x, base=[float(v) for v in x["base"]]) for x in d["examples"]])
+        path = write_json_atomic(Path(args.json), data)
+        print(f"  wrote {path}")
+    return EXIT_OK if d["candidates"]["none"] > 0 else EXIT_INFEASIBLE
 
 
 def _draw(write) -> list:
@@ -314,6 +392,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     try:
         if args.command == "solve":
             return _cmd_solve(args)
+        if args.command == "diagnose":
+            return _cmd_diagnose(args)
         return _cmd_evaluate(args)
     except ScenarioError as e:
         print(f"graspopt: error: {e}", file=sys.stderr)

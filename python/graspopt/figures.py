@@ -29,7 +29,7 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import FancyArrowPatch, Patch, Polygon, Rectangle  # noqa: E402
 
 from . import _core  # noqa: E402
-from .result_json import clean as _clean, point_dim, split_per_finger  # noqa: E402
+from .result_json import clean as _clean, point_dim, ratio_objective, rho_unit, split_per_finger  # noqa: E402
 
 FINGER_COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink"]
 CONTACT_COLOUR = "red"
@@ -306,7 +306,7 @@ def draw_grasp(loaded, ev, rho: Optional[float] = None):
                 vv = np.asarray(sc.object.placed_vertices(sc.reference_pose)[v])[:2]
                 items.append((vv, f"{_finger_name(sc, i)}, link {link + 1}: envelops vertex {v}", _outward(vv, centre),
                               CONTACT_COLOUR))
-    _finish_axes(a0, f"{sc.name}: the grasp at B_r, {sym} = {rho:.4f} N·m")
+    _finish_axes(a0, f"{sc.name}: the grasp at B_r, {sym} = {rho:.4f} {rho_unit(sc)}")
     a0.legend(handles=_legend_handles(sc, ev, loaded.pivot, candidates=True), fontsize=7, loc="upper left",
               bbox_to_anchor=(0.0, -0.1), ncol=2, frameon=False)
     a0.margins(0.12)
@@ -375,14 +375,14 @@ def draw_base_map(loaded, result, threads: int = 0, values: Optional[np.ndarray]
         ax.plot(bases[~finite, 0], bases[~finite, 1], ".", color="0.6", ms=ms)
         handles.append(Line2D([], [], ls="", marker=".", color="0.6", ms=6, label="base with no feasible candidate"))
     if finite.any():
-        fig.colorbar(im, ax=ax, label="best ρ from this base [N·m]", shrink=0.8)
+        fig.colorbar(im, ax=ax, label=f"best ρ from this base [{rho_unit(sc)}]", shrink=0.8)
     _draw_object(ax, sc, sc.reference_pose, facecolor=(0.85, 0.85, 0.85, 0.6), edgecolor="black", lw=1.0)
     handles.append(Patch(facecolor=(0.85, 0.85, 0.85), edgecolor="black", label="object at B_r"))
     if result.status == "optimal":
         b = np.asarray(result.optimum.candidate.base)
         ax.plot([b[0]], [b[1]], "*", color="red", ms=16, mec="white", zorder=7)
         handles.append(Line2D([], [], ls="", marker="*", color="red", mec="white", ms=12,
-                              label=f"optimum's base, ρ = {result.rho:.4f} N·m"))
+                              label=f"optimum's base, ρ = {result.rho:.4f} {rho_unit(sc)}"))
     _draw_pivot(ax, loaded.pivot)
     if loaded.pivot is not None:
         handles.append(_pivot_handle())
@@ -415,21 +415,24 @@ def draw_worst_case(loaded, ev, rho: Optional[float] = None):
     a0, a1, side = fig.add_subplot(gs[0]), fig.add_subplot(gs[1]), fig.add_subplot(gs[2])
     side.axis("off")
 
+    # With per-joint limits in the objective each bar is τ_k / τ_max,k, so ±ρ bounds them all.
+    ratio = ratio_objective(sc)
     labels, vals, cols = [], [], []
     for i, ts in enumerate(torques):
+        limits = np.asarray(sc.hand.fingers[i].effort_limits, dtype=float)
         for j, t in enumerate(ts):
             labels.append(f"{_finger_name(sc, i)}\njoint {j + 1}")
-            vals.append(t)
+            vals.append(t / limits[j] if ratio else t)
             cols.append(_colour(i))
     a0.bar(range(len(vals)), vals, color=cols)
     for k, v in enumerate(vals):
         a0.annotate(f"{v:+.3f}", (k, v), xytext=(0, 3 if v >= 0 else -3), textcoords="offset points", ha="center",
                     va="bottom" if v >= 0 else "top", fontsize=8)
-    a0.axhline(rho, color="red", ls="--", lw=1, label=f"±{sym} = ±{rho:.4f} N·m")
+    a0.axhline(rho, color="red", ls="--", lw=1, label=f"±{sym} = ±{rho:.4f} {'' if ratio else 'N·m'}".rstrip())
     a0.axhline(-rho, color="red", ls="--", lw=1)
     a0.axhline(0, color="black", lw=0.6)
     a0.set_xticks(range(len(vals)), labels, fontsize=8)
-    a0.set_ylabel("joint torque τ [N·m]")
+    a0.set_ylabel("joint torque over its limit, τ_k / τ_max,k" if ratio else "joint torque τ [N·m]")
     a0.set_ylim(-1.15 * rho, 1.15 * rho)
     a0.legend(fontsize=8, loc="lower right")
     a0.set_title(f"joint torques at the worst case (pose {pose})", fontsize=10)
@@ -499,7 +502,9 @@ def draw_worst_case(loaded, ev, rho: Optional[float] = None):
             f"RAS vertex {a}, the acceleration to give:\n  r̈_d = {acceleration_text(sc, acc)}\n"
             f"REFS vertex {w}, the wrench to resist:\n  w_d = {wrench_text(sc, wr)}\n"
             f"μ = {mu:g}: cones of half-angle atan μ = {math.degrees(half):.1f}°\n"
-            f"{sym} = {rho:.4f} N·m: the largest |τ| over\nevery pose × RAS vertex × REFS vertex")
+            + (f"{sym} = {rho:.4f}: the largest |τ_k| / τ_max,k over\n" if ratio_objective(sc)
+               else f"{sym} = {rho:.4f} N·m: the largest |τ| over\n")
+            + "every pose × RAS vertex × REFS vertex")
     side.text(0.0, 1.0, info, transform=side.transAxes, fontsize=8, va="top", ha="left", gid="info-box",
               bbox=dict(facecolor="white", edgecolor="0.7", boxstyle="round,pad=0.4"))
     handles = [Line2D([], [], color=_colour(i), lw=2.2, marker=">", ms=5, label=f"{_finger_name(sc, i)}: force on the object")

@@ -55,6 +55,25 @@ def contacts_json(scenario, finger_pose) -> list[dict]:
     return out
 
 
+def ratio_objective(scenario) -> bool:
+    """True when ρ is max_k |τ_k| / τ_max,k (no unit), not the paper's max_k |τ_k| (N·m)."""
+    return scenario.objective == _core.Objective.MAX_TORQUE_RATIO
+
+
+def rho_unit(scenario) -> str:
+    """The unit printed after a value of ρ or φ."""
+    return "× τ_max" if ratio_objective(scenario) else "N·m"
+
+
+def torque_ratios(scenario, torques) -> Optional[list[list[Optional[float]]]]:
+    """|τ_k| / τ_max,k per finger (None for a joint without a limit); None when no joint has one."""
+    limits = [np.asarray(f.effort_limits, dtype=float) for f in scenario.hand.fingers]
+    if not any(np.isfinite(lim).any() for lim in limits):
+        return None
+    return [[_num(abs(t) / m) if math.isfinite(m) else None for t, m in zip(ts, lim)]
+            for ts, lim in zip(torques, limits)]
+
+
 def split_per_finger(scenario, evaluation):
     """(torques per finger, forces per finger per contact) at the worst vertex, and the worst pose's contacts."""
     d = point_dim(scenario)
@@ -118,7 +137,7 @@ def optimum_json(scenario, ev) -> dict:
 def worst_json(scenario, ev) -> dict:
     pose, a, w = (int(x) for x in ev.worst)
     torques, forces, _ = split_per_finger(scenario, ev)
-    return {
+    out = {
         "pose": pose,
         "acceleration_vertex": a,
         "wrench_vertex": w,
@@ -127,6 +146,19 @@ def worst_json(scenario, ev) -> dict:
         "acceleration": _vec(scenario.sets.accelerations[pose][a]),
         "wrench": _vec(scenario.sets.wrenches[pose][w].wrench),
     }
+    ratios = torque_ratios(scenario, torques)
+    if ratios is not None:  # only where limits are given: the paper's files stay as they were
+        out["torque_ratios"] = ratios
+    return out
+
+
+def objective_json(scenario) -> Optional[dict]:
+    """What ρ measures, when it is not the paper's max_k |τ_k| (None then, so the paper's files keep their form)."""
+    if not ratio_objective(scenario):
+        return None
+    return {"kind": "max_torque_ratio",
+            "torque_limits": [_vec(f.effort_limits) for f in scenario.hand.fingers],
+            "description": "rho = max over poses x RAS x REFS vertices of max_k |tau_k| / tau_max,k (no unit)"}
 
 
 def values_summary(scenario, ev) -> dict:
@@ -173,6 +205,8 @@ def result_dict(scenario, result, *, source: Optional[str] = None, reference: An
     if not optimal:
         out["reason"] = result.reason or "no candidate is feasible"
     out["rho"] = result.rho if optimal else None
+    if objective_json(scenario) is not None:
+        out["objective"] = objective_json(scenario)
     if optimal:
         ev = result.optimum
         out["optimum_index"] = int(result.optimum_index)
@@ -199,6 +233,8 @@ def evaluation_dict(scenario, ev, *, source: Optional[str] = None, seconds: floa
     ref_json, _ = reference_json(scenario)
     out: dict[str, Any] = {"format": FORMAT, "scenario": source or scenario.name, "name": scenario.name,
                            "command": "evaluate", "status": "optimal" if ev.feasible else "infeasible"}
+    if objective_json(scenario) is not None:
+        out["objective"] = objective_json(scenario)
     if ev.feasible:
         out["rho"] = ev.rho
         out["optimum"] = optimum_json(scenario, ev)

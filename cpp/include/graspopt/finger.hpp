@@ -13,6 +13,7 @@
 
 #include <Eigen/Dense>
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -35,6 +36,8 @@ struct Link {
   double lower = -3.141592653589793;                ///< joint limit (rad)
   double upper = 3.141592653589793;                 ///< joint limit (rad), >= lower
   double radius = 0.0;  ///< link geometry: a capsule of this radius around joint→tip (0: a segment)
+  /// τ_max of the joint (N m), > 0; +inf: none (Finger::effort_limits).
+  double torque_limit = std::numeric_limits<double>::infinity();
 };
 
 /// \brief A uniform thin rod of `length` along the link's x axis, rotating

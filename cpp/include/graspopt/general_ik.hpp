@@ -34,6 +34,12 @@ struct GeneralIkResult {
   Eigen::VectorXd q;     ///< within limits (Ok only)
   double error = 0.0;    ///< ‖p(q) − target‖ of the answer (Ok), or the least any start reached (m)
   int start = -1;        ///< the start the answer came from (Ok only)
+  /// OutsideLimits: of the solutions found without limits (each joint wrapped
+  /// by 2π nearest its limits' middle), the one least outside them: its
+  /// angles, the joint furthest outside, and by how much (rad, > 0).
+  Eigen::VectorXd outside_q;
+  int outside_joint = -1;
+  double outside_by = 0.0;
   std::string reason;    ///< why, when not Ok
 };
 

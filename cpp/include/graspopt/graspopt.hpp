@@ -11,10 +11,13 @@
 
 #include "graspopt/candidates.hpp"
 #include "graspopt/contact.hpp"
+#include "graspopt/diagnose.hpp"
 #include "graspopt/errors.hpp"
 #include "graspopt/finger.hpp"
+#include "graspopt/general_ik.hpp"
 #include "graspopt/generators.hpp"
 #include "graspopt/geometry.hpp"
+#include "graspopt/grasp_quality.hpp"
 #include "graspopt/inverse_kinematics.hpp"
 #include "graspopt/lp.hpp"
 #include "graspopt/object.hpp"
@@ -26,3 +29,4 @@
 #include "graspopt/subproblem1.hpp"
 #include "graspopt/subproblem2.hpp"
 #include "graspopt/types.hpp"
+#include "graspopt/urdf_hand.hpp"

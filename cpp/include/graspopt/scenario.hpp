@@ -53,6 +53,14 @@ struct Candidate {
   std::vector<int> points;
 };
 
+/// \brief What Subproblem 2 minimises at a vertex (docs/decisions.md,
+/// "Per-joint torque limits in the objective").
+enum class Objective {
+  MaxTorque,       ///< φ = max_k |τ_k| (N m): the paper's
+  MaxTorqueRatio,  ///< φ = max_k |τ_k| / τ_max,k: each joint against its own limit (no unit)
+};
+const char* to_string(Objective objective);
+
 /// \brief Everything a search needs.
 struct Scenario {
   std::string name;
@@ -64,10 +72,15 @@ struct Scenario {
   RequiredSets sets;
   SearchSpace search;
   ConeModel cones;
+  Objective objective = Objective::MaxTorque;
   std::optional<Candidate> reference;  ///< a grasp to compare the optimum with
 };
 
 /// \brief Check a scenario; throws std::invalid_argument naming the field.
 void validate(const Scenario& scenario);
+
+/// \brief The τ_max of every joint, fingers in order, when the objective is
+/// MaxTorqueRatio (each finite: validate checks); empty for MaxTorque.
+Eigen::VectorXd objective_torque_limits(const Scenario& scenario);
 
 }  // namespace graspopt

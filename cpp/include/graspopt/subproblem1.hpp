@@ -58,7 +58,8 @@ class Subproblem1Workspace {
   std::vector<VertexLp> lps_;
   std::vector<char> built_;
   Eigen::MatrixXd object_inertia_;            // M_B of the scenario
-  const Object* object_of_ = nullptr;          // the object M_B belongs to
+  Eigen::VectorXd torque_limits_;             // the objective's τ_max per joint (empty: max_k |τ_k|)
+  const Scenario* prepared_for_ = nullptr;     // the scenario both belong to
   std::vector<const FingerLpBlocks*> blocks_;  // scratch of at()
 };
 

@@ -11,6 +11,8 @@
 //   min φ  over q̈ (free), λ ≥ 0 (f = E λ, E the cone generators), φ ≥ 0
 //   J q̈ = Gᵀ r̈_d,   G E λ = M_B r̈_d + w_d,
 //   ±(M_r q̈ + Jᵀ E λ) − φ ≤ ∓ g_r.
+// With per-joint torque limits (the objective max_k |τ_k| / τ_max,k) the
+// last rows read ±(…)_k − τ_max,k φ ≤ ∓ g_r,k: only φ's column changes.
 // Only the right-hand side depends on the vertex, so all vertex LPs of one
 // (candidate, pose) share one matrix and warm-start from each other. A
 // finger whose J_i has full column rank (a fingertip-only planar finger, or
@@ -52,6 +54,8 @@ struct GraspInstance {
   Eigen::MatrixXd inertia;          ///< M_r, M × M, block diagonal
   Eigen::MatrixXd gravity_basis;    ///< g_r = B g̃, M × 3
   Eigen::MatrixXd object_inertia;   ///< M_B, D × D
+  /// τ_max per joint (M) for the objective max_k |τ_k| / τ_max,k; empty: max_k |τ_k|.
+  Eigen::VectorXd torque_limits;
   int total_joints() const { return static_cast<int>(inertia.rows()); }
 };
 
@@ -151,7 +155,10 @@ class VertexLp {
   void prepare(const GraspInstance& instance, const ConeModel& cones = {});
   /// \brief Build it from its fingers' blocks (in finger order; copied into
   /// storage kept from the last prepare, so a search reuses it) and M_B.
-  void prepare(Space space, const std::vector<const FingerLpBlocks*>& fingers, const Eigen::MatrixXd& object_inertia);
+  /// \param[in] torque_limits τ_max per joint (all fingers, in order) to
+  ///   minimise max_k |τ_k| / τ_max,k; empty (the default): max_k |τ_k|.
+  void prepare(Space space, const std::vector<const FingerLpBlocks*>& fingers, const Eigen::MatrixXd& object_inertia,
+               const Eigen::VectorXd& torque_limits = Eigen::VectorXd());
   /// \brief Solve at one vertex. Warm-starts from the previous solve.
   /// \param[in] acceleration r̈_d (D)
   /// \param[in] wrench w_d (D)

@@ -1,0 +1,85 @@
+// Step 1 counted rule by rule (graspopt/diagnose.hpp): the same Step1 calls
+// a search makes, kept per finger, pose and rule instead of only "feasible".
+#include "graspopt/diagnose.hpp"
+
+#include "graspopt/candidates.hpp"
+#include "graspopt/general_ik.hpp"
+
+#include <sstream>
+
+namespace graspopt {
+
+std::string joint_limits_detail(const Scenario& s, int finger_index, const Eigen::Vector3d& base_position, int point,
+                                int pose) {
+  const Finger& finger = s.hand.fingers[finger_index];
+  const Pose& at = pose < 0 ? s.reference_pose : s.poses[pose];
+  Pose base = Pose::Identity();
+  base.translation() = base_position;
+  // The step-1 IK only says "outside"; the general IK's least-outside
+  // solution says which joint and how far (the fingertip is the tip frame's origin).
+  const GeneralIkResult ik =
+      inverse_kinematics(finger, base, Eigen::Vector3d::Zero(), at * s.object.candidates[point].point);
+  if (ik.status != IkStatus::OutsideLimits || ik.outside_joint < 0) return "";
+  const int k = ik.outside_joint;
+  const double q = ik.outside_q[k], lo = finger.lower_limits()[k], hi = finger.upper_limits()[k];
+  std::ostringstream out;
+  out << "joint " << k + 1 << " would need q = " << q << " rad, " << ik.outside_by << " rad "
+      << (q > hi ? "above its upper" : "below its lower") << " limit " << (q > hi ? hi : lo)
+      << " (the least any solution needs)";
+  return out.str();
+}
+
+Step1Diagnosis diagnose_step1(const Scenario& s, int examples, bool count_candidates) {
+  validate(s);
+  const std::unique_ptr<const Step1> step1 = make_step1(s);
+  const int F = static_cast<int>(s.hand.fingers.size());
+  const int P = static_cast<int>(s.object.candidates.size());
+  const int poses = static_cast<int>(s.poses.size());
+  Step1Diagnosis d;
+  d.bases = static_cast<std::int64_t>(s.search.bases.size());
+  d.tracks.assign(kRejectionKinds, std::vector<std::vector<std::int64_t>>(F, std::vector<std::int64_t>(poses + 1, 0)));
+  d.candidates.assign(kRejectionKinds, 0);
+  std::vector<int> kept(kRejectionKinds, 0);
+  auto example = [&](Step1Example e) {
+    int& n = kept[static_cast<size_t>(e.rule)];
+    if (n >= examples) return;
+    ++n;
+    if (e.rule == Rejection::JointLimits && e.finger >= 0)
+      e.detail = joint_limits_detail(s, e.finger, e.base, e.points[0], e.pose);
+    d.examples.push_back(std::move(e));
+  };
+
+  std::vector<FingerWorkspace> ws;
+  for (const Finger& f : s.hand.fingers) ws.emplace_back(f);
+  std::vector<std::vector<FingerTrack>> tracks(F, std::vector<FingerTrack>(P));
+  const long tuples = count_candidates ? graspopt::count_candidates(s) / static_cast<long>(s.search.bases.size()) : 0;
+  std::vector<int> tuple(F);
+  std::vector<const FingerTrack*> chosen(F);
+  for (const Eigen::Vector3d& base : s.search.bases) {
+    const bool clear = step1->base_clear(base);
+    if (!clear) {
+      ++d.bases_touching;
+      d.candidates[static_cast<size_t>(Rejection::BaseObject)] += tuples;
+      example(Step1Example{Rejection::BaseObject, base, -1, {}, -1, ""});
+      continue;
+    }
+    for (int i = 0; i < F; ++i)
+      for (int p = 0; p < P; ++p) {
+        FingerTrack& t = tracks[i][p];
+        step1->track_finger(i, base, p, ws[i], t);
+        d.tracks[static_cast<size_t>(t.rejection)][i][t.feasible() ? 0 : t.failed_pose + 1]++;
+        if (!t.feasible()) example(Step1Example{t.rejection, base, i, {p}, t.failed_pose, ""});
+      }
+    for (long k = 0; k < tuples; ++k) {
+      point_tuple(P, F, k, tuple.data());
+      for (int i = 0; i < F; ++i) chosen[i] = &tracks[i][tuple[i]];
+      const Rejection r = step1->check_candidate(true, chosen);
+      d.candidates[static_cast<size_t>(r)]++;
+      if (r == Rejection::FingerFinger)  // the pair's check says whether, not where
+        example(Step1Example{r, base, -1, tuple, -1, "at B_r or at a pose of S_B"});
+    }
+  }
+  return d;
+}
+
+}  // namespace graspopt

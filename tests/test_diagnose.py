@@ -1,0 +1,110 @@
+"""Why candidates fail step 1 (``graspopt.diagnose`` and ``graspopt diagnose``):
+its counts against the search's own stats and against a brute force that
+evaluates every candidate one by one and tallies its fingers' tracks."""
+
+import collections
+import json
+import re
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+from test_search import random_scenario
+
+import graspopt as go
+
+ROOT = Path(__file__).resolve().parents[1]
+RULES = ["none", "base_object", "unreachable", "joint_limits", "link_object", "contact_change", "finger_finger"]
+
+
+def test_candidate_counts_are_the_searchs(case1):
+    d = go.diagnose(case1)
+    st = go.solve(case1, threads=2).stats
+    assert sum(d["candidates"].values()) == case1.candidate_count == st["candidates"]
+    assert d["candidates"]["none"] == st["feasible"]
+    for rule, n in d["candidates"].items():
+        if rule != "none":
+            assert n == st["rejected"].get(rule, 0), rule
+
+
+@pytest.mark.parametrize("seed", [0, 1, 3, 7])
+def test_counts_equal_a_brute_force(seed):
+    s = random_scenario(seed)
+    d = go.diagnose(s, examples=2)
+    fingers, poses = len(s.hand.fingers), len(s.poses)
+    cand = collections.Counter()
+    track = {}  # (base index, finger, point) -> (rule, first failing pose + 1)
+    touching = set()
+    per_base = s.candidate_count // len(s.search.bases)
+    for k in range(s.candidate_count):
+        e = go.evaluate(s, s.candidate_at(k))
+        cand[e.rejection] += 1
+        b = k // per_base
+        if e.rejection == "base_object":
+            touching.add(b)
+            continue
+        for i, t in enumerate(e.fingers):
+            key = (b, i, t.point)
+            value = (t.rejection, 0 if t.rejection == "none" else t.failed_pose + 1)
+            assert track.setdefault(key, value) == value  # a track does not depend on the other fingers
+    assert d["bases_touching"] == len(touching)
+    assert d["candidates"] == {r: cand.get(r, 0) for r in RULES}
+    expected = {r: np.zeros((fingers, poses + 1), dtype=int) for r in RULES}
+    for (_, i, _), (rule, column) in track.items():
+        expected[rule][i, column] += 1
+    for r in RULES:
+        np.testing.assert_array_equal(np.asarray(d["tracks"][r]), expected[r], err_msg=r)
+    # every track of every clear base was counted once
+    total = sum(np.asarray(d["tracks"][r]).sum() for r in RULES)
+    assert total == (len(s.search.bases) - len(touching)) * fingers * len(s.object.candidates)
+    # examples: at most 2 per rule, each of a rule that occurs, each one a real failure
+    by_rule = collections.Counter(x["rule"] for x in d["examples"])
+    for rule, n in by_rule.items():
+        assert n <= 2 and d["candidates"][rule] > 0
+    for x in d["examples"]:
+        if x["finger"] >= 0:
+            b = int(np.argmin(np.linalg.norm(np.asarray(s.search.bases) - np.asarray(x["base"]), axis=1)))
+            assert track[(b, x["finger"], x["points"][0])] == (x["rule"], x["pose"] + 1)
+
+
+def tight_limits_case1(tmp_path) -> Path:
+    """The paper's Case I with the second joints held to [0, 0.05] rad: the fingers cannot bend."""
+    d = tomllib.loads((ROOT / "examples" / "paper-case1.toml").read_text())
+    for f in d["hand"]["fingers"]:
+        f["links"][1]["lower"], f["links"][1]["upper"] = 0.0, 0.05
+    path = tmp_path / "tight.toml"
+    path.write_text(go.dump(d))
+    return path
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "graspopt", *map(str, args)], capture_output=True, text=True,
+                          cwd=ROOT)
+
+
+def test_cli_diagnose_names_the_rule_that_rejects_everything(tmp_path):
+    path = tight_limits_case1(tmp_path)
+    out = tmp_path / "diagnosis.json"
+    p = run("diagnose", path, "--examples", "2", "--json", out)
+    assert p.returncode == 1, p.stderr
+    assert "finger tracks" in p.stdout and "by first failing rule" in p.stdout
+    data = json.loads(out.read_text())
+    assert data["candidates"]["none"] == 0
+    limits = np.asarray(data["tracks"]["joint_limits"]).sum()
+    assert limits > 0
+    assert re.search(r"joint_limits: .* from base .* to point \d+, first at (B_r|pose \d+): joint 2 would need q = ",
+                     p.stdout), p.stdout
+    # the solve that finds nothing points to diagnose
+    s = run("solve", path, "--no-figures", "--out", tmp_path / "res")
+    assert s.returncode == 1
+    assert "graspopt diagnose" in s.stdout
+
+
+def test_cli_diagnose_of_a_feasible_file():
+    p = run("diagnose", ROOT / "examples" / "paper-case1.toml", "--examples", "0")
+    assert p.returncode == 0, p.stderr
+    assert re.search(r"feasible\s+\d+", p.stdout)
+    assert "examples:" not in p.stdout
