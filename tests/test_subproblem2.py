@@ -1020,7 +1020,7 @@ def test_torque_limits_against_paper_form(case1, case1_instances):
     assert compared >= 50
 
 
-def test_equal_torque_limits_divide_the_papers_value(case1_instances):
+def test_equal_torque_limits_divide_the_papers_value(case1, case1_instances):
     """All limits equal to c: φ is the paper's φ / c (docs/decisions.md), at every vertex."""
     item = case1_instances[0]
     inst = item["inst"]
@@ -1030,11 +1030,16 @@ def test_equal_torque_limits_divide_the_papers_value(case1_instances):
     inst.torque_limits = np.full(inst.inertia.shape[0], c)
     scaled = graspopt.VertexLp()
     scaled.prepare(inst)
-    acc, wv = np.array([0.0, 0.0, 1.0]), np.array([0.0, -2.0, 0.0])
-    a, b = plain.solve(acc, wv, np.array([0.0, -9.8])), scaled.solve(acc, wv, np.array([0.0, -9.8]))
-    assert a.status == b.status == S.OPTIMAL
     inst.torque_limits = np.zeros(0)
-    assert b.phi == pytest.approx(a.phi / c, rel=1e-12)
+    p, optimal = item["pose"], 0
+    for acc in case1.sets.accelerations[p]:
+        for wv in case1.sets.wrenches[p]:
+            a, b = plain.solve(acc, wv.wrench, wv.gravity), scaled.solve(acc, wv.wrench, wv.gravity)
+            assert a.status == b.status
+            if a.status == S.OPTIMAL:
+                assert b.phi == pytest.approx(a.phi / c, rel=1e-12)
+                optimal += 1
+    assert optimal > 0
 
 
 @pytest.mark.parametrize("bad", [[1.0, 1.0, 1.0], [1.0, 0.0, 1.0, 1.0], [1.0, float("nan"), 1.0, 1.0],
