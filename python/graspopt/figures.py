@@ -421,7 +421,7 @@ def draw_worst_case(loaded, ev, rho: Optional[float] = None):
     for i, ts in enumerate(torques):
         limits = np.asarray(sc.hand.fingers[i].effort_limits, dtype=float)
         for j, t in enumerate(ts):
-            labels.append(f"{_finger_name(sc, i)}\njoint {j + 1}")
+            labels.append(f"{_finger_name(sc, i)}\njoint {j + 1}" + (f"\nτ_max {limits[j]:g} N·m" if ratio else ""))
             vals.append(t / limits[j] if ratio else t)
             cols.append(_colour(i))
     a0.bar(range(len(vals)), vals, color=cols)
