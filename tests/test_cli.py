@@ -340,3 +340,47 @@ def test_top_k_and_values_csv(tmp_path, capsys):
             assert k not in brute or float(row["value"]) <= brute[k] + 1e-12
         else:
             assert row["kind"] == "infeasible" and row["value"] == "" and k not in brute
+
+
+# ------------------------------------------------------------- outputs checked before the solve, and counts
+def test_out_under_a_regular_file_is_refused_before_solving(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    code = cli.main(["solve", str(small_toml(tmp_path)), "--out", str(blocker / "sub"), "--no-figures", "--quiet"])
+    assert code == 2
+    err = capsys.readouterr().err
+    assert "--out: cannot write in" in err and "Traceback" not in err
+    code = cli.main(["solve", str(small_toml(tmp_path)), "--out", str(blocker), "--no-figures", "--quiet"])
+    assert code == 2 and "exists and is not a folder" in capsys.readouterr().err
+
+
+def test_unwritable_out_is_refused(tmp_path, capsys):
+    code = cli.main(["solve", str(small_toml(tmp_path)), "--out", "/proc/graspopt-cannot-be-here", "--no-figures",
+                     "--quiet"])
+    assert code == 2 and "--out: cannot write in /proc/graspopt-cannot-be-here" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("name", ["..", "."])
+def test_a_dot_name_stays_inside_results(tmp_path, monkeypatch, name):
+    path = small_toml(tmp_path, name="dots")
+    d = tomllib.loads(path.read_text())
+    d["name"] = name
+    path.write_text(dump(d))
+    monkeypatch.chdir(tmp_path)
+    assert cli.main(["solve", str(path), "--no-figures", "--quiet"]) == 0
+    assert (tmp_path / "results" / "scenario" / "result.json").is_file()
+    assert not (tmp_path / "result.json").exists()
+
+
+def test_a_search_space_too_large_to_count_is_refused_at_load():
+    """20 fingers on 40 points: 40!/20! ≈ 3.4e29 point tuples per base, beyond 2^63."""
+    d = tomllib.loads((REPO / "examples" / "paper-case1.toml").read_text())
+    d["hand"]["fingers"] = [dict(d["hand"]["fingers"][i % 2], name=f"f{i}") for i in range(20)]
+    with pytest.raises(graspopt.ScenarioError) as e:
+        graspopt.build(d)
+    assert e.value.field == "search" and "64-bit" in str(e.value)
+
+
+def test_assemble_grasp_with_no_fingers_is_an_error_not_a_crash(case1):
+    with pytest.raises(ValueError, match="at least one finger"):
+        graspopt.assemble_grasp(graspopt.Space.PLANAR, [], case1.object, np.eye(4))

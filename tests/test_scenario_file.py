@@ -406,7 +406,7 @@ def test_unknown_field_first_with_the_near_name():
     d = small_description()
     d["hand"]["fingers"][0]["links"][0]["colour"] = "red"
     with pytest.raises(ScenarioError, match=r"links\[0\]\.colour: unknown field \(expected one of: com, inertia, length, "
-                                            r"lower, mass, radius, tip, upper\)$"):
+                                            r"lower, mass, radius, tip, torque_limit, upper\)$"):
         build(d, source="bad.toml")
     d = small_description()
     d["object"]["colour"] = "red"

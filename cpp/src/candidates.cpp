@@ -1,14 +1,24 @@
 #include "graspopt/candidates.hpp"
 
+#include "graspopt/errors.hpp"
+
 #include <algorithm>
+#include <string>
 
 namespace graspopt {
 
 long count_candidates(const Scenario& s) {
   const long P = static_cast<long>(s.object.candidates.size());
-  long tuples = 1;
-  for (size_t i = 0; i < s.hand.fingers.size(); ++i) tuples *= std::max(0L, P - static_cast<long>(i));
-  return static_cast<long>(s.search.bases.size()) * tuples;
+  const long F = static_cast<long>(s.hand.fingers.size());
+  long count = static_cast<long>(s.search.bases.size());
+  // Checked: four fingers on ~50,000 points already pass 2^63, and a wrapped
+  // count would index candidates out of bounds.
+  for (long i = 0; i < F; ++i)
+    if (__builtin_mul_overflow(count, std::max(0L, P - i), &count))
+      throw FieldError("search", std::to_string(s.search.bases.size()) + " bases x " + std::to_string(P) +
+                                     " points for " + std::to_string(F) +
+                                     " fingers are more candidates than a 64-bit count holds (2^63 - 1)");
+  return count;
 }
 
 void point_tuple(int points, int fingers, long k, int* out) {

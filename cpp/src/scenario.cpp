@@ -1,5 +1,6 @@
 #include "graspopt/scenario.hpp"
 
+#include "graspopt/candidates.hpp"
 #include "graspopt/errors.hpp"
 #include "graspopt/geometry.hpp"
 
@@ -68,6 +69,7 @@ void validate(const Scenario& s) {
   if (s.search.grid_nx * s.search.grid_ny != 0 &&
       static_cast<size_t>(s.search.grid_nx) * static_cast<size_t>(s.search.grid_ny) != s.search.bases.size())
     throw FieldError("search.grid", "nx · ny must equal the number of bases");
+  count_candidates(s);  // refuses, at load time, a search space too large to count
   check::non_negative(s.search.enveloping_tolerance, "search.enveloping_tolerance");
   check::non_negative(s.search.touch_tolerance, "search.touch_tolerance");
   if (s.space == Space::Planar) {

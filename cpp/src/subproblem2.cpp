@@ -42,6 +42,7 @@ FingerState finger_state(Space space, const Finger& finger, FingerWorkspace& ws,
 
 GraspInstance assemble_grasp(Space space, const std::vector<const FingerState*>& fingers, const Object& object,
                              const Pose& object_pose) {
+  if (fingers.empty()) throw std::invalid_argument("fingers: a grasp needs at least one finger");
   GraspInstance g;
   g.space = space;
   g.object_origin = object_pose.translation();
@@ -173,6 +174,7 @@ void VertexLp::prepare(const GraspInstance& instance, const ConeModel& cones) {
 
 void VertexLp::prepare(Space space, const std::vector<const FingerLpBlocks*>& fingers,
                        const Eigen::MatrixXd& object_inertia, const Eigen::VectorXd& torque_limits) {
+  if (fingers.empty()) throw std::invalid_argument("fingers: a grasp needs at least one finger");
   space_ = space;
   wrench_ = wrench_dim(space_);
   check::size(object_inertia, wrench_, wrench_, "object_inertia");

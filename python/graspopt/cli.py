@@ -11,7 +11,9 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
+import tempfile
 import time
 from pathlib import Path
 from typing import Optional, Sequence
@@ -195,8 +197,23 @@ def _load(path: str):
 
 
 def _default_out(scenario) -> Path:
-    safe = "".join(c if c.isalnum() or c in "-_." else "_" for c in scenario.name) or "scenario"
+    safe = "".join(c if c.isalnum() or c in "-_." else "_" for c in scenario.name)
+    if set(safe) <= {"."}:  # "", "." and ".." would name results/ itself or its parent
+        safe = "scenario"
     return Path("results") / safe
+
+
+def _check_writable(out_dir: Path, option: str = "--out") -> None:
+    """Make the output folder and prove it writable before any work: a solve never ends in a write error."""
+    if out_dir.exists() and not out_dir.is_dir():
+        raise _OptionError(f"{option}: {out_dir} exists and is not a folder")
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(prefix=".graspopt-probe.", dir=out_dir)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as e:
+        raise _OptionError(f"{option}: cannot write in {out_dir}: {e.strerror or e}") from None
 
 
 def _cmd_solve(args) -> int:
@@ -218,8 +235,9 @@ def _cmd_solve(args) -> int:
             raise _OptionError("--epsilon: expected a non-negative number")
         opts["epsilon"] = args.epsilon
     out_dir = Path(args.out) if args.out else _default_out(sc)
-    if out_dir.exists() and not out_dir.is_dir():
-        raise _OptionError(f"--out: {out_dir} exists and is not a folder")
+    _check_writable(out_dir)
+    if args.values is not None:
+        _check_writable(Path(args.values).parent if Path(args.values).parent != Path("") else Path("."), "--values")
 
     bar = _ProgressBar(enabled=not args.quiet, unit=rho_unit(sc))
     try:
@@ -285,6 +303,8 @@ def _cmd_evaluate(args) -> int:
             raise _OptionError(f"--points: expected indices below {m} (the object has {m} candidate points), got {k}")
     if len(set(args.points)) != len(args.points):
         raise _OptionError("--points: expected distinct candidate points (one per finger)")
+    if args.out:
+        _check_writable(Path(args.out))
     t0 = time.perf_counter()
     cand = _core.Candidate(np.array(args.base, dtype=float), list(args.points))
     ev = _core.evaluate(sc, cand)
@@ -404,6 +424,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         return EXIT_BAD_INPUT
     except ValueError as e:  # the core's own checks (e.g. evaluate's candidate)
         print(f"graspopt: error: {args.file}: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except OSError as e:  # writing the results failed after all (a full disk, a folder removed meanwhile)
+        print(f"graspopt: error: cannot write {e.filename or 'the results'}: {e.strerror or e}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("graspopt: interrupted", file=sys.stderr)

@@ -12,6 +12,7 @@ namespace graspopt {
 /// \brief Every candidate in the search space, in its fixed order: bases in
 /// order, then finger 1's point, finger 2's point, … (all distinct).
 /// Counts P!/(P−N)! per base for P candidate points and N fingers.
+/// \throws FieldError ("search") when the count does not fit in 63 bits.
 long count_candidates(const Scenario& scenario);
 /// The points of the `k`-th point tuple (0 ≤ k < P!/(P−N)!) in that order.
 std::vector<int> point_tuple(int points, int fingers, long k);
