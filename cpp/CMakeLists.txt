@@ -25,6 +25,10 @@ set(GRASPOPT_SOURCES
   src/subproblem1.cpp
   src/search.cpp
   src/generators.cpp
+  # The spatial problem's solids and generators (docs/decisions.md, "The
+  # spatial problem's foundations").
+  src/solid.cpp
+  src/spatial_generators.cpp
   src/scenario_file.cpp
   src/grasp_quality.cpp
   # Hands from URDF and the general inverse kinematics (docs/decisions.md,

@@ -97,6 +97,11 @@ void non_negative(double value, const std::string& name) {
   }
 }
 
+void at_least(int value, int minimum, const std::string& name) {
+  if (value < minimum)
+    throw FieldError(name, "expected an integer >= " + std::to_string(minimum) + ", got " + std::to_string(value));
+}
+
 void size(const Eigen::MatrixXd& value, Eigen::Index rows, Eigen::Index cols, const std::string& name) {
   if (value.rows() != rows || value.cols() != cols) {
     std::ostringstream msg;

@@ -5,6 +5,7 @@
 #include "graspopt/types.hpp"
 
 #include <stdexcept>
+#include <vector>
 
 namespace graspopt_python {
 
@@ -21,5 +22,17 @@ inline graspopt::Pose to_pose(const Eigen::Matrix4d& m) {
 }
 
 inline Eigen::Matrix4d from_pose(const graspopt::Pose& p) { return p.matrix(); }
+
+inline std::vector<graspopt::Pose> to_poses(const std::vector<Eigen::Matrix4d>& ms) {
+  std::vector<graspopt::Pose> out;
+  for (const auto& m : ms) out.push_back(to_pose(m));
+  return out;
+}
+
+inline std::vector<Eigen::Matrix4d> from_poses(const std::vector<graspopt::Pose>& ps) {
+  std::vector<Eigen::Matrix4d> out;
+  for (const auto& p : ps) out.push_back(from_pose(p));
+  return out;
+}
 
 }  // namespace graspopt_python

@@ -22,6 +22,8 @@
 #include "graspopt/scenario.hpp"
 #include "graspopt/scenario_file.hpp"
 #include "graspopt/search.hpp"
+#include "graspopt/solid.hpp"
+#include "graspopt/spatial_generators.hpp"
 #include "graspopt/step1.hpp"
 #include "graspopt/subproblem1.hpp"
 #include "graspopt/subproblem2.hpp"

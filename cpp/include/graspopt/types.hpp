@@ -56,6 +56,8 @@ void finite(double value, const std::string& name);
 void finite(const Eigen::Ref<const Eigen::MatrixXd>& value, const std::string& name);
 void positive(double value, const std::string& name);
 void non_negative(double value, const std::string& name);
+/// A count of at least `minimum`.
+void at_least(int value, int minimum, const std::string& name);
 void size(const Eigen::MatrixXd& value, Eigen::Index rows, Eigen::Index cols, const std::string& name);
 void size(const Eigen::VectorXd& value, Eigen::Index rows, const std::string& name);
 }  // namespace check

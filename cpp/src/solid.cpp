@@ -1,0 +1,472 @@
+#include "graspopt/solid.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace graspopt {
+
+namespace {
+
+constexpr double kPi = 3.141592653589793238462643383279502884;
+
+std::string index_text(int i) { return std::to_string(i); }
+
+void require_positive_vector(const Eigen::Vector3d& v, const std::string& name) {
+  check::finite(v, name);
+  for (int k = 0; k < 3; ++k) check::positive(v(k), name + "[" + index_text(k) + "]");
+}
+
+void check_cylinder(const Cylinder& c) {
+  check::positive(c.radius, "cylinder.radius");
+  check::positive(c.height, "cylinder.height");
+}
+
+// The largest distance of any point from the first: the scale tolerances are relative to.
+double extent_of(const std::vector<Eigen::Vector3d>& points) {
+  double e = 0.0;
+  for (const auto& p : points) e = std::max(e, (p - points.front()).norm());
+  return e;
+}
+
+// Andrew's monotone chain in 2-D, counter-clockwise, collinear points dropped.
+std::vector<int> hull_2d(const std::vector<Eigen::Vector2d>& pts, const std::vector<int>& ids, double tol) {
+  std::vector<int> order(pts.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return pts[a].x() < pts[b].x() || (pts[a].x() == pts[b].x() && pts[a].y() < pts[b].y());
+  });
+  auto cross = [&](int o, int a, int b) {
+    return (pts[a] - pts[o]).x() * (pts[b] - pts[o]).y() - (pts[a] - pts[o]).y() * (pts[b] - pts[o]).x();
+  };
+  std::vector<int> h(2 * order.size());
+  size_t k = 0;
+  for (int i : order) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], i) <= tol) --k;
+    h[k++] = i;
+  }
+  for (size_t t = order.size() - 1, lower = k + 1; t-- > 0;) {
+    const int i = order[t];
+    while (k >= lower && cross(h[k - 2], h[k - 1], i) <= tol) --k;
+    h[k++] = i;
+  }
+  h.resize(k - 1);
+  std::vector<int> out;
+  for (int i : h) out.push_back(ids[i]);
+  return out;
+}
+
+// The face polygon's points in its plane: origin at its first vertex, axes the first edge u and n × u.
+struct FaceFrame {
+  Eigen::Vector3d origin, u, w, normal;
+  Eigen::Vector2d coordinates(const Eigen::Vector3d& p) const { return {u.dot(p - origin), w.dot(p - origin)}; }
+  Eigen::Vector3d point(double a, double b) const { return origin + a * u + b * w; }
+};
+
+FaceFrame face_frame(const ConvexPolyhedron& poly, const PolyhedronFace& face) {
+  FaceFrame f;
+  f.origin = poly.vertices[face.vertices[0]];
+  f.u = (poly.vertices[face.vertices[1]] - f.origin).normalized();
+  f.normal = face.normal;
+  f.w = face.normal.cross(f.u);
+  return f;
+}
+
+std::vector<CandidatePoint> lattice_in_polygon(const std::vector<Eigen::Vector2d>& polygon, const FaceFrame& frame,
+                                               double spacing) {
+  Eigen::Vector2d lo = polygon[0], hi = polygon[0];
+  for (const auto& p : polygon) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Eigen::Vector2d centre = (lo + hi) / 2.0;
+  const int na = static_cast<int>(std::floor((hi.x() - lo.x()) / spacing)) + 1;
+  const int nb = static_cast<int>(std::floor((hi.y() - lo.y()) / spacing)) + 1;
+  const double margin = spacing / 2.0 - 1e-12 * spacing;
+  std::vector<CandidatePoint> out;
+  for (int i = 0; i < na; ++i)
+    for (int j = 0; j < nb; ++j) {
+      const Eigen::Vector2d x(centre.x() + (i - (na - 1) / 2.0) * spacing, centre.y() + (j - (nb - 1) / 2.0) * spacing);
+      bool inside = true;
+      for (size_t e = 0; e < polygon.size() && inside; ++e) {
+        const Eigen::Vector2d p = polygon[e], q = polygon[(e + 1) % polygon.size()];
+        const Eigen::Vector2d t = (q - p).normalized();
+        inside = t.x() * (x - p).y() - t.y() * (x - p).x() >= margin;  // distance to the left of the edge
+      }
+      if (inside) out.push_back({frame.point(x.x(), x.y()), -frame.normal});
+    }
+  if (out.empty()) {
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const auto& p : polygon) mean += p;
+    mean /= static_cast<double>(polygon.size());
+    out.push_back({frame.point(mean.x(), mean.y()), -frame.normal});
+  }
+  return out;
+}
+
+MassProperties scaled(double volume, const Eigen::Vector3d& centroid, const Eigen::Matrix3d& unit_inertia,
+                      double density) {
+  check::positive(density, "density");
+  MassProperties m;
+  m.volume = volume;
+  m.mass = density * volume;
+  m.centroid = centroid;
+  m.inertia = density * unit_inertia;
+  return m;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ hull
+
+ConvexPolyhedron convex_hull(const std::vector<Eigen::Vector3d>& input) {
+  if (input.size() < 4)
+    throw std::invalid_argument("convex polyhedron: needs at least 4 vertices, got " + index_text(static_cast<int>(input.size())));
+  for (size_t i = 0; i < input.size(); ++i) check::finite(input[i], "vertices[" + index_text(static_cast<int>(i)) + "]");
+  const double extent = extent_of(input);
+  if (extent == 0.0) throw std::invalid_argument("convex polyhedron: all vertices coincide");
+  const double tol = 1e-9 * extent;
+  // Drop points within tol of an earlier one: one hull vertex each.
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<int> source;  // input index of each kept point
+  for (size_t i = 0; i < input.size(); ++i) {
+    bool repeated = false;
+    for (const auto& p : pts) repeated = repeated || (p - input[i]).norm() <= tol;
+    if (!repeated) {
+      pts.push_back(input[i]);
+      source.push_back(static_cast<int>(i));
+    }
+  }
+  const int n = static_cast<int>(pts.size());
+  // A solid needs a tetrahedron: the farthest point from the first, from their line, from their plane.
+  int a = 0, b = 0, c = 0, d = 0;
+  double best = 0.0;
+  for (int i = 0; i < n; ++i)
+    if ((pts[i] - pts[a]).norm() > best) best = (pts[i] - pts[a]).norm(), b = i;
+  const Eigen::Vector3d line = (pts[b] - pts[a]).normalized();
+  best = 0.0;
+  for (int i = 0; i < n; ++i)
+    if (line.cross(pts[i] - pts[a]).norm() > best) best = line.cross(pts[i] - pts[a]).norm(), c = i;
+  if (best <= tol) throw std::invalid_argument("convex polyhedron: all vertices are collinear (no volume)");
+  const Eigen::Vector3d plane = line.cross(pts[c] - pts[a]).normalized();
+  best = 0.0;
+  for (int i = 0; i < n; ++i)
+    if (std::abs(plane.dot(pts[i] - pts[a])) > best) best = std::abs(plane.dot(pts[i] - pts[a])), d = i;
+  if (best <= tol) throw std::invalid_argument("convex polyhedron: all vertices are coplanar (no volume)");
+  (void)d;
+
+  // Every supporting plane through three points, once.
+  struct Plane {
+    Eigen::Vector3d normal;
+    double offset;
+  };
+  std::vector<Plane> planes;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      for (int k = j + 1; k < n; ++k) {
+        Eigen::Vector3d nrm = (pts[j] - pts[i]).cross(pts[k] - pts[i]);
+        if (nrm.norm() <= tol * extent) continue;
+        nrm.normalize();
+        double above = 0.0, below = 0.0;
+        for (const auto& p : pts) {
+          const double s = nrm.dot(p - pts[i]);
+          above = std::max(above, s);
+          below = std::min(below, s);
+        }
+        if (above > tol && below < -tol) continue;  // points on both sides: not a face
+        if (above > tol) nrm = -nrm;
+        const double offset = nrm.dot(pts[i]);
+        bool known = false;
+        for (const Plane& q : planes) known = known || (q.normal.dot(nrm) > 1.0 - 1e-12 && std::abs(q.offset - offset) <= tol);
+        if (!known) planes.push_back({nrm, offset});
+      }
+
+  // Each plane's points, ordered counter-clockwise about its outward normal.
+  std::vector<std::vector<int>> polygons;
+  for (const Plane& q : planes) {
+    const Eigen::Vector3d u = q.normal.unitOrthogonal(), w = q.normal.cross(u);
+    std::vector<Eigen::Vector2d> flat;
+    std::vector<int> ids;
+    for (int i = 0; i < n; ++i)
+      if (std::abs(q.normal.dot(pts[i]) - q.offset) <= tol) {
+        flat.emplace_back(u.dot(pts[i]), w.dot(pts[i]));
+        ids.push_back(i);
+      }
+    polygons.push_back(hull_2d(flat, ids, tol * extent));
+  }
+  // Hull vertices in input order.
+  std::vector<int> used(n, -1);
+  for (const auto& poly : polygons)
+    for (int i : poly) used[i] = 0;
+  ConvexPolyhedron out;
+  for (int i = 0; i < n; ++i)
+    if (used[i] == 0) {
+      used[i] = static_cast<int>(out.vertices.size());
+      out.vertices.push_back(input[source[i]]);
+    }
+  for (size_t f = 0; f < planes.size(); ++f) {
+    PolyhedronFace face;
+    for (int i : polygons[f]) face.vertices.push_back(used[i]);
+    face.normal = planes[f].normal;
+    face.offset = planes[f].offset;
+    out.faces.push_back(std::move(face));
+  }
+  return out;
+}
+
+ConvexPolyhedron box_polyhedron(const Box& box) {
+  require_positive_vector(box.half_extents, "box.half_extents");
+  const Eigen::Vector3d h = box.half_extents;
+  ConvexPolyhedron out;
+  // Vertex 4 ix + 2 iy + iz sits at (±a, ±b, ±c), + where the index bit is 1.
+  for (int ix = 0; ix < 2; ++ix)
+    for (int iy = 0; iy < 2; ++iy)
+      for (int iz = 0; iz < 2; ++iz) out.vertices.emplace_back(ix ? h.x() : -h.x(), iy ? h.y() : -h.y(), iz ? h.z() : -h.z());
+  const std::array<std::vector<int>, 6> faces = {{{4, 6, 7, 5}, {0, 1, 3, 2}, {2, 3, 7, 6}, {0, 4, 5, 1}, {1, 5, 7, 3}, {0, 2, 6, 4}}};
+  for (int f = 0; f < 6; ++f) {
+    PolyhedronFace face;
+    face.vertices = faces[f];
+    face.normal = Eigen::Vector3d::Zero();
+    face.normal(f / 2) = f % 2 == 0 ? 1.0 : -1.0;
+    face.offset = h(f / 2);
+    out.faces.push_back(face);
+  }
+  return out;
+}
+
+// --------------------------------------------------------------- surfaces
+
+TriangleMesh surface_mesh(const ConvexPolyhedron& polyhedron) {
+  TriangleMesh mesh;
+  mesh.vertices = polyhedron.vertices;
+  for (const PolyhedronFace& f : polyhedron.faces)
+    for (size_t k = 1; k + 1 < f.vertices.size(); ++k) mesh.triangles.emplace_back(f.vertices[0], f.vertices[k], f.vertices[k + 1]);
+  return mesh;
+}
+
+TriangleMesh surface_mesh(const Box& box) { return surface_mesh(box_polyhedron(box)); }
+
+TriangleMesh surface_mesh(const Cylinder& cylinder, int sides) {
+  check_cylinder(cylinder);
+  check::at_least(sides, 3, "sides");
+  const double r = cylinder.radius, z = cylinder.height / 2.0;
+  TriangleMesh mesh;
+  for (int level = 0; level < 2; ++level)  // bottom ring 0 … sides − 1, top ring sides … 2 sides − 1
+    for (int k = 0; k < sides; ++k) {
+      const double a = 2.0 * kPi * k / sides;
+      mesh.vertices.emplace_back(r * std::cos(a), r * std::sin(a), level ? z : -z);
+    }
+  const int bottom_centre = 2 * sides, top_centre = 2 * sides + 1;
+  mesh.vertices.emplace_back(0.0, 0.0, -z);
+  mesh.vertices.emplace_back(0.0, 0.0, z);
+  for (int k = 0; k < sides; ++k) {
+    const int b0 = k, b1 = (k + 1) % sides, t0 = sides + k, t1 = sides + (k + 1) % sides;
+    mesh.triangles.emplace_back(b0, b1, t1);
+    mesh.triangles.emplace_back(b0, t1, t0);
+    mesh.triangles.emplace_back(top_centre, t0, t1);
+    mesh.triangles.emplace_back(bottom_centre, b1, b0);
+  }
+  return mesh;
+}
+
+void check_closed_mesh(const TriangleMesh& mesh) {
+  if (mesh.triangles.empty()) throw std::invalid_argument("mesh: has no triangles");
+  for (size_t i = 0; i < mesh.vertices.size(); ++i) check::finite(mesh.vertices[i], "mesh.vertices[" + index_text(static_cast<int>(i)) + "]");
+  const int nv = static_cast<int>(mesh.vertices.size());
+  const double extent = extent_of(mesh.vertices);
+  std::map<std::pair<int, int>, int> directed;  // edge a → b: the triangle traversing it
+  double six_volume = 0.0;
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const Eigen::Vector3i& tri = mesh.triangles[t];
+    const std::string name = "mesh.triangles[" + index_text(static_cast<int>(t)) + "]";
+    for (int k = 0; k < 3; ++k)
+      if (tri(k) < 0 || tri(k) >= nv)
+        throw std::invalid_argument(name + ": vertex index " + index_text(tri(k)) + " out of range (" + index_text(nv) + " vertices)");
+    const Eigen::Vector3d &p0 = mesh.vertices[tri(0)], &p1 = mesh.vertices[tri(1)], &p2 = mesh.vertices[tri(2)];
+    if ((p1 - p0).cross(p2 - p0).norm() <= 1e-12 * extent * extent)
+      throw std::invalid_argument(name + ": has zero area (repeated or collinear vertices)");
+    six_volume += p0.dot(p1.cross(p2));
+    for (int k = 0; k < 3; ++k) {
+      const std::pair<int, int> e(tri(k), tri((k + 1) % 3));
+      const auto [it, fresh] = directed.emplace(e, static_cast<int>(t));
+      if (!fresh)
+        throw std::invalid_argument(name + " and mesh.triangles[" + index_text(it->second) + "] both traverse edge " +
+                                    index_text(e.first) + " -> " + index_text(e.second) +
+                                    ": the triangles are not consistently oriented, or the edge has more than two");
+    }
+  }
+  for (const auto& [e, t] : directed)
+    if (!directed.count({e.second, e.first}))
+      throw std::invalid_argument("mesh: edge " + index_text(e.first) + " - " + index_text(e.second) +
+                                  " belongs to one triangle only (mesh.triangles[" + index_text(t) + "]): the mesh is not closed");
+  if (six_volume <= 0.0)
+    throw std::invalid_argument("mesh: encloses a negative volume: its triangles are clockwise seen from outside (inward facing)");
+}
+
+// --------------------------------------------------------- mass properties
+
+MassProperties mass_properties(const Box& box, double density) {
+  require_positive_vector(box.half_extents, "box.half_extents");
+  const Eigen::Vector3d h = box.half_extents;
+  const double volume = 8.0 * h.prod();
+  const Eigen::Vector3d s = h.cwiseProduct(h);
+  const Eigen::Matrix3d unit = (volume / 3.0 * Eigen::Vector3d(s.y() + s.z(), s.z() + s.x(), s.x() + s.y())).asDiagonal();
+  return scaled(volume, Eigen::Vector3d::Zero(), unit, density);
+}
+
+MassProperties mass_properties(const Cylinder& cylinder, double density) {
+  check_cylinder(cylinder);
+  const double r = cylinder.radius, h = cylinder.height;
+  const double volume = kPi * r * r * h;
+  const double side = volume * (3.0 * r * r + h * h) / 12.0;
+  const Eigen::Matrix3d unit = Eigen::Vector3d(side, side, volume * r * r / 2.0).asDiagonal();
+  return scaled(volume, Eigen::Vector3d::Zero(), unit, density);
+}
+
+MassProperties mass_properties(const TriangleMesh& mesh, double density) {
+  check_closed_mesh(mesh);
+  // Integrate about a point inside the vertices' range: the terms stay small.
+  Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+  for (const auto& v : mesh.vertices) shift += v;
+  shift /= static_cast<double>(mesh.vertices.size());
+  // Eberly's integrals of 1, x, y, z, x², y², z², xy, yz, zx over the solid.
+  std::array<double, 10> in{};
+  auto sub = [](double w0, double w1, double w2, double& f1, double& f2, double& f3, double& g0, double& g1, double& g2) {
+    const double t0 = w0 + w1, t1 = w0 * w0, t2 = t1 + w1 * t0;
+    f1 = t0 + w2;
+    f2 = t2 + w2 * f1;
+    f3 = w0 * t1 + w1 * t2 + w2 * f2;
+    g0 = f2 + w0 * (f1 + w0);
+    g1 = f2 + w1 * (f1 + w1);
+    g2 = f2 + w2 * (f1 + w2);
+  };
+  for (const Eigen::Vector3i& tri : mesh.triangles) {
+    const Eigen::Vector3d p0 = mesh.vertices[tri(0)] - shift, p1 = mesh.vertices[tri(1)] - shift,
+                          p2 = mesh.vertices[tri(2)] - shift;
+    const Eigen::Vector3d d = (p1 - p0).cross(p2 - p0);
+    double f1x, f2x, f3x, g0x, g1x, g2x, f1y, f2y, f3y, g0y, g1y, g2y, f1z, f2z, f3z, g0z, g1z, g2z;
+    sub(p0.x(), p1.x(), p2.x(), f1x, f2x, f3x, g0x, g1x, g2x);
+    sub(p0.y(), p1.y(), p2.y(), f1y, f2y, f3y, g0y, g1y, g2y);
+    sub(p0.z(), p1.z(), p2.z(), f1z, f2z, f3z, g0z, g1z, g2z);
+    in[0] += d.x() * f1x;
+    in[1] += d.x() * f2x;
+    in[2] += d.y() * f2y;
+    in[3] += d.z() * f2z;
+    in[4] += d.x() * f3x;
+    in[5] += d.y() * f3y;
+    in[6] += d.z() * f3z;
+    in[7] += d.x() * (p0.y() * g0x + p1.y() * g1x + p2.y() * g2x);
+    in[8] += d.y() * (p0.z() * g0y + p1.z() * g1y + p2.z() * g2y);
+    in[9] += d.z() * (p0.x() * g0z + p1.x() * g1z + p2.x() * g2z);
+  }
+  const std::array<double, 10> scale = {1.0 / 6, 1.0 / 24, 1.0 / 24, 1.0 / 24, 1.0 / 60,
+                                        1.0 / 60, 1.0 / 60, 1.0 / 120, 1.0 / 120, 1.0 / 120};
+  for (int k = 0; k < 10; ++k) in[k] *= scale[k];
+  const double v = in[0];
+  const Eigen::Vector3d c(in[1] / v, in[2] / v, in[3] / v);  // about `shift`
+  Eigen::Matrix3d I;
+  I(0, 0) = in[5] + in[6] - v * (c.y() * c.y() + c.z() * c.z());
+  I(1, 1) = in[4] + in[6] - v * (c.z() * c.z() + c.x() * c.x());
+  I(2, 2) = in[4] + in[5] - v * (c.x() * c.x() + c.y() * c.y());
+  I(0, 1) = I(1, 0) = -(in[7] - v * c.x() * c.y());
+  I(1, 2) = I(2, 1) = -(in[8] - v * c.y() * c.z());
+  I(0, 2) = I(2, 0) = -(in[9] - v * c.z() * c.x());
+  return scaled(v, c + shift, I, density);
+}
+
+MassProperties mass_properties(const ConvexPolyhedron& polyhedron, double density) {
+  return mass_properties(surface_mesh(polyhedron), density);
+}
+
+MassProperties with_mass(const MassProperties& properties, double mass) {
+  check::positive(mass, "mass");
+  check::positive(properties.volume, "volume");
+  MassProperties out = properties;
+  out.inertia *= mass / properties.mass;
+  out.mass = mass;
+  return out;
+}
+
+// ------------------------------------------------------ candidate contacts
+
+std::vector<CandidatePoint> box_face_candidates(const Box& box, int per_side) {
+  require_positive_vector(box.half_extents, "box.half_extents");
+  check::at_least(per_side, 1, "per_side");
+  const Eigen::Vector3d h = box.half_extents;
+  auto part = [&](int axis, int i) { return -h(axis) + (i + 0.5) * 2.0 * h(axis) / per_side; };
+  std::vector<CandidatePoint> out;
+  for (int f = 0; f < 6; ++f) {
+    const int axis = f / 2, outer = (axis + 1) % 3, inner = (axis + 2) % 3;
+    const double sign = f % 2 == 0 ? 1.0 : -1.0;
+    for (int i = 0; i < per_side; ++i)
+      for (int j = 0; j < per_side; ++j) {
+        CandidatePoint c;
+        c.point(axis) = sign * h(axis);
+        c.point(outer) = part(outer, i);
+        c.point(inner) = part(inner, j);
+        c.normal(axis) = -sign;
+        out.push_back(c);
+      }
+  }
+  return out;
+}
+
+std::vector<CandidatePoint> face_lattice_candidates(const ConvexPolyhedron& polyhedron, double spacing) {
+  check::positive(spacing, "spacing");
+  std::vector<CandidatePoint> out;
+  for (const PolyhedronFace& face : polyhedron.faces) {
+    const FaceFrame frame = face_frame(polyhedron, face);
+    std::vector<Eigen::Vector2d> polygon;
+    for (int i : face.vertices) polygon.push_back(frame.coordinates(polyhedron.vertices[i]));
+    const auto points = lattice_in_polygon(polygon, frame, spacing);
+    out.insert(out.end(), points.begin(), points.end());
+  }
+  return out;
+}
+
+std::vector<CandidatePoint> cylinder_candidates(const Cylinder& cylinder, int around, int along, double cap_spacing) {
+  check_cylinder(cylinder);
+  check::at_least(around, 1, "around");
+  check::at_least(along, 1, "along");
+  check::non_negative(cap_spacing, "cap_spacing");
+  const double r = cylinder.radius, h = cylinder.height;
+  std::vector<CandidatePoint> out;
+  for (int k = 0; k < around; ++k) {
+    const double a = 2.0 * kPi * k / around;
+    for (int j = 0; j < along; ++j)
+      out.push_back({{r * std::cos(a), r * std::sin(a), -h / 2.0 + (j + 0.5) * h / along}, {-std::cos(a), -std::sin(a), 0.0}});
+  }
+  if (cap_spacing == 0.0) return out;
+  const int reach = static_cast<int>(std::floor(r / cap_spacing));
+  for (double sign : {1.0, -1.0})
+    for (int i = -reach; i <= reach; ++i)
+      for (int j = -reach; j <= reach; ++j) {
+        const double x = i * cap_spacing, y = j * cap_spacing;
+        if ((i != 0 || j != 0) && std::hypot(x, y) > r - cap_spacing / 2.0 + 1e-12 * r) continue;
+        out.push_back({{x, y, sign * h / 2.0}, {0.0, 0.0, -sign}});
+      }
+  return out;
+}
+
+std::vector<CandidatePoint> mesh_surface_candidates(const TriangleMesh& mesh, double spacing) {
+  check::positive(spacing, "spacing");
+  check_closed_mesh(mesh);
+  std::vector<CandidatePoint> out;
+  for (const Eigen::Vector3i& tri : mesh.triangles) {
+    const Eigen::Vector3d &p0 = mesh.vertices[tri(0)], &p1 = mesh.vertices[tri(1)], &p2 = mesh.vertices[tri(2)];
+    const Eigen::Vector3d e1 = p1 - p0, e2 = p2 - p0;
+    const Eigen::Vector3d inward = -e1.cross(e2).normalized();
+    const double longest = std::max({e1.norm(), e2.norm(), (p2 - p1).norm()});
+    const int k = std::max(1, static_cast<int>(std::ceil(longest / spacing - 1e-12)));
+    for (int i = 0; i < k; ++i)
+      for (int j = 0; i + j < k; ++j)
+        out.push_back({p0 + (i + 1.0 / 3.0) / k * e1 + (j + 1.0 / 3.0) / k * e2, inward});
+  }
+  return out;
+}
+
+}  // namespace graspopt

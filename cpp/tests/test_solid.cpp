@@ -1,0 +1,483 @@
+// Tests of the spatial foundations: 3-D shapes, their mass properties,
+// their candidate contact points and the spatial workspace / required-set
+// generators. Values come from closed forms, sums of boxes, the
+// parallel-axis theorem and hand derivations written here.
+#include "gtest_support.hpp"
+
+#include "graspopt/generators.hpp"
+#include "graspopt/solid.hpp"
+#include "graspopt/spatial_generators.hpp"
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+using namespace graspopt;
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+namespace {
+
+constexpr double kPi = 3.141592653589793238462643383279502884;
+
+// The box [lo, hi] as 8 corners and 12 outward triangles, written independently of box_polyhedron.
+TriangleMesh box_mesh(const Vector3d& lo, const Vector3d& hi) {
+  TriangleMesh m;
+  for (int i = 0; i < 8; ++i)
+    m.vertices.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
+  // quads (CCW from outside) split in two
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : quads) {
+    m.triangles.emplace_back(q[0], q[1], q[2]);
+    m.triangles.emplace_back(q[0], q[2], q[3]);
+  }
+  return m;
+}
+
+TriangleMesh merged(const TriangleMesh& a, const TriangleMesh& b) {
+  TriangleMesh m = a;
+  const int off = static_cast<int>(a.vertices.size());
+  m.vertices.insert(m.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (const auto& t : b.triangles) m.triangles.push_back(t + Eigen::Vector3i::Constant(off));
+  return m;
+}
+
+// Inertia of a uniform box of `mass` with half-extents h about its centre.
+Matrix3d box_inertia(const Vector3d& h, double mass) {
+  return Vector3d(mass * (h.y() * h.y() + h.z() * h.z()) / 3.0, mass * (h.z() * h.z() + h.x() * h.x()) / 3.0,
+                  mass * (h.x() * h.x() + h.y() * h.y()) / 3.0)
+      .asDiagonal();
+}
+
+// Parallel-axis theorem: the inertia about a point at −d from the centre of mass.
+Matrix3d shifted_inertia(const Matrix3d& about_com, double mass, const Vector3d& d) {
+  return about_com + mass * (d.squaredNorm() * Matrix3d::Identity() - d * d.transpose());
+}
+
+template <class F>
+void expect_invalid(F&& f, const std::string& fragment) {
+  try {
+    f();
+    ADD_FAILURE() << "expected std::invalid_argument containing '" << fragment << "'";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
+// Distance from x to the triangle's plane, and whether its projection lies inside the triangle.
+bool on_triangle(const TriangleMesh& m, const Eigen::Vector3i& t, const Vector3d& x, double tol) {
+  const Vector3d a = m.vertices[t(0)], b = m.vertices[t(1)], c = m.vertices[t(2)];
+  const Vector3d n = (b - a).cross(c - a).normalized();
+  if (std::abs(n.dot(x - a)) > tol) return false;
+  return n.dot((b - a).cross(x - a)) >= -tol && n.dot((c - b).cross(x - b)) >= -tol && n.dot((a - c).cross(x - c)) >= -tol;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------ mass properties
+
+TEST(SolidMass, BoxMeshEqualsClosedForm) {
+  const Vector3d h(0.03, 0.05, 0.02);
+  const double density = 700.0;
+  const MassProperties closed = mass_properties(Box{h}, density);
+  EXPECT_NEAR(closed.volume, 8 * 0.03 * 0.05 * 0.02, 1e-18);
+  EXPECT_NEAR(closed.mass, density * closed.volume, 1e-15);
+  EXPECT_LT((closed.inertia - box_inertia(h, closed.mass)).norm(), 1e-18);
+  for (const TriangleMesh& mesh : {box_mesh(-h, h), surface_mesh(Box{h})}) {
+    const MassProperties m = mass_properties(mesh, density);
+    EXPECT_NEAR(m.volume, closed.volume, 1e-15);
+    EXPECT_LT(m.centroid.norm(), 1e-15);
+    EXPECT_LT((m.inertia - closed.inertia).norm(), 1e-12 * closed.inertia.norm());
+  }
+}
+
+TEST(SolidMass, CylinderTessellationConvergesToClosedForm) {
+  const Cylinder cyl{0.02, 0.1};
+  const MassProperties closed = mass_properties(cyl, 1000.0);
+  EXPECT_NEAR(closed.volume, kPi * 0.02 * 0.02 * 0.1, 1e-15);
+  const double m = closed.mass;
+  EXPECT_NEAR(closed.inertia(0, 0), m * (3 * 0.0004 + 0.01) / 12, 1e-15);
+  EXPECT_NEAR(closed.inertia(2, 2), m * 0.0004 / 2, 1e-15);
+  for (int sides : {64, 1024}) {
+    const MassProperties t = mass_properties(surface_mesh(cyl, sides), 1000.0);
+    // The inscribed n-gon has area (n/2) r² sin(2π/n): the volume is exact for it.
+    EXPECT_NEAR(t.volume, sides / 2.0 * 0.0004 * std::sin(2 * kPi / sides) * 0.1, 1e-16);
+    const double rel = 2 * kPi * kPi / (3.0 * sides * sides) * 2;  // O(1/n²) polygon error, with margin
+    EXPECT_NEAR(t.volume, closed.volume, rel * closed.volume);
+    EXPECT_LT(t.centroid.norm(), 1e-15);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(t.inertia(k, k), closed.inertia(k, k), 2 * rel * closed.inertia(k, k));
+    EXPECT_LT(std::abs(t.inertia(0, 1)) + std::abs(t.inertia(0, 2)) + std::abs(t.inertia(1, 2)), 1e-12 * m * 0.01);
+  }
+}
+
+TEST(SolidMass, ShiftedAndRotatedMeshFollowsParallelAxisAndRotation) {
+  const Vector3d h(0.04, 0.01, 0.025);
+  const double density = 2.0;
+  const MassProperties at_origin = mass_properties(Box{h}, density);
+  const Matrix3d R = Eigen::AngleAxisd(0.7, Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
+  const Vector3d t(0.3, -0.1, 0.2);
+  TriangleMesh mesh = box_mesh(-h, h);
+  for (auto& v : mesh.vertices) v = R * v + t;
+  const MassProperties m = mass_properties(mesh, density);
+  EXPECT_NEAR(m.volume, at_origin.volume, 1e-15);
+  EXPECT_LT((m.centroid - t).norm(), 1e-14);
+  const Matrix3d expected = R * at_origin.inertia * R.transpose();
+  EXPECT_LT((m.inertia - expected).norm(), 1e-10 * expected.norm());
+  // The same mesh about the frame origin: the parallel-axis theorem (from the second moments).
+  const Matrix3d about_origin = shifted_inertia(m.inertia, m.mass, m.centroid);
+  const Matrix3d by_hand = shifted_inertia(expected, at_origin.mass, t);
+  EXPECT_LT((about_origin - by_hand).norm(), 1e-10 * by_hand.norm());
+}
+
+TEST(SolidMass, NonConvexLShapeIsTheSumOfItsBoxes) {
+  // L in x-y, depth 1: box A [0,2]×[0,1]×[0,1] and box B [0,1]×[1,3]×[0,1], as one closed surface.
+  const std::vector<Eigen::Vector2d> outline = {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 3}, {0, 3}};
+  TriangleMesh L;
+  for (double z : {0.0, 1.0})
+    for (const auto& p : outline) L.vertices.emplace_back(p.x(), p.y(), z);
+  const int n = 6;
+  // Caps: the outline split into convex pieces (0,1,2,3), (0,3,4,5); bottom reversed.
+  const int caps[4][3] = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 5}};
+  for (const auto& c : caps) {
+    L.triangles.emplace_back(n + c[0], n + c[1], n + c[2]);
+    L.triangles.emplace_back(c[0], c[2], c[1]);
+  }
+  for (int k = 0; k < n; ++k) {
+    const int a = k, b = (k + 1) % n;
+    L.triangles.emplace_back(a, b, n + b);
+    L.triangles.emplace_back(a, n + b, n + a);
+  }
+  const MassProperties m = mass_properties(L, 1.0);
+  // Two unit-density boxes: volumes 2 and 2, centres (1, .5, .5) and (.5, 2, .5).
+  const Vector3d ca(1, 0.5, 0.5), cb(0.5, 2, 0.5);
+  const double va = 2, vb = 2;
+  const Vector3d c = (va * ca + vb * cb) / (va + vb);
+  const Matrix3d I = shifted_inertia(box_inertia({1, 0.5, 0.5}, va), va, ca - c) +
+                     shifted_inertia(box_inertia({0.5, 1, 0.5}, vb), vb, cb - c);
+  EXPECT_NEAR(m.volume, 4.0, 1e-13);
+  EXPECT_LT((m.centroid - c).norm(), 1e-13);
+  EXPECT_LT((m.inertia - I).norm(), 1e-12);
+  EXPECT_GT(std::abs(m.inertia(0, 1)), 0.1);  // the product of inertia is there, not only the diagonal
+  // with_mass rescales the same solid.
+  const MassProperties heavy = with_mass(m, 8.0);
+  EXPECT_NEAR(heavy.mass, 8.0, 1e-15);
+  EXPECT_LT((heavy.inertia - 2.0 * I).norm(), 1e-12);
+}
+
+TEST(SolidMass, BadMeshesAreNamed) {
+  const Vector3d h(1, 1, 1);
+  TriangleMesh open = box_mesh(-h, h);
+  open.triangles.pop_back();
+  expect_invalid([&] { check_closed_mesh(open); }, "not closed");
+  TriangleMesh flipped = box_mesh(-h, h);
+  std::swap(flipped.triangles[0](1), flipped.triangles[0](2));
+  expect_invalid([&] { check_closed_mesh(flipped); }, "not consistently oriented");
+  TriangleMesh inward = box_mesh(-h, h);
+  for (auto& t : inward.triangles) std::swap(t(1), t(2));
+  expect_invalid([&] { check_closed_mesh(inward); }, "inward facing");
+  TriangleMesh out_of_range = box_mesh(-h, h);
+  out_of_range.triangles[3](2) = 8;
+  expect_invalid([&] { check_closed_mesh(out_of_range); }, "mesh.triangles[3]: vertex index 8 out of range");
+  TriangleMesh flat = box_mesh(-h, h);
+  flat.triangles[5] = Eigen::Vector3i(0, 0, 1);
+  expect_invalid([&] { check_closed_mesh(flat); }, "mesh.triangles[5]: has zero area");
+  expect_invalid([&] { check_closed_mesh(TriangleMesh{}); }, "no triangles");
+  expect_invalid([&] { mass_properties(box_mesh(-h, h), 0.0); }, "density");
+  // The same surface twice over the same vertices: every edge has four triangles.
+  TriangleMesh doubled = box_mesh(-h, h);
+  const auto once = doubled.triangles;
+  doubled.triangles.insert(doubled.triangles.end(), once.begin(), once.end());
+  expect_invalid([&] { check_closed_mesh(doubled); }, "both traverse edge");
+  // Two separate closed shells are one solid of both volumes.
+  const TriangleMesh two = merged(box_mesh(-h, h), box_mesh(Vector3d(2, 2, 2), Vector3d(3, 4, 5)));
+  EXPECT_NEAR(mass_properties(two, 1.0).volume, 8.0 + 6.0, 1e-12);
+}
+
+// --------------------------------------------------------------------- hull
+
+TEST(SolidHull, CubeWithInteriorAndDuplicatePointsGivesSixSquares) {
+  std::vector<Vector3d> pts;
+  for (int i = 0; i < 8; ++i) pts.emplace_back(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1);
+  pts.emplace_back(0.1, 0.2, -0.3);  // inside
+  pts.emplace_back(1, 0, 0);         // middle of the +x face
+  pts.emplace_back(1, 1, 0);         // middle of an edge
+  pts.push_back(pts[3]);             // duplicate
+  const ConvexPolyhedron hull = convex_hull(pts);
+  EXPECT_EQ(hull.vertices.size(), 8u);
+  ASSERT_EQ(hull.faces.size(), 6u);
+  for (const PolyhedronFace& f : hull.faces) {
+    EXPECT_EQ(f.vertices.size(), 4u);
+    EXPECT_NEAR(f.normal.norm(), 1.0, 1e-15);
+    EXPECT_NEAR(f.normal.cwiseAbs().maxCoeff(), 1.0, 1e-12);  // axis aligned
+    EXPECT_NEAR(f.offset, 1.0, 1e-12);
+    for (size_t k = 0; k < f.vertices.size(); ++k) {
+      const Vector3d a = hull.vertices[f.vertices[k]], b = hull.vertices[f.vertices[(k + 1) % 4]],
+                     c = hull.vertices[f.vertices[(k + 2) % 4]];
+      EXPECT_GT((b - a).cross(c - b).dot(f.normal), 0.0);  // counter-clockwise seen from outside
+    }
+  }
+  const MassProperties m = mass_properties(hull, 1.0);
+  EXPECT_NEAR(m.volume, 8.0, 1e-12);
+  EXPECT_LT((m.inertia - box_inertia({1, 1, 1}, 8.0)).norm(), 1e-11);
+}
+
+TEST(SolidHull, TetrahedronMassByHand) {
+  // Unit right tetrahedron: volume 1/6, centroid (1/4, 1/4, 1/4),
+  // ∫x² dV = 1/60, ∫xy dV = 1/120 (about the origin).
+  const ConvexPolyhedron t = convex_hull({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}});
+  EXPECT_EQ(t.faces.size(), 4u);
+  const MassProperties m = mass_properties(t, 1.0);
+  EXPECT_NEAR(m.volume, 1.0 / 6, 1e-15);
+  EXPECT_LT((m.centroid - Vector3d::Constant(0.25)).norm(), 1e-15);
+  const double xx = 2.0 / 60 - m.volume * 2 * 0.0625, xy = -(1.0 / 120 - m.volume * 0.0625);
+  EXPECT_NEAR(m.inertia(0, 0), xx, 1e-15);
+  EXPECT_NEAR(m.inertia(0, 1), xy, 1e-15);
+  EXPECT_NEAR(m.inertia(1, 2), xy, 1e-15);
+}
+
+TEST(SolidHull, DegenerateInputIsRefused) {
+  expect_invalid([] { convex_hull({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}); }, "at least 4 vertices");
+  expect_invalid([] { convex_hull({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0.5, 0.2, 0}}); }, "coplanar");
+  expect_invalid([] { convex_hull({{0, 0, 0}, {1, 1, 1}, {2, 2, 2}, {3, 3, 3}}); }, "collinear");
+  expect_invalid([] { convex_hull({{1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}}); }, "coincide");
+  expect_invalid([] { convex_hull({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, NAN}}); }, "vertices[3]");
+}
+
+// --------------------------------------------------------------- candidates
+
+TEST(SolidCandidates, BoxFaceGridByHand) {
+  const Vector3d h(0.03, 0.02, 0.01);
+  const auto c = box_face_candidates(Box{h}, 3);
+  ASSERT_EQ(c.size(), 6u * 9u);
+  // Face +x first, y outer then z inner, at the midpoints of thirds.
+  EXPECT_LT((c[0].point - Vector3d(0.03, -0.02 + 0.02 / 3, -0.01 + 0.01 / 3)).norm(), 1e-15);
+  EXPECT_LT((c[1].point - Vector3d(0.03, -0.02 + 0.02 / 3, 0.0)).norm(), 1e-15);
+  EXPECT_LT((c[3].point - Vector3d(0.03, 0.0, -0.01 + 0.01 / 3)).norm(), 1e-15);
+  EXPECT_EQ(c[0].normal, Vector3d(-1, 0, 0));
+  EXPECT_EQ(c[9].normal, Vector3d(1, 0, 0));    // −x
+  EXPECT_EQ(c[18].normal, Vector3d(0, -1, 0));  // +y
+  EXPECT_EQ(c[45].normal, Vector3d(0, 0, 1));   // −z
+  for (const auto& p : c) {
+    // On the surface, strictly inside a face: one coordinate at ±h, the others strictly within.
+    int on = 0;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(std::abs(p.point(k)) - h(k)) < 1e-15) ++on;
+      else EXPECT_LT(std::abs(p.point(k)), h(k) - 1e-6);
+    }
+    EXPECT_EQ(on, 1);
+    EXPECT_NEAR(p.normal.norm(), 1.0, 1e-15);
+    const Vector3d in = p.point + 1e-6 * p.normal, out = p.point - 1e-6 * p.normal;
+    EXPECT_TRUE((in.cwiseAbs() - h).maxCoeff() < 0);
+    EXPECT_TRUE((out.cwiseAbs() - h).maxCoeff() > 0);
+  }
+  expect_invalid([&] { box_face_candidates(Box{h}, 0); }, "per_side");
+}
+
+TEST(SolidCandidates, PolyhedronLatticeOnFacesInsideAndSpaced) {
+  // An octahedron-like hull: 6 points on the axes, a little uneven.
+  const ConvexPolyhedron poly = convex_hull({{0.05, 0, 0}, {-0.04, 0, 0}, {0, 0.06, 0}, {0, -0.05, 0}, {0, 0, 0.07}, {0, 0, -0.05}});
+  ASSERT_EQ(poly.faces.size(), 8u);
+  const double spacing = 0.006;
+  const auto c = face_lattice_candidates(poly, spacing);
+  EXPECT_GT(c.size(), 8u * 5u);
+  size_t start = 0;
+  for (const PolyhedronFace& f : poly.faces) {
+    // Count this face's points: those on its plane with its inward normal.
+    size_t end = start;
+    while (end < c.size() && (c[end].normal + f.normal).norm() < 1e-12) ++end;
+    ASSERT_GT(end, start) << "a face without points";
+    for (size_t i = start; i < end; ++i) {
+      EXPECT_NEAR(f.normal.dot(c[i].point), f.offset, 1e-15);
+      // Inside the face, at least spacing/2 from every edge.
+      for (size_t k = 0; k < f.vertices.size(); ++k) {
+        const Vector3d a = poly.vertices[f.vertices[k]], b = poly.vertices[f.vertices[(k + 1) % f.vertices.size()]];
+        EXPECT_GE(f.normal.cross((b - a).normalized()).dot(c[i].point - a), spacing / 2 - 1e-12);
+      }
+      for (size_t j = start; j < i; ++j) EXPECT_GE((c[i].point - c[j].point).norm(), spacing * (1 - 1e-12));
+      // Convex: inside along the normal, outside against it (every face's half-space).
+      const Vector3d in = c[i].point + 1e-6 * c[i].normal, out = c[i].point - 1e-6 * c[i].normal;
+      bool in_all = true, out_any = false;
+      for (const PolyhedronFace& g : poly.faces) {
+        in_all = in_all && g.normal.dot(in) < g.offset;
+        out_any = out_any || g.normal.dot(out) > g.offset;
+      }
+      EXPECT_TRUE(in_all && out_any);
+    }
+    start = end;
+  }
+  EXPECT_EQ(start, c.size());
+  // A spacing larger than the face: its centroid.
+  EXPECT_EQ(face_lattice_candidates(poly, 1.0).size(), 8u);
+}
+
+TEST(SolidCandidates, CylinderSideAndCapsByHand) {
+  const Cylinder cyl{0.02, 0.06};
+  const auto c = cylinder_candidates(cyl, 8, 3, 0.008);
+  // Side 24; each cap: lattice points (0.008 i, 0.008 j) with radius ≤ 0.016: i, j ∈ −2..2 minus 4 corners (r = 0.0226)
+  // and minus the four (±2, ±1)/(±1, ±2) at r = 0.0179: 25 − 4 − 8 = 13.
+  ASSERT_EQ(c.size(), 24u + 2u * 13u);
+  EXPECT_LT((c[0].point - Vector3d(0.02, 0, -0.02)).norm(), 1e-15);
+  EXPECT_LT((c[4].point - Vector3d(0.02 * std::cos(kPi / 4), 0.02 * std::sin(kPi / 4), 0.0)).norm(), 1e-15);
+  for (size_t i = 0; i < c.size(); ++i) {
+    const auto& p = c[i];
+    EXPECT_NEAR(p.normal.norm(), 1.0, 1e-15);
+    auto inside = [&](const Vector3d& x) { return std::hypot(x.x(), x.y()) < 0.02 && std::abs(x.z()) < 0.03; };
+    EXPECT_TRUE(inside(p.point + 1e-7 * p.normal));
+    EXPECT_FALSE(inside(p.point - 1e-7 * p.normal));
+    if (i < 24) EXPECT_NEAR(std::hypot(p.point.x(), p.point.y()), 0.02, 1e-15);
+    else EXPECT_NEAR(std::abs(p.point.z()), 0.03, 1e-15);
+  }
+  EXPECT_EQ(c[24].normal, Vector3d(0, 0, -1));  // top cap first
+  EXPECT_EQ(cylinder_candidates(cyl, 8, 3, 0.0).size(), 24u);
+}
+
+TEST(SolidCandidates, MeshSamplerCountsOnSurfaceInwardAndCovering) {
+  const Vector3d h(0.02, 0.01, 0.015);
+  const TriangleMesh mesh = box_mesh(-h, h);
+  const double spacing = 0.007;
+  const auto c = mesh_surface_candidates(mesh, spacing);
+  // Count by hand: k = ⌈longest edge / spacing⌉ per triangle, k(k+1)/2 points.
+  std::vector<int> per_triangle;
+  size_t expected = 0;
+  for (const auto& t : mesh.triangles) {
+    const Vector3d a = mesh.vertices[t(0)], b = mesh.vertices[t(1)], d = mesh.vertices[t(2)];
+    const int k = static_cast<int>(std::ceil(std::max({(b - a).norm(), (d - a).norm(), (d - b).norm()}) / spacing));
+    per_triangle.push_back(k);
+    expected += k * (k + 1) / 2;
+  }
+  ASSERT_EQ(c.size(), expected);
+  size_t index = 0;
+  for (size_t ti = 0; ti < mesh.triangles.size(); ++ti) {
+    const auto& t = mesh.triangles[ti];
+    const Vector3d a = mesh.vertices[t(0)], e1 = mesh.vertices[t(1)] - a, e2 = mesh.vertices[t(2)] - a;
+    const Vector3d n = e1.cross(e2).normalized();
+    const int k = per_triangle[ti];
+    // Deterministic order: each triangle's block starts at the corner by v0 and ends by v1 (i outer).
+    EXPECT_LT((c[index].point - (a + (e1 + e2) / (3.0 * k))).norm(), 1e-15);
+    const size_t end = index + k * (k + 1) / 2;
+    EXPECT_LT((c[end - 1].point - (a + (k - 1 + 1.0 / 3) / k * e1 + e2 / (3.0 * k))).norm(), 1e-15);
+    for (; index < end; ++index) {
+      EXPECT_TRUE(on_triangle(mesh, t, c[index].point, 1e-15));
+      EXPECT_LT((c[index].normal + n).norm(), 1e-15);
+    }
+  }
+  for (const auto& p : c) {
+    const Vector3d in = p.point + 1e-7 * p.normal, out = p.point - 1e-7 * p.normal;
+    EXPECT_LT((in.cwiseAbs() - h).maxCoeff(), 0.0);
+    EXPECT_GT((out.cwiseAbs() - h).maxCoeff(), 0.0);
+  }
+  // Covering: random surface points each have a sample within `spacing`.
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const auto& t = mesh.triangles[trial % mesh.triangles.size()];
+    double a = u(gen), b = u(gen);
+    if (a + b > 1) a = 1 - a, b = 1 - b;
+    const Vector3d x = mesh.vertices[t(0)] + a * (mesh.vertices[t(1)] - mesh.vertices[t(0)]) + b * (mesh.vertices[t(2)] - mesh.vertices[t(0)]);
+    double nearest = 1e9;
+    for (const auto& p : c) nearest = std::min(nearest, (p.point - x).norm());
+    EXPECT_LE(nearest, spacing);
+  }
+}
+
+TEST(SolidSurfaces, MeshesOfShapesAreClosedAndBoundTheShape) {
+  const Vector3d h(0.03, 0.02, 0.01);
+  const TriangleMesh box = surface_mesh(Box{h});
+  EXPECT_NO_THROW(check_closed_mesh(box));
+  EXPECT_EQ(box.triangles.size(), 12u);
+  const TriangleMesh cyl = surface_mesh(Cylinder{0.02, 0.05}, 12);
+  EXPECT_NO_THROW(check_closed_mesh(cyl));
+  EXPECT_EQ(cyl.vertices.size(), 26u);
+  EXPECT_EQ(cyl.triangles.size(), 48u);
+  for (const auto& v : cyl.vertices) {
+    const double r = std::hypot(v.x(), v.y());
+    EXPECT_TRUE(std::abs(r - 0.02) < 1e-15 || r == 0.0);
+    EXPECT_NEAR(std::abs(v.z()), 0.025, 1e-15);
+  }
+  expect_invalid([] { surface_mesh(Cylinder{0.02, 0.05}, 2); }, "sides");
+  expect_invalid([] { surface_mesh(Cylinder{-1.0, 0.05}, 8); }, "cylinder.radius");
+  expect_invalid([] { surface_mesh(Box{Vector3d(1, 0, 1)}); }, "box.half_extents[1]");
+}
+
+// ------------------------------------------------------------- generators
+
+TEST(SpatialGenerators, TranslationGridOrderAndRotation) {
+  const Matrix3d R = Eigen::AngleAxisd(0.3, Vector3d::UnitX()).toRotationMatrix();
+  const auto poses = translation_grid_workspace({0.0, 0.1}, {-0.2, 0.0, 0.2}, {0.5, 0.6}, R);
+  ASSERT_EQ(poses.size(), 12u);
+  // index (ix · 3 + iy) · 2 + iz
+  EXPECT_LT((poses[(1 * 3 + 2) * 2 + 0].translation() - Vector3d(0.1, 0.2, 0.5)).norm(), 1e-15);
+  EXPECT_LT((poses[(0 * 3 + 1) * 2 + 1].translation() - Vector3d(0.0, 0.0, 0.6)).norm(), 1e-15);
+  for (const Pose& p : poses) EXPECT_LT((p.linear() - R).norm(), 1e-15);
+}
+
+TEST(SpatialGenerators, RotationAboutAxisThroughPointFixesTheAxis) {
+  const Vector3d u = Vector3d(1, 1, 0).normalized(), p(0.1, 0.0, 0.2);
+  const auto poses = axis_rotation_workspace(Vector3d(2, 2, 0), p, {0.0, kPi / 2});
+  ASSERT_EQ(poses.size(), 2u);
+  EXPECT_LT((poses[0].matrix() - Eigen::Matrix4d::Identity()).norm(), 1e-15);
+  // Points on the axis stay; a point off it turns by 90° about it (by hand: Rodrigues with θ = π/2).
+  EXPECT_LT((poses[1] * (p + 0.3 * u) - (p + 0.3 * u)).norm(), 1e-15);
+  const Vector3d x = p + Vector3d(0, 0, 1);  // offset e_z ⟂ u: turns to u × e_z
+  EXPECT_LT((poses[1] * x - (p + u.cross(Vector3d::UnitZ()))).norm(), 1e-15);
+  // With axis z it is the planar rotation about the point's (x, y).
+  const auto planar = rotation_workspace(Vector3d(0.1, 0.05, 0), {0.4});
+  const auto spatial = axis_rotation_workspace(Vector3d::UnitZ(), Vector3d(0.1, 0.05, 0), {0.4});
+  EXPECT_LT((planar[0].matrix() - spatial[0].matrix()).norm(), 1e-15);
+  expect_invalid([] { axis_rotation_workspace(Vector3d::Zero(), Vector3d::Zero(), {0.0}); }, "axis");
+}
+
+TEST(SpatialGenerators, GravityCapByHand) {
+  const double cap = 0.4, m = 0.3, g = 9.8;
+  const Vector3d up(0, 0, 2);
+  const auto w = gravity_cap_wrenches(m, g, up, cap, 5);
+  ASSERT_EQ(w.size(), 5u);
+  const double golden = kPi * (3 - std::sqrt(5.0));
+  Vector3d previous_tangent = Vector3d::Zero();
+  for (int i = 0; i < 5; ++i) {
+    ASSERT_EQ(w[i].wrench.size(), 6);
+    const Vector3d u = w[i].wrench.head<3>() / (m * g);
+    EXPECT_NEAR(u.norm(), 1.0, 1e-15);
+    EXPECT_LT(w[i].wrench.tail<3>().norm(), 1e-300);
+    EXPECT_LT((w[i].gravity + g * u).norm(), 1e-14);  // g̃ = −w/m
+    // Polar angle: cos θ_i = 1 − (1 − cos cap) i / 4.
+    EXPECT_NEAR(u.z(), 1 - (1 - std::cos(cap)) * i / 4.0, 1e-15);
+    // Consecutive azimuths advance by the golden angle.
+    const Vector3d tangent(u.x(), u.y(), 0.0);
+    if (i >= 2) {
+      const double turn = std::atan2(previous_tangent.cross(tangent).z(), previous_tangent.dot(tangent));
+      EXPECT_NEAR(std::remainder(turn - golden, 2 * kPi), 0.0, 1e-12);
+    }
+    previous_tangent = tangent;
+  }
+  EXPECT_LT((w[0].wrench.head<3>() - Vector3d(0, 0, m * g)).norm(), 1e-15);  // the centre
+  const auto one = spherical_cap_directions(Vector3d(1, 0, 0), 1.0, 1);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_LT((one[0] - Vector3d(1, 0, 0)).norm(), 1e-15);
+  expect_invalid([] { spherical_cap_directions(Vector3d::UnitZ(), 4.0, 3); }, "cap_angle");
+  expect_invalid([] { spherical_cap_directions(Vector3d::UnitZ(), 1.0, 0); }, "count");
+}
+
+TEST(SpatialGenerators, RotationAccelerationsByHand) {
+  Pose pose = Pose::Identity();
+  pose.translation() = Vector3d(0.1, 0.2, 0.3);
+  const Vector3d p(0.0, 0.2, 0.0);
+  const auto a = axis_rotation_accelerations({pose}, Vector3d(0, 2, 0), p, {2.0, -2.0});
+  ASSERT_EQ(a.size(), 1u);
+  ASSERT_EQ(a[0].size(), 2u);
+  // u = y, c − p = (0.1, 0, 0.3): u × (c − p) = (0.3, 0, −0.1); α = 2: (0.6, 0, −0.2), angular (0, 2, 0).
+  Eigen::VectorXd expected(6);
+  expected << 0.6, 0, -0.2, 0, 2, 0;
+  EXPECT_LT((a[0][0] - expected).norm(), 1e-15);
+  EXPECT_LT((a[0][1] + expected).norm(), 1e-15);
+  // Axis z: its planar rows are the planar generator's.
+  const auto planar = rotation_accelerations({pose}, Vector3d(0.05, 0.1, 0), {1.5});
+  const auto spatial = axis_rotation_accelerations({pose}, Vector3d::UnitZ(), Vector3d(0.05, 0.1, 0), {1.5});
+  for (int k : {0, 1}) EXPECT_NEAR(spatial[0][0](k), planar[0][0](k), 1e-15);
+  EXPECT_NEAR(spatial[0][0](5), planar[0][0](2), 1e-15);
+  EXPECT_EQ(spatial[0][0](2), 0.0);
+}
