@@ -39,3 +39,4 @@ target_compile_definitions(test_scenario_file PRIVATE GRASPOPT_EXAMPLES_DIR="${P
 graspopt_add_test(test_urdf)
 target_compile_definitions(test_urdf PRIVATE GRASPOPT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 graspopt_add_test(test_solid)
+graspopt_add_test(test_spatial_lp)
