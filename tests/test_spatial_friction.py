@@ -23,8 +23,8 @@ import math
 import numpy as np
 import pytest
 from highs_reference import solve_lp
-from test_subproblem2 import (ENV_BASE_INDEX, assert_same_phi, check_solution, instance_model, paper_form,
-                              spatial_finger)
+from test_subproblem2 import (ENV_BASE_INDEX, assert_same_phi, check_solution, grasp_matrix, instance_model,
+                              paper_form, spatial_finger)
 
 import graspopt
 from graspopt import paper
@@ -46,8 +46,6 @@ def box_object(width, height, depth, mass, mu):
 
 def kinematically_compatible(model, acc):
     """Eq. (8) alone, over free (τ, f): J M⁻¹ τ − J M⁻¹ Jᵀ f = Gᵀ r̈ + J M⁻¹ g_r (HiGHS)."""
-    from test_subproblem2 import grasp_matrix
-
     J, M = model["J"], model["M"]
     nj, nf = M.shape[0], J.shape[0]
     G = grasp_matrix(model["points"], model["origin"], model["space"])
