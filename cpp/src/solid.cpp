@@ -143,7 +143,7 @@ ConvexPolyhedron convex_hull(const std::vector<Eigen::Vector3d>& input) {
   }
   const int n = static_cast<int>(pts.size());
   // A solid needs a tetrahedron: the farthest point from the first, from their line, from their plane.
-  int a = 0, b = 0, c = 0, d = 0;
+  int a = 0, b = 0, c = 0;
   double best = 0.0;
   for (int i = 0; i < n; ++i)
     if ((pts[i] - pts[a]).norm() > best) best = (pts[i] - pts[a]).norm(), b = i;
@@ -155,9 +155,8 @@ ConvexPolyhedron convex_hull(const std::vector<Eigen::Vector3d>& input) {
   const Eigen::Vector3d plane = line.cross(pts[c] - pts[a]).normalized();
   best = 0.0;
   for (int i = 0; i < n; ++i)
-    if (std::abs(plane.dot(pts[i] - pts[a])) > best) best = std::abs(plane.dot(pts[i] - pts[a])), d = i;
+    best = std::max(best, std::abs(plane.dot(pts[i] - pts[a])));
   if (best <= tol) throw std::invalid_argument("convex polyhedron: all vertices are coplanar (no volume)");
-  (void)d;
 
   // Every supporting plane through three points, once.
   struct Plane {
