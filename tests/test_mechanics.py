@@ -12,6 +12,7 @@ import pinocchio as pin
 import pytest
 
 import graspopt as go
+from test_subproblem2 import unit_orthogonal
 
 PI = math.pi
 TOL = 1e-10
@@ -476,6 +477,11 @@ def test_friction_cone_spatial_inscribed_and_circumscribed():
             u = (b - a) / np.linalg.norm(b - a)
             off = (n - a) - ((n - a) @ u) * u
             assert np.linalg.norm(off) == pytest.approx(mu, abs=1e-13)  # face tangent to the cone
+            # ... where the cone's edge at 2π(k+1)/m is (so pyramids of m, 2m, 4m … are nested)
+            t1 = unit_orthogonal(n)
+            touch = -off / mu
+            want = math.cos(2 * math.pi * (k + 1) / m) * t1 + math.sin(2 * math.pi * (k + 1) / m) * np.cross(n, t1)
+            np.testing.assert_allclose(touch, want, atol=1e-12)
 
 
 # ------------------------------------------------- the object

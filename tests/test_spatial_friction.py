@@ -6,9 +6,9 @@
   eq. (8) alone infeasible (a second HiGHS LP), NO_EQUILIBRIUM the rest.
 * The bracket: an inscribed pyramid lies inside the cone, a circumscribed one
   contains it, so φ_in ≥ φ_exact ≥ φ_out for any two m; inscribed pyramids of
-  m = 4, 8, 16, 64, 256 are nested (edges at 2πk/m), so φ_in falls with m.
-  The library's circumscribed pyramids (facets at (2k+1)π/m) are not nested,
-  so φ_out need not rise with m: measured, not asserted.
+  m = 4, 8, 16, 64, 256 are nested (edges at 2πk/m), so φ_in falls with m;
+  the circumscribed ones (faces tangent at 2πk/m) are nested the other way,
+  so φ_out rises with m.
 * The planar problem embedded in 3-D: the paper's fingers (z joint axes), the
   paper's rectangle given depth as a box, contacts at z = 0, in-plane
   vertices: the spatial LP with the aligned 4-sided inscribed pyramid
@@ -132,7 +132,7 @@ SANDWICH = 256
 
 def test_bracket_narrows_with_more_sides(capsys):
     rng = np.random.default_rng(77)
-    checked, out_monotone, out_pairs = 0, 0, 0
+    checked = 0
     gaps = {m: [] for m in BRACKET_SIDES + (SANDWICH,)}
     for trial in range(15):
         inst = random_spatial_grasp(rng, 3, rng.uniform(0.3, 0.8), low_contact=False)
@@ -147,25 +147,22 @@ def test_bracket_narrows_with_more_sides(capsys):
                 continue
             checked += 1
             ms = BRACKET_SIDES + (SANDWICH,)
-            # inscribed pyramids nested: φ_in never rises
+            # nested pyramids: φ_in never rises with m, φ_out never falls
             for a, b in zip(ms, ms[1:]):
                 assert phi_in[b] <= phi_in[a] * (1 + 1e-9) + 1e-12
+                assert phi_out[b] >= phi_out[a] * (1 - 1e-9) - 1e-12
             # any inscribed above any circumscribed; the 256-sided pair sandwiches the exact cone
             for m in ms:
                 for k in ms:
                     assert phi_in[m] >= phi_out[k] * (1 - 1e-9) - 1e-12
                 gaps[m].append(phi_in[m] / phi_out[m] - 1)
             assert phi_in[SANDWICH] / phi_out[SANDWICH] - 1 < 1e-3
-            for a, b in zip(BRACKET_SIDES, BRACKET_SIDES[1:]):
-                out_pairs += 1
-                out_monotone += phi_out[b] >= phi_out[a] * (1 - 1e-9)
     assert checked >= 30
     # the bracket shrinks: its widest at m = 64 is narrower than its median at m = 4
     assert max(gaps[64]) < np.median(gaps[4])
     with capsys.disabled():
         print(f"\nbracket over {checked} vertices: median relative gap "
-              + ", ".join(f"m={m}: {np.median(gaps[m]):.2e}" for m in gaps)
-              + f"; circumscribed φ rose with m in {out_monotone}/{out_pairs} steps")
+              + ", ".join(f"m={m}: {np.median(gaps[m]):.2e}" for m in gaps))
 
 
 # --------------------------------------------- (c) the planar problem in 3-D

@@ -79,10 +79,10 @@ def cone_rows(space, normal, mu, sides=8, approximation=None):
     """Rows C with f in the (linearised) cone ⇔ C f ≤ 0, written from the normal.
 
     Planar (exact): −n·f ≤ 0, ±t·f − μ n·f ≤ 0 with t = ẑ × n.
-    Spatial m-sided pyramid with edges at angles 2πk/m about n (t1 as the
-    library's, t2 = n × t1): its facets are tangent directions b = (2k+1)π/m,
-    (cos b t1 + sin b t2)·f ≤ μ' n·f with μ' = μ cos(π/m) (inscribed: edges on
-    the cone) or μ' = μ (circumscribed: facets tangent to the cone).
+    Spatial m-sided pyramid about n (t1 as the library's, t2 = n × t1), facets
+    (cos b t1 + sin b t2)·f ≤ μ' n·f: inscribed, edges on the cone at angles
+    2πk/m, facets b = (2k+1)π/m with μ' = μ cos(π/m); circumscribed, facets
+    tangent to the cone at b = 2πk/m with μ' = μ.
     """
     n = np.asarray(normal, dtype=float)
     n = n / np.linalg.norm(n)
@@ -92,10 +92,11 @@ def cone_rows(space, normal, mu, sides=8, approximation=None):
         return np.array([-n2, t2 - mu * n2, -t2 - mu * n2])
     t1 = unit_orthogonal(n)
     t2 = np.cross(n, t1)
-    eff = mu * math.cos(math.pi / sides) if approximation == graspopt.ConeApproximation.INSCRIBED else mu
+    inscribed = approximation == graspopt.ConeApproximation.INSCRIBED
+    eff = mu * math.cos(math.pi / sides) if inscribed else mu
     rows = [-n]
     for k in range(sides):
-        b = (2 * k + 1) * math.pi / sides
+        b = (2 * k + (1 if inscribed else 0)) * math.pi / sides
         rows.append(math.cos(b) * t1 + math.sin(b) * t2 - eff * n)
     return np.array(rows)
 

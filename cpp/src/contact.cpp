@@ -87,14 +87,17 @@ Eigen::MatrixXd friction_cone_generators(Space space, const Eigen::Vector3d& nor
   }
   if (sides < 3) throw std::invalid_argument("sides: a friction pyramid needs at least 3 sides, got " + std::to_string(sides));
   constexpr double kPi = 3.141592653589793238462643383279502884;
-  // Inscribed: edges on the cone. Circumscribed: faces tangent to it, so the
-  // edges reach μ / cos(π/m).
-  const double reach = approximation == ConeApproximation::Inscribed ? friction : friction / std::cos(kPi / sides);
+  // Inscribed: edges on the cone, at 2πk/m. Circumscribed: faces tangent to
+  // it at 2πk/m, so its edges sit at (2k+1)π/m and reach μ / cos(π/m). Both
+  // kinds are then nested as m doubles (4 ⊂ 8 ⊂ 16 …, or ⊃), so each side of
+  // the bracket moves monotonically towards the exact cone.
+  const bool inscribed = approximation == ConeApproximation::Inscribed;
+  const double reach = inscribed ? friction : friction / std::cos(kPi / sides);
   const Eigen::Vector3d t1 = n.unitOrthogonal();
   const Eigen::Vector3d t2 = n.cross(t1);
   Eigen::MatrixXd E(3, sides);
   for (int k = 0; k < sides; ++k) {
-    const double a = 2.0 * kPi * k / sides;
+    const double a = kPi * (2 * k + (inscribed ? 0 : 1)) / sides;
     E.col(k) = n + reach * (std::cos(a) * t1 + std::sin(a) * t2);
   }
   return E;
