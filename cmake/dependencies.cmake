@@ -11,3 +11,5 @@ get_target_property(TOMLPLUSPLUS_INCLUDE_DIRS tomlplusplus::tomlplusplus INTERFA
 # URDF hands (urdf_hand.cpp): Debian's liburdfdom-dev; graspopt converts the
 # model to KDL itself (no kdl_parser).
 find_package(urdfdom REQUIRED)      # target urdfdom::urdfdom_model
+# Mesh files (mesh.cpp): Debian's libassimp-dev, kept out of the public headers.
+find_package(assimp REQUIRED)       # target assimp::assimp

@@ -16,7 +16,7 @@ for arg in "$@"; do
 done
 
 PYTHON=${PYTHON:-python3}
-DEBIAN_PACKAGES=(g++ libeigen3-dev liborocos-kdl-dev libfcl-dev libnlopt-cxx-dev libtomlplusplus-dev liburdfdom-dev)
+DEBIAN_PACKAGES=(g++ libeigen3-dev liborocos-kdl-dev libfcl-dev libnlopt-cxx-dev libtomlplusplus-dev liburdfdom-dev libassimp-dev)
 command -v cmake >/dev/null 2>&1 || DEBIAN_PACKAGES+=(cmake)
 # The C++ tests' framework.
 TEST_DEBIAN_PACKAGES=(libgtest-dev)

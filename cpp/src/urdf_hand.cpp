@@ -1,11 +1,14 @@
 #include "graspopt/urdf_hand.hpp"
 
+#include "graspopt/collision.hpp"
+
 #include <kdl/chain.hpp>
 #include <kdl/segment.hpp>
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -18,7 +21,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument("urdf: " + what); }
 
-std::string quoted(const std::string& s) { return "'" + s + "'"; }
+std::string in_quotes(const std::string& s) { return "'" + s + "'"; }
 
 Pose to_pose(const urdf::Pose& p) {
   double x, y, z, w;
@@ -60,15 +63,29 @@ struct Body {
   }
 };
 
+// What a finger link or the palm is made of once fixed links are folded in:
+// its mass and (when asked for) its collision shapes, in its frame.
+struct Part {
+  Body body;
+  std::vector<Shape> shapes;
+};
+
+// How <collision> is read: not at all for load_urdf_fingers (mass only),
+// meshes relative to the URDF's directory otherwise.
+struct GeometryReading {
+  bool wanted = false;
+  std::filesystem::path urdf_dir;
+};
+
 // A link's own <inertial>, in the link's frame.
 Body link_body(const urdf::Link& link) {
   const urdf::Inertial& in = *link.inertial;
   Eigen::Matrix3d I;
   I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
   if (!std::isfinite(in.mass) || in.mass < 0.0 || !I.allFinite())
-    fail("link " + quoted(link.name) + ": <inertial> mass must be finite and non-negative, its inertia finite");
+    fail("link " + in_quotes(link.name) + ": <inertial> mass must be finite and non-negative, its inertia finite");
   if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues().minCoeff() < -1e-12 * (1.0 + I.norm()))
-    fail("link " + quoted(link.name) + ": <inertia> is not positive semi-definite");
+    fail("link " + in_quotes(link.name) + ": <inertia> is not positive semi-definite");
   return Body{in.mass, Eigen::Vector3d::Zero(), I}.moved(to_pose(in.origin));
 }
 
@@ -88,39 +105,113 @@ bool moving(const urdf::Joint& j) { return j.type != urdf::Joint::FIXED; }
 
 // Refuses what a graspopt finger cannot represent.
 void check_joint(const urdf::Joint& j) {
-  const std::string where = "joint " + quoted(j.name) + " (" + quoted(j.parent_link_name) + " -> " +
-                            quoted(j.child_link_name) + ")";
+  const std::string where = "joint " + in_quotes(j.name) + " (" + in_quotes(j.parent_link_name) + " -> " +
+                            in_quotes(j.child_link_name) + ")";
   if (j.type != urdf::Joint::REVOLUTE && j.type != urdf::Joint::CONTINUOUS && j.type != urdf::Joint::FIXED)
     fail(where + " is " + type_name(j.type) + ": a finger's joints must be revolute or continuous (or fixed, folded)");
   if (j.mimic)
-    fail(where + " mimics joint " + quoted(j.mimic->joint_name) +
+    fail(where + " mimics joint " + in_quotes(j.mimic->joint_name) +
          ": coupled (mimic) joints are not supported; each joint is driven on its own");
+}
+
+// package://pkg/rest: the first directory named pkg at or above the URDF's
+// directory, or a folder pkg inside one of them; other names relative to the
+// URDF's directory (absolute ones as they are); file:// stripped.
+std::filesystem::path mesh_path(const std::string& filename, const GeometryReading& reading,
+                                const std::string& link) {
+  namespace fs = std::filesystem;
+  const std::string package = "package://", file = "file://";
+  if (filename.rfind(file, 0) == 0) return fs::path(filename.substr(file.size()));
+  if (filename.rfind(package, 0) != 0) {
+    const fs::path p(filename);
+    return p.is_absolute() ? p : reading.urdf_dir / p;
+  }
+  const std::string rest = filename.substr(package.size());
+  const size_t slash = rest.find('/');
+  if (slash == std::string::npos || slash == 0)
+    fail("link " + in_quotes(link) + ": mesh " + in_quotes(filename) + " names no package (package://pkg/path)");
+  const std::string pkg = rest.substr(0, slash), inside = rest.substr(slash + 1);
+  std::error_code ec;
+  for (fs::path dir = fs::absolute(reading.urdf_dir, ec);; dir = dir.parent_path()) {
+    if (dir.filename() == pkg) return dir / inside;
+    if (fs::is_directory(dir / pkg, ec)) return dir / pkg / inside;
+    if (dir == dir.parent_path()) break;
+  }
+  fail("link " + in_quotes(link) + ": mesh " + in_quotes(filename) + ": no directory named " + in_quotes(pkg) +
+       " at or above the URDF's directory " + in_quotes(reading.urdf_dir.string()));
+}
+
+// A link's <collision> shapes, each at its pose in the link's frame.
+std::vector<Shape> link_shapes(const urdf::Link& link, const GeometryReading& reading) {
+  std::vector<Shape> shapes;
+  if (!reading.wanted) return shapes;
+  for (const auto& c : link.collision_array) {
+    if (!c || !c->geometry) continue;
+    const Pose at = to_pose(c->origin);
+    const std::string where = "link " + in_quotes(link.name) + " <collision>: ";
+    try {
+      switch (c->geometry->type) {
+        case urdf::Geometry::SPHERE:
+          shapes.push_back(Shape::sphere(static_cast<const urdf::Sphere&>(*c->geometry).radius, at));
+          break;
+        case urdf::Geometry::BOX: {
+          const urdf::Vector3& d = static_cast<const urdf::Box&>(*c->geometry).dim;
+          shapes.push_back(Shape::box(Eigen::Vector3d(d.x, d.y, d.z), at));
+          break;
+        }
+        case urdf::Geometry::CYLINDER: {
+          const auto& cyl = static_cast<const urdf::Cylinder&>(*c->geometry);
+          shapes.push_back(Shape::cylinder(cyl.radius, cyl.length, at));
+          break;
+        }
+        case urdf::Geometry::MESH: {
+          const auto& m = static_cast<const urdf::Mesh&>(*c->geometry);
+          const std::string file = mesh_path(m.filename, reading, link.name).string();
+          shapes.push_back(Shape::mesh(load_mesh(file, Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z)), at));
+          break;
+        }
+      }
+    } catch (const std::invalid_argument& e) {
+      const std::string message = e.what();
+      if (message.rfind("urdf: ", 0) == 0) throw;
+      fail(where + message);
+    }
+  }
+  return shapes;
+}
+
+// `link`'s mass and shapes, at `pose` in the part's frame, added into the part.
+void fold(const urdf::Link& link, const Pose& pose, const GeometryReading& reading, Part& part) {
+  if (link.inertial) part.body.add(link_body(link).moved(pose));
+  for (const Shape& s : link_shapes(link, reading)) part.shapes.push_back(s.placed(pose * s.pose()));
 }
 
 // The links rigidly attached to `link` through fixed joints (not through
 // `skip`, the path's next joint), added into `body` (frame of `link`).
 void add_fixed_subtree(const urdf::Link& link, const Pose& pose, const urdf::Joint* skip, const std::string& finger_link,
-                       Body& body) {
+                       const GeometryReading& reading, Part& part) {
   for (const auto& j : link.child_joints) {
     if (j.get() == skip) continue;
     check_joint(*j);
     if (moving(*j))
-      fail("joint " + quoted(j->name) + " moves link " + quoted(j->child_link_name) + ", which hangs off finger link " +
-           quoted(finger_link) + " but is not on the palm-to-tip path: the finger would drop its mass");
+      fail("joint " + in_quotes(j->name) + " moves link " + in_quotes(j->child_link_name) + ", which hangs off finger link " +
+           in_quotes(finger_link) + " but is not on the palm-to-tip path: the finger would drop its mass");
     for (const auto& c : link.child_links) {
       if (c->name != j->child_link_name) continue;
       const Pose at = pose * to_pose(j->parent_to_joint_origin_transform);
-      if (c->inertial) body.add(link_body(*c).moved(at));
-      add_fixed_subtree(*c, at, nullptr, finger_link, body);
+      fold(*c, at, reading, part);
+      add_fixed_subtree(*c, at, nullptr, finger_link, reading, part);
     }
   }
 }
 
-Finger convert(const urdf::ModelInterface& model, const std::string& palm, const std::string& tip) {
+// One finger; its links' shapes (each in its link's frame) into `shapes` when geometry is read.
+Finger convert(const urdf::ModelInterface& model, const std::string& palm, const std::string& tip,
+               const GeometryReading& reading, std::vector<std::vector<Shape>>& shapes) {
   const urdf::LinkConstSharedPtr palm_link = model.getLink(palm), tip_link = model.getLink(tip);
-  if (!palm_link) fail("palm: no link " + quoted(palm) + " in the URDF");
-  if (!tip_link) fail("tip: no link " + quoted(tip) + " in the URDF");
-  if (palm == tip) fail("tip " + quoted(tip) + " is the palm itself: a finger needs at least one joint");
+  if (!palm_link) fail("palm: no link " + in_quotes(palm) + " in the URDF");
+  if (!tip_link) fail("tip: no link " + in_quotes(tip) + " in the URDF");
+  if (palm == tip) fail("tip " + in_quotes(tip) + " is the palm itself: a finger needs at least one joint");
 
   // The path, tip first, up to the palm.
   std::vector<urdf::LinkConstSharedPtr> path{tip_link};
@@ -129,8 +220,8 @@ Finger convert(const urdf::ModelInterface& model, const std::string& palm, const
     if (!parent) {
       for (urdf::LinkConstSharedPtr l = palm_link->getParent(); l; l = l->getParent())
         if (l == tip_link)
-          fail("tip " + quoted(tip) + " is above palm " + quoted(palm) + " (an ancestor of it), not below it");
-      fail("palm " + quoted(palm) + " is not an ancestor of tip " + quoted(tip) +
+          fail("tip " + in_quotes(tip) + " is above palm " + in_quotes(palm) + " (an ancestor of it), not below it");
+      fail("palm " + in_quotes(palm) + " is not an ancestor of tip " + in_quotes(tip) +
            ": they lie on different branches of the URDF tree");
     }
     path.push_back(parent);
@@ -144,15 +235,16 @@ Finger convert(const urdf::ModelInterface& model, const std::string& palm, const
   bool started = false;
   std::string seg_link;
   KDL::Joint seg_joint;
-  Body seg_body;
+  Part seg;
 
   auto finish_segment = [&](const Pose& f_tip) {
     // KDL wants the segment's inertia in its tip frame (docs/decisions.md, "KDL's conventions").
-    const Body b = seg_body.moved(f_tip.inverse());
+    const Body b = seg.body.moved(f_tip.inverse());
     const Eigen::Matrix3d& I = b.inertia;
     const KDL::RigidBodyInertia inertia(b.mass, KDL::Vector(b.com.x(), b.com.y(), b.com.z()),
                                         KDL::RotationalInertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)));
     chain.addSegment(KDL::Segment(seg_link, seg_joint, to_kdl(f_tip), inertia));
+    shapes.push_back(std::move(seg.shapes));
   };
 
   for (size_t i = 1; i < path.size(); ++i) {
@@ -162,29 +254,29 @@ Finger convert(const urdf::ModelInterface& model, const std::string& palm, const
     const Pose origin = to_pose(j.parent_to_joint_origin_transform);
     if (!moving(j)) {  // folded into the pose to the next joint, its mass into the current segment
       to_here = to_here * origin;
-      if (started && link.inertial) seg_body.add(link_body(link).moved(to_here));
+      if (started) fold(link, to_here, reading, seg);
     } else {
       if (started)
         finish_segment(to_here * origin);
       else
         mount = to_here * origin;
       const Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
-      if (!(axis.norm() > 1e-12)) fail("joint " + quoted(j.name) + ": its <axis> is zero");
+      if (!(axis.norm() > 1e-12)) fail("joint " + in_quotes(j.name) + ": its <axis> is zero");
       const Eigen::Vector3d a = axis.normalized();
       seg_joint = KDL::Joint(j.name, KDL::Vector::Zero(), KDL::Vector(a.x(), a.y(), a.z()), KDL::Joint::RotAxis);
       seg_link = link.name;
       if (!link.inertial)
-        fail("link " + quoted(link.name) + " (moved by joint " + quoted(j.name) +
+        fail("link " + in_quotes(link.name) + " (moved by joint " + in_quotes(j.name) +
              ") has no <inertial>: its mass is needed for M_r and g_r");
-      seg_body = link_body(link);
+      seg = Part{link_body(link), link_shapes(link, reading)};
       to_here = Pose::Identity();
       started = true;
       if (j.type == urdf::Joint::CONTINUOUS) {
         lower.push_back(-kInf), upper.push_back(kInf);  // unbounded
       } else {
-        if (!j.limits) fail("joint " + quoted(j.name) + ": a revolute joint needs <limit lower upper>");
+        if (!j.limits) fail("joint " + in_quotes(j.name) + ": a revolute joint needs <limit lower upper>");
         if (!(j.limits->lower <= j.limits->upper))
-          fail("joint " + quoted(j.name) + ": <limit> lower > upper");
+          fail("joint " + in_quotes(j.name) + ": <limit> lower > upper");
         lower.push_back(j.limits->lower), upper.push_back(j.limits->upper);
       }
       effort.push_back(j.limits && j.limits->effort > 0.0 ? j.limits->effort : kInf);
@@ -192,42 +284,96 @@ Finger convert(const urdf::ModelInterface& model, const std::string& palm, const
     // Fixed-attached links off the path, on a moving link or one fixed to it.
     if (started) {
       const urdf::Joint* next = i + 1 < path.size() ? path[i + 1]->parent_joint.get() : nullptr;
-      add_fixed_subtree(link, to_here, next, seg_link, seg_body);
+      add_fixed_subtree(link, to_here, next, seg_link, reading, seg);
     }
   }
-  if (!started) fail("no moving joint between palm " + quoted(palm) + " and tip " + quoted(tip));
+  if (!started) fail("no moving joint between palm " + in_quotes(palm) + " and tip " + in_quotes(tip));
   finish_segment(to_here);  // the last segment ends at the tip link's frame
 
   auto vec = [](const std::vector<double>& v) { return Eigen::Map<const Eigen::VectorXd>(v.data(), v.size()).eval(); };
   return Finger(chain, vec(lower), vec(upper), vec(effort), mount, tip);
 }
 
-std::vector<Finger> convert_all(const urdf::ModelInterfaceSharedPtr& model, const std::string& palm,
-                                const std::vector<std::string>& tips) {
+// The palm's shapes: its own and those of every link fixed to it (directly
+// or through other fixed links), in the palm's frame; moving joints lead to fingers.
+void add_palm_shapes(const urdf::Link& link, const Pose& pose, const GeometryReading& reading,
+                     std::vector<Shape>& shapes) {
+  for (const Shape& s : link_shapes(link, reading)) shapes.push_back(s.placed(pose * s.pose()));
+  for (const auto& j : link.child_joints) {
+    if (moving(*j)) continue;
+    for (const auto& c : link.child_links)
+      if (c->name == j->child_link_name)
+        add_palm_shapes(*c, pose * to_pose(j->parent_to_joint_origin_transform), reading, shapes);
+  }
+}
+
+UrdfHandParts convert_all(const urdf::ModelInterfaceSharedPtr& model, const std::string& palm,
+                          const std::vector<std::string>& tips, const GeometryReading& reading) {
   if (tips.empty()) fail("tips: name at least one tip link");
-  std::vector<Finger> fingers;
-  for (const std::string& tip : tips) fingers.push_back(convert(*model, palm, tip));
-  return fingers;
+  if (!model->getLink(palm)) throw UrdfHandError(UrdfHandError::Part::Palm, -1, "urdf: palm: no link " + in_quotes(palm) + " in the URDF");
+  UrdfHandParts parts;
+  for (size_t i = 0; i < tips.size(); ++i) {
+    std::vector<std::vector<Shape>> shapes;
+    try {
+      parts.fingers.push_back(convert(*model, palm, tips[i], reading, shapes));
+    } catch (const std::invalid_argument& e) {
+      throw UrdfHandError(UrdfHandError::Part::Finger, static_cast<int>(i), e.what());
+    }
+    parts.geometry.links.push_back(std::move(shapes));
+    std::vector<std::string> names;
+    for (unsigned k = 0; k < parts.fingers.back().chain().getNrOfSegments(); ++k)
+      names.push_back(parts.fingers.back().chain().getSegment(k).getName());
+    parts.geometry.link_names.push_back(std::move(names));
+  }
+  try {
+    if (reading.wanted) add_palm_shapes(*model->getLink(palm), Pose::Identity(), reading, parts.geometry.palm);
+  } catch (const std::invalid_argument& e) {
+    throw UrdfHandError(UrdfHandError::Part::Palm, -1, e.what());
+  }
+  return parts;
+}
+
+urdf::ModelInterfaceSharedPtr parse_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw UrdfHandError(UrdfHandError::Part::File, -1, "urdf: cannot open file " + in_quotes(path));
+  std::stringstream text;
+  text << in.rdbuf();
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
+  if (!model)
+    throw UrdfHandError(UrdfHandError::Part::File, -1,
+                        "urdf: file " + in_quotes(path) + " is not a valid URDF (urdfdom could not parse it; its message is on stderr)");
+  return model;
+}
+
+urdf::ModelInterfaceSharedPtr parse_text(const std::string& xml) {
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
+  if (!model)
+    throw UrdfHandError(UrdfHandError::Part::File, -1,
+                        "urdf: the text is not a valid URDF (urdfdom could not parse it; its message is on stderr)");
+  return model;
 }
 
 }  // namespace
 
 std::vector<Finger> urdf_fingers_from_string(const std::string& xml, const std::string& palm,
                                              const std::vector<std::string>& tips) {
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
-  if (!model) fail("the text is not a valid URDF (urdfdom could not parse it; its message is on stderr)");
-  return convert_all(model, palm, tips);
+  return convert_all(parse_text(xml), palm, tips, GeometryReading{}).fingers;
 }
 
 std::vector<Finger> load_urdf_fingers(const std::string& path, const std::string& palm,
                                       const std::vector<std::string>& tips) {
-  std::ifstream in(path);
-  if (!in) fail("cannot open file " + quoted(path));
-  std::stringstream text;
-  text << in.rdbuf();
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
-  if (!model) fail("file " + quoted(path) + " is not a valid URDF (urdfdom could not parse it; its message is on stderr)");
-  return convert_all(model, palm, tips);
+  return convert_all(parse_file(path), palm, tips, GeometryReading{}).fingers;
+}
+
+UrdfHandParts load_urdf_hand_parts(const std::string& path, const std::string& palm,
+                                   const std::vector<std::string>& tips) {
+  return convert_all(parse_file(path), palm, tips,
+                     GeometryReading{true, std::filesystem::path(path).parent_path()});
+}
+
+UrdfHandParts urdf_hand_parts_from_string(const std::string& xml, const std::string& palm,
+                                          const std::vector<std::string>& tips, const std::string& base_dir) {
+  return convert_all(parse_text(xml), palm, tips, GeometryReading{true, std::filesystem::path(base_dir)});
 }
 
 std::vector<std::string> joint_names(const Finger& finger) {

@@ -5,8 +5,10 @@
 // "Hands from URDF, and inverse kinematics", gives the rules.
 #pragma once
 
+#include "graspopt/collision.hpp"
 #include "graspopt/finger.hpp"
 
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -30,6 +32,41 @@ std::vector<Finger> load_urdf_fingers(const std::string& path, const std::string
 /// \brief The same from URDF text.
 std::vector<Finger> urdf_fingers_from_string(const std::string& xml, const std::string& palm,
                                              const std::vector<std::string>& tips);
+
+/// \brief What load_urdf_hand_parts throws: the message, and which part of
+/// the request is to blame (so a scenario reader can name its own field).
+class UrdfHandError : public std::invalid_argument {
+ public:
+  enum class Part { File, Palm, Finger };
+  UrdfHandError(Part part, int finger, const std::string& message)
+      : std::invalid_argument(message), part_(part), finger_(finger) {}
+  Part part() const noexcept { return part_; }
+  int finger() const noexcept { return finger_; }  ///< the index into `tips` (Part::Finger), else -1
+
+ private:
+  Part part_;
+  int finger_;
+};
+
+/// \brief The fingers and their collision geometry, read in one pass.
+struct UrdfHandParts {
+  std::vector<Finger> fingers;
+  HandGeometry geometry;  ///< link names are the URDF links moved by each joint
+};
+
+/// \brief load_urdf_fingers plus every <collision> (box, sphere, cylinder,
+/// mesh) of the palm, the finger links and the links fixed to them, folded
+/// like the inertias (docs/decisions.md, "Collision geometry"). Mesh files:
+/// `package://pkg/rest` is `rest` inside the first directory named `pkg` at or
+/// above the URDF's directory (or a folder `pkg` in one of them); other names
+/// are relative to the URDF's directory.
+/// \throws UrdfHandError as load_urdf_fingers, and for a bad shape or a mesh
+///   that cannot be found or read, naming the link and the file.
+UrdfHandParts load_urdf_hand_parts(const std::string& path, const std::string& palm,
+                                   const std::vector<std::string>& tips);
+/// The same from URDF text; meshes relative to `base_dir`.
+UrdfHandParts urdf_hand_parts_from_string(const std::string& xml, const std::string& palm,
+                                          const std::vector<std::string>& tips, const std::string& base_dir = ".");
 
 /// \brief The URDF names of a finger's joints (its KDL joint names), base first.
 std::vector<std::string> joint_names(const Finger& finger);

@@ -1,0 +1,97 @@
+// graspopt: a hand read from URDF, as one thing: its fingers (palm → tip
+// chains), where each finger touches (a sphere or a point fixed in its tip
+// link), a rest posture for redundant inverse kinematics, and the collision
+// geometry of the palm and links. Kinematics, dynamics, IK and collision
+// queries for finger i at joint angles q and a palm pose `base` (the hand
+// frame in the world; identity: results in the palm frame).
+#pragma once
+
+#include "graspopt/collision.hpp"
+#include "graspopt/finger.hpp"
+#include "graspopt/general_ik.hpp"
+#include "graspopt/urdf_hand.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace graspopt {
+
+/// \brief Where a finger touches: a sphere fixed in its tip link (radius 0: a point).
+struct TipContact {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< in the tip link's frame (m)
+  double radius = 0.0;                               ///< m, ≥ 0
+};
+
+/// \brief One finger of load_hand: its tip link, contact and rest posture.
+struct FingerSpec {
+  std::string tip;
+  TipContact contact;
+  std::optional<Eigen::VectorXd> rest;  ///< the IK's rest posture (one angle per joint); default the limits' midpoint
+};
+
+class HandModel {
+ public:
+  /// \throws std::invalid_argument naming `fingers[i].contact`/`.rest` when
+  ///   they do not fit (a negative or non-finite radius, a rest of the wrong size).
+  HandModel(std::string urdf, std::string palm, std::vector<FingerSpec> specs, UrdfHandParts parts,
+            const IkOptions& ik_options = {});
+
+  const std::string& urdf() const { return urdf_; }
+  const std::string& palm() const { return palm_; }
+  const std::vector<Finger>& fingers() const { return fingers_; }
+  const std::vector<FingerSpec>& specs() const { return specs_; }
+  const HandGeometry& geometry() const { return geometry_; }
+  int size() const { return static_cast<int>(fingers_.size()); }
+  const Finger& finger(int i) const;
+
+  /// Joint origins and the tip link's origin (3 × (joints + 1)), world frame.
+  Eigen::Matrix3Xd joint_points(int i, const Eigen::VectorXd& q, const Pose& base = Pose::Identity()) const;
+  /// The tip link's frame in the world.
+  Pose tip_frame(int i, const Eigen::VectorXd& q, const Pose& base = Pose::Identity()) const;
+  /// The contact sphere's centre in the world.
+  Eigen::Vector3d contact_centre(int i, const Eigen::VectorXd& q, const Pose& base = Pose::Identity()) const;
+  /// Where the sphere touches a surface of inward unit normal n: centre + r n.
+  Eigen::Vector3d contact_point(int i, const Eigen::VectorXd& q, const Eigen::Vector3d& inward_normal,
+                                const Pose& base = Pose::Identity()) const;
+  /// ṗ = J q̇ (3 × joints) of the contact centre (fixed in the tip link).
+  Eigen::MatrixXd contact_jacobian(int i, const Eigen::VectorXd& q, const Pose& base = Pose::Identity()) const;
+  /// Of a world point attached to link `link` (as graspopt::point_jacobian).
+  Eigen::MatrixXd point_jacobian(int i, const Eigen::VectorXd& q, int link, const Eigen::Vector3d& point,
+                                 const Pose& base = Pose::Identity()) const;
+  /// M_r(q).
+  Eigen::MatrixXd joint_inertia(int i, const Eigen::VectorXd& q) const;
+  /// g_r(q, g), gravity g in the world.
+  Eigen::VectorXd gravity_torques(int i, const Eigen::VectorXd& q, const Eigen::Vector3d& gravity,
+                                  const Pose& base = Pose::Identity()) const;
+
+  /// \brief Joint angles that put the contact on `target` (world) where the
+  /// object's inward unit normal is `inward_normal`: the centre goes to
+  /// target − r·n (a point contact: to the target), redundancy by the rest.
+  /// \throws std::invalid_argument when the normal is not unit (to 1e-6) and r > 0.
+  GeneralIkResult inverse_kinematics(int i, const Eigen::Vector3d& target, const Eigen::Vector3d& inward_normal,
+                                     const Pose& base = Pose::Identity()) const;
+
+  /// Collision queries (collision.hpp: the pairs, the tolerance); q[i] per finger.
+  Clearance finger_finger(const std::vector<Eigen::VectorXd>& q, const Pose& base = Pose::Identity()) const;
+  Clearance finger_palm(const std::vector<Eigen::VectorXd>& q, const Pose& base = Pose::Identity()) const;
+  std::vector<Clearance> finger_object(int i, const Eigen::VectorXd& q, const std::vector<Shape>& object,
+                                       const Pose& object_pose, const Pose& base = Pose::Identity()) const;
+  Clearance palm_object(const std::vector<Shape>& object, const Pose& object_pose,
+                        const Pose& base = Pose::Identity()) const;
+
+ private:
+  std::string urdf_, palm_;
+  std::vector<FingerSpec> specs_;
+  std::vector<Finger> fingers_;
+  HandGeometry geometry_;
+  std::vector<GeneralIk> ik_;
+};
+
+/// \brief Reads the URDF at `path` (load_urdf_hand_parts) and makes the hand.
+/// \throws UrdfHandError (a std::invalid_argument) saying whether the file,
+///   the palm or finger k is to blame; std::invalid_argument for a bad spec.
+HandModel load_hand(const std::string& path, const std::string& palm, const std::vector<FingerSpec>& fingers,
+                    const IkOptions& ik_options = {});
+
+}  // namespace graspopt
