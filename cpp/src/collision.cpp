@@ -11,6 +11,7 @@
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
 #include <cmath>
@@ -115,11 +116,22 @@ Shape Shape::placed(const Pose& pose) const {
 }
 
 Clearance shape_clearance(const Shape& a, const Pose& frame_a, const Shape& b, const Pose& frame_b) {
+  const fcl::Transform3d ta = frame_a * a.pose(), tb = frame_b * b.pose();
+  Clearance c;
+  // FCL 0.7's distance between a mesh and an overlapping shape is not
+  // defined (it can return an unset value): ask collide() first there.
+  if (a.kind() == Shape::Kind::Mesh || b.kind() == Shape::Kind::Mesh || a.kind() == Shape::Kind::Fcl ||
+      b.kind() == Shape::Kind::Fcl) {
+    fcl::CollisionRequestd request;
+    fcl::CollisionResultd result;
+    if (fcl::collide(a.geometry().get(), ta, b.geometry().get(), tb, request, result) > 0) {
+      c.colliding = true;
+      return c;
+    }
+  }
   fcl::DistanceRequestd request;  // GJK to its default 1e-6 m; exact closed forms where FCL has them
   fcl::DistanceResultd result;
-  const fcl::Transform3d ta = frame_a * a.pose(), tb = frame_b * b.pose();
   fcl::distance(a.geometry().get(), ta, b.geometry().get(), tb, request, result);
-  Clearance c;
   // FCL reports an overlap as a distance ≤ 0 (−1 or a depth, by pair); graspopt reports 0 and colliding.
   c.colliding = !(result.min_distance > 0.0);
   c.distance = c.colliding ? 0.0 : result.min_distance;

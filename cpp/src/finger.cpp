@@ -135,9 +135,11 @@ Finger::Finger(const KDL::Chain& chain, const Eigen::VectorXd& lower, const Eige
       throw std::invalid_argument("lower/upper: " + what + " has limits that are NaN or inverted");
     if (!(effort_[k] > 0.0)) throw std::invalid_argument("effort_limits: " + what + " must be positive");
     // Planar as for links: z axes, tips in the plane, and no rotation the Link model lacks.
-    Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(seg.getFrameToTip().M.data);
-    if ((from_kdl(j.JointAxis()) - Eigen::Vector3d::UnitZ()).norm() > 1e-12 ||
-        std::abs(seg.getFrameToTip().p.z()) > 1e-12 || (R - Eigen::Matrix3d::Identity()).norm() > 1e-12)
+    // getFrameToTip() returns a copy: keep it alive while R views its rotation.
+    const KDL::Frame f_tip = seg.getFrameToTip();
+    Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(f_tip.M.data);
+    if ((from_kdl(j.JointAxis()) - Eigen::Vector3d::UnitZ()).norm() > 1e-12 || std::abs(f_tip.p.z()) > 1e-12 ||
+        (R - Eigen::Matrix3d::Identity()).norm() > 1e-12)
       planar = false;
   }
   planar_ = planar;

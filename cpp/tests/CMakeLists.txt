@@ -38,3 +38,7 @@ target_compile_definitions(test_scenario_file PRIVATE GRASPOPT_EXAMPLES_DIR="${P
 # URDF hands and the general IK.
 graspopt_add_test(test_urdf)
 target_compile_definitions(test_urdf PRIVATE GRASPOPT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+
+# Meshes, FCL collision geometry, the hand model.
+graspopt_add_test(test_collision)
+target_compile_definitions(test_collision PRIVATE GRASPOPT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")

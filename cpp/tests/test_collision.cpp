@@ -1,0 +1,369 @@
+// Tests of meshes, FCL collision geometry and the hand model, against closed
+// forms derived here: sphere–box, capsule–capsule (segment distance by a
+// separate 1-D minimisation), box–box, a mesh cube against a sphere, and the
+// URDF hands of tests/data with distances worked out by hand.
+#include "graspopt/collision.hpp"
+#include "graspopt/hand_model.hpp"
+#include "graspopt/mesh.hpp"
+#include "graspopt/urdf_hand.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <unistd.h>
+#include <string>
+
+using namespace graspopt;
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+
+namespace {
+
+constexpr double kPi = 3.141592653589793238462643383279502884;
+constexpr double kGjk = 1e-6;  // FCL's GJK tolerance, as collision.hpp states
+const std::string kData = GRASPOPT_TEST_DATA_DIR;
+
+std::mt19937& rng() {
+  static std::mt19937 engine(15u);
+  return engine;
+}
+double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng()); }
+
+Pose random_pose(double spread) {
+  Pose p = Pose::Identity();
+  p.linear() = Eigen::Quaterniond(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1), uniform(-1, 1)).normalized().toRotationMatrix();
+  p.translation() = Vector3d(uniform(-spread, spread), uniform(-spread, spread), uniform(-spread, spread));
+  return p;
+}
+
+Pose at(const Vector3d& t) {
+  Pose p = Pose::Identity();
+  p.translation() = t;
+  return p;
+}
+
+// Distance from point p to the solid box of half sides h centred at the origin.
+double point_box(const Vector3d& p, const Vector3d& h) {
+  return (p.cwiseAbs() - h).cwiseMax(0.0).norm();
+}
+
+double point_segment(const Vector3d& p, const Vector3d& a, const Vector3d& b) {
+  const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+  return (a + t * (b - a) - p).norm();
+}
+
+// Segment–segment distance: the point-to-segment distance is convex along the
+// other segment, so a golden-section search finds its minimum.
+double segment_segment(const Vector3d& a0, const Vector3d& a1, const Vector3d& b0, const Vector3d& b1) {
+  const double g = (std::sqrt(5.0) - 1.0) / 2.0;
+  double lo = 0.0, hi = 1.0;
+  auto f = [&](double s) { return point_segment(a0 + s * (a1 - a0), b0, b1); };
+  for (int i = 0; i < 200; ++i) {
+    const double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+    if (f(x1) < f(x2)) hi = x2; else lo = x1;
+  }
+  return f(0.5 * (lo + hi));
+}
+
+TriangleMesh cube_mesh(double side) {
+  TriangleMesh m;
+  const double h = side / 2;
+  for (int i = 0; i < 8; ++i) m.vertices.emplace_back(i & 1 ? h : -h, i & 2 ? h : -h, i & 4 ? h : -h);
+  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : faces) {
+    m.triangles.emplace_back(f[0], f[1], f[2]);
+    m.triangles.emplace_back(f[0], f[2], f[3]);
+  }
+  return m;
+}
+
+std::filesystem::path scratch(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("graspopt_test_collision_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir / name;
+}
+
+void write(const std::filesystem::path& p, const std::string& text) {
+  std::filesystem::create_directories(p.parent_path());
+  std::ofstream(p) << text;
+}
+
+const char* kCubeObj =
+    "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
+    "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 3 4 8 7\nf 1 5 8 4\nf 2 3 7 6\n";
+
+}  // namespace
+
+TEST(Collision, SphereBoxMatchesClosedForm) {
+  for (int trial = 0; trial < 200; ++trial) {
+    const Vector3d sides(uniform(0.01, 0.2), uniform(0.01, 0.2), uniform(0.01, 0.2));
+    const double r = uniform(0.005, 0.05);
+    const Pose box_pose = random_pose(0.1), frame = random_pose(0.1);
+    const Vector3d centre_in_box(uniform(-0.3, 0.3), uniform(-0.3, 0.3), uniform(-0.3, 0.3));
+    const Vector3d centre = frame * box_pose * centre_in_box;
+    const double expected = point_box(centre_in_box, sides / 2) - r;
+    const Clearance c = shape_clearance(Shape::box(sides, box_pose), frame, Shape::sphere(r), at(centre));
+    if (expected > 1e-9) {
+      EXPECT_FALSE(c.colliding);
+      EXPECT_NEAR(c.distance, expected, 1e-9) << trial;  // FCL's sphere–box is a closed form
+    } else if (expected < -1e-9) {
+      EXPECT_TRUE(c.colliding);
+      EXPECT_EQ(c.distance, 0.0);
+    }
+  }
+}
+
+TEST(Collision, CapsuleCapsuleMatchesSegmentDistance) {
+  int apart = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const double ra = uniform(0.002, 0.02), rb = uniform(0.002, 0.02), la = uniform(0.01, 0.1), lb = uniform(0.01, 0.1);
+    const Pose pa = random_pose(0.08), pb = random_pose(0.08);
+    const Vector3d a0 = pa * Vector3d(0, 0, -la / 2), a1 = pa * Vector3d(0, 0, la / 2);
+    const Vector3d b0 = pb * Vector3d(0, 0, -lb / 2), b1 = pb * Vector3d(0, 0, lb / 2);
+    const double expected = segment_segment(a0, a1, b0, b1) - ra - rb;
+    const Clearance c = shape_clearance(Shape::capsule(ra, la), pa, Shape::capsule(rb, lb), pb);
+    if (expected > 1e-8) {
+      ++apart;
+      EXPECT_FALSE(c.colliding);
+      EXPECT_NEAR(c.distance, expected, 1e-8) << trial;
+    } else if (expected < -1e-8) {
+      EXPECT_TRUE(c.colliding) << trial;
+    }
+  }
+  EXPECT_GT(apart, 50);
+}
+
+TEST(Collision, BoxBoxWithinGjkTolerance) {
+  // Two boxes, the second turned about z, beside each other along x: the gap
+  // is between the first's face x = 0.05 and the second's nearest corner.
+  for (double theta : {0.0, 0.3, 0.7}) {
+    Pose p = at(Vector3d(0.2, 0.01, 0.0));
+    p.linear() = Eigen::AngleAxisd(theta, Vector3d::UnitZ()).toRotationMatrix();
+    const double reach = 0.03 * std::cos(theta) + 0.02 * std::sin(theta);  // half sides 0.03, 0.02
+    const Clearance c = shape_clearance(Shape::box(Vector3d(0.1, 0.1, 0.1)), Pose::Identity(),
+                                        Shape::box(Vector3d(0.06, 0.04, 0.02)), p);
+    EXPECT_NEAR(c.distance, 0.2 - reach - 0.05, kGjk) << theta;
+  }
+}
+
+TEST(Collision, MeshCubeAgainstSphere) {
+  const Shape cube = Shape::mesh(cube_mesh(0.2));
+  const Pose frame = random_pose(0.5);
+  // Face region, edge region, corner region, and overlapping a face.
+  for (const Vector3d& p : {Vector3d(0.3, 0.01, -0.02), Vector3d(0.2, 0.25, 0.0), Vector3d(0.25, -0.3, 0.2),
+                            Vector3d(0.11, 0.0, 0.0)}) {
+    const double r = 0.03, expected = point_box(p, Vector3d::Constant(0.1)) - r;
+    const Clearance c = shape_clearance(cube, frame, Shape::sphere(r), frame * at(p));
+    if (expected > 0) {
+      EXPECT_NEAR(c.distance, expected, kGjk) << p.transpose();
+      EXPECT_FALSE(c.colliding);
+    } else {
+      EXPECT_TRUE(c.colliding);
+    }
+  }
+}
+
+TEST(Collision, ShapesRefuseBadSizes) {
+  EXPECT_THROW(Shape::sphere(0.0), std::invalid_argument);
+  EXPECT_THROW(Shape::box(Vector3d(0.1, -1, 0.1)), std::invalid_argument);
+  EXPECT_THROW(Shape::cylinder(0.1, std::nan("")), std::invalid_argument);
+  TriangleMesh bad = cube_mesh(1);
+  bad.triangles[3] = Eigen::Vector3i(0, 1, 8);
+  try {
+    Shape::mesh(bad);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("triangle 3"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(Shape::mesh(TriangleMesh{}), std::invalid_argument);
+}
+
+TEST(Mesh, LoadsObjAndStlMergedAndScaled) {
+  const auto obj = scratch("cube.obj");
+  write(obj, kCubeObj);
+  const TriangleMesh m = load_mesh(obj.string(), Vector3d(0.1, 0.2, 0.3));
+  EXPECT_EQ(m.vertices.size(), 8u);
+  EXPECT_EQ(m.triangles.size(), 12u);
+  Eigen::AlignedBox3d box;
+  for (const auto& v : m.vertices) box.extend(v);
+  EXPECT_TRUE(box.max().isApprox(Vector3d(0.1, 0.2, 0.3), 1e-12));
+  EXPECT_TRUE(box.min().isApprox(-Vector3d(0.1, 0.2, 0.3), 1e-12));
+  // Outward triangles: each normal points away from the centre.
+  for (const auto& t : m.triangles) {
+    const Vector3d n = (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]);
+    EXPECT_GT(n.dot(m.vertices[t[0]] + m.vertices[t[1]] + m.vertices[t[2]]), 0.0);
+  }
+
+  const auto stl = scratch("tri.stl");
+  write(stl, "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n"
+             "facet normal 0 0 1\nouter loop\nvertex 1 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n");
+  const TriangleMesh s = load_mesh(stl.string());
+  EXPECT_EQ(s.triangles.size(), 2u);
+  EXPECT_EQ(s.vertices.size(), 4u);  // joined
+}
+
+TEST(Mesh, ErrorsNameTheFile) {
+  const std::string missing = scratch("nothere.obj").string();
+  try {
+    load_mesh(missing);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(missing), std::string::npos) << e.what();
+  }
+  const auto points = scratch("points.obj");
+  write(points, "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2\n");
+  try {
+    load_mesh(points.string());
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(points.string()), std::string::npos) << e.what();
+  }
+  const auto junk = scratch("junk.stl");
+  write(junk, "this is not a mesh at all");
+  EXPECT_THROW(load_mesh(junk.string()), std::invalid_argument);
+  EXPECT_THROW(load_mesh(scratch("cube.obj").string(), Vector3d(1, 0, 1)), std::invalid_argument);
+}
+
+// tests/data/three_finger_hand.urdf, finger a at q = 0 points along +x in the
+// plane z = 0.01: link 0 a cylinder r 0.008 over x ∈ [0.02, 0.07]; link 1 a
+// box 0.04 x 0.014 x 0.014 over x ∈ [0.07, 0.11]; link 2 a sphere r 0.007 at
+// x = 0.125 and a_tip's sphere r 0.008 at x = 0.14 (fixed, folded in).
+TEST(HandCollision, FingerObjectOnTheThreeFingerHand) {
+  const UrdfHandParts hand = load_urdf_hand_parts(kData + "/three_finger_hand.urdf", "palm", {"a_tip", "b3_link", "c3_link"});
+  ASSERT_EQ(hand.geometry.links[0].size(), 3u);
+  EXPECT_EQ(hand.geometry.links[0][2].size(), 2u);  // a3_link's sphere and a_tip's
+  EXPECT_EQ(hand.geometry.link_names[0][1], "a2_link");
+  EXPECT_EQ(hand.geometry.palm.size(), 1u);
+  const std::vector<Shape> ball{Shape::sphere(0.01)};
+  const Pose object = at(Vector3d(0.17, 0.0, 0.01));
+  const auto c = finger_object_clearances(hand.fingers, hand.geometry, 0, VectorXd::Zero(3), Pose::Identity(), ball, object);
+  ASSERT_EQ(c.size(), 3u);
+  EXPECT_NEAR(c[0].distance, 0.17 - 0.07 - 0.01, kGjk);        // the cylinder's end face
+  EXPECT_NEAR(c[1].distance, 0.17 - 0.11 - 0.01, kGjk);        // the box's end face
+  EXPECT_NEAR(c[2].distance, 0.17 - 0.14 - 0.008 - 0.01, 1e-9);  // sphere–sphere: exact
+  EXPECT_EQ(c[2].first, "a_tip/a3_link");
+  EXPECT_EQ(c[2].second, "object");
+
+  // Turned by a palm pose: the same distances with the object carried along.
+  const Pose base = random_pose(0.2);
+  const auto moved = finger_object_clearances(hand.fingers, hand.geometry, 0, VectorXd::Zero(3), base, ball, base * object);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(moved[k].distance, c[k].distance, kGjk);
+
+  // Finger a bent by q = (pi/2, 0, 0): along +y; the ball at (0.02, 0.15, 0.01) is 0.03 from the tip sphere's centre.
+  const auto bent = finger_object_clearances(hand.fingers, hand.geometry, 0, Vector3d(kPi / 2, 0, 0), Pose::Identity(),
+                                             ball, at(Vector3d(0.02, 0.15, 0.01)));
+  EXPECT_NEAR(bent[2].distance, 0.03 - 0.018, 1e-9);
+
+  // The palm's box (0.08 x 0.08 x 0.02 centred at z = -0.01) and a ball below it.
+  EXPECT_NEAR(palm_object_clearance(hand.geometry, Pose::Identity(), ball, at(Vector3d(0, 0, -0.05))).distance,
+              0.05 - 0.02 - 0.01, kGjk);
+}
+
+// tests/data/planar_two_finger_hand.urdf: spheres at link middles; centres by
+// planar forward kinematics, distances centre to centre minus radii.
+TEST(HandCollision, FingerFingerAndPalmOnThePlanarHand) {
+  const UrdfHandParts hand = load_urdf_hand_parts(kData + "/planar_two_finger_hand.urdf", "palm", {"l_tip", "r_tip"});
+  EXPECT_TRUE(hand.fingers[0].planar());
+  auto centres = [](double mount_x, double q1, double q2) {
+    const Vector3d j2(mount_x + 0.04 * std::cos(q1), 0.04 * std::sin(q1), 0);
+    return std::array<Vector3d, 2>{Vector3d(mount_x + 0.02 * std::cos(q1), 0.02 * std::sin(q1), 0),
+                                   j2 + 0.015 * Vector3d(std::cos(q1 + q2), std::sin(q1 + q2), 0)};
+  };
+  const double radius[2] = {0.008, 0.006};
+  for (int trial = 0; trial < 50; ++trial) {
+    const Eigen::Vector2d ql(uniform(-0.5, 0.5), uniform(-1, 1)), qr(uniform(kPi - 0.5, kPi + 0.5), uniform(-1, 1));
+    const auto l = centres(-0.03, ql[0], ql[1]), r = centres(0.03, qr[0], qr[1]);
+    double expected = 1e9;
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) expected = std::min(expected, (l[a] - r[b]).norm() - radius[a] - radius[b]);
+    const Clearance c = finger_finger_clearance(hand.fingers, hand.geometry, {VectorXd(ql), VectorXd(qr)});
+    if (expected > 0) {
+      EXPECT_NEAR(c.distance, expected, 1e-9) << trial;
+    } else {
+      EXPECT_TRUE(c.colliding) << trial;
+    }
+  }
+  // Palm top at z = -0.01; link 1 spheres (r 0.006) over it 0.004 away; link 0's
+  // (r 0.008, 0.002 away) are not checked: a first link sits on the palm.
+  const Clearance palm = finger_palm_clearance(hand.fingers, hand.geometry, {VectorXd::Zero(2), Eigen::Vector2d(kPi, 0)});
+  EXPECT_NEAR(palm.distance, 0.004, kGjk);
+  EXPECT_EQ(palm.first, "palm");
+  EXPECT_THROW(finger_palm_clearance(hand.fingers, hand.geometry, {VectorXd::Zero(2)}), std::invalid_argument);
+}
+
+TEST(HandCollision, PackageMeshesAreFoundUpward) {
+  const auto root = scratch("ws");
+  write(root / "my_hand" / "meshes" / "cube.obj", kCubeObj);
+  const std::string urdf =
+      "<robot name='m'><link name='palm'><collision><geometry><mesh filename='package://my_hand/meshes/cube.obj' "
+      "scale='0.05 0.05 0.05'/></geometry></collision></link>"
+      "<joint name='j' type='revolute'><parent link='palm'/><child link='f'/><origin xyz='0.1 0 0'/><axis xyz='0 0 1'/>"
+      "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint>"
+      "<link name='f'><inertial><mass value='0.01'/><inertia ixx='1e-6' ixy='0' ixz='0' iyy='1e-6' iyz='0' izz='1e-6'/>"
+      "</inertial><collision><geometry><mesh filename='../meshes/cube.obj' scale='0.01 0.01 0.01'/></geometry></collision>"
+      "</link></robot>";
+  write(root / "my_hand" / "urdf" / "hand.urdf", urdf);
+  const UrdfHandParts hand = load_urdf_hand_parts((root / "my_hand" / "urdf" / "hand.urdf").string(), "palm", {"f"});
+  ASSERT_EQ(hand.geometry.palm.size(), 1u);
+  EXPECT_EQ(hand.geometry.palm[0].kind(), Shape::Kind::Mesh);
+  // The palm cube has half side 0.05: a ball of radius 0.01 at z = 0.1 is 0.04 away.
+  EXPECT_NEAR(palm_object_clearance(hand.geometry, Pose::Identity(), {Shape::sphere(0.01)}, at(Vector3d(0, 0, 0.1))).distance,
+              0.04, kGjk);
+
+  // A package nowhere above, and a missing relative mesh: errors naming link and file.
+  std::string bad = urdf;
+  bad.replace(bad.find("package://my_hand"), 17, "package://no_such_pkg");
+  write(root / "my_hand" / "urdf" / "bad.urdf", bad);
+  try {
+    load_urdf_hand_parts((root / "my_hand" / "urdf" / "bad.urdf").string(), "palm", {"f"});
+    FAIL();
+  } catch (const UrdfHandError& e) {
+    EXPECT_EQ(e.part(), UrdfHandError::Part::Palm);
+    EXPECT_NE(std::string(e.what()).find("no_such_pkg"), std::string::npos) << e.what();
+  }
+  std::string bad2 = urdf;
+  bad2.replace(bad2.find("../meshes/cube.obj"), 18, "../meshes/gone.obj");
+  write(root / "my_hand" / "urdf" / "bad2.urdf", bad2);
+  try {
+    load_urdf_hand_parts((root / "my_hand" / "urdf" / "bad2.urdf").string(), "palm", {"f"});
+    FAIL();
+  } catch (const UrdfHandError& e) {
+    EXPECT_EQ(e.part(), UrdfHandError::Part::Finger);
+    EXPECT_EQ(e.finger(), 0);
+    EXPECT_NE(std::string(e.what()).find("gone.obj"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'f'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(HandModel, SphereTipIkPutsTheCentreOffTheSurface) {
+  FingerSpec a{"a_tip", TipContact{Vector3d(0.002, 0.001, 0.0), 0.008}, std::nullopt};
+  FingerSpec b{"b3_link", TipContact{Vector3d(0.03, 0, 0), 0.0}, std::nullopt};
+  const HandModel hand = load_hand(kData + "/three_finger_hand.urdf", "palm", {a, b});
+  const Pose base = random_pose(0.1);
+  int ok = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    // A reachable target: where the contact point is at some q, for some normal.
+    VectorXd q(3);
+    for (int k = 0; k < 3; ++k) q[k] = uniform(hand.finger(0).lower_limits()[k], hand.finger(0).upper_limits()[k]);
+    const Vector3d n = Vector3d(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1)).normalized();
+    const Vector3d target = hand.contact_centre(0, q, base) + 0.008 * n;
+    const GeneralIkResult r = hand.inverse_kinematics(0, target, n, base);
+    if (r.status != IkStatus::Ok) continue;
+    ++ok;
+    EXPECT_LE((hand.contact_centre(0, r.q, base) - (target - 0.008 * n)).norm(), 1e-9);
+    EXPECT_LE((hand.contact_point(0, r.q, n, base) - target).norm(), 1e-9);
+  }
+  EXPECT_GE(ok, 15);
+  // The tip frame agrees with link_points' last point (the Finger functions).
+  FingerWorkspace ws(hand.finger(1));
+  const VectorXd q = Vector3d(0.1, 0.5, 0.3);
+  EXPECT_LE((hand.tip_frame(1, q, base).translation() - link_points(hand.finger(1), ws, base, q).back()).norm(), 1e-12);
+  EXPECT_THROW(hand.inverse_kinematics(0, Vector3d::Zero(), Vector3d(0, 0, 2)), std::invalid_argument);
+  EXPECT_THROW(load_hand(kData + "/three_finger_hand.urdf", "palm", {FingerSpec{"a_tip", TipContact{Vector3d::Zero(), -1}, {}}}),
+               std::invalid_argument);
+  EXPECT_THROW(load_hand(kData + "/three_finger_hand.urdf", "palm", {FingerSpec{"a_tip", {}, VectorXd::Zero(2)}}),
+               std::invalid_argument);
+}
