@@ -3,13 +3,15 @@
 // and safe from several threads.
 #include "graspopt/hand_model.hpp"
 
+#include "graspopt/errors.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
 namespace graspopt {
 namespace {
 
-std::string spec_field(size_t i, const std::string& rest) { return "fingers[" + std::to_string(i) + "]." + rest; }
+std::string spec_field(size_t i, const std::string& key) { return "fingers[" + std::to_string(i) + "]." + key; }
 
 }  // namespace
 
@@ -25,14 +27,15 @@ HandModel::HandModel(std::string urdf, std::string palm, std::vector<FingerSpec>
                                 std::to_string(fingers_.size()) + " fingers");
   for (size_t i = 0; i < specs_.size(); ++i) {
     const FingerSpec& s = specs_[i];
-    if (!s.contact.centre.allFinite()) throw std::invalid_argument(spec_field(i, "contact.centre: expected finite numbers"));
+    if (!s.contact.centre.allFinite()) throw FieldError(spec_field(i, "contact.centre"), "expected finite numbers");
     if (!(std::isfinite(s.contact.radius) && s.contact.radius >= 0.0))
-      throw std::invalid_argument(spec_field(i, "contact.radius: expected a finite number >= 0"));
+      throw FieldError(spec_field(i, "contact.radius"), "expected a finite number >= 0");
     if (s.rest) {
       if (s.rest->size() != fingers_[i].joints())
-        throw std::invalid_argument(spec_field(i, "rest: expected " + std::to_string(fingers_[i].joints()) +
-                                                      " angles (one per joint), got " + std::to_string(s.rest->size())));
-      if (!s.rest->allFinite()) throw std::invalid_argument(spec_field(i, "rest: expected finite angles"));
+        throw FieldError(spec_field(i, "rest"), "expected " + std::to_string(fingers_[i].joints()) +
+                                                    " angles (one per joint of finger " + fingers_[i].name() + "), got " +
+                                                    std::to_string(s.rest->size()));
+      if (!s.rest->allFinite()) throw FieldError(spec_field(i, "rest"), "expected finite angles");
     }
     ik_.emplace_back(fingers_[i], ik_options);
   }

@@ -1,6 +1,8 @@
 #include "graspopt/scenario_file.hpp"
 
 #include "graspopt/generators.hpp"
+#include "graspopt/hand_model.hpp"
+#include "graspopt/urdf_hand.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -14,6 +16,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <limits>
 #include <locale.h>
@@ -213,6 +216,7 @@ enum class Sign { Any, Positive, NonNegative };
 
 struct Reader {
   std::string source;
+  std::string base_dir;  ///< where relative file names (hand.urdf) start; empty: the current directory
 
   [[noreturn]] void fail(const std::string& path, const std::string& detail) const {
     throw ScenarioError(source, path, detail);
@@ -452,7 +456,10 @@ Pose read_pose(const Reader& r, const Node* v, const std::string& path) {
 
 // ------------------------------------------------------------------------------------------- sections
 const std::vector<std::string> kLinkKeys = {"length", "tip", "mass", "com", "inertia", "lower", "upper", "radius"};
-const std::vector<std::string> kFingerKeys = {"name", "mount", "links"};
+const std::vector<std::string> kFingerKeys = {"name", "mount", "links", "tip", "contact", "rest"};
+// The keys of a hand of links that a URDF hand (hand.urdf) does not take, and the other way round.
+const std::vector<std::string> kLinkHandFingerKeys = {"name", "mount", "links"};
+const std::vector<std::string> kUrdfFingerKeys = {"tip", "contact", "rest"};
 
 bool is_symmetric(const Eigen::Matrix3d& m) {
   return (m - m.transpose()).cwiseAbs().maxCoeff() <= 1e-12 * (1 + m.cwiseAbs().maxCoeff());
@@ -508,8 +515,81 @@ Link read_link(const Reader& r, const Table& t) {
   return Link{Eigen::Vector3d::UnitZ(), tip, mass, com, inertia, lower, upper, radius};
 }
 
+void read_base_segments(const Reader& r, const Table& t, Hand& hand) {
+  if (!t.has("base_segments")) return;
+  const toml::array& segs = r.array(t.get("base_segments"), t.at("base_segments"), "an array of segments [[x0, y0], [x1, y1]]");
+  for (size_t i = 0; i < segs.size(); ++i) {
+    const std::string p = index(t.at("base_segments"), i);
+    const toml::array* seg = segs.get(i)->as_array();
+    if (!seg || seg->size() != 2) r.fail(p, "expected a segment [[x0, y0], [x1, y1]], got " + describe(segs.get(i)));
+    const Eigen::VectorXd a = r.vector(seg->get(0), index(p, 0), 2);
+    hand.base_segments.emplace_back(lift(a), lift(r.vector(seg->get(1), index(p, 1), 2)));
+  }
+}
+
+// `[hand] urdf = ..., palm = ...` with `[[hand.fingers]] tip, contact, rest`
+// (docs/scenario-format.md, "URDF hands"). The planar search runs such a hand
+// only when every finger is planar and touches with its tip link's origin.
+Hand read_urdf_hand(const Reader& r, const Table& t, const std::vector<Table>& fingers_t) {
+  t.forbid("base", "conflicts with 'hand.urdf': a URDF hand's fingers are placed by its URDF");
+  namespace fs = std::filesystem;
+  fs::path urdf(r.string(t.get("urdf"), t.at("urdf")));
+  if (urdf.empty()) r.fail(t.at("urdf"), "expected the URDF file's name, got an empty string");
+  if (urdf.is_relative() && !r.base_dir.empty()) urdf = fs::path(r.base_dir) / urdf;
+  const std::string palm = r.string(t.raw("palm", "the palm link's name"), t.at("palm"));
+  std::vector<FingerSpec> specs;
+  for (const Table& ft : fingers_t) {
+    for (const std::string& key : kLinkHandFingerKeys)
+      ft.forbid(key, "conflicts with 'hand.urdf': a URDF hand's finger is named by its 'tip' link");
+    FingerSpec spec;
+    spec.tip = r.string(ft.raw("tip", "the tip link's name"), ft.at("tip"));
+    if (const auto contact = ft.table("contact", {"centre", "radius"}, false)) {
+      if (contact->has("centre")) spec.contact.centre = contact->vector("centre", 3);
+      spec.contact.radius = contact->number("radius", 0.0, Sign::NonNegative);
+    }
+    if (ft.has("rest")) {
+      const toml::array& a = r.array(ft.get("rest"), ft.at("rest"), "an array of joint angles (rad), one per joint");
+      spec.rest = r.vector(ft.get("rest"), ft.at("rest"), static_cast<int>(a.size()));
+    }
+    specs.push_back(std::move(spec));
+  }
+  // The URDF loader's errors name the file, the palm or a finger: each becomes the field that asked for it.
+  const auto model = r.core("hand", [&]() -> std::shared_ptr<const HandModel> {
+    try {
+      return std::make_shared<const HandModel>(load_hand(urdf.string(), palm, specs));
+    } catch (const UrdfHandError& e) {
+      if (e.part() == UrdfHandError::Part::Palm) r.fail(t.at("palm"), e.what());
+      if (e.part() == UrdfHandError::Part::Finger) r.fail(fingers_t.at(e.finger()).at("tip"), e.what());
+      r.fail(t.at("urdf"), e.what());
+    }
+  });
+  for (size_t i = 0; i < fingers_t.size(); ++i) {
+    const Table& ft = fingers_t[i];
+    const Finger& f = model->finger(static_cast<int>(i));
+    if (!f.planar())
+      r.fail(ft.at("tip"), "finger " + str_repr(f.name()) + " is not planar (every joint axis along the palm's z, every "
+                           "link in its plane z = 0): a URDF hand that is not planar needs the spatial problem, which "
+                           "is not available yet");
+    const TipContact& c = specs[i].contact;
+    if (c.radius != 0.0 || !c.centre.isZero(0.0))
+      r.fail(ft.at("contact"), "the planar search puts the tip link's origin on the object: expected centre [0, 0, 0] "
+                               "and radius 0 (place the tip link at the fingertip)");
+    if (specs[i].rest)
+      r.fail(ft.at("rest"), "the planar search's inverse kinematics takes no rest posture yet (it would be ignored)");
+  }
+  Hand hand;
+  hand.fingers = model->fingers();
+  hand.urdf = model;
+  read_base_segments(r, t, hand);
+  return hand;
+}
+
 Hand read_hand(const Reader& r, const Table& t) {
   const std::vector<Table> fingers_t = t.tables("fingers", "an array of finger tables ([[hand.fingers]])", kFingerKeys);
+  if (t.has("urdf")) return read_urdf_hand(r, t, fingers_t);
+  t.forbid("palm", "only for a URDF hand ('hand.urdf')");
+  for (const Table& ft : fingers_t)
+    for (const std::string& key : kUrdfFingerKeys) ft.forbid(key, "only for a URDF hand ('hand.urdf')");
   const auto base = t.table("base", {"spacing"}, false);
   Hand hand;
   std::optional<SpacedBase> spaced;
@@ -519,15 +599,8 @@ Hand read_hand(const Reader& r, const Table& t) {
     if (fingers_t.size() < 2) r.fail(base->at("spacing"), "expected at least 2 fingers for a base of joints 'spacing' apart");
     spaced = spaced_base(static_cast<int>(fingers_t.size()), spacing);
     hand.base_segments.push_back(spaced->segment);
-  } else if (t.has("base_segments")) {
-    const toml::array& segs = r.array(t.get("base_segments"), t.at("base_segments"), "an array of segments [[x0, y0], [x1, y1]]");
-    for (size_t i = 0; i < segs.size(); ++i) {
-      const std::string p = index(t.at("base_segments"), i);
-      const toml::array* seg = segs.get(i)->as_array();
-      if (!seg || seg->size() != 2) r.fail(p, "expected a segment [[x0, y0], [x1, y1]], got " + describe(segs.get(i)));
-      const Eigen::VectorXd a = r.vector(seg->get(0), index(p, 0), 2);
-      hand.base_segments.emplace_back(lift(a), lift(r.vector(seg->get(1), index(p, 1), 2)));
-    }
+  } else {
+    read_base_segments(r, t, hand);
   }
   for (size_t i = 0; i < fingers_t.size(); ++i) {
     const Table& ft = fingers_t[i];
@@ -827,8 +900,9 @@ std::string file_stem(const std::string& path) {
 }  // namespace
 
 // ------------------------------------------------------------------------------------------- entry points
-LoadedScenario build_scenario(const toml::table& description, const std::string& source, const std::string& default_name) {
-  const Reader r{source};
+LoadedScenario build_scenario(const toml::table& description, const std::string& source, const std::string& default_name,
+                              const std::string& base_dir) {
+  const Reader r{source, base_dir};
   const Table top(r, &description, "",
                   {"format", "name", "space", "hand", "object", "workspace", "required", "search", "reference", "solver"});
   const std::string format = top.string("format", kScenarioFormat);
@@ -842,7 +916,7 @@ LoadedScenario build_scenario(const toml::table& description, const std::string&
   top.string("space", "planar", {"planar"});
   s.space = Space::Planar;
   const int D = 3, d = 2;
-  s.hand = read_hand(r, *top.table("hand", {"fingers", "base", "base_segments"}));
+  s.hand = read_hand(r, *top.table("hand", {"fingers", "base", "base_segments", "urdf", "palm"}));
   s.object = read_object(r, *top.table("object", {"shape", "width", "height", "vertices", "mass", "weight", "g", "friction",
                                                    "inertia", "candidates"}));
   if (s.object.candidates.size() < s.hand.fingers.size())
@@ -869,7 +943,8 @@ LoadedScenario build_scenario(const toml::table& description, const std::string&
   return out;
 }
 
-LoadedScenario parse_scenario(std::string_view text, const std::string& source, const std::string& default_name) {
+LoadedScenario parse_scenario(std::string_view text, const std::string& source, const std::string& default_name,
+                              const std::string& base_dir) {
   toml::table table;
   try {
     table = toml::parse(text, source);
@@ -878,7 +953,7 @@ LoadedScenario parse_scenario(std::string_view text, const std::string& source, 
     throw ScenarioError(source, "", "not valid TOML: " + std::string(e.description()) + " (at line " + std::to_string(at.line) +
                                         ", column " + std::to_string(at.column) + ")");
   }
-  LoadedScenario out = build_scenario(table, source, default_name);
+  LoadedScenario out = build_scenario(table, source, default_name, base_dir);
   return out;
 }
 
@@ -915,7 +990,9 @@ LoadedScenario load_scenario(const std::string& path) {
   }
   const std::string bad = utf8_problem(text);
   if (!bad.empty()) throw ScenarioError(path, "", "not UTF-8 text (" + bad + ")");
-  return parse_scenario(text, path, file_stem(path));
+  // hand.urdf is relative to the scenario file's directory.
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  return parse_scenario(text, path, file_stem(path), dir.empty() ? "." : dir);
 }
 
 }  // namespace graspopt

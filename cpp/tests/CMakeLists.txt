@@ -42,3 +42,8 @@ target_compile_definitions(test_urdf PRIVATE GRASPOPT_TEST_DATA_DIR="${PROJECT_S
 # Meshes, FCL collision geometry, the hand model.
 graspopt_add_test(test_collision)
 target_compile_definitions(test_collision PRIVATE GRASPOPT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+
+# Scenario files with a URDF hand.
+graspopt_add_test(test_scenario_urdf)
+target_compile_definitions(test_scenario_urdf PRIVATE GRASPOPT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+  GRASPOPT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")

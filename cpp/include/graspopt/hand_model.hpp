@@ -32,8 +32,9 @@ struct FingerSpec {
 
 class HandModel {
  public:
-  /// \throws std::invalid_argument naming `fingers[i].contact`/`.rest` when
-  ///   they do not fit (a negative or non-finite radius, a rest of the wrong size).
+  /// \throws FieldError (a std::invalid_argument) naming `fingers[i].contact.radius`,
+  ///   `.contact.centre` or `.rest` when they do not fit (a negative or
+  ///   non-finite radius, a rest of the wrong size).
   HandModel(std::string urdf, std::string palm, std::vector<FingerSpec> specs, UrdfHandParts parts,
             const IkOptions& ik_options = {});
 

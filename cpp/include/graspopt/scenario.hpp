@@ -8,12 +8,15 @@
 #include "graspopt/subproblem2.hpp"
 #include "graspopt/types.hpp"
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace graspopt {
+
+class HandModel;
 
 /// \brief The hand: fingers mounted on one rigid base. Mounts and base
 /// geometry are relative to the base's reference point, which the search
@@ -22,6 +25,8 @@ struct Hand {
   std::vector<Finger> fingers;
   /// Segments (start, end) of the base's geometry; it must never touch the object.
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> base_segments;
+  /// The URDF hand the fingers come from (`[hand] urdf = ...`); null for a hand of links.
+  std::shared_ptr<const HandModel> urdf;
 };
 
 /// \brief A vertex of the REFS and the gravity it counteracts: the fingers'

@@ -50,14 +50,16 @@ struct LoadedScenario {
 /// non-UTF-8 file, invalid TOML, or any field that breaks the format.
 LoadedScenario load_scenario(const std::string& path);
 
-/// \brief The same for TOML text; `source` names it in messages.
+/// \brief The same for TOML text; `source` names it in messages. Relative file
+/// names in it (`hand.urdf`) start at `base_dir` (empty: the current directory);
+/// load_scenario passes the file's directory.
 LoadedScenario parse_scenario(std::string_view text, const std::string& source = "<string>",
-                              const std::string& default_name = "scenario");
+                              const std::string& default_name = "scenario", const std::string& base_dir = "");
 
 /// \brief The same for an already parsed TOML table (what the Python bindings
 /// build from a description dict). Keys are taken in their source order.
 LoadedScenario build_scenario(const toml::table& description, const std::string& source = "<description>",
-                              const std::string& default_name = "scenario");
+                              const std::string& default_name = "scenario", const std::string& base_dir = "");
 
 /// \brief A number written as arithmetic over pi ("pi/2", "-3*pi/4", "0.5"):
 /// numbers, `pi`, + - * / and parentheses, Python's precedence and float
