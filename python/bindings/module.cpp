@@ -11,6 +11,7 @@ void wrap_search(py::module_& m);
 void wrap_scenario_file(py::module_& m);
 void wrap_quality(py::module_& m);
 void wrap_urdf(py::module_& m);
+void wrap_hand(py::module_& m);
 }  // namespace graspopt_python
 
 PYBIND11_MODULE(_core, m) {
@@ -23,4 +24,5 @@ PYBIND11_MODULE(_core, m) {
   graspopt_python::wrap_scenario_file(m);
   graspopt_python::wrap_quality(m);
   graspopt_python::wrap_urdf(m);
+  graspopt_python::wrap_hand(m);
 }

@@ -163,20 +163,21 @@ void wrap_scenario_file(py::module_& m) {
       py::arg("path"), "Read a scenario file: a dict of the scenario and what the file says beyond it.");
   m.def(
       "_parse_scenario",
-      [](const std::string& text, const std::string& source, const std::string& default_name) {
-        return to_python(graspopt::parse_scenario(text, source, default_name), py::none());
+      [](const std::string& text, const std::string& source, const std::string& default_name, const std::string& base_dir) {
+        return to_python(graspopt::parse_scenario(text, source, default_name, base_dir), py::none());
       },
-      py::arg("text"), py::arg("source") = "<string>", py::arg("default_name") = "scenario");
+      py::arg("text"), py::arg("source") = "<string>", py::arg("default_name") = "scenario", py::arg("base_dir") = "");
   m.def(
       "_build_scenario",
-      [](py::object description, const std::string& source, const std::string& default_name) {
+      [](py::object description, const std::string& source, const std::string& default_name, const std::string& base_dir) {
         if (!PyDict_Check(description.ptr()))
           throw ScenarioError(source, "", "expected a table (a description dict), got " +
                                               py::str(description.get_type().attr("__name__")).cast<std::string>());
         const toml::table table = to_table(description, "", source);
-        return to_python(graspopt::build_scenario(table, source, default_name), description);
+        return to_python(graspopt::build_scenario(table, source, default_name, base_dir), description);
       },
-      py::arg("description"), py::arg("source") = "<description>", py::arg("default_name") = "scenario");
+      py::arg("description"), py::arg("source") = "<description>", py::arg("default_name") = "scenario",
+      py::arg("base_dir") = "");
 
   // the generators (graspopt/generators.hpp)
   m.def("round_decimals", &graspopt::round_decimals, py::arg("x"), py::arg("decimals") = graspopt::kRoundDecimals,

@@ -63,14 +63,16 @@ def _loaded(d: dict) -> LoadedScenario:
 
 
 # ----------------------------------------------------------------------------------------------- entry points
-def build_loaded(description: dict, source: str = "<description>", default_name: str = "scenario") -> LoadedScenario:
-    """Check a description (the TOML structure as a dict) and build its scenario, with the file's extras."""
-    return _loaded(_core._build_scenario(description, source, default_name))
+def build_loaded(description: dict, source: str = "<description>", default_name: str = "scenario",
+                 base_dir=None) -> LoadedScenario:
+    """Check a description (the TOML structure as a dict) and build its scenario, with the file's extras.
+    Relative file names in it (``hand.urdf``) start at ``base_dir`` (default: the current directory)."""
+    return _loaded(_core._build_scenario(description, source, default_name, _dir(base_dir)))
 
 
-def build(description: dict, source: str = "<description>") -> _core.Scenario:
+def build(description: dict, source: str = "<description>", base_dir=None) -> _core.Scenario:
     """The scenario of a description (a dict shaped like the TOML file)."""
-    return build_loaded(description, source).scenario
+    return build_loaded(description, source, base_dir=base_dir).scenario
 
 
 def load_file(path) -> LoadedScenario:
@@ -83,9 +85,14 @@ def load(path) -> _core.Scenario:
     return load_file(path).scenario
 
 
-def loads(text: str, source: str = "<string>") -> _core.Scenario:
-    """The validated Scenario of TOML text."""
-    return _loaded(_core._parse_scenario(text, source)).scenario
+def loads(text: str, source: str = "<string>", base_dir=None) -> _core.Scenario:
+    """The validated Scenario of TOML text; relative file names (``hand.urdf``) start at ``base_dir``
+    (default: the current directory)."""
+    return _loaded(_core._parse_scenario(text, source, base_dir=_dir(base_dir))).scenario
+
+
+def _dir(base_dir) -> str:
+    return "" if base_dir is None else os.fspath(base_dir)
 
 
 # ----------------------------------------------------------------------------------------------- writing
