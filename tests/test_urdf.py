@@ -212,3 +212,182 @@ def test_paper_case1_unchanged(tmp_path):
         return x
 
     assert strip(ours) == strip(main)
+
+
+# ---------------------------------------------------------------------------------------- the hand as one thing
+SPHERE_TIPS = {
+    "own": [{"tip": "a_tip", "contact": {"centre": [0.002, 0.001, 0.0], "radius": 0.008}},
+            {"tip": "b3_link", "contact": {"centre": [0.03, 0.0, 0.0], "radius": 0.0}},
+            {"tip": "c3_link", "contact": {"centre": [0.0, 0.0, 0.028], "radius": 0.005}}],
+    "allegro": [{"tip": t, "contact": {"centre": [0.0, 0.0, 0.0], "radius": 0.012}} for t in HANDS["allegro"][2]],
+}
+
+
+@pytest.fixture(params=sorted(HANDS), scope="module")
+def whole_hand(request):
+    get_path, palm, _ = HANDS[request.param]
+    path = get_path()
+    return graspopt.load_hand(str(path), palm=palm, fingers=SPHERE_TIPS[request.param]), Reference(path, palm)
+
+
+def test_load_hand_equals_the_finger_functions_and_pinocchio(whole_hand):
+    hand, ref = whole_hand
+    rng = np.random.default_rng(21)
+    base = np.eye(4)
+    base[:3, :3] = pin.rpy.rpyToMatrix(0.3, -0.2, 0.9)
+    base[:3, 3] = [0.1, -0.05, 0.2]
+    for i, f in enumerate(hand.fingers):
+        centre = np.array(hand.contacts[i]["centre"])
+        for _ in range(50):
+            q = random_q(f, rng)
+            p_ref, J_ref, M_ref, g_ref, gravity = ref.evaluate(f, q, centre)  # palm frame
+            # The same as the Finger functions (identity base) ...
+            assert np.array_equal(hand.joint_points(i, q), f.link_points(q))
+            c = hand.contact_centre(i, q)
+            assert close(c, p_ref), (f.name, c, p_ref)
+            assert close(hand.contact_jacobian(i, q), J_ref)
+            assert close(hand.contact_jacobian(i, q), f.point_jacobian(q, f.joints - 1, c), 1e-12)
+            assert np.array_equal(hand.joint_inertia(i, q), f.joint_inertia(q))
+            assert close(hand.joint_inertia(i, q), M_ref)
+            assert close(hand.gravity_torques(i, q, gravity), g_ref)
+            # ... and carried by a palm pose: points move with it, torques stay.
+            assert close(hand.contact_centre(i, q, base), base[:3, :3] @ p_ref + base[:3, 3])
+            assert close(hand.contact_jacobian(i, q, base), base[:3, :3] @ J_ref)
+            assert close(hand.gravity_torques(i, q, base[:3, :3] @ gravity, base), g_ref)
+            T = hand.tip_frame(i, q, base)
+            assert close(T[:3, :3] @ centre + T[:3, 3], hand.contact_centre(i, q, base))
+
+
+def test_sphere_tip_ik_puts_the_centre_at_target_minus_r_n(whole_hand):
+    hand, ref = whole_hand
+    rng = np.random.default_rng(5)
+    for i, f in enumerate(hand.fingers):
+        r = hand.contacts[i]["radius"]
+        solved = 0
+        for _ in range(40):
+            q = random_q(f, rng)
+            n = rng.normal(size=3)
+            n /= np.linalg.norm(n)
+            target = hand.contact_centre(i, q) + r * n  # reachable: the sphere touches there at q
+            res = hand.inverse_kinematics(i, target, n)
+            assert res, (f.name, res)
+            solved += 1
+            centre = ref.evaluate(f, res.q, np.array(hand.contacts[i]["centre"]))[0]  # by Pinocchio
+            assert np.linalg.norm(centre - (target - r * n)) <= 1e-9
+            assert np.linalg.norm(hand.contact_point(i, res.q, n) - target) <= 1e-9
+        assert solved == 40
+
+
+def test_hand_rest_posture_and_spec_errors():
+    path = str(DATA / "three_finger_hand.urdf")
+    q = np.array([0.2, 0.7, 0.5])
+    hand = graspopt.load_hand(path, palm="palm", fingers=[{"tip": "a_tip", "rest": q}])
+    target = hand.contact_centre(0, q)
+    assert np.allclose(hand.inverse_kinematics(0, target, [0, 0, 1]).q, q, atol=1e-6)
+    with pytest.raises(ValueError, match=r"fingers\[0\].rest"):
+        graspopt.load_hand(path, palm="palm", fingers=[{"tip": "a_tip", "rest": [0.0]}])
+    with pytest.raises(ValueError, match=r"fingers\[0\].contact.radius"):
+        graspopt.load_hand(path, palm="palm", fingers=[{"tip": "a_tip", "contact": {"radius": -1}}])
+    with pytest.raises(ValueError, match=r"fingers\[0\].centre: unknown key"):
+        graspopt.load_hand(path, palm="palm", fingers=[{"tip": "a_tip", "centre": [0, 0, 0]}])
+    with pytest.raises(ValueError, match="no link 'nope'"):
+        graspopt.load_hand(path, palm="palm", fingers=["nope"])
+
+
+def test_hand_collision_queries_by_hand():
+    """tests/data/planar_two_finger_hand.urdf: spheres at link middles (r 0.008, 0.006), palm box top at z = -0.01."""
+    hand = graspopt.load_hand(str(DATA / "planar_two_finger_hand.urdf"), palm="palm", fingers=["l_tip", "r_tip"])
+    ql, qr = np.array([0.0, 0.0]), np.array([math.pi, 0.0])
+    # Left link 0 at (-0.01, 0, 0), link 1 at (0.025, 0, 0); right link 0 at (0.01, 0, 0), link 1 at (-0.025, 0, 0).
+    c = hand.finger_finger([ql, qr])
+    assert abs(c.distance - (0.015 - 0.014)) <= 1e-9 and not c.colliding
+    assert abs(hand.finger_palm([ql, qr]).distance - 0.004) <= 1e-6
+    ball = graspopt.Shape.sphere(0.01)
+    at = np.eye(4)
+    at[:3, 3] = [0.0, 0.05, 0.0]
+    per_link = hand.finger_object(0, ql, ball, at)
+    assert abs(per_link[0].distance - (math.hypot(0.01, 0.05) - 0.018)) <= 1e-9
+    assert abs(per_link[1].distance - (math.hypot(0.025, 0.05) - 0.016)) <= 1e-9
+    assert per_link[1].first == "l_tip/l2_link" and per_link[1].second == "object"
+    at[:3, 3] = [0.0, 0.0, -0.05]
+    assert abs(hand.palm_object([ball], at).distance - (0.05 - 0.02 - 0.01)) <= 1e-6
+    at[:3, 3] = [0.02, 0.0, 0.0]
+    assert hand.finger_object(0, ql, ball, at)[1].colliding
+
+
+def test_load_mesh(tmp_path):
+    obj = tmp_path / "quad.obj"
+    obj.write_text("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n")
+    v, t = graspopt.load_mesh(str(obj), [2.0, 3.0, 1.0])
+    assert t.shape == (2, 3) and v.shape == (4, 3)
+    assert np.allclose(v.max(axis=0), [2.0, 3.0, 0.0])
+    with pytest.raises(ValueError, match="nothere.stl"):
+        graspopt.load_mesh(str(tmp_path / "nothere.stl"))
+    empty = tmp_path / "empty.obj"
+    empty.write_text("v 0 0 0\n")
+    with pytest.raises(ValueError, match="empty.obj"):
+        graspopt.load_mesh(str(empty))
+
+
+def test_load_mesh_on_an_allegro_mesh():
+    meshes = allegro_path().parent.parent / "meshes"
+    stl = meshes / "link_3.0_tip.STL"
+    if not stl.exists():
+        pytest.skip("this example-robot-data has no Allegro meshes")
+    v, t = graspopt.load_mesh(str(stl))
+    assert len(t) > 10 and t.max() < len(v)
+    # The fingertip mesh lies within a few centimetres of its link's origin.
+    assert 0.005 < np.abs(v).max() < 0.06
+    shape = graspopt.Shape.mesh(v, t)
+    far = np.eye(4)
+    far[:3, 3] = [1.0, 0.0, 0.0]
+    d = graspopt.shape_clearance(shape, np.eye(4), graspopt.Shape.sphere(0.01), far).distance
+    assert 1.0 - np.linalg.norm(v, axis=1).max() - 0.01 - 1e-9 <= d <= 1.0 - v[:, 0].max() - 0.01 + 1e-9
+
+
+# ---------------------------------------------------------------------------------------- scenario files
+def urdf_case(hand_text: str) -> str:
+    text = (ROOT / "examples/paper-case1.toml").read_text()
+    start, end = text.index("[hand.base]"), text.index("# A 0.05 x 0.10")
+    return text[:start] + hand_text + "\n" + text[end:]
+
+
+PLANAR_HAND = ('[hand]\nurdf = "planar_two_finger_hand.urdf"\npalm = "palm"\n'
+               '[[hand.fingers]]\ntip = "l_tip"\n[[hand.fingers]]\ntip = "r_tip"\n')
+
+
+def test_scenario_with_a_urdf_hand_loads_and_solves(tmp_path):
+    (tmp_path / "hand.urdf").write_text((DATA / "planar_two_finger_hand.urdf").read_text())
+    path = tmp_path / "case.toml"
+    path.write_text(urdf_case(PLANAR_HAND.replace("planar_two_finger_hand.urdf", "hand.urdf"))
+                    .replace("step = 0.005 }", "step = 0.02 }"))
+    s = graspopt.load(path)
+    assert [f.name for f in s.hand.fingers] == ["l_tip", "r_tip"]
+    assert s.hand.urdf is not None and s.hand.urdf.palm == "palm"
+    # The planar search runs the chain-built fingers (segments between link points).
+    result = graspopt.solve(s, threads=1)
+    assert result.status == "optimal", result.reason
+    assert len(result.optimum.candidate.points) == 2 and result.rho > 0
+    # loads: relative to base_dir.
+    assert len(graspopt.loads(urdf_case(PLANAR_HAND), base_dir=DATA).hand.fingers) == 2
+
+
+@pytest.mark.parametrize("change, field", [
+    (("planar_two_finger_hand.urdf", "missing.urdf"), "hand.urdf"),
+    (('tip = "r_tip"', 'tip = "r_nope"'), r"hand.fingers\[1\].tip"),
+    (('palm = "palm"', 'palm = "paw"'), "hand.palm"),
+    (('tip = "r_tip"', 'tip = "r_tip"\nlinks = []'), r"hand.fingers\[1\].links"),
+    (('tip = "r_tip"', 'tip = "r_tip"\ncontact = { radius = 0.01 }'), r"hand.fingers\[1\].contact"),
+])
+def test_scenario_urdf_field_errors(change, field):
+    with pytest.raises(graspopt.ScenarioError, match=field) as e:
+        graspopt.loads(urdf_case(PLANAR_HAND.replace(*change)), base_dir=DATA)
+    assert e.value.field == field.replace("\\", "")
+
+
+def test_scenario_spatial_urdf_hand_is_refused():
+    text = urdf_case('[hand]\nurdf = "three_finger_hand.urdf"\npalm = "palm"\n'
+                     '[[hand.fingers]]\ntip = "a_tip"\n[[hand.fingers]]\ntip = "b3_link"\n')
+    with pytest.raises(graspopt.ScenarioError, match="spatial problem") as e:
+        graspopt.loads(text, base_dir=DATA)
+    assert e.value.field == "hand.fingers[0].tip"

@@ -13,8 +13,10 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <unistd.h>
 #include <string>
+#include <tuple>
+
+#include <unistd.h>
 
 using namespace graspopt;
 using Eigen::Vector3d;
@@ -314,28 +316,26 @@ TEST(HandCollision, PackageMeshesAreFoundUpward) {
               0.04, kGjk);
 
   // A package nowhere above, and a missing relative mesh: errors naming link and file.
-  std::string bad = urdf;
-  bad.replace(bad.find("package://my_hand"), 17, "package://no_such_pkg");
-  write(root / "my_hand" / "urdf" / "bad.urdf", bad);
-  try {
-    load_urdf_hand_parts((root / "my_hand" / "urdf" / "bad.urdf").string(), "palm", {"f"});
-    FAIL();
-  } catch (const UrdfHandError& e) {
-    EXPECT_EQ(e.part(), UrdfHandError::Part::Palm);
-    EXPECT_NE(std::string(e.what()).find("no_such_pkg"), std::string::npos) << e.what();
-  }
-  std::string bad2 = urdf;
-  bad2.replace(bad2.find("../meshes/cube.obj"), 18, "../meshes/gone.obj");
-  write(root / "my_hand" / "urdf" / "bad2.urdf", bad2);
-  try {
-    load_urdf_hand_parts((root / "my_hand" / "urdf" / "bad2.urdf").string(), "palm", {"f"});
-    FAIL();
-  } catch (const UrdfHandError& e) {
-    EXPECT_EQ(e.part(), UrdfHandError::Part::Finger);
-    EXPECT_EQ(e.finger(), 0);
-    EXPECT_NE(std::string(e.what()).find("gone.obj"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("'f'"), std::string::npos) << e.what();
-  }
+  auto error_of = [&](const std::string& from, const std::string& to, const std::string& name) {
+    std::string text = urdf;
+    text.replace(text.find(from), from.size(), to);
+    write(root / "my_hand" / "urdf" / name, text);
+    try {
+      load_urdf_hand_parts((root / "my_hand" / "urdf" / name).string(), "palm", {"f"});
+    } catch (const UrdfHandError& e) {
+      return std::make_tuple(e.part(), e.finger(), std::string(e.what()));
+    }
+    return std::make_tuple(UrdfHandError::Part::File, -2, std::string("no error"));
+  };
+  const auto [part, finger, message] = error_of("package://my_hand", "package://no_such_pkg", "bad.urdf");
+  EXPECT_EQ(part, UrdfHandError::Part::Palm);
+  EXPECT_NE(message.find("no_such_pkg"), std::string::npos) << message;
+  const auto [part2, finger2, message2] = error_of("../meshes/cube.obj", "../meshes/gone.obj", "bad2.urdf");
+  EXPECT_EQ(part2, UrdfHandError::Part::Finger);
+  EXPECT_EQ(finger2, 0);
+  EXPECT_NE(message2.find("gone.obj"), std::string::npos) << message2;
+  EXPECT_NE(message2.find("'f'"), std::string::npos) << message2;
+  (void)finger;
 }
 
 TEST(HandModel, SphereTipIkPutsTheCentreOffTheSurface) {
