@@ -359,8 +359,7 @@ PLANAR_HAND = ('[hand]\nurdf = "planar_two_finger_hand.urdf"\npalm = "palm"\n'
 def test_scenario_with_a_urdf_hand_loads_and_solves(tmp_path):
     (tmp_path / "hand.urdf").write_text((DATA / "planar_two_finger_hand.urdf").read_text())
     path = tmp_path / "case.toml"
-    path.write_text(urdf_case(PLANAR_HAND.replace("planar_two_finger_hand.urdf", "hand.urdf"))
-                    .replace("step = 0.005 }", "step = 0.02 }"))
+    path.write_text(urdf_case(PLANAR_HAND.replace("planar_two_finger_hand.urdf", "hand.urdf")))
     s = graspopt.load(path)
     assert [f.name for f in s.hand.fingers] == ["l_tip", "r_tip"]
     assert s.hand.urdf is not None and s.hand.urdf.palm == "palm"

@@ -3,6 +3,7 @@
 // wrong field is a ScenarioError naming that field.
 #include <graspopt/hand_model.hpp>
 #include <graspopt/scenario_file.hpp>
+#include <graspopt/search.hpp>
 
 #include <gtest/gtest.h>
 
@@ -67,6 +68,36 @@ TEST(ScenarioUrdf, PlanarUrdfHandLoadsRelativeToTheFile) {
   EXPECT_NEAR(s.scenario.hand.fingers[1].lower_limits()[0], -0.1, 1e-15);
   EXPECT_EQ(s.scenario.hand.urdf->palm(), "palm");
   fs::remove_all(dir);
+}
+
+TEST(ScenarioUrdf, PlanarSearchRunsAUrdfHand) {
+  const std::string text = with_hand(urdf_hand("planar_two_finger_hand.urdf"));
+  const graspopt::LoadedScenario s = graspopt::parse_scenario(text, "urdf-case.toml", "urdf-case", kData);
+  graspopt::SearchOptions options;
+  options.threads = 1;
+  const graspopt::SearchResult r = graspopt::solve(s.scenario, options);
+  ASSERT_EQ(r.status, graspopt::SearchStatus::Optimal) << r.reason << [&] {
+    std::string why = " (candidates " + std::to_string(r.stats.candidates) + ", feasible " + std::to_string(r.stats.feasible);
+    for (const auto& [reason, n] : r.stats.rejected) why += ", " + reason + " " + std::to_string(n);
+    return why + ", LP-infeasible " + std::to_string(r.stats.lp_infeasible) + ")";
+  }();
+  EXPECT_GT(r.rho, 0.0);
+  // The same hand written as links (the URDF's lengths, masses, centres of
+  // mass, inertias, limits and mounts): the same optimum and rho.
+  auto finger = [](const std::string& name, double x, double lo1, double hi1) {
+    return "[[hand.fingers]]\nname = \"" + name + "\"\nmount = [" + std::to_string(x) + ", 0.0, 0.0]\n" +
+           "[[hand.fingers.links]]\nlength = 0.04\nmass = 0.02\ncom = [0.02, 0.0]\n"
+           "inertia = [[1e-7, 0, 0], [0, 2.7e-6, 0], [0, 0, 2.7e-6]]\nlower = " + std::to_string(lo1) +
+           "\nupper = " + std::to_string(hi1) + "\n" +
+           "[[hand.fingers.links]]\nlength = 0.03\nmass = 0.015\ncom = [0.015, 0.0]\n"
+           "inertia = [[1e-7, 0, 0], [0, 1.1e-6, 0], [0, 0, 1.1e-6]]\nlower = -2.0\nupper = 2.0\n";
+  };
+  const graspopt::LoadedScenario links =
+      graspopt::parse_scenario(with_hand(finger("l", -0.03, -3.2, 3.2) + finger("r", 0.03, -0.1, 6.3) + "\n"));
+  const graspopt::SearchResult same = graspopt::solve(links.scenario, options);
+  ASSERT_EQ(same.status, graspopt::SearchStatus::Optimal);
+  EXPECT_EQ(same.optimum_index, r.optimum_index);
+  EXPECT_NEAR(same.rho, r.rho, 1e-9 * r.rho);
 }
 
 TEST(ScenarioUrdf, EachWrongFieldIsNamed) {
