@@ -279,11 +279,17 @@ def test_sphere_tip_ik_puts_the_centre_at_target_minus_r_n(whole_hand):
 
 
 def test_hand_rest_posture_and_spec_errors():
+    # The planar 2R left finger reaches a target with either elbow; the rest picks one.
+    planar = str(DATA / "planar_two_finger_hand.urdf")
+    q = np.array([0.3, 0.8])
+    elbow_up = graspopt.load_hand(planar, palm="palm", fingers=[{"tip": "l_tip", "rest": q}])
+    target = elbow_up.contact_centre(0, q)
+    assert np.allclose(elbow_up.inverse_kinematics(0, target, [0, 0, 1]).q, q, atol=1e-9)
+    elbow_down = graspopt.load_hand(planar, palm="palm", fingers=[{"tip": "l_tip", "rest": [1.0, -0.8]}])
+    other = elbow_down.inverse_kinematics(0, target, [0, 0, 1]).q
+    assert other[1] == pytest.approx(-0.8, abs=1e-9)  # the mirror elbow: q2 -> -q2
+    assert np.linalg.norm(elbow_down.contact_centre(0, other) - target) <= 1e-10
     path = str(DATA / "three_finger_hand.urdf")
-    q = np.array([0.2, 0.7, 0.5])
-    hand = graspopt.load_hand(path, palm="palm", fingers=[{"tip": "a_tip", "rest": q}])
-    target = hand.contact_centre(0, q)
-    assert np.allclose(hand.inverse_kinematics(0, target, [0, 0, 1]).q, q, atol=1e-6)
     with pytest.raises(ValueError, match=r"fingers\[0\].rest"):
         graspopt.load_hand(path, palm="palm", fingers=[{"tip": "a_tip", "rest": [0.0]}])
     with pytest.raises(ValueError, match=r"fingers\[0\].contact.radius"):
