@@ -58,10 +58,12 @@ class Shape {
 };
 
 /// \brief How far apart two things are. FCL's GJK converges to 1e-6 m: a
-/// distance is good to ±1e-6 m (closed forms are exact, see decisions.md).
+/// distance is good to ±1e-6 m; FCL's closed forms (sphere with sphere, box,
+/// capsule or cylinder; capsule–capsule) and mesh distances are exact to
+/// rounding (docs/decisions.md, "Collision geometry").
 struct Clearance {
   double distance = 0.0;  ///< m, ≥ 0; 0 when they touch or overlap; +inf when one side has no shapes
-  bool colliding = false; ///< FCL's collide(): the solids overlap or touch
+  bool colliding = false; ///< they overlap: FCL's distance ≤ 0 (for a mesh or FCL geometry: its collide())
   std::string first, second;  ///< the nearest pair: "palm", "object" or "<finger>/<link>"
 };
 
