@@ -10,13 +10,16 @@
 #pragma once
 
 #include "graspopt/candidates.hpp"
+#include "graspopt/collision.hpp"
 #include "graspopt/contact.hpp"
 #include "graspopt/errors.hpp"
 #include "graspopt/finger.hpp"
 #include "graspopt/generators.hpp"
 #include "graspopt/geometry.hpp"
+#include "graspopt/hand_model.hpp"
 #include "graspopt/inverse_kinematics.hpp"
 #include "graspopt/lp.hpp"
+#include "graspopt/mesh.hpp"
 #include "graspopt/object.hpp"
 #include "graspopt/parallel.hpp"
 #include "graspopt/scenario.hpp"
@@ -26,3 +29,4 @@
 #include "graspopt/subproblem1.hpp"
 #include "graspopt/subproblem2.hpp"
 #include "graspopt/types.hpp"
+#include "graspopt/urdf_hand.hpp"
