@@ -4,6 +4,8 @@
 #include "graspopt/errors.hpp"
 #include "graspopt/geometry.hpp"
 
+#include <kdl/chain.hpp>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -28,9 +30,13 @@ void validate(const Scenario& s) {
   if (s.objective == Objective::MaxTorqueRatio)
     for (size_t i = 0; i < s.hand.fingers.size(); ++i)
       for (int k = 0; k < s.hand.fingers[i].joints(); ++k)
-        if (!std::isfinite(s.hand.fingers[i].effort_limits()[k]))
-          throw FieldError("hand.fingers[" + std::to_string(i) + "].links[" + std::to_string(k) + "].torque_limit",
-                           "the objective max_torque_ratio needs a torque limit on every joint");
+        if (!std::isfinite(s.hand.fingers[i].effort_limits()[k])) {
+          const std::string why = "the objective max_torque_ratio needs a torque limit on every joint";
+          if (s.hand.fingers[i].links().empty())  // from a URDF: its joint names the place
+            throw FieldError("hand.urdf", "joint '" + s.hand.fingers[i].chain().getSegment(k).getJoint().getName() +
+                                              "' (finger " + std::to_string(i + 1) + ") has no <limit effort>; " + why);
+          throw FieldError("hand.fingers[" + std::to_string(i) + "].links[" + std::to_string(k) + "].torque_limit", why);
+        }
   for (size_t i = 0; i < s.hand.base_segments.size(); ++i) {
     check::finite(s.hand.base_segments[i].first, "hand.base_segments[" + std::to_string(i) + "]");
     check::finite(s.hand.base_segments[i].second, "hand.base_segments[" + std::to_string(i) + "]");

@@ -7,6 +7,9 @@
 #include "gtest_support.hpp"
 #include "small_case1.hpp"
 
+#include <graspopt/candidates.hpp>
+#include <graspopt/diagnose.hpp>
+#include <graspopt/errors.hpp>
 #include <graspopt/search.hpp>
 
 #include <cmath>
@@ -142,6 +145,41 @@ TEST(Search, NoFeasibleCandidateIsInfeasible) {
   EXPECT_EQ(r.stats.lp_solves, 0);
   const long P = static_cast<long>(s.object.candidates.size());
   EXPECT_EQ(r.stats.rejected, (std::map<std::string, long>{{"unreachable", 2 * P * (P - 1)}}));
+}
+
+}  // namespace
+
+namespace {
+
+// diagnose_step1's candidate counts are the search's own step-1 tally, rule by rule.
+TEST(Search, DiagnoseCountsAreTheSearchsTally) {
+  const Scenario s = graspopt_test_scenarios::small_case1();
+  const graspopt::Step1Diagnosis d = graspopt::diagnose_step1(s, 2);
+  const SearchResult& r = branch_and_bound();
+  long total = 0;
+  for (size_t k = 0; k < graspopt::kRejectionKinds; ++k) total += static_cast<long>(d.candidates[k]);
+  EXPECT_EQ(total, r.stats.candidates);
+  EXPECT_EQ(d.candidates[0], r.stats.feasible);
+  for (size_t k = 1; k < graspopt::kRejectionKinds; ++k) {
+    const std::string rule = graspopt::to_string(static_cast<graspopt::Rejection>(k));
+    const auto it = r.stats.rejected.find(rule);
+    EXPECT_EQ(d.candidates[k], it == r.stats.rejected.end() ? 0 : it->second) << rule;
+  }
+  // every track of every clear base counted once
+  std::int64_t tracks = 0;
+  for (const auto& per_rule : d.tracks)
+    for (const auto& per_finger : per_rule)
+      for (std::int64_t n : per_finger) tracks += n;
+  EXPECT_EQ(tracks, (d.bases - d.bases_touching) * static_cast<std::int64_t>(s.hand.fingers.size()) *
+                        static_cast<std::int64_t>(s.object.candidates.size()));
+}
+
+// A search space beyond a 64-bit count is refused, never wrapped.
+TEST(Search, CandidateCountOverflowIsRefused) {
+  Scenario s = graspopt_test_scenarios::small_case1();
+  while (s.hand.fingers.size() < 20) s.hand.fingers.push_back(s.hand.fingers[0]);
+  for (int i = 0; i < 30; ++i) s.object.candidates.push_back(s.object.candidates[0]);
+  EXPECT_THROW(graspopt::count_candidates(s), graspopt::FieldError);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #pragma once
 
 #include "graspopt/candidates.hpp"
+#include "graspopt/collision.hpp"
 #include "graspopt/contact.hpp"
 #include "graspopt/diagnose.hpp"
 #include "graspopt/errors.hpp"
@@ -18,8 +19,10 @@
 #include "graspopt/generators.hpp"
 #include "graspopt/geometry.hpp"
 #include "graspopt/grasp_quality.hpp"
+#include "graspopt/hand_model.hpp"
 #include "graspopt/inverse_kinematics.hpp"
 #include "graspopt/lp.hpp"
+#include "graspopt/mesh.hpp"
 #include "graspopt/object.hpp"
 #include "graspopt/parallel.hpp"
 #include "graspopt/scenario.hpp"
