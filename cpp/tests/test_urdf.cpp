@@ -313,21 +313,15 @@ std::string error_of(const std::string& xml, const std::string& palm = "palm", c
 
 }  // namespace
 
-TEST(UrdfErrors, Prismatic) {
-  EXPECT_MESSAGE(error_of(robot(link("l1") + link("l2") + joint("j1", "revolute", "palm", "l1") +
-                                joint("slide", "prismatic", "l1", "l2"))),
-                 "'slide'", "prismatic");
+// One test per refused joint kind: palm → l1 → l2 with the second joint of `type`.
+namespace {
+std::string second_joint_error(const std::string& name, const std::string& type) {
+  return error_of(robot(link("l1") + link("l2") + joint("j1", "revolute", "palm", "l1") + joint(name, type, "l1", "l2")));
 }
-TEST(UrdfErrors, Floating) {
-  EXPECT_MESSAGE(error_of(robot(link("l1") + link("l2") + joint("j1", "revolute", "palm", "l1") +
-                                joint("free", "floating", "l1", "l2"))),
-                 "'free'", "floating");
-}
-TEST(UrdfErrors, Planar) {
-  EXPECT_MESSAGE(error_of(robot(link("l1") + link("l2") + joint("j1", "revolute", "palm", "l1") +
-                                joint("slab", "planar", "l1", "l2"))),
-                 "'slab'", "planar");
-}
+}  // namespace
+TEST(UrdfErrors, Prismatic) { EXPECT_MESSAGE(second_joint_error("slide", "prismatic"), "'slide'", "prismatic"); }
+TEST(UrdfErrors, Floating) { EXPECT_MESSAGE(second_joint_error("free", "floating"), "'free'", "floating"); }
+TEST(UrdfErrors, Planar) { EXPECT_MESSAGE(second_joint_error("slab", "planar"), "'slab'", "planar"); }
 TEST(UrdfErrors, Mimic) {
   EXPECT_MESSAGE(error_of(robot(link("l1") + link("l2") + joint("j1", "revolute", "palm", "l1") +
                                 joint("j2", "revolute", "l1", "l2", "<mimic joint=\"j1\" multiplier=\"1\"/>"))),
