@@ -384,3 +384,38 @@ def test_a_search_space_too_large_to_count_is_refused_at_load():
 def test_assemble_grasp_with_no_fingers_is_an_error_not_a_crash(case1):
     with pytest.raises(ValueError, match="at least one finger"):
         graspopt.assemble_grasp(graspopt.Space.PLANAR, [], case1.object, np.eye(4))
+
+
+def test_max_candidates_refuses_before_any_work(tmp_path, capsys):
+    path = small_toml(tmp_path)
+    n = graspopt.load(path).candidate_count
+    code = cli.main(["solve", str(path), "--max-candidates", str(n - 1), "--no-figures", "--quiet",
+                     "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert code == 2 and f"{n:,} candidates" in err and "--max-candidates" in err
+    assert not (tmp_path / "o" / "result.json").exists()
+    assert cli.main(["solve", str(path), "--max-candidates", str(n), "--no-figures", "--quiet",
+                     "--out", str(tmp_path / "o")]) == 0
+
+
+def test_absurd_thread_counts_are_capped_with_a_note(tmp_path, capsys):
+    code = cli.main(["solve", str(small_toml(tmp_path)), "--threads", str(2**70), "--no-figures", "--quiet",
+                     "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert code == 0, err
+    assert "threads capped at" in err
+    assert json.loads((tmp_path / "o" / "result.json").read_text())["stats"]["threads"] <= 4 * (os.cpu_count() or 1)
+
+
+@pytest.mark.parametrize("edit, field", [
+    (lambda d: d["object"].update(weight=5e-324), "object.weight"),
+    (lambda d: d["hand"]["fingers"][0]["links"][0].update(length=1e308), "hand.fingers[0].links[0].length"),
+    (lambda d: d["hand"]["fingers"][0]["links"][0].update(com=[1e200, 0.0]), "hand.fingers[0].links[0].com"),
+    (lambda d: d["search"].update(base_x={"min": -0.05, "max": 0.05, "step": 2e-8}), "search"),
+])
+def test_magnitudes_are_refused_at_load_naming_the_field(edit, field):
+    d = tomllib.loads((REPO / "examples" / "paper-case1.toml").read_text())
+    edit(d)
+    with pytest.raises(graspopt.ScenarioError) as e:
+        graspopt.build(d)
+    assert e.value.field == field, str(e.value)

@@ -482,8 +482,16 @@ Link read_link(const Reader& r, const Table& t) {
     if (!(length > 0)) r.fail(t.at("tip"), "expected a non-zero vector (the link's length must be positive)");
     tip = lift(tip2);
   }
+  // Lengths are squared and multiplied by masses in M_r and g_r: beyond a
+  // kilometre they are a unit mistake, and near 1e154 they overflow.
+  constexpr double kMaxLinkLength = 1000.0;
+  if (length > kMaxLinkLength)
+    r.fail(t.at(key), "expected a link length of at most " + shortest_repr(kMaxLinkLength) + " m, got " + shortest_repr(length));
   const double mass = t.number("mass", Sign::Positive);
   const auto com2 = t.optional_vector("com", 2);
+  if (com2 && com2->norm() > kMaxLinkLength)
+    r.fail(t.at("com"), "expected a centre of mass within " + shortest_repr(kMaxLinkLength) + " m of the joint, got " +
+                            shortest_repr(com2->norm()) + " m");
   const Eigen::Vector3d com = com2 ? lift(*com2) : Eigen::Vector3d(tip / 2.0);
   Eigen::Matrix3d inertia;
   const Node* raw = t.get("inertia");
@@ -692,6 +700,9 @@ Object read_object(const Reader& r, const Table& t) {
     mass = t.number("mass", Sign::Positive);
   } else {
     mass = t.number("weight", Sign::Positive) / g;
+    if (!(mass >= std::numeric_limits<double>::min() && std::isfinite(mass)))  // 5e-324 / g is 0, 1e308 / 1e-9 inf
+      r.fail(t.at("weight"), "expected a weight whose mass weight / g is a positive normal number, got mass " +
+                                 shortest_repr(mass) + " kg");
   }
   const double friction = t.number("friction", Sign::NonNegative);
   std::optional<Eigen::Matrix3d> inertia;
@@ -822,6 +833,10 @@ SearchSpace read_search(const Reader& r, const Table& t) {
   } else {
     const auto bx = r.values(t.raw("base_x"), t.at("base_x"));
     const auto by = r.values(t.raw("base_y", "an array of y positions or a range {min, max, step}"), t.at("base_y"));
+    // The grid's product, like each range, is capped before anything is made.
+    if (static_cast<double>(bx.size()) * static_cast<double>(by.size()) > static_cast<double>(kMaxRangeValues))
+      r.fail("search", "expected at most " + std::to_string(kMaxRangeValues) + " base positions in all, got " +
+                           std::to_string(bx.size()) + " x " + std::to_string(by.size()) + " (base_x x base_y)");
     for (double x : bx)
       for (double y : by) s.bases.emplace_back(x, y, 0.0);
     s.grid_nx = static_cast<int>(bx.size());

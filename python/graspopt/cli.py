@@ -61,6 +61,32 @@ def _finite_float(text: str) -> float:
     return v
 
 
+# Limits checked when a file is loaded, before any work (docs/scenario-format.md, "The command line").
+MAX_CANDIDATES = 10**9     # the paper's Case II has 22.9 M; step 1 and the bound scale with it
+THREADS_PER_CORE = 4       # more threads than this only oversubscribe the cores
+
+
+def _check_size(scenario, args, subsample: int = 0) -> None:
+    """Refuse, before any work, a search space beyond --max-candidates, saying what it would need."""
+    n = scenario.candidate_count
+    searched = min(n, subsample) if subsample else n
+    if searched > args.max_candidates:
+        bases = len(scenario.search.bases)
+        raise _OptionError(f"{args.file}: the search space has {n:,} candidates ({bases:,} bases x {n // bases:,} point "
+                           f"tuples), more than --max-candidates {args.max_candidates:,}; raise the limit to solve it "
+                           "anyway, or make the base grid or the candidate points coarser")
+
+
+def _cap_threads(threads: int) -> int:
+    cores = os.cpu_count() or 1
+    cap = THREADS_PER_CORE * cores
+    if threads > cap:
+        print(f"graspopt: note: {threads} threads capped at {cap} ({THREADS_PER_CORE} per core, {cores} cores)",
+              file=sys.stderr)
+        return cap
+    return threads
+
+
 def make_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="graspopt", description="Optimal grasps under required acceleration and equilibrium-force "
                                              "sets (Watanabe & Yoshikawa 2003).")
@@ -82,6 +108,8 @@ def make_parser() -> argparse.ArgumentParser:
                    help="prove the K best grasps, not only the optimum (result.json's 'top'; default 1)")
     s.add_argument("--values", metavar="CSV",
                    help="write every feasible candidate's value ρ_C, or the bound that ruled it out, to this CSV file")
+    s.add_argument("--max-candidates", type=_positive_int, metavar="N", default=MAX_CANDIDATES,
+                   help=f"refuse a search space of more than N candidates before any work (default {MAX_CANDIDATES:.0e})")
 
     e = sub.add_parser("evaluate", help="evaluate one candidate grasp (step 1 and Subproblem 1)")
     e.add_argument("file", metavar="FILE", help="scenario file (TOML, see docs/scenario-format.md)")
@@ -97,6 +125,8 @@ def make_parser() -> argparse.ArgumentParser:
     d.add_argument("--examples", type=_non_negative_int, default=3, metavar="K",
                    help="example failures shown per rule (default 3)")
     d.add_argument("--json", metavar="PATH", help="also write the counts and examples as JSON to PATH")
+    d.add_argument("--max-candidates", type=_positive_int, metavar="N", default=MAX_CANDIDATES,
+                   help=f"refuse a search space of more than N candidates before any work (default {MAX_CANDIDATES:.0e})")
     return p
 
 
@@ -234,6 +264,8 @@ def _cmd_solve(args) -> int:
         if args.epsilon < 0:
             raise _OptionError("--epsilon: expected a non-negative number")
         opts["epsilon"] = args.epsilon
+    opts["threads"] = _cap_threads(opts["threads"])
+    _check_size(sc, args, opts.get("subsample", 0))
     out_dir = Path(args.out) if args.out else _default_out(sc)
     _check_writable(out_dir)
     if args.values is not None:
@@ -381,6 +413,7 @@ def diagnosis_lines(scenario, d: dict) -> list[str]:
 def _cmd_diagnose(args) -> int:
     loaded = _load(args.file)
     sc = loaded.scenario
+    _check_size(sc, args)
     d = _core.diagnose(sc, examples=args.examples)
     for line in diagnosis_lines(sc, d):
         print(line)
