@@ -376,6 +376,7 @@ def test_a_search_space_too_large_to_count_is_refused_at_load():
     """20 fingers on 40 points: 40!/20! ≈ 3.4e29 point tuples per base, beyond 2^63."""
     d = tomllib.loads((REPO / "examples" / "paper-case1.toml").read_text())
     d["hand"]["fingers"] = [dict(d["hand"]["fingers"][i % 2], name=f"f{i}") for i in range(20)]
+    d.pop("reference", None)  # its two points would be refused first
     with pytest.raises(graspopt.ScenarioError) as e:
         graspopt.build(d)
     assert e.value.field == "search" and "64-bit" in str(e.value)
