@@ -92,12 +92,8 @@ std::vector<double> best_per_base(const Scenario& s, const SearchOptions& option
     // would cost more to set up than the base's search.
     std::vector<size_t> own_tracks(candidate_tracks.begin() + begin * fingers,
                                    candidate_tracks.begin() + end * fingers);
-    std::vector<size_t> used(own_tracks);
-    std::sort(used.begin(), used.end());
-    used.erase(std::unique(used.begin(), used.end()), used.end());
     std::vector<FingerTrack*> local;
-    for (size_t t : used) local.push_back(tracks[t]);
-    for (size_t& t : own_tracks) t = static_cast<size_t>(std::lower_bound(used.begin(), used.end(), t) - used.begin());
+    for (size_t t : detail::renumber_distinct(own_tracks)) local.push_back(tracks[t]);
     Workers alone(1);
     detail::LpBlockCache blocks(s, table, std::move(local), std::move(own_tracks), thread);
     detail::SearchProgress progress(quiet);

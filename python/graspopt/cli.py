@@ -269,7 +269,7 @@ def _cmd_solve(args) -> int:
     out_dir = Path(args.out) if args.out else _default_out(sc)
     _check_writable(out_dir)
     if args.values is not None:
-        _check_writable(Path(args.values).parent if Path(args.values).parent != Path("") else Path("."), "--values")
+        _check_writable(Path(args.values).parent, "--values")
 
     bar = _ProgressBar(enabled=not args.quiet, unit=rho_unit(sc))
     try:

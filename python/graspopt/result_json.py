@@ -152,13 +152,12 @@ def worst_json(scenario, ev) -> dict:
     return out
 
 
-def objective_json(scenario) -> Optional[dict]:
-    """What ρ measures, when it is not the paper's max_k |τ_k| (None then, so the paper's files keep their form)."""
-    if not ratio_objective(scenario):
-        return None
-    return {"kind": "max_torque_ratio",
-            "torque_limits": [_vec(f.effort_limits) for f in scenario.hand.fingers],
-            "description": "rho = max over poses x RAS x REFS vertices of max_k |tau_k| / tau_max,k (no unit)"}
+def add_objective(out: dict, scenario) -> None:
+    """What ρ measures, when it is not the paper's max_k |τ_k| (nothing then, so the paper's files keep their form)."""
+    if ratio_objective(scenario):
+        out["objective"] = {"kind": "max_torque_ratio",
+                            "torque_limits": [_vec(f.effort_limits) for f in scenario.hand.fingers],
+                            "description": "rho = max over poses x RAS x REFS vertices of max_k |tau_k| / tau_max,k (no unit)"}
 
 
 def values_summary(scenario, ev) -> dict:
@@ -205,8 +204,7 @@ def result_dict(scenario, result, *, source: Optional[str] = None, reference: An
     if not optimal:
         out["reason"] = result.reason or "no candidate is feasible"
     out["rho"] = result.rho if optimal else None
-    if objective_json(scenario) is not None:
-        out["objective"] = objective_json(scenario)
+    add_objective(out, scenario)
     if optimal:
         ev = result.optimum
         out["optimum_index"] = int(result.optimum_index)
@@ -233,8 +231,7 @@ def evaluation_dict(scenario, ev, *, source: Optional[str] = None, seconds: floa
     ref_json, _ = reference_json(scenario)
     out: dict[str, Any] = {"format": FORMAT, "scenario": source or scenario.name, "name": scenario.name,
                            "command": "evaluate", "status": "optimal" if ev.feasible else "infeasible"}
-    if objective_json(scenario) is not None:
-        out["objective"] = objective_json(scenario)
+    add_objective(out, scenario)
     if ev.feasible:
         out["rho"] = ev.rho
         out["optimum"] = optimum_json(scenario, ev)

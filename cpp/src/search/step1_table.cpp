@@ -225,17 +225,17 @@ FeasibleSet gather_feasible(const Step1Table& table, Workers& workers) {
   }, 256);
   for (char e : enveloping) out.enveloping += e;
   // The tracks of feasible candidates, each once, in slot order.
-  constexpr size_t kUnused = static_cast<size_t>(-1);
-  std::vector<size_t> used_of_slot(table.slots(), kUnused);
-  for (size_t slot : slots) used_of_slot[slot] = 0;
-  for (size_t slot = 0; slot < used_of_slot.size(); ++slot) {
-    if (used_of_slot[slot] == kUnused) continue;
-    used_of_slot[slot] = out.tracks.size();
-    out.tracks.push_back(table.track(slot));
-  }
-  for (size_t& t : slots) t = used_of_slot[t];
+  for (size_t slot : renumber_distinct(slots)) out.tracks.push_back(table.track(slot));
   out.candidate_tracks = std::move(slots);
   return out;
+}
+
+std::vector<size_t> renumber_distinct(std::vector<size_t>& refs) {
+  std::vector<size_t> distinct(refs);
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  for (size_t& r : refs) r = static_cast<size_t>(std::lower_bound(distinct.begin(), distinct.end(), r) - distinct.begin());
+  return distinct;
 }
 
 }  // namespace detail

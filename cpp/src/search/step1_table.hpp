@@ -83,6 +83,11 @@ struct FeasibleSet {
 };
 FeasibleSet gather_feasible(const Step1Table& table, Workers& workers);
 
+/// \brief The distinct values of `refs`, ascending; each of `refs` is then
+/// rewritten as its value's position among them (the tracks a set of
+/// candidates uses, each once, in slot order).
+std::vector<size_t> renumber_distinct(std::vector<size_t>& refs);
+
 /// free_item(i) for every item i, run in parallel, each by the thread that
 /// made it (maker[i]): each thread then frees into its own malloc arena
 /// (docs/decisions.md, "Speed").
