@@ -403,6 +403,33 @@ def _nice(x: float) -> float:
     return max(m * e for m in (1, 2, 5) if m * e <= x * (1 + 1e-12))
 
 
+def torque_bars(ax, finger_names, torques, rho: float, sym: str, pose, limits=None):
+    """The joint torques at the worst case as bars, one colour per finger, ±ρ
+    dashed. torques: per finger, its joints' τ (N·m); limits (per finger, per
+    joint τ_max) when the objective is the ratio: then the bars are τ_k / τ_max,k.
+    Shared by the planar worst_case.png and the spatial grasp.png (figures3d)."""
+    ratio = limits is not None
+    labels, vals, cols = [], [], []
+    for i, ts in enumerate(torques):
+        for j, t in enumerate(ts):
+            labels.append(f"{finger_names[i]}\njoint {j + 1}" + (f"\nτ_max {limits[i][j]:g} N·m" if ratio else ""))
+            vals.append(t / limits[i][j] if ratio else t)
+            cols.append(_colour(i))
+    ax.bar(range(len(vals)), vals, color=cols)
+    for k, v in enumerate(vals):
+        ax.annotate(f"{v:+.3f}", (k, v), xytext=(0, 3 if v >= 0 else -3), textcoords="offset points", ha="center",
+                    va="bottom" if v >= 0 else "top", fontsize=8)
+    ax.axhline(rho, color="red", ls="--", lw=1, label=f"±{sym} = ±{rho:.4f} {'' if ratio else 'N·m'}".rstrip())
+    ax.axhline(-rho, color="red", ls="--", lw=1)
+    ax.axhline(0, color="black", lw=0.6)
+    ax.set_xticks(range(len(vals)), labels, fontsize=8)
+    ax.set_ylabel("joint torque over its limit, τ_k / τ_max,k" if ratio else "joint torque τ [N·m]")
+    ax.set_ylim(-1.15 * rho, 1.15 * rho)
+    ax.legend(fontsize=8, loc="lower right")
+    ax.set_title(f"joint torques at the worst case (pose {pose})", fontsize=10)
+    ax.grid(True, axis="y", lw=0.3)
+
+
 def draw_worst_case(loaded, ev, rho: Optional[float] = None):
     """The torques at the worst case (bars, ±ρ dashed) and the contact forces there with their cones."""
     sc = loaded.scenario
@@ -416,27 +443,9 @@ def draw_worst_case(loaded, ev, rho: Optional[float] = None):
     side.axis("off")
 
     # With per-joint limits in the objective each bar is τ_k / τ_max,k, so ±ρ bounds them all.
-    ratio = ratio_objective(sc)
-    labels, vals, cols = [], [], []
-    for i, ts in enumerate(torques):
-        limits = np.asarray(sc.hand.fingers[i].effort_limits, dtype=float)
-        for j, t in enumerate(ts):
-            labels.append(f"{_finger_name(sc, i)}\njoint {j + 1}" + (f"\nτ_max {limits[j]:g} N·m" if ratio else ""))
-            vals.append(t / limits[j] if ratio else t)
-            cols.append(_colour(i))
-    a0.bar(range(len(vals)), vals, color=cols)
-    for k, v in enumerate(vals):
-        a0.annotate(f"{v:+.3f}", (k, v), xytext=(0, 3 if v >= 0 else -3), textcoords="offset points", ha="center",
-                    va="bottom" if v >= 0 else "top", fontsize=8)
-    a0.axhline(rho, color="red", ls="--", lw=1, label=f"±{sym} = ±{rho:.4f} {'' if ratio else 'N·m'}".rstrip())
-    a0.axhline(-rho, color="red", ls="--", lw=1)
-    a0.axhline(0, color="black", lw=0.6)
-    a0.set_xticks(range(len(vals)), labels, fontsize=8)
-    a0.set_ylabel("joint torque over its limit, τ_k / τ_max,k" if ratio else "joint torque τ [N·m]")
-    a0.set_ylim(-1.15 * rho, 1.15 * rho)
-    a0.legend(fontsize=8, loc="lower right")
-    a0.set_title(f"joint torques at the worst case (pose {pose})", fontsize=10)
-    a0.grid(True, axis="y", lw=0.3)
+    limits = ([np.asarray(sc.hand.fingers[i].effort_limits, dtype=float) for i in range(len(torques))]
+              if ratio_objective(sc) else None)
+    torque_bars(a0, [_finger_name(sc, i) for i in range(len(torques))], torques, rho, sym, pose, limits)
 
     markers = _draw_grasp(a1, sc, ev, pose, contacts=False)
     verts = np.asarray(sc.object.placed_vertices(sc.poses[pose]))[:, :2]
