@@ -35,12 +35,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
+from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
 from . import _core  # noqa: E402
 from .figures import CONTACT_COLOUR, DPI, FINGER_COLOURS, _nice, _num, torque_bars  # noqa: E402
 
 Mesh = tuple  # (vertices n×3 float, triangles k×3 int)
 KINDS = ("fingertip", "enveloping")
+PYRAMID = 0.25  # the pyramids' height, in the object's middle side
 APPROXIMATIONS = {"inscribed": _core.ConeApproximation.INSCRIBED,
                   "circumscribed": _core.ConeApproximation.CIRCUMSCRIBED}
 
@@ -246,8 +248,9 @@ def _merge(meshes) -> Mesh:
 
 
 def _extent(scene: SpatialScene) -> float:
-    """The object's smallest side (its bounding box at B_r): the scale of arrows and pyramids."""
-    return float(np.ptp(scene.object_vertices, axis=0).min())
+    """The object's middle side (of its bounding box): the scale of arrows and
+    pyramids (the smallest makes them unreadable on a thin object)."""
+    return float(np.median(np.ptp(scene.object_vertices, axis=0)))
 
 
 def friction_pyramid(point, normal, friction: float, sides: int, approximation: str, height: float) -> Mesh:
@@ -264,9 +267,9 @@ def friction_pyramid(point, normal, friction: float, sides: int, approximation: 
 
 
 def force_scale(scene: SpatialScene) -> float:
-    """Metres of arrow per newton: the largest force 0.8 of the object's smallest side."""
+    """Metres of arrow per newton: the largest force half the object's middle side."""
     fmax = max([float(np.linalg.norm(f)) for f in scene.forces or []] + [1e-12])
-    return 0.8 * _extent(scene) / fmax
+    return 0.5 * _extent(scene) / fmax
 
 
 def _arrow_head(tail, tip, radius, sides=12) -> Mesh:
@@ -309,10 +312,11 @@ def _mesh3d(go, mesh: Mesh, **kw):
     return go.Mesh3d(x=v[:, 0], y=v[:, 1], z=v[:, 2], i=t[:, 0], j=t[:, 1], k=t[:, 2], flatshading=True, **kw)
 
 
-def grasp_figure(scene: SpatialScene):
+def grasp_figure(scene: SpatialScene, start: int = 0):
     """The plotly Figure of grasp.html. Every trace's ``meta`` is {"pose": k,
     "role": "object" | "finger" | "palm" | "contacts" | "force" | "pyramid",
-    "finger": i or None}; slider step k shows the traces of pose k."""
+    "finger": i or None}; slider step k shows the traces of pose k; the
+    page opens on pose ``start``."""
     import plotly.graph_objects as go
 
     fig = go.Figure()
@@ -325,9 +329,8 @@ def grasp_figure(scene: SpatialScene):
     for k in range(len(scene.poses)):
         add(_mesh3d(go, (scene.placed_object(k), scene.object_triangles), name="object", color="lightgrey",
                     opacity=0.35, showlegend=True, legendgroup="object", hoverinfo="name"), k, "object")
-        note = f" ({scene.hand_note})" if scene.hand_note else ""
         for i, meshes in enumerate(scene.fingers[k]):
-            add(_mesh3d(go, _merge(meshes), name=scene.finger_name(i) + note, color=finger_colour(i), opacity=1.0,
+            add(_mesh3d(go, _merge(meshes), name=scene.finger_name(i), color=finger_colour(i), opacity=1.0,
                         showlegend=True, legendgroup=f"finger{i}", hoverinfo="name"), k, "finger", i)
         if scene.palm[k]:
             add(_mesh3d(go, _merge(scene.palm[k]), name="palm", color="dimgrey", opacity=1.0, showlegend=True,
@@ -343,7 +346,7 @@ def grasp_figure(scene: SpatialScene):
                              legendgroup="contacts"), k, "contacts")
         if k == worst and scene.forces:
             s = force_scale(scene)
-            height = 0.3 * _extent(scene)
+            height = PYRAMID * _extent(scene)
             ref = _nice(0.5 * max(float(np.linalg.norm(f)) for f in scene.forces))
             for j, (c, f) in enumerate(zip(cs, scene.forces)):
                 col = finger_colour(c.finger)
@@ -358,7 +361,8 @@ def grasp_figure(scene: SpatialScene):
                 tip = c.point + s * f
                 add(go.Scatter3d(x=[c.point[0], tip[0]], y=[c.point[1], tip[1]], z=[c.point[2], tip[2]], mode="lines",
                                  line=dict(color=col, width=6), legendgroup="forces", showlegend=first,
-                                 name=f"contact forces on the object (arrow {_num(ref * s * 1000)} mm = {_num(ref)} N)",
+                                 name=f"contact forces on the object, in the finger's colour<br>"
+                                      f"(arrow {_num(ref * s * 1000)} mm = {_num(ref)} N)",
                                  hovertemplate=f"{scene.finger_name(c.finger)}: {np.linalg.norm(f):.3g} N<extra></extra>"),
                     k, "force", c.finger)
                 head = _arrow_head(c.point + s * f * (1 - min(0.3, 0.2 * _extent(scene) / (s * np.linalg.norm(f)))),
@@ -374,15 +378,16 @@ def grasp_figure(scene: SpatialScene):
         label = scene.pose_name(k) + (" (worst)" if k == worst else "")
         steps.append(dict(method="update", label=label, args=[{"visible": visible}, {"title.text": titles[k]}]))
     for t in fig.data:
-        t.visible = t.meta["pose"] == 0
+        t.visible = t.meta["pose"] == start
     axis = lambda a: dict(title=f"{a} [m]", range=[float(lo["xyz".index(a)]), float(hi["xyz".index(a)])],  # noqa: E731
                           tickformat=".3f")
     fig.update_layout(
-        title=dict(text=titles[0], x=0.02, font=dict(size=15)),
-        scene=dict(xaxis=axis("x"), yaxis=axis("y"), zaxis=axis("z"), aspectmode="cube"),
-        sliders=[dict(active=0, steps=steps, currentvalue=dict(prefix="pose: "), pad=dict(t=10))],
+        title=dict(text=titles[start], x=0.02, font=dict(size=15)),
+        # the legend in the left quarter, the 3-D scene beside it (not under it)
+        scene=dict(xaxis=axis("x"), yaxis=axis("y"), zaxis=axis("z"), aspectmode="cube", domain=dict(x=[0.24, 1.0])),
+        sliders=[dict(active=start, steps=steps, currentvalue=dict(prefix="pose: "), pad=dict(t=10), len=0.9, x=0.05)],
         legend=dict(x=0.0, y=0.9, bgcolor="rgba(255,255,255,0.8)"),
-        margin=dict(l=0, r=0, t=70, b=0), width=1200, height=900,
+        margin=dict(l=0, r=0, t=70, b=110), autosize=True,  # the page's size: no scroll bars
     )
     return fig
 
@@ -393,43 +398,69 @@ def _title(scene: SpatialScene, k: int) -> str:
         parts.append(f"ρ = {scene.rho:.4g} N·m")
     if k == scene.worst_pose:
         parts.append("the worst case: contact forces (N) and friction pyramids")
-    return ", ".join(parts) + "<br><sup>lengths in m; drag to turn, slider below for the poses (B_r, then S_B)</sup>"
+    note = f"hand: {scene.hand_note}; " if scene.hand_note else ""
+    return (", ".join(parts) + f"<br><sup>{note}lengths in m; drag to turn; the slider below: B_r, then each pose "
+            "of S_B</sup>")
 
 
-def grasp_html(scene: SpatialScene, path) -> Path:
-    """Write grasp.html: self-contained (plotly.js embedded, opens offline)."""
-    fig = grasp_figure(scene)
-    fig.write_html(str(path), include_plotlyjs=True, full_html=True)
+def grasp_html(scene: SpatialScene, path, start: int = 0) -> Path:
+    """Write grasp.html: self-contained (plotly.js embedded, opens offline), opening on pose ``start``."""
+    fig = grasp_figure(scene, start)
+    fig.write_html(str(path), include_plotlyjs=True, full_html=True, default_width="100%", default_height="94vh")
     return Path(path)
 
 
 # ----------------------------------------------------------------------------------------------- grasp.png
-def _trisurf(ax, mesh: Mesh, **kw):
+LIGHT = np.array([-0.4, -0.5, 0.77])  # from the viewer's upper left
+
+
+def _faces(mesh: Mesh, colour, alpha=1.0, shade=True):
+    """The triangles and their colours, lit by LIGHT (both sides alike)."""
     v, t = mesh
-    if len(t):
-        ax.plot_trisurf(v[:, 0], v[:, 1], v[:, 2], triangles=t, **kw)
+    tri = v[t]
+    rgba = np.tile(mcolors.to_rgba(colour, alpha), (len(tri), 1))
+    if shade and len(tri):
+        n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+        rgba[:, :3] *= (0.5 + 0.5 * np.abs(n @ (LIGHT / np.linalg.norm(LIGHT))))[:, None]
+    return list(tri), list(rgba)
+
+
+def _collection(ax, faces, colours, **kw):
+    if faces:
+        ax.add_collection3d(Poly3DCollection(faces, facecolors=colours, **kw))
 
 
 def _draw_pose(ax, scene: SpatialScene, k: int, lo, hi):
-    _trisurf(ax, (scene.placed_object(k), scene.object_triangles), color=(0.8, 0.8, 0.8, 0.3), edgecolor=(0, 0, 0, 0.08),
-             linewidth=0.2, shade=False)
+    # Drawn in this order (computed_zorder off): the translucent object, the
+    # hand as one collection (so its parts hide each other correctly), then
+    # pyramids, forces and contacts over everything, seen through the object.
+    ax.computed_zorder = False
+    _collection(ax, *_faces((scene.placed_object(k), scene.object_triangles), (0.75, 0.75, 0.75), 0.25, shade=False),
+                edgecolors=(0, 0, 0, 0.12), linewidths=0.3)
+    faces, colours = [], []
     for i, meshes in enumerate(scene.fingers[k]):
         for m in meshes:
-            _trisurf(ax, m, color=finger_colour(i), linewidth=0, shade=True)
+            f, c = _faces(m, finger_colour(i))
+            faces += f
+            colours += c
     for m in scene.palm[k]:
-        _trisurf(ax, m, color="dimgrey", linewidth=0, shade=True)
-    for c in scene.contacts[k]:
-        ax.scatter(*c.point, s=30, c=CONTACT_COLOUR, edgecolors="black", linewidths=0.6,
-                   marker="s" if c.kind == "enveloping" else "o", depthshade=False, zorder=10)
+        f, c = _faces(m, "dimgrey")
+        faces += f
+        colours += c
+    _collection(ax, faces, colours, linewidths=0)
     if k == scene.worst_pose and scene.forces:
         s = force_scale(scene)
         for c, f in zip(scene.contacts[k], scene.forces):
             col = finger_colour(c.finger)
-            v, t = friction_pyramid(c.point, c.normal, scene.friction, scene.cone_sides, scene.cone_approximation,
-                                    0.3 * _extent(scene))
-            _trisurf(ax, (v, t), color=mcolors.to_rgba(col, 0.25), edgecolor=col, linewidth=0.6, shade=False)
+            pyr = friction_pyramid(c.point, c.normal, scene.friction, scene.cone_sides, scene.cone_approximation,
+                                   PYRAMID * _extent(scene))
+            _collection(ax, *_faces(pyr, col, 0.25, shade=False), edgecolors=col, linewidths=0.8)
             if np.linalg.norm(f) > 1e-9:
-                ax.quiver(*c.point, *(s * f), color=col, linewidth=2.2, arrow_length_ratio=0.2)
+                ax.quiver(*c.point, *(s * f), color=col, linewidth=2.5, arrow_length_ratio=0.25)
+    for c in scene.contacts[k]:
+        ax.scatter(*c.point, s=30, c=CONTACT_COLOUR, edgecolors="black", linewidths=0.6,
+                   marker="s" if c.kind == "enveloping" else "o", depthshade=False)
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
     ax.set_zlim(lo[2], hi[2])
@@ -445,9 +476,10 @@ def draw_grasp(scene: SpatialScene):
     """The matplotlib Figure of grasp.png."""
     k_views = [0] + ([scene.worst_pose] if scene.worst_pose not in (None, 0) else [])
     bars = scene.torques is not None and scene.rho is not None
-    ncols = len(k_views) + (1 if bars else 0)
-    fig = plt.figure(figsize=(6.2 * len(k_views) + (4.5 if bars else 0), 6.6))
-    gs = fig.add_gridspec(1, ncols, width_ratios=[1.0] * len(k_views) + ([0.75] if bars else []), wspace=0.08)
+    fig = plt.figure(figsize=(6.2 * len(k_views) + (5.2 if bars else 0), 6.6))
+    # a narrow empty column before the bars keeps their y label off the 3-D view's z label
+    ratios = [1.0] * len(k_views) + ([0.12, 0.7] if bars else [])
+    gs = fig.add_gridspec(1, len(ratios), width_ratios=ratios, wspace=0.08)
     lo, hi = _cube(*_bounds(scene))  # one cube for every view: sizes compare
     for col, k in enumerate(k_views):
         ax = fig.add_subplot(gs[col], projection="3d")
@@ -457,8 +489,7 @@ def draw_grasp(scene: SpatialScene):
         torque_bars(ax, [scene.finger_name(i) for i in range(len(scene.torques))], scene.torques, scene.rho, "ρ",
                     scene.worst_pose)
     handles = [Patch(facecolor=(0.8, 0.8, 0.8, 0.5), edgecolor="0.5", label="object")]
-    note = f" ({scene.hand_note})" if scene.hand_note else ""
-    handles += [Patch(facecolor=finger_colour(i), label=scene.finger_name(i) + note) for i in range(scene.finger_count)]
+    handles += [Patch(facecolor=finger_colour(i), label=scene.finger_name(i)) for i in range(scene.finger_count)]
     if any(scene.palm):
         handles.append(Patch(facecolor="dimgrey", label="palm"))
     kinds = {c.kind for cs in scene.contacts for c in cs}
@@ -475,7 +506,8 @@ def draw_grasp(scene: SpatialScene):
                                    f"{scene.cone_approximation}"))
     fig.legend(handles=handles, loc="lower center", ncol=min(4, len(handles)), fontsize=8, frameon=False)
     head = f"{scene.name}: the grasp" + (f", ρ = {scene.rho:.4g} N·m" if scene.rho is not None else "")
-    fig.suptitle(head + " (lengths in m)", fontsize=11)
+    note = f"; hand: {scene.hand_note}" if scene.hand_note else ""
+    fig.suptitle(head + f" (lengths in m{note})", fontsize=11)
     fig.subplots_adjust(left=0.02, right=0.98, top=0.9, bottom=0.16)
     return fig
 
