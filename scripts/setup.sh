@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Install what graspopt needs on Debian 12 and build it; quick when all is there.
 #   setup.sh         what the main job (scripts/paper.sh) runs: the C++ libraries
-#                    (apt-get), the build tools, numpy and matplotlib (pip), graspopt.
+#                    (apt-get), the build tools, numpy, matplotlib and plotly (pip), graspopt.
 #   setup.sh --test  the same, and the test-only packages (scripts/test.sh).
 # graspopt itself: `pip install .`, skipped when the sources are unchanged.
 set -euo pipefail
@@ -22,7 +22,7 @@ command -v cmake >/dev/null 2>&1 || DEBIAN_PACKAGES+=(cmake)
 TEST_DEBIAN_PACKAGES=(libgtest-dev)
 [ "$TEST" -eq 1 ] && DEBIAN_PACKAGES+=("${TEST_DEBIAN_PACKAGES[@]}")
 # pip name:module name. The main job: building graspopt and what its command line imports.
-PYTHON_PACKAGES=(numpy:numpy matplotlib:matplotlib pybind11:pybind11 scikit-build-core:scikit_build_core build:build)
+PYTHON_PACKAGES=(numpy:numpy matplotlib:matplotlib plotly:plotly pybind11:pybind11 scikit-build-core:scikit_build_core build:build)
 # The tests only: pytest and the independent references the tests check against.
 TEST_PACKAGES=(pytest:pytest highspy:highspy pin:pinocchio jsonschema:jsonschema)
 [ "$TEST" -eq 1 ] && PYTHON_PACKAGES+=("${TEST_PACKAGES[@]}")
