@@ -231,6 +231,21 @@ def test_units_and_what_is_shown_are_named(page):
     assert " N)" in names and "mm" in names and "μ = 0.5" in names
 
 
+def test_contacts_marked_by_kind_and_poses_given_as_rotation_and_translation(tmp_path):
+    s = two_finger_scene()
+    s.contacts[0][1].kind = "enveloping"
+    R, t = s.poses[1][:3, :3], s.poses[1][:3, 3]
+    s2 = SpatialScene(name=s.name, object_vertices=s.object_vertices, object_triangles=s.object_triangles,
+                      poses=[s.poses[0], (R, t), s.poses[2]], fingers=s.fingers, palm=s.palm, contacts=s.contacts)
+    np.testing.assert_array_equal(s2.poses[1], s.poses[1])
+    _, data, _ = read_page(figures3d.grasp_html(s2, tmp_path / "g.html"))
+    marks = next(t for t in data if t["meta"] == {"pose": 0, "role": "contacts", "finger": None})
+    assert list(marks["marker"]["symbol"]) == ["circle", "square"]
+    assert marks["text"] == ["finger 1: fingertip contact", "finger 2: enveloping contact"]  # no names given
+    np.testing.assert_allclose(np.column_stack([_decode(marks[a]) for a in "xyz"]),
+                               [c.point for c in s.contacts[0]], atol=1e-12)
+
+
 def _angle(a, b):
     return math.acos(np.clip(a @ b / np.linalg.norm(a) / np.linalg.norm(b), -1, 1))
 

@@ -77,7 +77,7 @@ class SpatialScene:
     name: str
     object_vertices: np.ndarray            # (n, 3) in the object's frame
     object_triangles: np.ndarray           # (k, 3) vertex indices, counter-clockwise from outside
-    poses: list                            # per pose: 4×4 object frame → world
+    poses: list                            # per pose: 4×4 object frame → world, or a pair (R 3×3, t (3,))
     fingers: list                          # [pose][finger] → list of meshes (V, T) in the world frame
     palm: list                             # [pose] → list of meshes (V, T) in the world frame (may be empty)
     contacts: list                         # [pose] → list of SpatialContact
@@ -95,7 +95,8 @@ class SpatialScene:
     def __post_init__(self):
         self.object_vertices = np.asarray(self.object_vertices, float).reshape(-1, 3)
         self.object_triangles = np.asarray(self.object_triangles, int).reshape(-1, 3)
-        self.poses = [np.asarray(P, float).reshape(4, 4) for P in self.poses]
+        self.poses = [pose_matrix(*P) if isinstance(P, tuple) else np.asarray(P, float).reshape(4, 4)
+                      for P in self.poses]
         n = len(self.poses)
         for what in ("fingers", "palm", "contacts"):
             if len(getattr(self, what)) != n:
