@@ -403,7 +403,7 @@ def _nice(x: float) -> float:
     return max(m * e for m in (1, 2, 5) if m * e <= x * (1 + 1e-12))
 
 
-def torque_bars(ax, finger_names, torques, rho: float, sym: str, pose, limits=None):
+def torque_bars(ax, finger_names, torques, rho: float, sym: str, pose, limits=None, legend_loc="lower right"):
     """The joint torques at the worst case as bars, one colour per finger, ±ρ
     dashed. torques: per finger, its joints' τ (N·m); limits (per finger, per
     joint τ_max) when the objective is the ratio: then the bars are τ_k / τ_max,k.
@@ -425,7 +425,7 @@ def torque_bars(ax, finger_names, torques, rho: float, sym: str, pose, limits=No
     ax.set_xticks(range(len(vals)), labels, fontsize=8)
     ax.set_ylabel("joint torque over its limit, τ_k / τ_max,k" if ratio else "joint torque τ [N·m]")
     ax.set_ylim(-1.15 * rho, 1.15 * rho)
-    ax.legend(fontsize=8, loc="lower right")
+    ax.legend(fontsize=8, loc=legend_loc)
     ax.set_title(f"joint torques at the worst case (pose {pose})", fontsize=10)
     ax.grid(True, axis="y", lw=0.3)
 

@@ -488,7 +488,7 @@ def draw_grasp(scene: SpatialScene):
     if bars:
         ax = fig.add_subplot(gs[-1])
         torque_bars(ax, [scene.finger_name(i) for i in range(len(scene.torques))], scene.torques, scene.rho, "ρ",
-                    scene.worst_pose)
+                    scene.worst_pose, legend_loc="best")  # clear of the bars' value labels
     handles = [Patch(facecolor=(0.8, 0.8, 0.8, 0.5), edgecolor="0.5", label="object")]
     handles += [Patch(facecolor=finger_colour(i), label=scene.finger_name(i)) for i in range(scene.finger_count)]
     if any(scene.palm):
