@@ -380,8 +380,13 @@ def grasp_figure(scene: SpatialScene, start: int = 0):
         steps.append(dict(method="update", label=label, args=[{"visible": visible}, {"title.text": titles[k]}]))
     for t in fig.data:
         t.visible = t.meta["pose"] == start
-    axis = lambda a: dict(title=f"{a} [m]", range=[float(lo["xyz".index(a)]), float(hi["xyz".index(a)])],  # noqa: E731
-                          tickformat=".3f")
+    step = _nice(float(hi[0] - lo[0]) / 4)  # plotly's own choice leaves two ticks on an axis
+
+    def axis(a):
+        k = "xyz".index(a)
+        return dict(title=f"{a} [m]", range=[float(lo[k]), float(hi[k])], tickmode="linear", dtick=step,
+                    tick0=0.0, tickformat=".3f")
+
     fig.update_layout(
         title=dict(text=titles[start], x=0.02, font=dict(size=15)),
         # the legend in the left quarter, the 3-D scene beside it (not under it)
