@@ -380,7 +380,7 @@ def grasp_figure(scene: SpatialScene, start: int = 0):
         steps.append(dict(method="update", label=label, args=[{"visible": visible}, {"title.text": titles[k]}]))
     for t in fig.data:
         t.visible = t.meta["pose"] == start
-    step = _nice(float(hi[0] - lo[0]) / 4)  # plotly's own choice leaves two ticks on an axis
+    step = _nice(float(hi[0] - lo[0]) / 3)  # plotly's own choice leaves two ticks on an axis
 
     def axis(a):
         k = "xyz".index(a)
@@ -390,7 +390,8 @@ def grasp_figure(scene: SpatialScene, start: int = 0):
     fig.update_layout(
         title=dict(text=titles[start], x=0.02, font=dict(size=15)),
         # the legend in the left quarter, the 3-D scene beside it (not under it)
-        scene=dict(xaxis=axis("x"), yaxis=axis("y"), zaxis=axis("z"), aspectmode="cube", domain=dict(x=[0.24, 1.0])),
+        scene=dict(xaxis=axis("x"), yaxis=axis("y"), zaxis=axis("z"), aspectmode="cube", domain=dict(x=[0.24, 1.0]),
+                   camera=dict(eye=dict(x=1.6, y=1.6, z=1.3))),  # a little further than plotly's: no corner cut
         sliders=[dict(active=start, steps=steps, currentvalue=dict(prefix="pose: "), pad=dict(t=10), len=0.9, x=0.05)],
         legend=dict(x=0.0, y=0.9, bgcolor="rgba(255,255,255,0.8)"),
         margin=dict(l=0, r=0, t=70, b=110), autosize=True,  # the page's size: no scroll bars
