@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional, Sequence
 
@@ -215,8 +215,9 @@ def shape_mesh(shape, frame=None, sides: int = 24) -> Mesh:
 def hand_model_meshes(hand, q: Sequence, base=None, link_radius: float = 0.008, sides: int = 16) -> list:
     """Per finger of a HandModel at joint angles q[i] and palm pose ``base``:
     meshes in the world frame, capsules of ``link_radius`` along the joint
-    chain and the contact sphere. An approximation: the bindings do not give
-    the links' collision shapes."""
+    chain and the contact sphere (a point contact: a ball of 0.6 link_radius,
+    to be seen). An approximation: the bindings give neither the links'
+    collision shapes nor their frames."""
     base = np.eye(4) if base is None else np.asarray(base, float)
     out = []
     for i in range(len(hand)):
