@@ -54,12 +54,24 @@ if [ ${#need_pip[@]} -gt 0 ]; then
   "$PYTHON" -m pip install "${need_pip[@]}"
 fi
 
-# Rebuild the Python package only when a source file changed since the last install.
+# Rebuild the Python package only when a source file changed since the last
+# install. The build folder is build/module; with --test the same build makes
+# the C++ tests too (ctest --test-dir build/module), so the core is compiled
+# once for the module and the tests. The stamp says which: a build with the
+# tests serves the main job as well.
 stamp=build/.installed-sources
+BUILD_DIR=build/module
+MODE=main; [ "$TEST" -eq 1 ] && MODE=test
 sources_hash=$(find CMakeLists.txt pyproject.toml cmake cpp python -type f \( -name '*.cpp' -o -name '*.hpp' \
   -o -name '*.py' -o -name '*.txt' -o -name '*.in' -o -name '*.cmake' -o -name '*.toml' -o -name '*.pyi' \) \
   -not -path 'cpp/tests/*' -print0 | sort -z | xargs -0 sha1sum | sha1sum | cut -d' ' -f1)
-if [ "$(cat "$stamp" 2>/dev/null)" != "$sources_hash" ] || ! "$PYTHON" -c "import graspopt._core" >/dev/null 2>&1; then
+read -r stamp_hash stamp_mode <"$stamp" 2>/dev/null || true
+stale=0
+[ "${stamp_hash:-}" != "$sources_hash" ] && stale=1
+[ "$MODE" = test ] && [ "${stamp_mode:-}" != test ] && stale=1
+[ "$MODE" = test ] && [ ! -f "$BUILD_DIR/CMakeCache.txt" ] && stale=1
+"$PYTHON" -c "import graspopt._core" >/dev/null 2>&1 || stale=1
+if [ "$stale" -eq 1 ]; then
   echo "setup: building and installing graspopt: the C++ core and its Python module (pip install .)."
   echo "       A first build compiles ~20 C++ files, a few minutes; later ones only what changed."
   mkdir -p build
@@ -67,7 +79,9 @@ if [ "$(cat "$stamp" 2>/dev/null)" != "$sources_hash" ] || ! "$PYTHON" -c "impor
   # pip -v passes on scikit-build-core's steps (***) and Ninja's [done/total]
   # lines; everything else goes only to the log.
   set +e
-  "$PYTHON" -m pip install -v --no-build-isolation --no-deps . 2>&1 | tee "$log" \
+  TESTS=OFF; [ "$MODE" = test ] && TESTS=ON
+  "$PYTHON" -m pip install -v --no-build-isolation --no-deps -Cbuild-dir="$BUILD_DIR" \
+    -Ccmake.define.GRASPOPT_BUILD_TESTS="$TESTS" . 2>&1 | tee "$log" \
     | grep --line-buffered -E '^[[:space:]]*(\*\*\* |\[[0-9]+/[0-9]+\] )' | sed -u 's/^[[:space:]]*/  /'
   status=${PIPESTATUS[0]}
   set -e
@@ -76,6 +90,6 @@ if [ "$(cat "$stamp" 2>/dev/null)" != "$sources_hash" ] || ! "$PYTHON" -c "impor
     tail -n 40 "$log" >&2
     exit "$status"
   fi
-  echo "$sources_hash" > "$stamp"
+  echo "$sources_hash $MODE" > "$stamp"
   echo "setup: graspopt installed (full log: $log)"
 fi
