@@ -24,6 +24,7 @@ set(GRASPOPT_SOURCES
   src/parallel.cpp
   src/subproblem1.cpp
   src/search.cpp
+  src/refine.cpp
   src/generators.cpp
   # The spatial problem's solids and generators (docs/decisions.md, "The
   # spatial problem's foundations").

@@ -12,6 +12,7 @@ python_add_library(_core MODULE
   bindings/wrap_quality.cpp
   bindings/wrap_urdf.cpp
   bindings/wrap_solid.cpp
+  bindings/wrap_refine.cpp
   WITH_SOABI)
 target_link_libraries(_core PRIVATE graspopt::graspopt pybind11::headers)
 target_compile_definitions(_core PRIVATE GRASPOPT_VERSION="${PROJECT_VERSION}")

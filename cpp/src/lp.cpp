@@ -756,6 +756,12 @@ Solution solve(const Problem& problem, Workspace& workspace, const Options& opti
       }
       sol.x = S.x.head(S.n).cwiseMax(problem.lower).cwiseMin(problem.upper);
       sol.objective = problem.c.dot(sol.x);
+      // y = B^-T c_B of the scaled rows; row i was multiplied by
+      // row_scale[i], so its dual in the caller's units is y_i·s_i.
+      if (options.duals) {
+        for (int i = 0; i < S.m; ++i) S.cb[i] = S.cost[S.basis[i]];
+        sol.duals = (S.T.rightCols(S.m).transpose() * S.cb).cwiseProduct(S.row_scale);
+      }
       return conclude(Status::Optimal);
     }
     if (!pinf) {

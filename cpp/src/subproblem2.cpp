@@ -249,9 +249,9 @@ void VertexLp::prepare(Space space, const std::vector<const FingerLpBlocks*>& fi
   last_optimal_ = false;
 }
 
-VertexResult VertexLp::solve(const Eigen::VectorXd& acceleration, const Eigen::VectorXd& wrench,
-                             const Eigen::VectorXd& gravity, double cutoff, VertexOutput output) {
-  if (!prepared_) throw std::invalid_argument("VertexLp: prepare() must be called before solve()");
+VertexStatus VertexLp::load_rhs(const Eigen::VectorXd& acceleration, const Eigen::VectorXd& wrench,
+                                const Eigen::VectorXd& gravity) {
+  if (!prepared_) throw std::invalid_argument("VertexLp: prepare() must be called before load_rhs()");
   check::size(acceleration, wrench_, "acceleration");
   check::size(wrench, wrench_, "wrench");
   check::finite(acceleration, "acceleration");
@@ -260,7 +260,6 @@ VertexResult VertexLp::solve(const Eigen::VectorXd& acceleration, const Eigen::V
 
   // Per finger: its rows of Gᵀ r̈_d and its gravity torque; a determined
   // finger's q̈ and the torque M_i q̈_i + g_r,i it takes (to the right-hand side).
-  VertexResult r;
   for (int i = 0; i < finger_count_; ++i) {
     const FingerLpBlocks& f = fingers_[i];
     const Place& at = place_[i];
@@ -276,8 +275,7 @@ VertexResult VertexLp::solve(const Eigen::VectorXd& acceleration, const Eigen::V
       continue;
     }
     if (f[B::Residual].size() > 0 && (f[B::Residual] * b).norm() > kCompatibility * (1.0 + b.norm())) {
-      r.status = VertexStatus::KinematicallyIncompatible;
-      return r;
+      return VertexStatus::KinematicallyIncompatible;
     }
     qdd.noalias() = f[B::PseudoInverse] * b;
     held.noalias() += f[B::Inertia] * qdd;
@@ -286,10 +284,20 @@ VertexResult VertexLp::solve(const Eigen::VectorXd& acceleration, const Eigen::V
   problem_.b_eq.tail(wrench_) += wrench;
   problem_.b_ub.head(joints_) = -held_;
   problem_.b_ub.tail(joints_) = held_;
+  return VertexStatus::Optimal;
+}
+
+VertexResult VertexLp::solve(const Eigen::VectorXd& acceleration, const Eigen::VectorXd& wrench,
+                             const Eigen::VectorXd& gravity, double cutoff, VertexOutput output) {
+  if (!prepared_) throw std::invalid_argument("VertexLp: prepare() must be called before solve()");
+  VertexResult r;
+  r.status = load_rhs(acceleration, wrench, gravity);
+  if (r.status != VertexStatus::Optimal) return r;
 
   lp::Options options;
   options.cutoff = cutoff;
   options.rhs_only = matrix_solved_;  // only the right-hand side changed since the last solve
+  options.duals = keep_duals_;
   lp::Solution s = lp::solve(problem_, workspace_, options);
   matrix_solved_ = true;
   last_optimal_ = false;
@@ -299,6 +307,7 @@ VertexResult VertexLp::solve(const Eigen::VectorXd& acceleration, const Eigen::V
       r.status = VertexStatus::Optimal;
       r.phi = s.objective;
       x_ = std::move(s.x);
+      if (keep_duals_) duals_ = std::move(s.duals);
       last_optimal_ = true;
       if (output == VertexOutput::Full) form_output(r);
       return r;

@@ -40,3 +40,7 @@ graspopt_add_test(test_urdf)
 target_compile_definitions(test_urdf PRIVATE GRASPOPT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 graspopt_add_test(test_solid)
 graspopt_add_test(test_spatial_lp)
+
+# Continuous refinement of the grid optimum (issue 16).
+graspopt_add_test(test_refine)
+target_compile_definitions(test_refine PRIVATE GRASPOPT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")

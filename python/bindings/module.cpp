@@ -12,6 +12,7 @@ void wrap_scenario_file(py::module_& m);
 void wrap_quality(py::module_& m);
 void wrap_urdf(py::module_& m);
 void wrap_solid(py::module_& m);
+void wrap_refine(py::module_& m);
 }  // namespace graspopt_python
 
 PYBIND11_MODULE(_core, m) {
@@ -25,4 +26,5 @@ PYBIND11_MODULE(_core, m) {
   graspopt_python::wrap_quality(m);
   graspopt_python::wrap_urdf(m);
   graspopt_python::wrap_solid(m);
+  graspopt_python::wrap_refine(m);
 }

@@ -12,3 +12,17 @@ from ._core import *  # noqa: F401,F403
 from ._core import __version__, diagnose, evaluate, solve  # noqa: F401
 from .scenario_file import ScenarioError, build, dump, load, load_file, loads  # noqa: F401
 from . import paper  # noqa: E402,F401  (graspopt.paper.case1() after a plain import graspopt)
+
+
+def solve_refined(scenario, *, algorithm: str = "slsqp", base_box: float = -1.0, max_evaluations: int = 200,
+                  **solve_options):
+    """Solve on the grid (``solve(scenario, **solve_options)``), then refine its optimum continuously.
+
+    Returns ``(result, refined)``: the SearchResult and the RefineResult (whose ``rho`` is always a
+    verified value; when ``refined.refined`` is false the grid optimum stands and ``refined.reason`` says
+    why). An infeasible or interrupted search gives ``refined = None``.
+    """
+    result = solve(scenario, **solve_options)
+    if result.status != "optimal":
+        return result, None
+    return result, refine(scenario, result, algorithm=algorithm, base_box=base_box, max_evaluations=max_evaluations)

@@ -23,6 +23,7 @@ import numpy as np
 from . import _core
 from .result_json import (clean, evaluation_dict, point_dim, reference_json, result_dict, rho_unit, split_per_finger,
                           torque_ratios, write_json_atomic, write_values_csv)
+from .result_json import refined_json
 from .scenario_file import ScenarioError, load_file
 
 EXIT_OK, EXIT_INFEASIBLE, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
@@ -78,6 +79,8 @@ def make_parser() -> argparse.ArgumentParser:
     s.add_argument("--epsilon", type=_finite_float, metavar="E", help="tie tolerance of the bound (default: the file's solver.epsilon, itself 1e-9 by default)")
     s.add_argument("--quiet", action="store_true", help="no progress bar and no summary (errors still go to stderr)")
     s.add_argument("--no-figures", action="store_true", help="write result.json only")
+    s.add_argument("--refine", action="store_true",
+                   help="refine the grid optimum continuously (base and contacts; planar) and add result.json's 'refined'")
     s.add_argument("--top", type=_positive_int, metavar="K", default=1,
                    help="prove the K best grasps, not only the optimum (result.json's 'top'; default 1)")
     s.add_argument("--values", metavar="CSV",
@@ -251,6 +254,9 @@ def _cmd_solve(args) -> int:
         return EXIT_INTERRUPTED
     ref = reference_json(sc)
     data = result_dict(sc, result, source=str(args.file), reference=ref, options=opts)
+    refined = _refine(sc, result) if args.refine else None
+    if refined is not None:
+        data["refined"] = refined_json(sc, refined)
     path = write_json_atomic(out_dir / "result.json", data)
     if args.values is not None:
         write_values_csv(args.values, sc, result)
@@ -270,6 +276,8 @@ def _cmd_solve(args) -> int:
         _say(q, f"{sc.name}: infeasible: {result.reason or 'no candidate is feasible'}")
         if data["stats"]["feasible"] == 0:
             _say(q, f"  to see which step-1 rules reject the candidates, and where: graspopt diagnose {args.file}")
+    if refined is not None:
+        _say(q, refined_line(sc, refined))
     ref_json, _ = ref
     if ref_json is not None:
         if ref_json["feasible"]:
@@ -279,6 +287,22 @@ def _cmd_solve(args) -> int:
     _say(q, _stats_line(data["stats"]))
     _say(q, f"  wrote {path}" + (", " + ", ".join(str(f.name) for f in figures) if figures else ""))
     return EXIT_OK if result.status == "optimal" else EXIT_INFEASIBLE
+
+
+def _refine(sc, result):
+    """The continuous refinement of an optimal result (None otherwise)."""
+    return _core.refine(sc, result) if result.status == "optimal" else None
+
+
+def refined_line(sc, refined) -> str:
+    """One summary line: the refined ρ against the grid's, or why the grid optimum stands."""
+    unit = rho_unit(sc)
+    if not refined.refined:
+        return f"  refined: none, the grid optimum stands ({refined.reason}; {refined.evaluations} evaluations)"
+    tips = ", ".join(_fmt_vec(c.point[:2]) for c in refined.grasp.contacts)
+    return (f"  refined: ρ = {refined.rho:.6f} {unit} (grid {refined.grid_rho:.6f}, −{refined.improvement:.3g}), "
+            f"base {_fmt_vec(refined.grasp.base[:2])}, contacts {tips}; {refined.evaluations} evaluations, "
+            f"{refined.stop_reason}, verified by step 1 and Subproblem 1")
 
 
 def _say_grasp(quiet: bool, sc, ev, epsilon: Optional[float]) -> None:

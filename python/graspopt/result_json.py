@@ -307,3 +307,27 @@ def _write_atomic(path, write) -> Path:
             pass
         raise
     return path
+
+
+def refined_json(scenario, refined) -> dict:
+    """result.json's ``refined`` block (docs/result.schema.json) from a RefineResult: the refined grasp, or
+    the grid optimum with ``reason`` when refinement found nothing better or could not verify it."""
+    d = point_dim(scenario)
+    out: dict[str, Any] = {
+        "rho": _num(refined.rho),
+        "grid_rho": _num(refined.grid_rho),
+        "improvement": _num(refined.improvement),
+        "refined": bool(refined.refined),
+        "base": _vec(refined.grasp.base, d),
+        "fingertips": [_vec(c.point, d) for c in refined.grasp.contacts],
+        "sides": [int(k) for k in refined.grasp.sides],
+        "evaluations": int(refined.evaluations),
+        "infeasible_evaluations": int(refined.infeasible_evaluations),
+        "verified": bool(refined.verified),
+        "algorithm": refined.algorithm,
+        "stop_reason": refined.stop_reason,
+        "seconds": max(0.0, float(refined.seconds)),
+    }
+    if not refined.refined:
+        out["reason"] = refined.reason
+    return out

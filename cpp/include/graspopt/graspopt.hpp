@@ -22,6 +22,7 @@
 #include "graspopt/lp.hpp"
 #include "graspopt/object.hpp"
 #include "graspopt/parallel.hpp"
+#include "graspopt/refine.hpp"
 #include "graspopt/scenario.hpp"
 #include "graspopt/scenario_file.hpp"
 #include "graspopt/search.hpp"

@@ -53,6 +53,8 @@ struct Options {
   /// the last solve on this workspace and only b_eq, b_ub changed: the
   /// matrix is then neither checked nor compared again.
   bool rhs_only = false;
+  /// Also return the duals (Solution::duals) when Optimal.
+  bool duals = false;
 };
 
 /// \brief A basis, opaque to callers: enough to warm-start a solve.
@@ -69,6 +71,10 @@ struct Solution {
   Status status = Status::Infeasible;
   double objective = kInfinity;  ///< cᵀx when Optimal; a proven lower bound when CutOff
   Eigen::VectorXd x;             ///< primal solution when Optimal
+  /// With Options::duals, when Optimal: y = B⁻ᵀ c_B, the rows of A_eq then
+  /// those of A_ub, in the problem's own (unscaled) units; y_i = ∂objective
+  /// / ∂b_i, so a change of the data moves the optimum by yᵀ(db − dA x).
+  Eigen::VectorXd duals;
   int iterations = 0;            ///< simplex pivots in this solve
   bool warm_started = false;     ///< this solve started from the workspace's basis
 };

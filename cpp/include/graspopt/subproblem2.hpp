@@ -175,6 +175,20 @@ class VertexLp {
   bool prepared() const { return prepared_; }
   const lp::Problem& problem() const { return problem_; }
 
+  // For sensitivities (refine.hpp): the LP of a vertex without solving it,
+  // and the primal and dual solution of the last Optimal solve.
+  /// \brief Put vertex (r̈_d, w_d, g̃)'s right-hand side into problem(),
+  /// solving nothing. Returns KinematicallyIncompatible when a determined
+  /// finger cannot follow r̈_d (problem() is then incomplete), else Optimal.
+  VertexStatus load_rhs(const Eigen::VectorXd& acceleration, const Eigen::VectorXd& wrench,
+                        const Eigen::VectorXd& gravity);
+  /// Have each later solve also keep the LP's duals (last_duals()).
+  void keep_duals(bool on) { keep_duals_ = on; }
+  /// z* of the last solve's LP (problem()'s variables), valid when it was Optimal.
+  const Eigen::VectorXd& last_solution() const { return x_; }
+  /// y of the last Optimal solve with keep_duals (rows of A_eq, then A_ub).
+  const Eigen::VectorXd& last_duals() const { return duals_; }
+
  private:
   void form_output(VertexResult& r) const;  // τ, f, q̈ from x_ and this solve's scratch
   // Where finger i's pieces sit: its joints and rows in the full q̈ and
@@ -196,6 +210,8 @@ class VertexLp {
   Eigen::VectorXd kinematic_, gravity_torque_, qdd_, held_;
   Eigen::VectorXd x_;             // the last solve's LP solution
   bool last_optimal_ = false;     // the last solve was Optimal (x_ is its solution)
+  bool keep_duals_ = false;
+  Eigen::VectorXd duals_;         // the last solve's duals, with keep_duals_
   // The whole J, decomposed only to name why an LP is infeasible.
   Eigen::MatrixXd J_;
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> J_cod_;

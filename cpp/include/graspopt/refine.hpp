@@ -1,0 +1,146 @@
+// graspopt: continuous refinement of the grid optimum (issue 16). The
+// branch and bound proves the best grasp over a grid of candidates; this
+// moves that grasp off the grid: the base position and each contact point
+// along its side become continuous parameters, and NLopt minimises the
+// largest vertex value max_v V_v(θ) in epigraph form (min t s.t. V_v(θ) ≤ t)
+// with the contact structure held fixed (docs/decisions.md, "Continuous
+// refinement (issue 16)").
+//
+// V_v(θ) is the vertex LP's optimum; its gradient comes from the same LP:
+// dV_v/dθ = yᵀ(∂b/∂θ − ∂A/∂θ z*), y the LP's duals and z* its primal, with
+// ∂A, ∂b central differences of the LP's matrices (step 1 and the LP
+// blocks at θ ± h: no LP is solved for them).
+//
+// The answer is never the optimiser's number: the refined grasp is
+// evaluated again by step 1 at every pose and a full Subproblem 1
+// (evaluate()); when that fails or is no better, the grid optimum stands.
+//
+// Today the parameters are planar (a contact moves along one side of the
+// polygon); a spatial kind would add its own parameter kinds (a point on a
+// face: two coordinates) behind the same RefineProblem interface.
+#pragma once
+
+#include "graspopt/scenario.hpp"
+#include "graspopt/search.hpp"
+
+#include <string>
+#include <vector>
+
+namespace graspopt {
+
+/// Which NLopt algorithm minimises the epigraph problem.
+enum class RefineAlgorithm {
+  Slsqp,   ///< LD_SLSQP: gradient-based SQP (the default)
+  Mma,     ///< LD_MMA: gradient-based, a cross-check
+  Cobyla,  ///< LN_COBYLA: derivative-free, a cross-check of the gradients' worth
+};
+const char* to_string(RefineAlgorithm algorithm);
+
+struct RefineOptions {
+  RefineAlgorithm algorithm = RefineAlgorithm::Slsqp;
+  /// Half-width (m) of the box the base moves in, per axis, around the grid
+  /// optimum's base; negative: one grid step of the search space on that
+  /// axis (0 where the search space has a single value: the axis is fixed).
+  double base_box = -1.0;
+  /// A contact stays this fraction of its side's length away from both ends.
+  double side_margin = 1e-3;
+  int max_evaluations = 200;  ///< value (and gradient) evaluations
+  double xtol = 1e-9;         ///< stop when a step moves every parameter less (m; N m for t)
+  double ftol = 1e-12;        ///< stop when t changes less (N m)
+  double difference_step = 1e-6;  ///< h of the matrices' central differences (m)
+};
+
+/// \brief A grasp off the grid: a base and one contact point per finger.
+struct ContinuousGrasp {
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();
+  std::vector<CandidatePoint> contacts;  ///< per finger, object frame (point, inward normal)
+  std::vector<int> sides;                ///< per finger: the polygon side (vertex k → k+1) it lies on
+  std::vector<double> arc;               ///< per finger: distance from that side's first vertex (m)
+};
+
+/// \brief The vertex values (and their gradients) at one parameter point.
+struct RefineValue {
+  bool feasible = false;
+  std::string reason;          ///< why not, when not feasible
+  double rho = lp::kInfinity;  ///< max_v V_v
+  std::vector<double> values;  ///< V_v of every vertex, (pose, j, ξ) order
+  Eigen::MatrixXd gradient;    ///< vertices × parameters (empty when not asked)
+  long lp_solves = 0;
+};
+
+/// \brief The continuous problem around one feasible grid grasp: its
+/// parameters, bounds and values. Throws std::invalid_argument when the
+/// scenario is not planar or a contact does not lie on a side.
+class RefineProblem {
+ public:
+  RefineProblem(const Scenario& scenario, const Evaluation& grid, const RefineOptions& options = {});
+
+  int parameters() const { return static_cast<int>(kinds_.size()); }
+  /// Parameter names, for messages: "base x", "base y", "finger 1 contact".
+  std::vector<std::string> names() const;
+  const Eigen::VectorXd& start() const { return start_; }  ///< the grid grasp
+  const Eigen::VectorXd& lower() const { return lower_; }
+  const Eigen::VectorXd& upper() const { return upper_; }
+  int vertices() const { return vertex_count_; }
+
+  ContinuousGrasp grasp_at(const Eigen::VectorXd& theta) const;
+  /// The scenario with the one base of `theta` and candidate i = finger i's contact.
+  Scenario scenario_at(const Eigen::VectorXd& theta) const;
+  /// The candidate of scenario_at: its base, points 0..F−1.
+  Candidate candidate_at(const Eigen::VectorXd& theta) const;
+  /// V_v(θ) of every vertex; their gradients when `gradient` (no extra LP).
+  /// Not feasible when step 1 fails at a pose, the contact structure differs
+  /// from the grid grasp's, or a vertex LP has no solution.
+  RefineValue value(const Eigen::VectorXd& theta, bool gradient) const;
+
+ private:
+  enum class Kind { BaseX, BaseY, Contact };
+  struct Side {
+    int index = 0;
+    Eigen::Vector3d origin, tangent, normal;
+    double length = 0.0;
+  };
+  std::vector<CandidatePoint> contacts_at(const Eigen::VectorXd& theta, double shift, bool perturbed) const;
+
+  Scenario scenario_;
+  std::vector<Kind> kinds_;
+  std::vector<int> finger_of_;  // for Contact parameters
+  std::vector<Side> sides_;     // per finger
+  std::vector<Eigen::VectorXi> structure_;  // per finger: enveloping vertex per link at B_r
+  Eigen::Vector3d grid_base_ = Eigen::Vector3d::Zero();
+  std::vector<double> grid_arc_;
+  Eigen::VectorXd start_, lower_, upper_;
+  double step_ = 1e-6;
+  int vertex_count_ = 0;
+};
+
+/// \brief What a refinement found.
+struct RefineResult {
+  /// true: `grasp` is the verified refined grasp, its ρ at most the grid's;
+  /// false: the grid optimum stands (`reason` says why) and `grasp` is it.
+  bool refined = false;
+  /// `rho` is evaluate()'s (step 1 at every pose and Subproblem 1), the
+  /// refined grasp's or, when it stands, the grid optimum's.
+  bool verified = false;
+  std::string reason;      ///< why the grid optimum stands, when it does
+  std::string stop_reason; ///< how the optimiser ended
+  RefineAlgorithm algorithm = RefineAlgorithm::Slsqp;
+  double grid_rho = lp::kInfinity;
+  double rho = lp::kInfinity;  ///< of the reported grasp
+  double improvement = 0.0;    ///< grid_rho − rho (≥ 0)
+  ContinuousGrasp grid;        ///< the grid optimum as continuous parameters
+  ContinuousGrasp grasp;       ///< the reported grasp
+  Evaluation evaluation;       ///< evaluate() of `grasp` on RefineProblem::scenario_at (when refined)
+  int evaluations = 0;         ///< value evaluations by the optimiser
+  int infeasible_evaluations = 0;  ///< of those, at points step 1 or the structure rule refused
+  std::vector<std::string> infeasible_reasons;  ///< the distinct reasons
+  double seconds = 0.0;
+};
+
+/// \brief Refine a feasible grid grasp (normally the search's optimum).
+/// Never throws for a grasp it cannot refine: `reason` says why.
+RefineResult refine(const Scenario& scenario, const Evaluation& grid, const RefineOptions& options = {});
+/// \brief Refine the search's optimum.
+RefineResult refine(const Scenario& scenario, const SearchResult& result, const RefineOptions& options = {});
+
+}  // namespace graspopt

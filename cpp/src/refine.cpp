@@ -1,0 +1,507 @@
+#include "graspopt/refine.hpp"
+
+#include "graspopt/step1.hpp"
+
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <set>
+#include <stdexcept>
+
+namespace graspopt {
+
+const char* to_string(RefineAlgorithm algorithm) {
+  switch (algorithm) {
+    case RefineAlgorithm::Slsqp: return "slsqp";
+    case RefineAlgorithm::Mma: return "mma";
+    case RefineAlgorithm::Cobyla: return "cobyla";
+  }
+  return "unknown";
+}
+
+namespace {
+
+// The smallest positive gap between the distinct values of one coordinate
+// of the search space's bases: its grid step (0 for a single value).
+double grid_step(const std::vector<Eigen::Vector3d>& bases, int axis) {
+  std::vector<double> v;
+  for (const Eigen::Vector3d& b : bases) v.push_back(b[axis]);
+  std::sort(v.begin(), v.end());
+  double step = 0.0;
+  for (size_t i = 1; i < v.size(); ++i) {
+    const double d = v[i] - v[i - 1];
+    if (d > 1e-12 && (step == 0.0 || d < step)) step = d;
+  }
+  return step;
+}
+
+// Tracks of every finger at `base` on candidate points `points`, with their
+// LP blocks at every pose; the first rule broken (None: all feasible).
+Rejection track_all(const Step1& step1, const Scenario& s, const Eigen::Vector3d& base, const std::vector<int>& points,
+                    bool full_check, std::vector<FingerTrack>& tracks) {
+  tracks.clear();
+  for (size_t i = 0; i < points.size(); ++i) {
+    FingerWorkspace ws(s.hand.fingers[i]);
+    tracks.push_back(step1.track_finger(static_cast<int>(i), base, points[i], ws));
+    if (!tracks.back().feasible()) continue;
+    for (int p = 0; p < static_cast<int>(s.poses.size()); ++p) step1.add_lp_blocks_at(ws, tracks.back(), p);
+  }
+  std::vector<const FingerTrack*> f;
+  for (const FingerTrack& t : tracks) f.push_back(&t);
+  if (full_check) return step1.check_candidate(step1.base_clear(base), f);
+  for (const FingerTrack* t : f)
+    if (!t->feasible()) return t->rejection;
+  return Rejection::None;
+}
+
+// The first finger whose contacts (enveloping vertex per link) differ from `structure`, or −1.
+int changed_structure(const std::vector<FingerTrack>& tracks, const std::vector<Eigen::VectorXi>& structure) {
+  for (size_t i = 0; i < tracks.size(); ++i) {
+    const auto& e = tracks[i].reference.enveloping;
+    if (e.size() != structure[i].size() || !(e.cast<int>() == structure[i])) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+void prepare_pose(const Scenario& s, const std::vector<FingerTrack>& tracks, int pose, const Eigen::MatrixXd& mass,
+                  const Eigen::VectorXd& limits, VertexLp& lp) {
+  std::vector<const FingerLpBlocks*> blocks;
+  for (const FingerTrack& t : tracks) blocks.push_back(t.poses[pose].lp.get());
+  lp.prepare(s.space, blocks, mass, limits);
+}
+
+bool same_shape(const lp::Problem& a, const lp::Problem& b) {
+  return a.A_eq.rows() == b.A_eq.rows() && a.A_eq.cols() == b.A_eq.cols() && a.A_ub.rows() == b.A_ub.rows() &&
+         a.A_ub.cols() == b.A_ub.cols();
+}
+
+// yᵀ(Δb − ΔA z) / span of two LPs of one shape: the directional change of
+// the optimum (envelope theorem) from the duals y and primal z at θ.
+double sensitivity(const lp::Problem& plus, const lp::Problem& minus, double span, const Eigen::VectorXd& y,
+                   const Eigen::VectorXd& z) {
+  const Eigen::Index me = plus.A_eq.rows();
+  const Eigen::Index mu = plus.A_ub.rows();
+  double d = 0.0;
+  if (me > 0) d += y.head(me).dot((plus.b_eq - minus.b_eq) - (plus.A_eq - minus.A_eq) * z);
+  if (mu > 0) d += y.tail(mu).dot((plus.b_ub - minus.b_ub) - (plus.A_ub - minus.A_ub) * z);
+  return d / span;
+}
+
+}  // namespace
+
+RefineProblem::RefineProblem(const Scenario& scenario, const Evaluation& grid, const RefineOptions& options)
+    : scenario_(scenario) {
+  if (scenario.space != Space::Planar)
+    throw std::invalid_argument("refine: only planar scenarios can be refined (the spatial contact parameters are not built yet)");
+  if (!grid.feasible) throw std::invalid_argument("refine: the grid grasp is not feasible (" + grid.reason + ")");
+  if (!(options.difference_step > 0.0)) throw std::invalid_argument("options.difference_step: must be positive");
+  if (!(options.side_margin >= 0.0 && options.side_margin < 0.5))
+    throw std::invalid_argument("options.side_margin: expected 0 <= margin < 0.5");
+  const int F = static_cast<int>(scenario.hand.fingers.size());
+  if (static_cast<int>(grid.candidate.points.size()) != F || static_cast<int>(grid.fingers.size()) != F)
+    throw std::invalid_argument("refine: the grid grasp has not one point and one track per finger");
+  step_ = options.difference_step;
+  grid_base_ = grid.candidate.base;
+  const std::vector<Eigen::Vector3d>& V = scenario.object.vertices;
+  const int n = static_cast<int>(V.size());
+  for (int i = 0; i < F; ++i) {
+    const int point = grid.candidate.points[i];
+    if (point < 0 || point >= static_cast<int>(scenario.object.candidates.size()))
+      throw std::invalid_argument("refine: finger " + std::to_string(i + 1) + "'s point is not a candidate");
+    const CandidatePoint& c = scenario.object.candidates[point];
+    // The side the contact lies on: nearest, with the candidate's normal.
+    int best = -1;
+    double best_distance = lp::kInfinity;
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Vector3d a = V[k], b = V[(k + 1) % n];
+      const double L = (b - a).norm();
+      if (L <= 0.0) continue;
+      const Eigen::Vector3d t = (b - a) / L;
+      const Eigen::Vector3d inward(-t.y(), t.x(), 0.0);
+      const double s = std::clamp((c.point - a).dot(t), 0.0, L);
+      const double d = (a + s * t - c.point).norm();
+      if (inward.dot(c.normal) > 0.99 && d < best_distance) best = k, best_distance = d;
+    }
+    if (best < 0 || best_distance > 1e-9 * (1.0 + c.point.norm()))
+      throw std::invalid_argument("refine: finger " + std::to_string(i + 1) + "'s contact (candidate " +
+                                  std::to_string(point) + ") does not lie on a side of the polygon with its normal");
+    Side side;
+    side.index = best;
+    side.origin = V[best];
+    side.length = (V[(best + 1) % n] - V[best]).norm();
+    side.tangent = (V[(best + 1) % n] - V[best]) / side.length;
+    side.normal = Eigen::Vector3d(-side.tangent.y(), side.tangent.x(), 0.0);
+    sides_.push_back(side);
+    grid_arc_.push_back((c.point - side.origin).dot(side.tangent));
+    structure_.push_back(grid.fingers[i].reference.enveloping.cast<int>());
+  }
+  // Parameters: the base's free axes, then every finger's contact.
+  std::vector<double> start, lower, upper;
+  for (int axis = 0; axis < 2; ++axis) {
+    const double box = options.base_box >= 0.0 ? options.base_box : grid_step(scenario.search.bases, axis);
+    if (!(box > 0.0)) continue;  // a fixed axis is no parameter
+    kinds_.push_back(axis == 0 ? Kind::BaseX : Kind::BaseY);
+    finger_of_.push_back(-1);
+    start.push_back(grid_base_[axis]);
+    lower.push_back(grid_base_[axis] - box);
+    upper.push_back(grid_base_[axis] + box);
+  }
+  for (int i = 0; i < F; ++i) {
+    const double margin = std::max(options.side_margin * sides_[i].length, 2.0 * step_);
+    const double lo = margin, hi = sides_[i].length - margin;
+    if (!(hi > lo)) throw std::invalid_argument("refine: finger " + std::to_string(i + 1) + "'s side is too short to move on");
+    kinds_.push_back(Kind::Contact);
+    finger_of_.push_back(i);
+    start.push_back(std::clamp(grid_arc_[i], lo, hi));
+    lower.push_back(lo);
+    upper.push_back(hi);
+  }
+  start_ = Eigen::Map<Eigen::VectorXd>(start.data(), start.size());
+  lower_ = Eigen::Map<Eigen::VectorXd>(lower.data(), lower.size());
+  upper_ = Eigen::Map<Eigen::VectorXd>(upper.data(), upper.size());
+  for (int p = 0; p < static_cast<int>(scenario.poses.size()); ++p) vertex_count_ += vertices_at(scenario, p);
+}
+
+std::vector<std::string> RefineProblem::names() const {
+  std::vector<std::string> out;
+  for (size_t k = 0; k < kinds_.size(); ++k)
+    out.push_back(kinds_[k] == Kind::BaseX   ? std::string("base x")
+                  : kinds_[k] == Kind::BaseY ? std::string("base y")
+                                             : "finger " + std::to_string(finger_of_[k] + 1) + " contact");
+  return out;
+}
+
+ContinuousGrasp RefineProblem::grasp_at(const Eigen::VectorXd& theta) const {
+  if (theta.size() != parameters())
+    throw std::invalid_argument("refine: expected " + std::to_string(parameters()) + " parameters, got " +
+                                std::to_string(theta.size()));
+  ContinuousGrasp g;
+  g.base = grid_base_;
+  g.arc = grid_arc_;
+  for (size_t k = 0; k < kinds_.size(); ++k) {
+    if (kinds_[k] == Kind::BaseX) g.base.x() = theta[k];
+    if (kinds_[k] == Kind::BaseY) g.base.y() = theta[k];
+    if (kinds_[k] == Kind::Contact) g.arc[finger_of_[k]] = theta[k];
+  }
+  for (size_t i = 0; i < sides_.size(); ++i) {
+    g.sides.push_back(sides_[i].index);
+    g.contacts.push_back(CandidatePoint{sides_[i].origin + g.arc[i] * sides_[i].tangent, sides_[i].normal});
+  }
+  return g;
+}
+
+Scenario RefineProblem::scenario_at(const Eigen::VectorXd& theta) const {
+  const ContinuousGrasp g = grasp_at(theta);
+  Scenario s = scenario_;
+  s.search.bases = {g.base};
+  s.search.grid_nx = s.search.grid_ny = 0;
+  s.object.candidates = g.contacts;
+  s.reference.reset();
+  return s;
+}
+
+Candidate RefineProblem::candidate_at(const Eigen::VectorXd& theta) const {
+  Candidate c;
+  c.base = grasp_at(theta).base;
+  for (size_t i = 0; i < sides_.size(); ++i) c.points.push_back(static_cast<int>(i));
+  return c;
+}
+
+RefineValue RefineProblem::value(const Eigen::VectorXd& theta, bool gradient) const {
+  RefineValue out;
+  if (theta.size() != parameters() || !theta.allFinite()) {
+    out.reason = "the parameters are not " + std::to_string(parameters()) + " finite numbers";
+    return out;
+  }
+  const int F = static_cast<int>(sides_.size());
+  const int K = parameters();
+  const double h = step_;
+  // Candidates: finger i's contact at 3i, shifted by +h at 3i+1 and −h at 3i+2.
+  const ContinuousGrasp g = grasp_at(theta);
+  Scenario s = scenario_at(theta);
+  s.object.candidates.clear();
+  for (int i = 0; i < F; ++i)
+    for (double shift : {0.0, h, -h})
+      s.object.candidates.push_back(
+          CandidatePoint{sides_[i].origin + (g.arc[i] + shift) * sides_[i].tangent, sides_[i].normal});
+  const std::unique_ptr<const Step1> step1 = make_step1(s);
+  std::vector<int> points;
+  for (int i = 0; i < F; ++i) points.push_back(3 * i);
+
+  std::vector<FingerTrack> tracks;
+  const Rejection r = track_all(*step1, s, g.base, points, true, tracks);
+  if (r != Rejection::None) {
+    out.reason = std::string("step 1: ") + to_string(r);
+    return out;
+  }
+  if (const int changed = changed_structure(tracks, structure_); changed >= 0) {
+    out.reason = "contact structure changed (finger " + std::to_string(changed + 1) + ")";
+    return out;
+  }
+
+  // The tracks at θ ± h e_k, for the matrices' differences; a side whose
+  // step 1 fails or whose structure changes is left out (one-sided difference).
+  std::vector<std::vector<FingerTrack>> shifted(2 * K);
+  std::vector<char> usable(2 * K, 0);
+  if (gradient) {
+    for (int k = 0; k < K; ++k)
+      for (int side = 0; side < 2; ++side) {
+        const double sign = side == 0 ? 1.0 : -1.0;
+        Eigen::Vector3d base = g.base;
+        std::vector<int> pts = points;
+        if (kinds_[k] == Kind::BaseX) base.x() += sign * h;
+        if (kinds_[k] == Kind::BaseY) base.y() += sign * h;
+        if (kinds_[k] == Kind::Contact) pts[finger_of_[k]] += 1 + side;
+        std::vector<FingerTrack>& t = shifted[2 * k + side];
+        usable[2 * k + side] =
+            track_all(*step1, s, base, pts, false, t) == Rejection::None && changed_structure(t, structure_) < 0;
+      }
+    for (int k = 0; k < K; ++k)
+      if (!usable[2 * k] && !usable[2 * k + 1]) {
+        out.reason = "no difference of the matrices along " + names()[k] + " keeps the contact structure";
+        return out;
+      }
+    out.gradient.resize(vertex_count_, K);
+  }
+
+  const Eigen::MatrixXd mass = object_mass_matrix(s.object, s.space);
+  const Eigen::VectorXd limits = objective_torque_limits(s);
+  VertexLp lp;
+  lp.keep_duals(gradient);
+  std::vector<VertexLp> lp_shifted(2 * K);
+  out.rho = -lp::kInfinity;
+  int row = 0;
+  for (int p = 0; p < static_cast<int>(s.poses.size()); ++p) {
+    prepare_pose(s, tracks, p, mass, limits, lp);
+    for (int q = 0; q < 2 * K; ++q)
+      if (usable[q]) prepare_pose(s, shifted[q], p, mass, limits, lp_shifted[q]);
+    const int la = static_cast<int>(s.sets.accelerations[p].size());
+    const int le = static_cast<int>(s.sets.wrenches[p].size());
+    for (int j = 0; j < la; ++j)
+      for (int xi = 0; xi < le; ++xi, ++row) {
+        const VertexRef v{p, j, xi};
+        const VertexResult vr = solve_at(s, lp, v, lp::kInfinity, VertexOutput::ValueOnly);
+        ++out.lp_solves;
+        if (vr.status != VertexStatus::Optimal) {
+          out.reason = "vertex LP at pose " + std::to_string(p) + " (RAS " + std::to_string(j) + ", REFS " +
+                       std::to_string(xi) + "): " + to_string(vr.status);
+          out.rho = lp::kInfinity;
+          out.gradient.resize(0, 0);
+          return out;
+        }
+        out.values.push_back(vr.phi);
+        out.rho = std::max(out.rho, vr.phi);
+        if (!gradient) continue;
+        const Eigen::VectorXd& z = lp.last_solution();
+        const Eigen::VectorXd& y = lp.last_duals();
+        const WrenchVertex& w = s.sets.wrenches[p][xi];
+        const Eigen::VectorXd& acc = s.sets.accelerations[p][j];
+        for (int k = 0; k < K; ++k) {
+          bool ok[2];
+          for (int side = 0; side < 2; ++side) {
+            VertexLp& other = lp_shifted[2 * k + side];
+            ok[side] = usable[2 * k + side] && same_shape(other.problem(), lp.problem()) &&
+                       other.load_rhs(acc, w.wrench, w.gravity) == VertexStatus::Optimal;
+          }
+          double d = 0.0;
+          if (ok[0] && ok[1])
+            d = sensitivity(lp_shifted[2 * k].problem(), lp_shifted[2 * k + 1].problem(), 2.0 * h, y, z);
+          else if (ok[0])
+            d = sensitivity(lp_shifted[2 * k].problem(), lp.problem(), h, y, z);
+          else if (ok[1])
+            d = sensitivity(lp.problem(), lp_shifted[2 * k + 1].problem(), h, y, z);
+          else {
+            out.reason = "no difference of the matrices along " + names()[k] + " at pose " + std::to_string(p);
+            out.rho = lp::kInfinity;
+            out.gradient.resize(0, 0);
+            return out;
+          }
+          out.gradient(row, k) = d;
+        }
+      }
+  }
+  out.feasible = true;
+  return out;
+}
+
+namespace {
+
+// What NLopt's callbacks share: the problem, a cache of the last point (the
+// objective and the constraints are asked at the same x), and the record.
+struct Epigraph {
+  const RefineProblem* problem = nullptr;
+  double penalty = 1.0;  // the value an infeasible point reports for every vertex
+  Eigen::VectorXd cached_theta;
+  bool cached_gradient = false;
+  RefineValue cached;
+  int evaluations = 0, infeasible = 0;
+  std::set<std::string> reasons;
+  Eigen::VectorXd best_theta;
+  double best_rho = lp::kInfinity;
+
+  const RefineValue& at(const Eigen::VectorXd& theta, bool gradient) {
+    if (cached_theta.size() == theta.size() && cached_theta == theta && (cached_gradient || !gradient)) return cached;
+    cached = problem->value(theta, gradient);
+    cached_theta = theta;
+    cached_gradient = gradient;
+    ++evaluations;
+    if (!cached.feasible) {
+      ++infeasible;
+      reasons.insert(cached.reason);
+    } else if (cached.rho < best_rho) {  // strict: the earliest of equal values stays
+      best_rho = cached.rho;
+      best_theta = theta;
+    }
+    return cached;
+  }
+};
+
+double objective(unsigned n, const double* x, double* grad, void*) {
+  if (grad) {
+    std::fill(grad, grad + n, 0.0);
+    grad[n - 1] = 1.0;
+  }
+  return x[n - 1];
+}
+
+// V_v(θ) − t ≤ 0 for every vertex v.
+void vertex_constraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
+  Epigraph& e = *static_cast<Epigraph*>(data);
+  const int K = static_cast<int>(n) - 1;
+  const Eigen::VectorXd theta = Eigen::Map<const Eigen::VectorXd>(x, K);
+  const double t = x[n - 1];
+  const RefineValue& v = e.at(theta, grad != nullptr);
+  for (unsigned i = 0; i < m; ++i) {
+    result[i] = (v.feasible ? v.values[i] : e.penalty) - t;
+    if (!grad) continue;
+    for (int k = 0; k < K; ++k) grad[i * n + k] = v.feasible ? v.gradient(i, k) : 0.0;
+    grad[i * n + K] = -1.0;
+  }
+}
+
+const char* to_string(nlopt::result r) {
+  switch (r) {
+    case nlopt::SUCCESS: return "success";
+    case nlopt::STOPVAL_REACHED: return "stopval reached";
+    case nlopt::FTOL_REACHED: return "ftol reached";
+    case nlopt::XTOL_REACHED: return "xtol reached";
+    case nlopt::MAXEVAL_REACHED: return "maxeval reached";
+    case nlopt::MAXTIME_REACHED: return "maxtime reached";
+    default: return "failure";
+  }
+}
+
+nlopt::algorithm nlopt_algorithm(RefineAlgorithm a) {
+  switch (a) {
+    case RefineAlgorithm::Mma: return nlopt::LD_MMA;
+    case RefineAlgorithm::Cobyla: return nlopt::LN_COBYLA;
+    default: return nlopt::LD_SLSQP;
+  }
+}
+
+}  // namespace
+
+RefineResult refine(const Scenario& scenario, const Evaluation& grid, const RefineOptions& options) {
+  const auto start_time = std::chrono::steady_clock::now();
+  RefineResult out;
+  out.algorithm = options.algorithm;
+  out.grid_rho = out.rho = grid.rho();
+  out.evaluation = grid;
+  out.verified = grid.feasible;  // until a refined grasp replaces it, the grid's ρ is evaluate()'s
+  auto finish = [&]() {
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+    return out;
+  };
+  std::unique_ptr<RefineProblem> problem;
+  try {
+    if (options.max_evaluations < 1) throw std::invalid_argument("options.max_evaluations: expected at least 1");
+    problem = std::make_unique<RefineProblem>(scenario, grid, options);
+  } catch (const std::invalid_argument& e) {
+    out.reason = e.what();
+    return finish();
+  }
+  out.grid = out.grasp = problem->grasp_at(problem->start());
+
+  const int K = problem->parameters();
+  Epigraph e;
+  e.problem = problem.get();
+  const RefineValue first = e.at(problem->start(), false);
+  if (!first.feasible) {
+    out.reason = "the grid grasp as continuous parameters is infeasible: " + first.reason;
+    out.evaluations = e.evaluations;
+    return finish();
+  }
+  e.penalty = 2.0 * first.rho + 1.0;
+
+  std::vector<double> x(problem->start().data(), problem->start().data() + K);
+  std::vector<double> lo(problem->lower().data(), problem->lower().data() + K);
+  std::vector<double> hi(problem->upper().data(), problem->upper().data() + K);
+  x.push_back(first.rho);
+  lo.push_back(0.0);
+  hi.push_back(HUGE_VAL);
+  try {
+    nlopt::opt opt(nlopt_algorithm(options.algorithm), K + 1);
+    opt.set_lower_bounds(lo);
+    opt.set_upper_bounds(hi);
+    opt.set_min_objective(objective, nullptr);
+    opt.add_inequality_mconstraint(vertex_constraints, &e,
+                                   std::vector<double>(problem->vertices(), 1e-10 * (1.0 + first.rho)));
+    opt.set_xtol_abs(options.xtol);
+    opt.set_ftol_abs(options.ftol);
+    opt.set_maxeval(options.max_evaluations);
+    if (options.algorithm == RefineAlgorithm::Cobyla) {
+      // COBYLA's first steps: a tenth of each parameter's range.
+      std::vector<double> dx;
+      for (int k = 0; k < K; ++k) dx.push_back(0.1 * (hi[k] - lo[k]));
+      dx.push_back(0.1 * first.rho);
+      opt.set_initial_step(dx);
+    }
+    double f = 0.0;
+    out.stop_reason = to_string(opt.optimize(x, f));
+  } catch (const std::exception& ex) {
+    // NLopt throws on roundoff and the like: the points evaluated so far still count.
+    out.stop_reason = std::string("stopped: ") + ex.what();
+  }
+  out.evaluations = e.evaluations;
+  out.infeasible_evaluations = e.infeasible;
+  out.infeasible_reasons.assign(e.reasons.begin(), e.reasons.end());
+
+  // The answer: the best feasible point evaluated, verified from scratch.
+  const Eigen::VectorXd best = e.best_theta;
+  const Scenario at = problem->scenario_at(best);
+  Evaluation verified = evaluate(at, problem->candidate_at(best));
+  if (!verified.feasible) {
+    out.reason = "verification failed: " + verified.reason;
+    return finish();
+  }
+  for (size_t i = 0; i < verified.fingers.size(); ++i)
+    if (verified.fingers[i].reference.enveloping != grid.fingers[i].reference.enveloping) {
+      out.reason = "verification failed: finger " + std::to_string(i + 1) + "'s contacts differ from the grid grasp's";
+      return finish();
+    }
+  if (!(verified.rho() <= grid.rho())) {
+    out.reason = "no improvement: the verified refined value is not below the grid optimum's";
+    return finish();
+  }
+  out.refined = true;
+  out.rho = verified.rho();
+  out.improvement = grid.rho() - out.rho;
+  out.grasp = problem->grasp_at(best);
+  out.evaluation = std::move(verified);
+  return finish();
+}
+
+RefineResult refine(const Scenario& scenario, const SearchResult& result, const RefineOptions& options) {
+  if (result.status != SearchStatus::Optimal) {
+    RefineResult out;
+    out.algorithm = options.algorithm;
+    out.reason = "the search has no proven optimum to refine (" + result.reason + ")";
+    return out;
+  }
+  return refine(scenario, result.optimum, options);
+}
+
+}  // namespace graspopt

@@ -1,0 +1,114 @@
+// Python bindings of the continuous refinement of the grid optimum (issue 16).
+#include "graspopt/refine.hpp"
+
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+namespace py = pybind11;
+using namespace graspopt;
+
+namespace graspopt_python {
+namespace {
+
+RefineOptions make_options(const std::string& algorithm, double base_box, int max_evaluations, double side_margin) {
+  RefineOptions o;
+  if (algorithm == "slsqp")
+    o.algorithm = RefineAlgorithm::Slsqp;
+  else if (algorithm == "mma")
+    o.algorithm = RefineAlgorithm::Mma;
+  else if (algorithm == "cobyla")
+    o.algorithm = RefineAlgorithm::Cobyla;
+  else
+    throw py::value_error("algorithm: expected 'slsqp', 'mma' or 'cobyla', got '" + algorithm + "'");
+  o.base_box = base_box;
+  o.max_evaluations = max_evaluations;
+  o.side_margin = side_margin;
+  return o;
+}
+
+}  // namespace
+
+void wrap_refine(py::module_& m) {
+  py::class_<ContinuousGrasp>(m, "ContinuousGrasp", "A grasp off the grid: a base and one contact point per finger.")
+      .def_readonly("base", &ContinuousGrasp::base)
+      .def_readonly("contacts", &ContinuousGrasp::contacts, "per finger: CandidatePoint (object frame)")
+      .def_readonly("sides", &ContinuousGrasp::sides, "per finger: the polygon side (vertex k to k+1)")
+      .def_readonly("arc", &ContinuousGrasp::arc, "per finger: distance along that side from its first vertex (m)");
+
+  py::class_<RefineResult>(m, "RefineResult", "What a continuous refinement found (grid optimum kept when not refined).")
+      .def_readonly("refined", &RefineResult::refined)
+      .def_readonly("verified", &RefineResult::verified)
+      .def_readonly("reason", &RefineResult::reason)
+      .def_readonly("stop_reason", &RefineResult::stop_reason)
+      .def_property_readonly("algorithm", [](const RefineResult& r) { return to_string(r.algorithm); })
+      .def_readonly("grid_rho", &RefineResult::grid_rho)
+      .def_readonly("rho", &RefineResult::rho)
+      .def_readonly("improvement", &RefineResult::improvement)
+      .def_readonly("grid", &RefineResult::grid)
+      .def_readonly("grasp", &RefineResult::grasp)
+      .def_readonly("evaluation", &RefineResult::evaluation)
+      .def_readonly("evaluations", &RefineResult::evaluations)
+      .def_readonly("infeasible_evaluations", &RefineResult::infeasible_evaluations)
+      .def_readonly("infeasible_reasons", &RefineResult::infeasible_reasons)
+      .def_readonly("seconds", &RefineResult::seconds)
+      .def("__repr__", [](const RefineResult& r) {
+        return "<RefineResult refined=" + std::string(r.refined ? "True" : "False") + " grid_rho=" +
+               std::to_string(r.grid_rho) + " rho=" + std::to_string(r.rho) + ">";
+      });
+
+  py::class_<RefineProblem>(m, "RefineProblem", "The continuous problem around a feasible grid grasp (planar).")
+      .def(py::init([](const Scenario& s, const Evaluation& e, const std::string& algorithm, double base_box,
+                       double side_margin) { return RefineProblem(s, e, make_options(algorithm, base_box, 200, side_margin)); }),
+           py::arg("scenario"), py::arg("grid"), py::arg("algorithm") = "slsqp", py::arg("base_box") = -1.0,
+           py::arg("side_margin") = 1e-3, py::keep_alive<1, 2>())
+      .def_property_readonly("names", &RefineProblem::names)
+      .def_property_readonly("start", &RefineProblem::start)
+      .def_property_readonly("lower", &RefineProblem::lower)
+      .def_property_readonly("upper", &RefineProblem::upper)
+      .def("grasp_at", &RefineProblem::grasp_at, py::arg("theta"))
+      .def("scenario_at", &RefineProblem::scenario_at, py::arg("theta"))
+      .def("candidate_at", &RefineProblem::candidate_at, py::arg("theta"))
+      .def(
+          "value",
+          [](const RefineProblem& p, const Eigen::VectorXd& theta, bool gradient) {
+            const RefineValue v = p.value(theta, gradient);
+            py::dict d;
+            d["feasible"] = v.feasible;
+            d["reason"] = v.reason;
+            d["rho"] = v.rho;
+            d["values"] = v.values;
+            d["gradient"] = v.gradient;
+            d["lp_solves"] = v.lp_solves;
+            return d;
+          },
+          py::arg("theta"), py::arg("gradient") = false,
+          "V_v(θ) of every vertex (and their gradients, vertices × parameters) as a dict.");
+
+  const char* doc =
+      "Refine a feasible grid grasp (a SearchResult's optimum or an Evaluation) continuously: base within\n"
+      "base_box (negative: one grid step) and each contact along its side, contact structure fixed. The\n"
+      "answer's rho is evaluate()'s, never the optimiser's; when not refined the grid grasp stands.";
+  m.def(
+      "refine",
+      [](const Scenario& s, const SearchResult& r, const std::string& algorithm, double base_box, int max_evaluations,
+         double side_margin) {
+        const RefineOptions o = make_options(algorithm, base_box, max_evaluations, side_margin);
+        py::gil_scoped_release release;
+        return refine(s, r, o);
+      },
+      py::arg("scenario"), py::arg("result"), py::arg("algorithm") = "slsqp", py::arg("base_box") = -1.0,
+      py::arg("max_evaluations") = 200, py::arg("side_margin") = 1e-3, doc);
+  m.def(
+      "refine",
+      [](const Scenario& s, const Evaluation& e, const std::string& algorithm, double base_box, int max_evaluations,
+         double side_margin) {
+        const RefineOptions o = make_options(algorithm, base_box, max_evaluations, side_margin);
+        py::gil_scoped_release release;
+        return refine(s, e, o);
+      },
+      py::arg("scenario"), py::arg("result"), py::arg("algorithm") = "slsqp", py::arg("base_box") = -1.0,
+      py::arg("max_evaluations") = 200, py::arg("side_margin") = 1e-3, doc);
+}
+
+}  // namespace graspopt_python
