@@ -260,10 +260,11 @@ RefineValue RefineProblem::value(const Eigen::VectorXd& theta, bool gradient) co
             track_all(*step1, s, base, pts, false, t) == Rejection::None && changed_structure(t, structure_) < 0;
       }
     for (int k = 0; k < K; ++k)
-      if (!usable[2 * k] && !usable[2 * k + 1]) {
-        out.reason = "no difference of the matrices along " + names()[k] + " keeps the contact structure";
-        return out;
-      }
+      if (!usable[2 * k] && !usable[2 * k + 1]) out.pinned.push_back(k);
+    if (!out.pinned.empty()) {
+      out.reason = "no difference of the matrices along " + names()[out.pinned[0]] + " keeps the contact structure";
+      return out;
+    }
     out.gradient.resize(vertex_count_, K);
   }
 
@@ -313,18 +314,38 @@ RefineValue RefineProblem::value(const Eigen::VectorXd& theta, bool gradient) co
             d = sensitivity(lp_shifted[2 * k].problem(), lp.problem(), h, y, z);
           else if (ok[1])
             d = sensitivity(lp.problem(), lp_shifted[2 * k + 1].problem(), h, y, z);
-          else {
-            out.reason = "no difference of the matrices along " + names()[k] + " at pose " + std::to_string(p);
-            out.rho = lp::kInfinity;
-            out.gradient.resize(0, 0);
-            return out;
-          }
+          else if (std::find(out.pinned.begin(), out.pinned.end(), k) == out.pinned.end())
+            out.pinned.push_back(k);  // both neighbours' LPs are infeasible here
           out.gradient(row, k) = d;
         }
       }
   }
+  if (!out.pinned.empty()) {
+    std::sort(out.pinned.begin(), out.pinned.end());
+    out.reason = "a vertex LP is infeasible on both sides along " + names()[out.pinned[0]];
+    out.rho = lp::kInfinity;
+    out.gradient.resize(0, 0);
+    return out;
+  }
   out.feasible = true;
   return out;
+}
+
+void RefineProblem::fix(int k) {
+  if (k < 0 || k >= parameters()) throw std::invalid_argument("refine: no parameter " + std::to_string(k));
+  if (kinds_[k] == Kind::BaseX) grid_base_.x() = start_[k];
+  if (kinds_[k] == Kind::BaseY) grid_base_.y() = start_[k];
+  if (kinds_[k] == Kind::Contact) grid_arc_[finger_of_[k]] = start_[k];
+  kinds_.erase(kinds_.begin() + k);
+  finger_of_.erase(finger_of_.begin() + k);
+  auto drop = [k](Eigen::VectorXd& v) {
+    Eigen::VectorXd w(v.size() - 1);
+    w << v.head(k), v.tail(v.size() - k - 1);
+    v = w;
+  };
+  drop(start_);
+  drop(lower_);
+  drop(upper_);
 }
 
 namespace {
@@ -425,6 +446,20 @@ RefineResult refine(const Scenario& scenario, const Evaluation& grid, const Refi
   }
   out.grid = out.grasp = problem->grasp_at(problem->start());
 
+  // Parameters the grid grasp cannot move along at all (both neighbours
+  // infeasible) are held: a gradient along them does not exist.
+  for (int round = 0; round < 8 && problem->parameters() > 0; ++round) {
+    const RefineValue v = problem->value(problem->start(), true);
+    if (v.feasible || v.pinned.empty()) break;
+    for (auto k = v.pinned.rbegin(); k != v.pinned.rend(); ++k) {
+      out.fixed.push_back(problem->names()[*k]);
+      problem->fix(*k);
+    }
+  }
+  if (problem->parameters() == 0) {
+    out.reason = "no parameter can move: every neighbour of the grid grasp is infeasible";
+    return finish();
+  }
   const int K = problem->parameters();
   Epigraph e;
   e.problem = problem.get();

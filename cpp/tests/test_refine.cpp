@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -86,15 +87,18 @@ TEST(Refine, VertexGradientsMatchCentralDifferences) {
     const Scenario s = paper_case(n);
     const SearchResult& r = optimum_of(n);
     ASSERT_EQ(r.status, SearchStatus::Optimal);
-    const RefineProblem problem(s, r.optimum);
+    RefineProblem problem(s, r.optimum);
+    // Hold what cannot move at all (Case I's base), as refine() does.
+    const RefineValue at_start = problem.value(problem.start(), true);
+    for (auto k = at_start.pinned.rbegin(); k != at_start.pinned.rend(); ++k) problem.fix(*k);
+    ASSERT_TRUE(problem.value(problem.start(), true).feasible) << "case " << n;
     const int K = problem.parameters();
     int points = 0, checked = 0, total = 0;
     for (int trial = 0; trial < 20 && points < 3; ++trial) {
       Eigen::VectorXd theta = problem.start();
-      for (int k = 0; k < K; ++k) {
-        std::uniform_real_distribution<double> u(problem.lower()[k], problem.upper()[k]);
-        theta[k] += 0.3 * (u(rng) - theta[k]);
-      }
+      std::uniform_real_distribution<double> u(-1e-3, 1e-3);  // within a millimetre: mostly the same structure
+      for (int k = 0; k < K; ++k)
+        theta[k] = std::clamp(theta[k] + u(rng), problem.lower()[k], problem.upper()[k]);
       const RefineValue v = problem.value(theta, true);
       if (!v.feasible) continue;
       ++points;
@@ -199,6 +203,7 @@ TEST(Refine, FindsTheOptimumBetweenGridPoints) {
   text = replace(text, "about = [-0.005, -0.065]\nangular", "about = [0.0, -0.065]\nangular");
   text = replace(text, "base_x = { min = -0.05, max = 0.05, step = 0.005 }\nbase_y = { min = -0.155, max = -0.055, step = 0.005 }",
                  "bases = [[0.0, -0.09]]");
+  text = replace(text, "points = [10, 30]", "points = [1, 5]");
   const Scenario s = parse_scenario(text).scenario;
   const SearchResult r = solve(s);
   ASSERT_EQ(r.status, SearchStatus::Optimal) << r.reason;

@@ -51,6 +51,7 @@ void wrap_refine(py::module_& m) {
       .def_readonly("evaluations", &RefineResult::evaluations)
       .def_readonly("infeasible_evaluations", &RefineResult::infeasible_evaluations)
       .def_readonly("infeasible_reasons", &RefineResult::infeasible_reasons)
+      .def_readonly("fixed", &RefineResult::fixed, "parameters held at the grid value (no feasible neighbour)")
       .def_readonly("seconds", &RefineResult::seconds)
       .def("__repr__", [](const RefineResult& r) {
         return "<RefineResult refined=" + std::string(r.refined ? "True" : "False") + " grid_rho=" +
@@ -67,6 +68,7 @@ void wrap_refine(py::module_& m) {
       .def_property_readonly("lower", &RefineProblem::lower)
       .def_property_readonly("upper", &RefineProblem::upper)
       .def("grasp_at", &RefineProblem::grasp_at, py::arg("theta"))
+      .def("fix", &RefineProblem::fix, py::arg("k"), "hold parameter k at its start value")
       .def("scenario_at", &RefineProblem::scenario_at, py::arg("theta"))
       .def("candidate_at", &RefineProblem::candidate_at, py::arg("theta"))
       .def(
@@ -80,6 +82,7 @@ void wrap_refine(py::module_& m) {
             d["values"] = v.values;
             d["gradient"] = v.gradient;
             d["lp_solves"] = v.lp_solves;
+            d["pinned"] = v.pinned;
             return d;
           },
           py::arg("theta"), py::arg("gradient") = false,

@@ -321,6 +321,7 @@ def refined_json(scenario, refined) -> dict:
         "base": _vec(refined.grasp.base, d),
         "fingertips": [_vec(c.point, d) for c in refined.grasp.contacts],
         "sides": [int(k) for k in refined.grasp.sides],
+        "fixed": list(refined.fixed),
         "evaluations": int(refined.evaluations),
         "infeasible_evaluations": int(refined.infeasible_evaluations),
         "verified": bool(refined.verified),

@@ -65,6 +65,11 @@ struct RefineValue {
   double rho = lp::kInfinity;  ///< max_v V_v
   std::vector<double> values;  ///< V_v of every vertex, (pose, j, ξ) order
   Eigen::MatrixXd gradient;    ///< vertices × parameters (empty when not asked)
+  /// Parameters along which neither θ + h nor θ − h keeps step 1, the
+  /// structure and every vertex LP feasible (the point is then reported
+  /// infeasible): the feasible set is pinned there (Case I's base: its
+  /// enveloping finger follows the rotation only with its first joint on the pivot).
+  std::vector<int> pinned;
   long lp_solves = 0;
 };
 
@@ -92,6 +97,8 @@ class RefineProblem {
   /// Not feasible when step 1 fails at a pose, the contact structure differs
   /// from the grid grasp's, or a vertex LP has no solution.
   RefineValue value(const Eigen::VectorXd& theta, bool gradient) const;
+  /// Hold parameter k at its start value: it is no parameter any more.
+  void fix(int k);
 
  private:
   enum class Kind { BaseX, BaseY, Contact };
@@ -134,6 +141,7 @@ struct RefineResult {
   int evaluations = 0;         ///< value evaluations by the optimiser
   int infeasible_evaluations = 0;  ///< of those, at points step 1 or the structure rule refused
   std::vector<std::string> infeasible_reasons;  ///< the distinct reasons
+  std::vector<std::string> fixed;  ///< parameters held at the grid value (RefineValue::pinned at the start)
   double seconds = 0.0;
 };
 
