@@ -355,6 +355,8 @@ namespace {
 struct Epigraph {
   const RefineProblem* problem = nullptr;
   double penalty = 1.0;  // the value an infeasible point reports for every vertex
+  bool stop_on_infeasible = false;  // end the run at an infeasible point instead (gradient methods)
+  bool stopped_infeasible = false;
   Eigen::VectorXd cached_theta;
   bool cached_gradient = false;
   RefineValue cached;
@@ -395,6 +397,10 @@ void vertex_constraints(unsigned m, double* result, unsigned n, const double* x,
   const Eigen::VectorXd theta = Eigen::Map<const Eigen::VectorXd>(x, K);
   const double t = x[n - 1];
   const RefineValue& v = e.at(theta, grad != nullptr);
+  if (!v.feasible && e.stop_on_infeasible) {
+    e.stopped_infeasible = true;
+    throw nlopt::forced_stop();  // the run ends; refine() shrinks its trust region
+  }
   for (unsigned i = 0; i < m; ++i) {
     result[i] = (v.feasible ? v.values[i] : e.penalty) - t;
     if (!grad) continue;
@@ -471,34 +477,61 @@ RefineResult refine(const Scenario& scenario, const Evaluation& grid, const Refi
   }
   e.penalty = 2.0 * first.rho + 1.0;
 
-  std::vector<double> x(problem->start().data(), problem->start().data() + K);
   std::vector<double> lo(problem->lower().data(), problem->lower().data() + K);
   std::vector<double> hi(problem->upper().data(), problem->upper().data() + K);
-  x.push_back(first.rho);
   lo.push_back(0.0);
   hi.push_back(HUGE_VAL);
-  try {
-    nlopt::opt opt(nlopt_algorithm(options.algorithm), K + 1);
-    opt.set_lower_bounds(lo);
-    opt.set_upper_bounds(hi);
-    opt.set_min_objective(objective, nullptr);
-    opt.add_inequality_mconstraint(vertex_constraints, &e,
-                                   std::vector<double>(problem->vertices(), 1e-10 * (1.0 + first.rho)));
-    opt.set_xtol_abs(options.xtol);
-    opt.set_ftol_abs(options.ftol);
-    opt.set_maxeval(options.max_evaluations);
-    if (options.algorithm == RefineAlgorithm::Cobyla) {
-      // COBYLA's first steps: a tenth of each parameter's range.
-      std::vector<double> dx;
-      for (int k = 0; k < K; ++k) dx.push_back(0.1 * (hi[k] - lo[k]));
-      dx.push_back(0.1 * first.rho);
-      opt.set_initial_step(dx);
+  // Step 1's feasible set has edges no constraint describes (a link
+  // touching the object, the fingers' reach). A gradient method's run ends
+  // at the first infeasible point it tries and starts again from the best
+  // point in a box around it a quarter as wide (a trust region); a run that
+  // ends otherwise is restarted, box unchanged and a fresh quasi-Newton
+  // model, while it still improves. COBYLA sees the penalty instead.
+  e.stop_on_infeasible = options.algorithm != RefineAlgorithm::Cobyla;
+  Eigen::VectorXd radius = problem->upper() - problem->lower();
+  for (int run = 0; run <= options.restarts && e.evaluations < options.max_evaluations; ++run) {
+    const double run_start = e.best_rho;
+    std::vector<double> x(e.best_theta.data(), e.best_theta.data() + K);
+    x.push_back(e.best_rho);
+    std::vector<double> run_lo = lo, run_hi = hi;
+    for (int k = 0; k < K; ++k) {
+      run_lo[k] = std::max(lo[k], x[k] - radius[k]);
+      run_hi[k] = std::min(hi[k], x[k] + radius[k]);
     }
-    double f = 0.0;
-    out.stop_reason = to_string(opt.optimize(x, f));
-  } catch (const std::exception& ex) {
-    // NLopt throws on roundoff and the like: the points evaluated so far still count.
-    out.stop_reason = std::string("stopped: ") + ex.what();
+    e.stopped_infeasible = false;
+    try {
+      nlopt::opt opt(nlopt_algorithm(options.algorithm), K + 1);
+      opt.set_lower_bounds(run_lo);
+      opt.set_upper_bounds(run_hi);
+      opt.set_min_objective(objective, nullptr);
+      opt.add_inequality_mconstraint(vertex_constraints, &e,
+                                     std::vector<double>(problem->vertices(), 1e-10 * (1.0 + first.rho)));
+      opt.set_xtol_abs(options.xtol);
+      opt.set_ftol_abs(options.ftol);
+      opt.set_maxeval(options.max_evaluations - e.evaluations);
+      if (options.algorithm == RefineAlgorithm::Cobyla) {
+        // COBYLA's first steps: a tenth of each parameter's range.
+        std::vector<double> dx;
+        for (int k = 0; k < K; ++k) dx.push_back(0.1 * (hi[k] - lo[k]));
+        dx.push_back(0.1 * first.rho);
+        opt.set_initial_step(dx);
+      }
+      double f = 0.0;
+      out.stop_reason = to_string(opt.optimize(x, f));
+    } catch (const std::exception& ex) {
+      // NLopt throws on roundoff and the like: the points evaluated so far still count.
+      out.stop_reason = std::string("stopped: ") + ex.what();
+    }
+    out.runs = run + 1;
+    const bool improved = e.best_rho < run_start - options.ftol;
+    if (e.stopped_infeasible) {
+      radius *= improved ? 0.5 : 0.25;
+      out.stop_reason = "trust region shrunk after an infeasible point";
+      if (radius.maxCoeff() < options.xtol) break;
+      continue;
+    }
+    if (!improved) break;  // a run that ended on its own found nothing better: done
+    radius = (2.0 * radius).cwiseMin(problem->upper() - problem->lower());
   }
   out.evaluations = e.evaluations;
   out.infeasible_evaluations = e.infeasible;

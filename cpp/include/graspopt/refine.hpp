@@ -44,7 +44,10 @@ struct RefineOptions {
   double base_box = -1.0;
   /// A contact stays this fraction of its side's length away from both ends.
   double side_margin = 1e-3;
-  int max_evaluations = 200;  ///< value (and gradient) evaluations
+  int max_evaluations = 200;  ///< value (and gradient) evaluations, all runs together
+  /// Further runs from the best point: after an infeasible point (in a
+  /// box a quarter as wide) or while a run improves it.
+  int restarts = 30;
   double xtol = 1e-9;         ///< stop when a step moves every parameter less (m; N m for t)
   double ftol = 1e-12;        ///< stop when t changes less (N m)
   double difference_step = 1e-6;  ///< h of the matrices' central differences (m)
@@ -139,6 +142,7 @@ struct RefineResult {
   ContinuousGrasp grasp;       ///< the reported grasp
   Evaluation evaluation;       ///< evaluate() of `grasp` on RefineProblem::scenario_at (when refined)
   int evaluations = 0;         ///< value evaluations by the optimiser
+  int runs = 0;                ///< optimiser runs (1 + restarts used)
   int infeasible_evaluations = 0;  ///< of those, at points step 1 or the structure rule refused
   std::vector<std::string> infeasible_reasons;  ///< the distinct reasons
   std::vector<std::string> fixed;  ///< parameters held at the grid value (RefineValue::pinned at the start)
