@@ -67,4 +67,4 @@ def test_paper_results_unchanged_without_refine(tmp_path, case):
                 "case2": (0.4155326603329032, [0.0, -0.065], [[-0.025, -0.0075], [0.025, -0.0075]])}[case]
     assert data["rho"] == expected[0]
     assert data["optimum"]["base"] == pytest.approx(expected[1], abs=1e-15)
-    assert data["optimum"]["fingertips"] == pytest.approx(expected[2], abs=1e-15)
+    assert np.array(data["optimum"]["fingertips"]) == pytest.approx(np.array(expected[2]), abs=1e-15)
