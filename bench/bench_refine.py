@@ -7,7 +7,7 @@ evaluations, time, ρ_grid, ρ_refined and ρ_grid / ρ_refined.  Then the
 gradient's cost: the median time of RefineProblem.value(θ, gradient=True)
 against value(θ, gradient=False) at the grid optimum (target ≤ 2×).
 
-Usage:  python3 bench/bench_refine.py [--repeats R]
+Usage:  python3 bench/bench_refine.py [--repeats R] [--algorithms slsqp mma cobyla]
 """
 
 from __future__ import annotations
@@ -36,6 +36,7 @@ def timed(fn, repeats: int) -> tuple[float, object]:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=5, help="repeats of each value timing (median quoted)")
+    ap.add_argument("--algorithms", nargs="+", default=["slsqp", "mma", "cobyla"], help="optimisers to run")
     args = ap.parse_args()
     print(f"{'case':8} {'algorithm':9} {'evals':>5} {'infeas':>6} {'seconds':>8} {'rho_grid':>10} {'rho_refined':>11}"
           f" {'grid/refined':>12}  stop")
@@ -43,7 +44,7 @@ def main() -> int:
     for name, path in (("case1", CASE1), ("case2", CASE2)):
         sc = graspopt.load_file(str(path)).scenario
         result = graspopt.solve(sc)
-        for algorithm in ("slsqp", "mma", "cobyla"):
+        for algorithm in args.algorithms:
             r = graspopt.refine(sc, result, algorithm=algorithm)
             print(f"{name:8} {algorithm:9} {r.evaluations:5d} {r.infeasible_evaluations:6d} {r.seconds:8.3f}"
                   f" {r.grid_rho:10.6f} {r.rho:11.6f} {r.grid_rho / r.rho:12.6f}  {r.stop_reason}"
