@@ -41,6 +41,15 @@ target_compile_definitions(test_urdf PRIVATE GRASPOPT_TEST_DATA_DIR="${PROJECT_S
 graspopt_add_test(test_solid)
 graspopt_add_test(test_spatial_lp)
 
+# Meshes, FCL collision geometry, the hand model.
+graspopt_add_test(test_collision)
+target_compile_definitions(test_collision PRIVATE GRASPOPT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+
+# Scenario files with a URDF hand.
+graspopt_add_test(test_scenario_urdf)
+target_compile_definitions(test_scenario_urdf PRIVATE GRASPOPT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+  GRASPOPT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+
 # Continuous refinement of the grid optimum (issue 16).
 graspopt_add_test(test_refine)
 target_compile_definitions(test_refine PRIVATE GRASPOPT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
