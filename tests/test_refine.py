@@ -68,3 +68,32 @@ def test_paper_results_unchanged_without_refine(tmp_path, case):
     assert data["rho"] == expected[0]
     assert data["optimum"]["base"] == pytest.approx(expected[1], abs=1e-15)
     assert np.array(data["optimum"]["fingertips"]) == pytest.approx(np.array(expected[2]), abs=1e-15)
+
+
+def test_refined_figure_shows_both_grasps_and_marks_the_grid_points(tmp_path):
+    """refined.png: two panels (grid, refined) with their ρ in the titles; the refined panel's hollow
+    markers sit on the grid optimum's contacts, which are the scenario's candidate points of result.optimum."""
+    import matplotlib
+    matplotlib.use("Agg")
+    from graspopt import figures
+
+    loaded = graspopt.load_file(str(REPO / "examples" / "paper-case1.toml"))
+    sc = loaded.scenario
+    result = graspopt.solve(sc)
+    refined = graspopt.refine(sc, result)
+    assert refined.refined
+    fig = figures.draw_refined(loaded, result.optimum, refined)
+    left, right = fig.axes[:2]
+    assert f"{result.rho:.6f}" in left.get_title() and f"{refined.rho:.6f}" in right.get_title()
+    hollow = [line for line in right.get_lines() if line.get_markerfacecolor() == "none"]
+    marked = {tuple(np.round(np.c_[line.get_xdata(), line.get_ydata()][0], 12)) for line in hollow}
+    grid_points = {tuple(np.round(np.asarray(sc.object.candidates[k].point)[:2], 12))
+                   for k in result.optimum.candidate.points}
+    assert grid_points <= marked
+    assert tuple(np.round(np.asarray(result.optimum.candidate.base)[:2], 12)) in marked
+    matplotlib.pyplot.close(fig)
+    # The command line writes it beside the other figures.
+    out = tmp_path / "out"
+    assert cli.main(["solve", str(small_toml(tmp_path)), "--out", str(out), "--quiet", "--refine"]) == 0
+    data = json.loads((out / "result.json").read_text())
+    assert (out / "refined.png").exists() == data["refined"]["refined"]

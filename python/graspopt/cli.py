@@ -293,7 +293,7 @@ def _cmd_solve(args) -> int:
     if args.values is not None:
         write_values_csv(args.values, sc, result)
 
-    figures = [] if args.no_figures else _draw(lambda figs: figs.write_all(loaded, result, out_dir, threads=opts["threads"]))
+    figures = [] if args.no_figures else _draw(lambda figs: figs.write_all(loaded, result, out_dir, threads=opts["threads"], refined=refined))
 
     q = args.quiet
     if result.status == "optimal":

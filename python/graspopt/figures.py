@@ -518,6 +518,48 @@ def draw_worst_case(loaded, ev, rho: Optional[float] = None):
     return fig
 
 
+# ----------------------------------------------------------------------------------------------- refined.png
+def draw_refined(loaded, grid_ev, refined):
+    """The grid optimum and the refined grasp side by side at B_r, on the same axes limits; the refined
+    panel marks where the base and the contacts were on the grid, so the moves (a few mm) can be seen."""
+    sc = loaded.scenario
+    unit = rho_unit(sc)
+    fig, axes = plt.subplots(1, 2, figsize=(12.5, 7.0), sharex=True, sharey=True)
+    panels = ((grid_ev, refined.grid_rho, "grid optimum"), (refined.evaluation, refined.rho, "refined"))
+    for ax, (ev, rho, what) in zip(axes, panels):
+        _draw_grasp(ax, sc, ev, None)
+        _draw_pivot(ax, loaded.pivot)
+        _finish_axes(ax, f"{what}: ρ = {rho:.6f} {unit}")
+    ax = axes[1]
+    grid_base = np.asarray(refined.grid.base)[:2]
+    grid_tips = [np.asarray(c.point)[:2] for c in refined.grid.contacts]
+    new_base = np.asarray(refined.grasp.base)[:2]
+    new_tips = [np.asarray(c.point)[:2] for c in refined.grasp.contacts]
+    ax.plot([grid_base[0]], [grid_base[1]], "o", mfc="none", mec="dimgrey", ms=9, mew=1.2, zorder=8)
+    for i, p in enumerate(grid_tips):
+        ax.plot([p[0]], [p[1]], "o", mfc="none", mec=_colour(i), ms=9, mew=1.2, zorder=8)
+    moves = [f"base {1e3 * np.linalg.norm(new_base - grid_base):.2f} mm"]
+    moves += [f"{_finger_name(sc, i)}'s contact {1e3 * np.linalg.norm(n - g):.2f} mm along its side"
+              for i, (g, n) in enumerate(zip(grid_tips, new_tips))]
+    drop = 100.0 * refined.improvement / refined.grid_rho if refined.grid_rho > 0 else 0.0
+    handles = _legend_handles(sc, grid_ev, loaded.pivot, base=False)
+    handles.append(Line2D([], [], ls="", marker="o", mfc="none", mec="dimgrey", ms=8,
+                          label="base and contacts of the grid optimum"))
+    fig.legend(handles=handles, loc="lower center", bbox_to_anchor=(0.5, 0.03), ncol=len(handles), fontsize=8,
+               frameon=False)
+    # The moves are often below a millimetre: said in words, under the panels, where they hide nothing.
+    fig.text(0.5, 0.012, "moved off the grid: " + "; ".join(moves) + f". ρ is {drop:.2f} % below the grid's, "
+             "verified by step 1 at every pose and a full Subproblem 1", ha="center", va="bottom", fontsize=8.5)
+    fig.suptitle(f"{sc.name}: the grid optimum refined continuously ({refined.algorithm}, "
+                 f"{refined.evaluations} evaluations)", fontsize=11)
+    fig.tight_layout(rect=(0, 0.1, 1, 0.95))
+    return fig
+
+
+def refined_figure(loaded, result, refined, path) -> Path:
+    return _save(draw_refined(loaded, result.optimum, refined), path)
+
+
 # ----------------------------------------------------------------------------------------------- files
 def _save(fig, path) -> Path:
     fig.savefig(path, dpi=DPI)
@@ -537,8 +579,9 @@ def base_map_figure(loaded, result, path, threads: int = 0, values: Optional[np.
     return _save(draw_base_map(loaded, result, threads, values), path)
 
 
-def write_all(loaded, result, out_dir, threads: int = 0) -> list[Path]:
-    """grasp.png, base_map.png and worst_case.png in out_dir (only base_map.png when nothing is feasible)."""
+def write_all(loaded, result, out_dir, threads: int = 0, refined=None) -> list[Path]:
+    """grasp.png, base_map.png and worst_case.png in out_dir (only base_map.png when nothing is feasible);
+    refined.png too when `refined` (a RefineResult) moved the grasp off the grid."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = []
@@ -547,6 +590,8 @@ def write_all(loaded, result, out_dir, threads: int = 0) -> list[Path]:
     paths.append(base_map_figure(loaded, result, out / "base_map.png", threads=threads))
     if result.status == "optimal":
         paths.append(worst_case_figure(loaded, result, out / "worst_case.png"))
+    if refined is not None and refined.refined:
+        paths.append(refined_figure(loaded, result, refined, out / "refined.png"))
     return paths
 
 
