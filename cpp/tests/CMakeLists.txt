@@ -49,3 +49,7 @@ target_compile_definitions(test_collision PRIVATE GRASPOPT_TEST_DATA_DIR="${PROJ
 graspopt_add_test(test_scenario_urdf)
 target_compile_definitions(test_scenario_urdf PRIVATE GRASPOPT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
   GRASPOPT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+
+# Continuous refinement of the grid optimum (issue 16).
+graspopt_add_test(test_refine)
+target_compile_definitions(test_refine PRIVATE GRASPOPT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")

@@ -13,6 +13,7 @@ void wrap_quality(py::module_& m);
 void wrap_urdf(py::module_& m);
 void wrap_solid(py::module_& m);
 void wrap_hand(py::module_& m);
+void wrap_refine(py::module_& m);
 }  // namespace graspopt_python
 
 PYBIND11_MODULE(_core, m) {
@@ -27,4 +28,5 @@ PYBIND11_MODULE(_core, m) {
   graspopt_python::wrap_urdf(m);
   graspopt_python::wrap_solid(m);
   graspopt_python::wrap_hand(m);
+  graspopt_python::wrap_refine(m);
 }
