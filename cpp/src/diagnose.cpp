@@ -9,12 +9,9 @@
 
 namespace graspopt {
 
-std::string joint_limits_detail(const Scenario& s, int finger_index, const Eigen::Vector3d& base_position, int point,
-                                int pose) {
+std::string joint_limits_detail(const Scenario& s, int finger_index, const Pose& base, int point, int pose) {
   const Finger& finger = s.hand.fingers[finger_index];
   const Pose& at = pose < 0 ? s.reference_pose : s.poses[pose];
-  Pose base = Pose::Identity();
-  base.translation() = base_position;
   // The step-1 IK only says "outside"; the general IK's least-outside
   // solution says which joint and how far (the fingertip is the tip frame's origin).
   const GeneralIkResult ik =
@@ -45,7 +42,7 @@ Step1Diagnosis diagnose_step1(const Scenario& s, int examples, bool count_candid
     if (n >= examples) return;
     ++n;
     if (e.rule == Rejection::JointLimits && e.finger >= 0)
-      e.detail = joint_limits_detail(s, e.finger, e.base, e.points[0], e.pose);
+      e.detail = joint_limits_detail(s, e.finger, palm_pose(e.base, e.rotation), e.points[0], e.pose);
     d.examples.push_back(std::move(e));
   };
 
@@ -55,20 +52,23 @@ Step1Diagnosis diagnose_step1(const Scenario& s, int examples, bool count_candid
   const long tuples = count_candidates ? graspopt::count_candidates(s) / static_cast<long>(s.search.bases.size()) : 0;
   std::vector<int> tuple(F);
   std::vector<const FingerTrack*> chosen(F);
-  for (const Eigen::Vector3d& base : s.search.bases) {
-    const bool clear = step1->base_clear(base);
+  for (size_t b = 0; b < s.search.bases.size(); ++b) {
+    const Eigen::Vector3d& base = s.search.bases[b];
+    const Pose palm = s.search.palm(b);
+    const Eigen::Matrix3d rotation = palm.linear();
+    const bool clear = step1->base_clear(palm);
     if (!clear) {
       ++d.bases_touching;
       d.candidates[static_cast<size_t>(Rejection::BaseObject)] += tuples;
-      example(Step1Example{Rejection::BaseObject, base, -1, {}, -1, ""});
+      example(Step1Example{Rejection::BaseObject, base, rotation, -1, {}, -1, ""});
       continue;
     }
     for (int i = 0; i < F; ++i)
       for (int p = 0; p < P; ++p) {
         FingerTrack& t = tracks[i][p];
-        step1->track_finger(i, base, p, ws[i], t);
+        step1->track_finger(i, palm, p, ws[i], t);
         d.tracks[static_cast<size_t>(t.rejection)][i][t.feasible() ? 0 : t.failed_pose + 1]++;
-        if (!t.feasible()) example(Step1Example{t.rejection, base, i, {p}, t.failed_pose, ""});
+        if (!t.feasible()) example(Step1Example{t.rejection, base, rotation, i, {p}, t.failed_pose, ""});
       }
     for (long k = 0; k < tuples; ++k) {
       point_tuple(P, F, k, tuple.data());
@@ -76,7 +76,7 @@ Step1Diagnosis diagnose_step1(const Scenario& s, int examples, bool count_candid
       const Rejection r = step1->check_candidate(true, chosen);
       d.candidates[static_cast<size_t>(r)]++;
       if (r == Rejection::FingerFinger)  // the pair's check says whether, not where
-        example(Step1Example{r, base, -1, tuple, -1, "at B_r or at a pose of S_B"});
+        example(Step1Example{r, base, rotation, -1, tuple, -1, "at B_r or at a pose of S_B"});
     }
   }
   return d;

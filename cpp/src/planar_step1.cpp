@@ -3,6 +3,8 @@
 // of two-link fingers, capsules between fingers.
 #include "planar_step1.hpp"
 
+#include "step1_common.hpp"
+
 #include "graspopt/geometry.hpp"
 #include "graspopt/general_ik.hpp"
 
@@ -119,40 +121,6 @@ std::vector<Contact> contacts_of(const Scenario& s, const PlacedObject& obj, int
   return contacts;
 }
 
-bool boxes_apart(const Eigen::Vector3d& a0, const Eigen::Vector3d& a1, const Eigen::Vector3d& b0,
-                 const Eigen::Vector3d& b1, double margin) {
-  const Eigen::Array3d amin = a0.cwiseMin(a1).array(), amax = a0.cwiseMax(a1).array();
-  const Eigen::Array3d bmin = b0.cwiseMin(b1).array(), bmax = b0.cwiseMax(b1).array();
-  return ((amin - margin) > bmax).any() || ((bmin - margin) > amax).any();
-}
-
-// A link's capsule radius; a finger built from a KDL chain (a URDF hand) has
-// no Link records, and its links are segments between its link points.
-double link_radius(const Finger& finger, Eigen::Index k) {
-  return finger.links().empty() ? 0.0 : finger.links()[k].radius;
-}
-
-bool poses_clear(const Scenario& s, const std::vector<const FingerPose*>& fp) {
-  const double touch = s.search.touch_tolerance;
-  for (size_t i = 0; i < fp.size(); ++i) {
-    for (size_t j = i + 1; j < fp.size(); ++j) {
-      const Finger& fi = s.hand.fingers[i];
-      const Finger& fj = s.hand.fingers[j];
-      for (Eigen::Index a = 0; a + 1 < fp[i]->points.cols(); ++a) {
-        for (Eigen::Index b = 0; b + 1 < fp[j]->points.cols(); ++b) {
-          const double ra = link_radius(fi, a), rb = link_radius(fj, b);
-          const double margin = touch + ra + rb;
-          const Eigen::Vector3d a0 = fp[i]->points.col(a), a1 = fp[i]->points.col(a + 1);
-          const Eigen::Vector3d b0 = fp[j]->points.col(b), b1 = fp[j]->points.col(b + 1);
-          if (boxes_apart(a0, a1, b0, b1, margin)) continue;  // cheap filter before FCL
-          if (geometry::capsule_distance(a0, a1, ra, b0, b1, rb) <= touch) return false;
-        }
-      }
-    }
-  }
-  return true;
-}
-
 FingerState mechanics_of(const Scenario& s, const PlacedObject& obj, FingerWorkspace& ws, const FingerTrack& t,
                          const FingerPose& fp) {
   return finger_state(s.space, s.hand.fingers[t.finger], ws, translation(t.base), fp.q,
@@ -175,7 +143,8 @@ class PlanarStep1 final : public Step1 {
     }
   }
 
-  bool base_clear(const Eigen::Vector3d& base) const override {
+  bool base_clear(const Pose& palm) const override {
+    const Eigen::Vector3d base = palm.translation();
     auto clear_at = [&](const PlacedObject& obj) {
       for (const auto& seg : s_.hand.base_segments)
         if (geometry::segment_polygon_distance(obj.polygon, base + seg.first, base + seg.second) <=
@@ -189,11 +158,13 @@ class PlanarStep1 final : public Step1 {
     return true;
   }
 
-  void track_finger(int finger, const Eigen::Vector3d& base, int point, FingerWorkspace& ws,
+  void track_finger(int finger, const Pose& palm, int point, FingerWorkspace& ws,
                     FingerTrack& t) const override {
+    const Eigen::Vector3d base = palm.translation();
     t.finger = finger;
     t.point = point;
     t.base = base;
+    t.rotation.setIdentity();  // a planar palm does not turn
     t.failed_pose = -1;
     const Pose to_finger = ik_[finger].finger_frame(translation(base));
     t.rejection = finger_at_pose(s_, reference_, ik_[finger], to_finger, finger, base, point, ws, t.reference);
@@ -211,14 +182,7 @@ class PlanarStep1 final : public Step1 {
   }
 
   bool fingers_clear(const std::vector<const FingerTrack*>& fingers) const override {
-    std::vector<const FingerPose*> fp(fingers.size());
-    for (size_t i = 0; i < fingers.size(); ++i) fp[i] = &fingers[i]->reference;
-    if (!poses_clear(s_, fp)) return false;
-    for (size_t p = 0; p < s_.poses.size(); ++p) {
-      for (size_t i = 0; i < fingers.size(); ++i) fp[i] = &fingers[i]->poses[p];
-      if (!poses_clear(s_, fp)) return false;
-    }
-    return true;
+    return detail::tracks_clear(s_, fingers);
   }
 
   void add_mechanics(FingerWorkspace& ws, FingerTrack& track) const override {

@@ -11,6 +11,17 @@
 
 namespace graspopt {
 
+Pose palm_pose(const Eigen::Vector3d& position, const Eigen::Matrix3d& rotation) {
+  Pose p = Pose::Identity();
+  p.linear() = rotation;
+  p.translation() = position;
+  return p;
+}
+
+Pose SearchSpace::palm(size_t b) const {
+  return palm_pose(bases[b], rotations.empty() ? Eigen::Matrix3d::Identity() : rotations[b]);
+}
+
 const char* to_string(Objective objective) {
   return objective == Objective::MaxTorque ? "max_torque" : "max_torque_ratio";
 }
@@ -72,6 +83,19 @@ void validate(const Scenario& s) {
   }
   if (s.search.bases.empty()) throw FieldError("search.bases", "the base grid has no points");
   for (size_t b = 0; b < s.search.bases.size(); ++b) check::finite(s.search.bases[b], "search.bases[" + std::to_string(b) + "]");
+  if (!s.search.rotations.empty()) {
+    if (s.space == Space::Planar) throw FieldError("search.rotations", "a planar palm does not turn (leave it empty)");
+    if (s.search.rotations.size() != s.search.bases.size())
+      throw FieldError("search.rotations", "expected one rotation per base (" + std::to_string(s.search.bases.size()) +
+                                               "), got " + std::to_string(s.search.rotations.size()));
+    for (size_t b = 0; b < s.search.rotations.size(); ++b) {
+      const Eigen::Matrix3d& r = s.search.rotations[b];
+      const std::string name = "search.rotations[" + std::to_string(b) + "]";
+      check::finite(r, name);
+      if (!(r.transpose() * r).isIdentity(1e-9) || !(r.determinant() > 0.0))
+        throw FieldError(name, "must be a rotation (orthonormal, determinant +1)");
+    }
+  }
   if (s.search.grid_nx * s.search.grid_ny != 0 &&
       static_cast<size_t>(s.search.grid_nx) * static_cast<size_t>(s.search.grid_ny) != s.search.bases.size())
     throw FieldError("search.grid", "nx · ny must equal the number of bases");
@@ -107,6 +131,7 @@ void validate(const Scenario& s) {
       if (p < 0 || p >= static_cast<int>(s.object.candidates.size()))
         throw FieldError("reference.points", "index out of range");
     check::finite(s.reference->base, "reference.base");
+    check::finite(s.reference->rotation, "reference.rotation");
   }
 }
 

@@ -161,6 +161,7 @@ Candidate candidate_at(const Scenario& s, long index) {
   const long per_base = total / static_cast<long>(s.search.bases.size());
   Candidate c;
   c.base = s.search.bases[index / per_base];
+  if (!s.search.rotations.empty()) c.rotation = s.search.rotations[index / per_base];
   c.points = point_tuple(static_cast<int>(s.object.candidates.size()), static_cast<int>(s.hand.fingers.size()),
                          index % per_base);
   return c;
@@ -187,14 +188,18 @@ Evaluation evaluate(const Scenario& s, const Candidate& candidate, Workers& work
         throw std::invalid_argument("candidate.points: the fingers must take different points");
   }
   check::finite(candidate.base, "candidate.base");
+  check::finite(candidate.rotation, "candidate.rotation");
+  if (s.space == Space::Planar && !candidate.rotation.isIdentity(0.0))
+    throw std::invalid_argument("candidate.rotation: a planar palm does not turn (identity expected)");
 
   Evaluation e;
   e.candidate = candidate;
   const std::unique_ptr<const Step1> step1 = make_step1(s);
-  const bool base_ok = step1->base_clear(candidate.base);
+  const Pose palm = candidate.palm();
+  const bool base_ok = step1->base_clear(palm);
   for (int i = 0; i < F; ++i) {
     FingerWorkspace ws(s.hand.fingers[i]);
-    e.fingers.push_back(step1->track_finger(i, candidate.base, candidate.points[i], ws));
+    e.fingers.push_back(step1->track_finger(i, palm, candidate.points[i], ws));
     step1->add_mechanics(ws, e.fingers.back());
   }
   std::vector<const FingerTrack*> f;
@@ -211,7 +216,7 @@ Evaluation evaluate(const Scenario& s, const Candidate& candidate, Workers& work
                   (t.failed_pose < 0 ? std::string(", at the reference pose B_r)")
                                      : ", at pose " + std::to_string(t.failed_pose) + ")");
       if (t.rejection == Rejection::JointLimits) {
-        const std::string detail = joint_limits_detail(s, t.finger, t.base, t.point, t.failed_pose);
+        const std::string detail = joint_limits_detail(s, t.finger, t.palm(), t.point, t.failed_pose);
         if (!detail.empty()) e.reason += ": " + detail;
       }
       break;

@@ -27,9 +27,9 @@ bool FingerTrack::enveloping() const {
 }
 
 
-FingerTrack Step1::track_finger(int finger, const Eigen::Vector3d& base, int point, FingerWorkspace& ws) const {
+FingerTrack Step1::track_finger(int finger, const Pose& palm, int point, FingerWorkspace& ws) const {
   FingerTrack t;
-  track_finger(finger, base, point, ws, t);
+  track_finger(finger, palm, point, ws, t);
   if (!t.feasible()) t.poses.clear();
   return t;
 }

@@ -17,6 +17,7 @@ namespace graspopt {
 struct Step1Example {
   Rejection rule = Rejection::None;
   Eigen::Vector3d base = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< the palm's orientation
   int finger = -1;      ///< −1 for the base's and the pair's rules
   std::vector<int> points;  ///< the finger's point (track rules) or the candidate's points
   int pose = -1;        ///< the first pose where it fails; −1 at B_r (and for the pair's rule, which says only whether)
@@ -46,6 +47,6 @@ Step1Diagnosis diagnose_step1(const Scenario& scenario, int examples = 3, bool c
 /// \brief Which joint a finger needs outside its limits to put its
 /// fingertip on `point` from `base` at `pose` (−1: B_r), and by how much, in
 /// words ("" when the general inverse kinematics finds no such solution).
-std::string joint_limits_detail(const Scenario& scenario, int finger, const Eigen::Vector3d& base, int point, int pose);
+std::string joint_limits_detail(const Scenario& scenario, int finger, const Pose& palm, int point, int pose);
 
 }  // namespace graspopt

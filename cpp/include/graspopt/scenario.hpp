@@ -42,20 +42,30 @@ struct RequiredSets {
   std::vector<std::vector<WrenchVertex>> wrenches;          ///< [pose][ξ]: REFS vertex
 };
 
-/// \brief The candidate grasps S_C: every base position × one candidate
-/// point per finger (distinct points), and step 1's tolerances.
+/// \brief The palm pose of a base at `position` turned by `rotation`.
+Pose palm_pose(const Eigen::Vector3d& position, const Eigen::Matrix3d& rotation);
+
+/// \brief The candidate grasps S_C: every palm placement (base) × one
+/// candidate point per finger (distinct points), and step 1's tolerances.
 struct SearchSpace {
   std::vector<Eigen::Vector3d> bases;  ///< candidate base positions, hand frame
+  /// Per base: the palm's orientation (hand frame); empty: identity for
+  /// every base (planar scenarios: must be empty).
+  std::vector<Eigen::Matrix3d> rotations;
   /// Base grid shape (for figures): bases[ix * grid_ny + iy]; 0 when not a grid.
   int grid_nx = 0, grid_ny = 0;
   double enveloping_tolerance = 0.001;  ///< δ: a vertex this near a link is an enveloping contact
   double touch_tolerance = 1e-9;        ///< distances at most this are touching
+  /// Base b's palm pose: its position, turned by its rotation.
+  Pose palm(size_t b) const;
 };
 
 /// \brief One candidate grasp C_r: a base position and a candidate point per finger.
 struct Candidate {
   Eigen::Vector3d base = Eigen::Vector3d::Zero();
   std::vector<int> points;
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< the palm's orientation
+  Pose palm() const { return palm_pose(base, rotation); }
 };
 
 /// \brief What Subproblem 2 minimises at a vertex (docs/decisions.md,

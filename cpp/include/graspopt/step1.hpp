@@ -55,12 +55,14 @@ struct FingerTrack {
   int finger = 0;                                  ///< which finger
   int point = 0;                                   ///< its candidate point
   Eigen::Vector3d base = Eigen::Vector3d::Zero();  ///< the hand base's position
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< the palm's orientation
   Rejection rejection = Rejection::None;
   int failed_pose = -1;           ///< −1: at B_r
   FingerPose reference;           ///< at B_r
   std::vector<FingerPose> poses;  ///< at each pose of S_B (empty when rejected)
   bool feasible() const { return rejection == Rejection::None; }
   bool enveloping() const;
+  Pose palm() const { return palm_pose(base, rotation); }
 };
 
 /// \brief Step 1 for one scenario: what the search asks of it. An
@@ -71,13 +73,14 @@ class Step1 {
  public:
   virtual ~Step1() = default;
 
-  /// Does the hand base at `base` stay clear of the object at every pose?
-  virtual bool base_clear(const Eigen::Vector3d& base) const = 0;
-  /// Track finger `finger` from `base` with its fingertip at candidate
+  /// Does the hand base placed at `palm` stay clear of the object at every
+  /// pose? (The planar kind uses only its translation: planar palms do not turn.)
+  virtual bool base_clear(const Pose& palm) const = 0;
+  /// Track finger `finger` from the palm at `palm` with its fingertip at candidate
   /// `point`: its geometry and contacts at B_r and every pose (no mechanics
   /// yet), into `track`, reusing the storage it holds. When rejected, its
   /// `poses` are scratch: their contents mean nothing.
-  virtual void track_finger(int finger, const Eigen::Vector3d& base, int point, FingerWorkspace& ws,
+  virtual void track_finger(int finger, const Pose& palm, int point, FingerWorkspace& ws,
                             FingerTrack& track) const = 0;
   /// Do the fingers stay clear of each other at B_r and every pose?
   virtual bool fingers_clear(const std::vector<const FingerTrack*>& fingers) const = 0;
@@ -90,7 +93,7 @@ class Step1 {
   virtual void add_lp_blocks_at(FingerWorkspace& ws, FingerTrack& track, int pose) const = 0;
 
   /// track_finger into a new track (its `poses` empty when rejected).
-  FingerTrack track_finger(int finger, const Eigen::Vector3d& base, int point, FingerWorkspace& ws) const;
+  FingerTrack track_finger(int finger, const Pose& palm, int point, FingerWorkspace& ws) const;
   /// The first step-1 rule a candidate breaks (Rejection::None if feasible),
   /// given whether its base is clear and its fingers' tracks.
   Rejection check_candidate(bool base_is_clear, const std::vector<const FingerTrack*>& fingers) const;

@@ -95,7 +95,7 @@ Step1Table::Step1Table(const Scenario& s, const Step1& step1, const std::vector<
     if (base_ok_[b] == 0) base_list.push_back(static_cast<long>(b));
   workers.parallel_for(static_cast<long>(base_list.size()), [&](long i, int) {
     const long b = base_list[i];
-    base_ok_[b] = step1_.base_clear(s_.search.bases[b]) ? 1 : 0;
+    base_ok_[b] = step1_.base_clear(s_.search.palm(static_cast<size_t>(b))) ? 1 : 0;
   }, 8);
   work_out_tracks(needed, workers, progress);
 
@@ -141,7 +141,7 @@ void Step1Table::work_out_tracks(const std::vector<char>& needed, Workers& worke
     const long base = t / (static_cast<long>(points_) * fingers_);
     own_workspaces(thread);
     FingerTrack& work = *scratch[thread];
-    step1_.track_finger(finger, s_.search.bases[base], point, ws_[thread][finger], work);
+    step1_.track_finger(finger, s_.search.palm(static_cast<size_t>(base)), point, ws_[thread][finger], work);
     track_verdict_[t] = work.rejection;
     if (work.feasible()) {
       tracks_[t] = std::make_unique<FingerTrack>(std::move(work));
