@@ -16,7 +16,9 @@ set(GRASPOPT_SOURCES
   src/candidates.cpp
   src/step1.cpp
   src/planar_step1.cpp
+  src/spatial_step1.cpp
   src/step1_common.cpp
+  src/convex_solid.cpp
   src/search/step1_table.cpp
   src/search/lp_block_cache.cpp
   src/search/refinement_helper.cpp

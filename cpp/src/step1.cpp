@@ -2,6 +2,7 @@
 #include "graspopt/step1.hpp"
 
 #include "planar_step1.hpp"
+#include "spatial_step1.hpp"
 
 #include <stdexcept>
 
@@ -44,7 +45,7 @@ Rejection Step1::check_candidate(bool base_is_clear, const std::vector<const Fin
 
 std::unique_ptr<const Step1> make_step1(const Scenario& scenario) {
   if (scenario.space == Space::Planar) return detail::make_planar_step1(scenario);
-  throw std::invalid_argument("scenario.space: step 1 (candidate feasibility) supports planar scenarios only");
+  return detail::make_spatial_step1(scenario);
 }
 
 }  // namespace graspopt

@@ -40,6 +40,7 @@ graspopt_add_test(test_urdf)
 target_compile_definitions(test_urdf PRIVATE GRASPOPT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 graspopt_add_test(test_solid)
 graspopt_add_test(test_spatial_lp)
+graspopt_add_test(test_spatial_step1)
 
 # Meshes, FCL collision geometry, the hand model.
 graspopt_add_test(test_collision)

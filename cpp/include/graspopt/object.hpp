@@ -3,6 +3,7 @@
 // Σ_O (origin at the centre of mass).
 #pragma once
 
+#include "graspopt/mesh.hpp"
 #include "graspopt/types.hpp"
 
 #include <vector>
@@ -15,9 +16,12 @@ struct CandidatePoint {
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< unit, pointing into the object
 };
 
-/// \brief A rigid object. Planar objects have z = 0 everywhere.
+/// \brief A rigid object. Planar objects have z = 0 everywhere and are
+/// their polygon; spatial objects are the solid their surface bounds.
 struct Object {
-  std::vector<Eigen::Vector3d> vertices;            ///< convex polygon, counter-clockwise about z
+  std::vector<Eigen::Vector3d> vertices;            ///< convex polygon, counter-clockwise about z (planar)
+  /// Spatial: the closed surface (outward triangles) in Σ_O; empty for planar objects.
+  TriangleMesh surface;
   double mass = 0.0;                                ///< kg
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< about the centre of mass (kg m²)
   double friction = 0.0;                            ///< μ at every contact

@@ -1,0 +1,285 @@
+// The spatial step 1 (docs/decisions.md, "Spatial step 1"): the planar
+// rules (planar_step1.cpp) on a convex solid in 3-D. Links are the segments
+// between a finger's joint origins and its contact point; the object's sharp
+// edges play the part of the polygon's vertices (what a link may envelop);
+// the palm pose turns the whole hand.
+#include "spatial_step1.hpp"
+
+#include "convex_solid.hpp"
+#include "step1_common.hpp"
+
+#include "graspopt/collision.hpp"
+#include "graspopt/errors.hpp"
+#include "graspopt/general_ik.hpp"
+#include "graspopt/hand_model.hpp"
+
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+
+namespace graspopt {
+namespace {
+
+struct PlacedSolid {
+  Pose pose;
+  geometry::ConvexSolid solid;
+};
+
+// Joint angles of one finger for one target, or why there are none.
+Rejection rejection_of(IkStatus status) {
+  if (status == IkStatus::OutsideLimits) return Rejection::JointLimits;
+  return status == IkStatus::Ok ? Rejection::None : Rejection::Unreachable;  // NoConvergence: none found
+}
+
+// The unit vector perpendicular to the link direction `along`, from `at`
+// towards `toward` (the object's centre): the planar rule's normal in 3-D.
+Eigen::Vector3d normal_toward(const Eigen::Vector3d& along, const Eigen::Vector3d& toward, const Eigen::Vector3d& at) {
+  const Eigen::Vector3d d = along.normalized(), c = toward - at;
+  const Eigen::Vector3d n = c - c.dot(d) * d;
+  return n.norm() > 0.0 ? n.normalized() : c.normalized();  // the link points at the centre: along it
+}
+
+class SpatialStep1 final : public Step1 {
+ public:
+  explicit SpatialStep1(const Scenario& s) : s_(s) {
+    if (s.object.surface.triangles.empty())
+      throw FieldError("object.surface", "a spatial scenario's object needs its surface (a box, cylinder, polyhedron or mesh)");
+    const geometry::ConvexSolid solid = geometry::convex_solid(s.object.surface);
+    reference_ = PlacedSolid{s.reference_pose, geometry::placed(solid, s.reference_pose)};
+    for (const Pose& p : s.poses) poses_.push_back(PlacedSolid{p, geometry::placed(solid, p)});
+    object_shapes_.push_back(Shape::mesh(s.object.surface));
+    // A candidate is a point of a face with an inward normal (the fingertip rule relies on it).
+    for (size_t i = 0; i < s.object.candidates.size(); ++i) {
+      const CandidatePoint& c = s.object.candidates[i];
+      const std::string name = "object.candidates[" + std::to_string(i) + "]";
+      bool on_face = false, inward = false, inside = true;
+      for (size_t f = 0; f < solid.normals.size(); ++f) {
+        const double d = solid.plane_distance(f, c.point);
+        inside = inside && d <= s.search.touch_tolerance;
+        if (std::abs(d) <= s.search.touch_tolerance) {
+          on_face = true;
+          inward = inward || c.normal.dot(-solid.normals[f]) > 0.0;
+        }
+      }
+      if (!on_face || !inside) throw FieldError(name + ".point", "must lie on a face of the object");
+      if (!inward) throw FieldError(name + ".normal", "must point into the object");
+    }
+    const HandModel* urdf = s.hand.urdf.get();
+    for (size_t i = 0; i < s.hand.fingers.size(); ++i) {
+      const Finger& f = s.hand.fingers[i];
+      if (f.joints() > detail::kMaxStepLinks)
+        throw FieldError("hand.fingers[" + std::to_string(i) + "]",
+                         "step 1 takes fingers of at most " + std::to_string(detail::kMaxStepLinks) + " links, got " +
+                             std::to_string(f.joints()));
+      general_.emplace_back(f);
+      // The closed form for a finger of links in one plane; a URDF finger
+      // touches with its contact sphere, which only the general solver knows.
+      planar_.push_back(!urdf && f.planar() ? std::optional<PlanarFingerIk>(std::in_place, f) : std::nullopt);
+      rest_.push_back(urdf ? urdf->specs()[i].rest : std::nullopt);
+    }
+  }
+
+  bool base_clear(const Pose& palm) const override {
+    auto clear_at = [&](const PlacedSolid& obj) {
+      for (const auto& seg : s_.hand.base_segments)
+        if (geometry::segment_solid_distance(obj.solid, palm * seg.first, palm * seg.second) <= s_.search.touch_tolerance)
+          return false;
+      if (s_.hand.urdf) {  // the URDF palm's own collision geometry, through FCL
+        const Clearance c = s_.hand.urdf->palm_object(object_shapes_, obj.pose, palm);
+        if (c.colliding || c.distance <= s_.search.touch_tolerance) return false;
+      }
+      return true;
+    };
+    if (!clear_at(reference_)) return false;
+    for (const auto& obj : poses_)
+      if (!clear_at(obj)) return false;
+    return true;
+  }
+
+  void track_finger(int finger, const Pose& palm, int point, FingerWorkspace& ws, FingerTrack& t) const override {
+    t.finger = finger;
+    t.point = point;
+    t.base = palm.translation();
+    t.rotation = palm.linear();
+    t.failed_pose = -1;
+    // At B_r: where the finger touches, then fixed in its tip link (paper, assumption 3).
+    Eigen::Vector3d tip_point = Eigen::Vector3d::Zero();
+    t.rejection = reference_ik(finger, palm, point, t.reference, tip_point);
+    if (t.feasible()) t.rejection = finger_at_pose(reference_, finger, palm, point, ws, t.reference);
+    if (!t.feasible()) return;
+    t.poses.resize(poses_.size());
+    for (size_t i = 0; i < poses_.size(); ++i) {
+      FingerPose& fp = t.poses[i];
+      Rejection r = pose_ik(poses_[i], finger, palm, point, tip_point, fp);
+      if (r == Rejection::None) r = finger_at_pose(poses_[i], finger, palm, point, ws, fp);
+      if (r == Rejection::None && fp.enveloping != t.reference.enveloping) r = Rejection::ContactChange;
+      if (r != Rejection::None) {
+        t.rejection = r;
+        t.failed_pose = static_cast<int>(i);
+        return;
+      }
+    }
+  }
+
+  bool fingers_clear(const std::vector<const FingerTrack*>& fingers) const override {
+    return detail::tracks_clear(s_, fingers);
+  }
+
+  void add_mechanics(FingerWorkspace& ws, FingerTrack& track) const override {
+    if (!track.feasible()) return;
+    track.reference.state = std::make_shared<const FingerState>(mechanics_of(reference_, ws, track, track.reference));
+    for (size_t i = 0; i < poses_.size(); ++i) {
+      FingerPose& fp = track.poses[i];
+      if (fp.has_mechanics()) continue;
+      auto state = std::make_shared<const FingerState>(mechanics_of(poses_[i], ws, track, fp));
+      fp.lp = std::make_shared<const FingerLpBlocks>(
+          finger_lp_blocks(s_.space, *state, poses_[i].pose.translation(), s_.cones));
+      fp.state = std::move(state);
+    }
+  }
+
+  void add_lp_blocks_at(FingerWorkspace& ws, FingerTrack& track, int pose) const override {
+    if (!track.feasible() || track.poses[pose].has_lp_blocks()) return;
+    FingerPose& fp = track.poses[pose];
+    fp.lp = std::make_shared<const FingerLpBlocks>(finger_lp_blocks(
+        s_.space, mechanics_of(poses_[pose], ws, track, fp), poses_[pose].pose.translation(), s_.cones));
+  }
+
+ private:
+  // The planar closed form, for a target in the finger's plane.
+  Rejection planar_ik(int finger, const Pose& palm, const Eigen::Vector3d& target, FingerPose& out) const {
+    const PlanarFingerIk& ik = *planar_[finger];
+    const Eigen::Vector3d local = ik.finger_frame(palm) * target;
+    if (std::abs(local.z()) > s_.search.touch_tolerance) return Rejection::Unreachable;  // off its plane
+    PlanarFingerIk::StepQ q;
+    const Rejection r = rejection_of(ik.solve_local(local, q));
+    if (r == Rejection::None) out.q = q;
+    return r;
+  }
+
+  Rejection general_ik(int finger, const Pose& palm, const Eigen::Vector3d& tip_point, const Eigen::Vector3d& target,
+                       FingerPose& out) const {
+    const GeneralIkResult r = general_[finger].solve(palm, tip_point, target, rest_[finger]);
+    if (r.status == IkStatus::Ok) out.q = r.q;
+    return rejection_of(r.status);
+  }
+
+  // At B_r: joint angles, and the contact point in the tip link's frame.
+  Rejection reference_ik(int finger, const Pose& palm, int point, FingerPose& out, Eigen::Vector3d& tip_point) const {
+    const CandidatePoint& cp = s_.object.candidates[point];
+    const Eigen::Vector3d target = reference_.pose * cp.point;
+    if (planar_[finger]) return planar_ik(finger, palm, target, out);  // the fingertip: the tip frame's origin
+    if (s_.hand.urdf) {
+      // A contact sphere touches with centre + r n: that point is then the link's.
+      const GeneralIkResult r =
+          s_.hand.urdf->inverse_kinematics(finger, target, (reference_.pose.linear() * cp.normal).normalized(), palm);
+      if (r.status != IkStatus::Ok) return rejection_of(r.status);
+      out.q = r.q;
+      tip_point = s_.hand.urdf->tip_frame(finger, r.q, palm).inverse() * target;
+      return Rejection::None;
+    }
+    return general_ik(finger, palm, tip_point, target, out);
+  }
+
+  // At a pose of S_B: the link-fixed point carried to the moved candidate point.
+  Rejection pose_ik(const PlacedSolid& obj, int finger, const Pose& palm, int point, const Eigen::Vector3d& tip_point,
+                    FingerPose& out) const {
+    const Eigen::Vector3d target = obj.pose * s_.object.candidates[point].point;
+    if (planar_[finger]) return planar_ik(finger, palm, target, out);
+    return general_ik(finger, palm, tip_point, target, out);
+  }
+
+  // One finger at one pose with its angles in out.q; Rejection::None and
+  // `out` filled when allowed (the planar rules, docs/decisions.md).
+  Rejection finger_at_pose(const PlacedSolid& obj, int finger_index, const Pose& palm, int point, FingerWorkspace& ws,
+                           FingerPose& out) const {
+    const Finger& finger = s_.hand.fingers[finger_index];
+    const Eigen::Vector3d target = obj.pose * s_.object.candidates[point].point;
+    const int links = finger.joints();
+    out.points.resize(3, links + 1);
+    link_points(finger, ws, palm, out.q, out.points);
+    if (s_.hand.urdf) out.points.col(links) = target;  // the last link reaches its contact, not its frame's origin
+    const double delta = s_.search.enveloping_tolerance, touch = s_.search.touch_tolerance;
+    const geometry::ConvexSolid& solid = obj.solid;
+    out.enveloping.setConstant(links, -1);
+
+    // Links before the last: clear of the object, or enveloping one sharp
+    // edge within δ and reaching no deeper than δ into the object.
+    for (int k = 0; k + 1 < links; ++k) {
+      const Eigen::Vector3d a = out.points.col(k), b = out.points.col(k + 1);
+      int near = -1, count = 0;
+      for (size_t e = 0; e < solid.edges.size(); ++e) {
+        const auto p = geometry::nearest_points(a, b, solid.edges[e].first, solid.edges[e].second);
+        if ((p.first - p.second).norm() <= delta) {
+          near = static_cast<int>(e);
+          ++count;
+        }
+      }
+      if (count > 1) return Rejection::LinkObject;
+      if (count == 1) {
+        if (geometry::segment_solid_depth(solid, a, b) > delta) return Rejection::LinkObject;
+        out.enveloping[k] = near;
+      } else if (geometry::segment_solid_distance(solid, a, b) <= touch) {
+        return Rejection::LinkObject;
+      }
+    }
+
+    // The last link meets the object only at its contact: its joint lies
+    // strictly outside the plane of the face the contact is on (the object
+    // is convex, so the whole link but the contact is then outside it).
+    const Eigen::Vector3d joint = out.points.col(links - 1);
+    double outside = -std::numeric_limits<double>::infinity();
+    bool on_face = false;
+    for (size_t f = 0; f < solid.normals.size(); ++f) {
+      if (std::abs(solid.plane_distance(f, target)) <= touch) {
+        on_face = true;
+        outside = std::max(outside, solid.plane_distance(f, joint));
+      }
+    }
+    if (!on_face || !(outside > touch)) return Rejection::LinkObject;
+    return Rejection::None;
+  }
+
+  // The contacts of an allowed finger pose: the fingertip first, then one per enveloping link.
+  std::vector<Contact> contacts_of(const PlacedSolid& obj, int finger_index, int point, const FingerPose& fp) const {
+    const int links = static_cast<int>(fp.enveloping.size());
+    const CandidatePoint& cp = s_.object.candidates[point];
+    std::vector<Contact> contacts;
+    contacts.push_back(Contact{finger_index, links - 1, obj.pose * cp.point, obj.pose.linear() * cp.normal,
+                               s_.object.friction, ContactKind::Fingertip});
+    for (int k = 0; k + 1 < links; ++k) {
+      if (fp.enveloping[k] < 0) continue;
+      const auto& edge = obj.solid.edges[fp.enveloping[k]];
+      const Eigen::Vector3d a = fp.points.col(k), b = fp.points.col(k + 1);
+      const Eigen::Vector3d p = geometry::nearest_points(a, b, edge.first, edge.second).second;  // on the object
+      contacts.push_back(Contact{finger_index, k, p, normal_toward(b - a, obj.pose.translation(), p),
+                                 s_.object.friction, ContactKind::Enveloping});
+    }
+    return contacts;
+  }
+
+  FingerState mechanics_of(const PlacedSolid& obj, FingerWorkspace& ws, const FingerTrack& t,
+                           const FingerPose& fp) const {
+    return finger_state(s_.space, s_.hand.fingers[t.finger], ws, t.palm(), fp.q,
+                        contacts_of(obj, t.finger, t.point, fp));
+  }
+
+  const Scenario& s_;
+  PlacedSolid reference_;
+  std::vector<PlacedSolid> poses_;
+  std::vector<Shape> object_shapes_;  // the surface, for FCL queries of a URDF palm
+  std::vector<GeneralIk> general_;     // per finger
+  std::vector<std::optional<PlanarFingerIk>> planar_;
+  std::vector<std::optional<Eigen::VectorXd>> rest_;
+};
+
+}  // namespace
+
+namespace detail {
+std::unique_ptr<const Step1> make_spatial_step1(const Scenario& scenario) {
+  return std::make_unique<SpatialStep1>(scenario);
+}
+}  // namespace detail
+
+}  // namespace graspopt
