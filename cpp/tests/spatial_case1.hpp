@@ -38,3 +38,37 @@ inline graspopt::Scenario embedded_in_3d(const graspopt::Scenario& planar, doubl
 inline graspopt::Scenario spatial_case1() { return embedded_in_3d(small_case1(), 0.03); }
 
 }  // namespace graspopt_test_scenarios
+
+namespace graspopt_test_scenarios {
+
+/// The whole of a spatial scenario turned by the rotation R: bases, palms,
+/// object poses, required sets and gravity (the hand and object unchanged in
+/// their own frames). A rotation that keeps the z = 0 plane (about z, or a
+/// half turn about an in-plane axis) keeps in-plane normals' 4-sided
+/// pyramids aligned, so the answer is the same.
+inline graspopt::Scenario turned(const graspopt::Scenario& spatial, const Eigen::Matrix3d& R) {
+  using namespace graspopt;
+  Scenario s = spatial;
+  Pose turn = Pose::Identity();
+  turn.linear() = R;
+  s.reference_pose = turn * s.reference_pose;
+  for (Pose& p : s.poses) p = turn * p;
+  auto turn6 = [&](Eigen::VectorXd v) {
+    v.head<3>() = R * v.head<3>();
+    v.tail<3>() = R * v.tail<3>();
+    return v;
+  };
+  for (auto& pose : s.sets.accelerations)
+    for (auto& a : pose) a = turn6(a);
+  for (auto& pose : s.sets.wrenches)
+    for (auto& w : pose) {
+      w.wrench = turn6(w.wrench);
+      w.gravity = R * w.gravity;
+    }
+  s.search.rotations.assign(s.search.bases.size(), R);
+  for (Eigen::Vector3d& b : s.search.bases) b = R * b;
+  validate(s);
+  return s;
+}
+
+}  // namespace graspopt_test_scenarios
