@@ -1,5 +1,7 @@
 #include "graspopt/object.hpp"
 
+#include "graspopt/solid.hpp"
+
 #include "graspopt/errors.hpp"
 
 #include <cmath>
@@ -29,16 +31,24 @@ void normalize_normals(Object& object) {
 }
 
 void validate(const Object& object) {
-  if (object.vertices.size() < 3) throw FieldError("object.vertices", "a polygon needs at least 3 vertices");
-  for (size_t i = 0; i < object.vertices.size(); ++i)
-    check::finite(object.vertices[i], "object.vertices[" + std::to_string(i) + "]");
-  const size_t n = object.vertices.size();
-  for (size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d e1 = object.vertices[(i + 1) % n] - object.vertices[i];
-    const Eigen::Vector3d e2 = object.vertices[(i + 2) % n] - object.vertices[(i + 1) % n];
-    if (e1.cross(e2).z() <= 0.0)
-      throw FieldError("object.vertices", "must be a convex polygon, counter-clockwise (fails at vertex " +
-                                  std::to_string((i + 1) % n) + ")");
+  if (!object.surface.triangles.empty()) {  // a solid: its surface, not a polygon
+    try {
+      check_closed_mesh(object.surface);
+    } catch (const std::invalid_argument& e) {
+      throw FieldError("object.surface", e.what());
+    }
+  } else {
+    if (object.vertices.size() < 3) throw FieldError("object.vertices", "a polygon needs at least 3 vertices");
+    for (size_t i = 0; i < object.vertices.size(); ++i)
+      check::finite(object.vertices[i], "object.vertices[" + std::to_string(i) + "]");
+    const size_t n = object.vertices.size();
+    for (size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d e1 = object.vertices[(i + 1) % n] - object.vertices[i];
+      const Eigen::Vector3d e2 = object.vertices[(i + 2) % n] - object.vertices[(i + 1) % n];
+      if (e1.cross(e2).z() <= 0.0)
+        throw FieldError("object.vertices", "must be a convex polygon, counter-clockwise (fails at vertex " +
+                                    std::to_string((i + 1) % n) + ")");
+    }
   }
   check::positive(object.mass, "object.mass");
   check::finite(object.inertia, "object.inertia");

@@ -122,6 +122,10 @@ void validate(const Scenario& s) {
       if (!inward) throw FieldError(name + ".normal", "must point into the object");
     }
   }
+  if (s.space == Space::Spatial && s.object.surface.triangles.empty())
+    throw FieldError("object.surface", "a spatial object is a solid: give its surface");
+  if (s.space == Space::Planar && !s.object.surface.triangles.empty())
+    throw FieldError("object.surface", "a planar object is its polygon (object.vertices), not a solid");
   if (s.space == Space::Spatial && s.cones.sides < 3)
     throw FieldError("cones.sides", "a friction pyramid needs at least 3 sides");
   if (s.reference) {

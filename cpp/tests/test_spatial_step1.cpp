@@ -4,6 +4,7 @@
 #include "spatial_case1.hpp"
 
 #include "graspopt/search.hpp"
+#include "graspopt/solid.hpp"
 
 #include <cmath>
 
@@ -11,6 +12,94 @@ using namespace graspopt;
 using Eigen::Vector3d;
 
 namespace {
+
+constexpr double kPi = 3.141592653589793;
+
+// A hand-built spatial scene: a cube of half-side 0.02 at the origin; two
+// two-link fingers (links 0.05) whose joints turn about y, so each moves in
+// a vertical x-z plane, bending down (q2 ∈ [0, π]: rotation about y turns x
+// towards −z); candidates on the top face z = 0.02 with normal −z.
+Scenario cube_scene(const Vector3d& mount_b, double q1_lower = -kPi, double q1_upper = kPi) {
+  Scenario s;
+  s.space = Space::Spatial;
+  const Box cube{Vector3d::Constant(0.02)};
+  s.object.surface = surface_mesh(cube);
+  const MassProperties m = with_mass(mass_properties(cube, 1.0), 0.1);
+  s.object.mass = m.mass;
+  s.object.inertia = m.inertia;
+  s.object.friction = 0.5;
+  s.object.candidates = {CandidatePoint{Vector3d(0.0, 0.0, 0.02), -Vector3d::UnitZ()},
+                         CandidatePoint{Vector3d(0.01, 0.0, 0.02), -Vector3d::UnitZ()},
+                         CandidatePoint{Vector3d(0.0, 0.01, 0.02), -Vector3d::UnitZ()}};
+  auto link = [](double lower, double upper) {
+    Link l = rod_link(0.05, 0.02, lower, upper);
+    l.axis = Vector3d::UnitY();
+    return l;
+  };
+  Pose b = Pose::Identity();
+  b.translation() = mount_b;
+  s.hand.fingers.emplace_back(std::vector<Link>{link(q1_lower, q1_upper), link(0.0, kPi)}, Pose::Identity(), "a");
+  s.hand.fingers.emplace_back(std::vector<Link>{link(q1_lower, q1_upper), link(0.0, kPi)}, b, "b");
+  s.hand.base_segments.push_back({Vector3d::Zero(), Vector3d(0.03, 0.0, 0.0)});
+  Pose lifted_pose = Pose::Identity();
+  lifted_pose.translation() = Vector3d(0.0, 0.0, 0.001);
+  s.poses = {Pose::Identity(), lifted_pose};
+  Eigen::VectorXd zero = Eigen::VectorXd::Zero(6), weight = Eigen::VectorXd::Zero(6);
+  weight(2) = s.object.mass * 9.8;
+  s.sets.accelerations.assign(2, {zero});
+  s.sets.wrenches.assign(2, {WrenchVertex{weight, Vector3d(0.0, 0.0, -9.8)}});
+  s.search.bases = {Vector3d(-0.05, 0.0, 0.04)};
+  s.cones = ConeModel{8, ConeApproximation::Inscribed};
+  validate(s);
+  return s;
+}
+
+Candidate at(const Vector3d& base, std::vector<int> points, const Eigen::Matrix3d& r = Eigen::Matrix3d::Identity()) {
+  Candidate c;
+  c.base = base;
+  c.points = std::move(points);
+  c.rotation = r;
+  return c;
+}
+
+// Each rule made to fail once, the geometry worked out by hand (comments).
+TEST(SpatialStep1, EachRuleFailsOnAHandBuiltScene) {
+  const Vector3d above(-0.05, 0.0, 0.04);
+  const Scenario s = cube_scene(Vector3d(0.0, 0.01, 0.0));
+  // From (−0.05, 0.04) in x-z, points (0, 0.02) and (0.01, 0.02) are 0.054
+  // and 0.063 away (< 0.1); bending down puts the elbow above the line, so
+  // higher than z = 0.02: each last link comes down onto the top face.
+  // Finger b's plane is y = 0.01, through point 2.
+  const Evaluation ok = evaluate(s, at(above, {0, 2}));
+  EXPECT_EQ(ok.rejection, Rejection::None) << ok.reason;
+  for (const FingerTrack& t : ok.fingers) {
+    ASSERT_TRUE(t.feasible());
+    for (size_t p = 0; p < t.poses.size(); ++p) {  // the fingertip on the moved point
+      const Vector3d target = s.poses[p] * s.object.candidates[t.point].point;
+      EXPECT_LT((t.poses[p].points.col(2) - target).norm(), 1e-9);
+    }
+    EXPECT_GT(t.reference.points(2, 1), 0.02) << "the elbow is above the top face";
+  }
+  // Far away: out of reach.
+  EXPECT_EQ(evaluate(s, at(Vector3d(0.5, 0.0, 0.0), {0, 2})).rejection, Rejection::Unreachable);
+  // From below, (0, −0.05) to (0, 0.02): 0.07 apart; the elbow bending down
+  // (the one within q2 ∈ [0, π]) is at x = −0.036, z = −0.015, and link 2
+  // from it to the point crosses x = −0.02 at z ≈ 0.0004, inside the cube.
+  EXPECT_EQ(evaluate(s, at(Vector3d(0.0, 0.0, -0.05), {0, 2})).rejection, Rejection::LinkObject);
+  // Link 1 kept pointing steeply down (q1 ∈ [1.0, 1.2]): no solution within limits.
+  const Scenario limited = cube_scene(Vector3d(0.0, 0.01, 0.0), 1.0, 1.2);
+  EXPECT_EQ(evaluate(limited, at(above, {0, 2})).rejection, Rejection::JointLimits);
+  // Both fingers on one mount: their first links meet at the first joint.
+  const Scenario crowded = cube_scene(Vector3d::Zero());
+  EXPECT_EQ(evaluate(crowded, at(above, {0, 1})).rejection, Rejection::FingerFinger);
+  // The base segment (0 → 0.03 along the palm's x) from (−0.01, 0, 0.05):
+  // clear as it is; turned by π/2 about y (x → −z) it reaches down to
+  // z = 0.02, the top face.
+  const Vector3d over(-0.01, 0.0, 0.05);
+  const Eigen::Matrix3d down = Eigen::AngleAxisd(kPi / 2, Vector3d::UnitY()).toRotationMatrix();
+  EXPECT_NE(evaluate(s, at(over, {0, 2})).rejection, Rejection::BaseObject);
+  EXPECT_EQ(evaluate(s, at(over, {0, 2}, down)).rejection, Rejection::BaseObject);
+}
 
 TEST(SpatialStep1, EmbeddedCase1GivesThePlanarAnswer) {
   const Scenario plane = graspopt_test_scenarios::small_case1();
@@ -22,6 +111,8 @@ TEST(SpatialStep1, EmbeddedCase1GivesThePlanarAnswer) {
   EXPECT_EQ(r.stats.feasible, p.stats.feasible);
   EXPECT_EQ(r.stats.enveloping, p.stats.enveloping);
   EXPECT_EQ(r.stats.rejected, p.stats.rejected);
+  for (const char* rule : {"unreachable", "joint_limits", "link_object", "contact_change"})
+    EXPECT_GT(p.stats.rejected.count(rule) ? p.stats.rejected.at(rule) : 0, 0) << rule << ": compared above (small Case I: 3024, 3507, 6813, 158)";
   EXPECT_EQ(r.optimum_index, p.optimum_index);
   EXPECT_NEAR(r.rho, p.rho, 1e-9 * p.rho);
   EXPECT_TRUE(r.optimum.enveloping());
