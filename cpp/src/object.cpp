@@ -75,6 +75,15 @@ Eigen::MatrixXd object_mass_matrix(const Object& object, Space space) {
   return M;
 }
 
+Eigen::MatrixXd object_mass_matrix(const Object& object, Space space, const Pose& pose) {
+  Eigen::MatrixXd M = object_mass_matrix(object, space);
+  if (space == Space::Spatial) {
+    const Eigen::Matrix3d R = pose.linear();
+    M.bottomRightCorner<3, 3>() = R * object.inertia * R.transpose();
+  }
+  return M;
+}
+
 std::vector<Eigen::Vector3d> placed_vertices(const Object& object, const Pose& pose) {
   std::vector<Eigen::Vector3d> out;
   out.reserve(object.vertices.size());

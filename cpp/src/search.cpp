@@ -324,4 +324,16 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   return out;
 }
 
+BracketResult solve_bracket(const Scenario& scenario, const SearchOptions& options) {
+  if (scenario.space != Space::Spatial)
+    throw std::invalid_argument("scenario.space: a bracket is for spatial scenarios (planar cones are exact)");
+  Scenario s = scenario;
+  BracketResult b;
+  s.cones.approximation = ConeApproximation::Inscribed;
+  b.inscribed = solve(s, options);
+  s.cones.approximation = ConeApproximation::Circumscribed;
+  b.circumscribed = solve(s, options);
+  return b;
+}
+
 }  // namespace graspopt

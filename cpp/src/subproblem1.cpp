@@ -31,8 +31,9 @@ void Subproblem1Workspace::begin(const Scenario& scenario, const std::vector<con
   fingers_ = &fingers;
   if (lps_.size() < scenario.poses.size()) lps_.resize(scenario.poses.size());
   built_.assign(scenario.poses.size(), 0);
-  if (object_inertia_.size() == 0 || prepared_for_ != &scenario) {  // once per scenario, not per candidate
-    object_inertia_ = object_mass_matrix(scenario.object, scenario.space);
+  if (object_inertia_.empty() || prepared_for_ != &scenario) {  // once per scenario, not per candidate
+    object_inertia_.clear();
+    for (const Pose& p : scenario.poses) object_inertia_.push_back(object_mass_matrix(scenario.object, scenario.space, p));
     torque_limits_ = objective_torque_limits(scenario);
   }
   prepared_for_ = &scenario;
@@ -48,7 +49,7 @@ VertexLp& Subproblem1Workspace::at(int pose) {
                                " (Step1::add_mechanics or add_lp_blocks_at must run first)");
       blocks_.push_back(fp.lp.get());
     }
-    lps_[pose].prepare(scenario_->space, blocks_, object_inertia_, torque_limits_);
+    lps_[pose].prepare(scenario_->space, blocks_, object_inertia_[pose], torque_limits_);
     built_[pose] = 1;
   }
   return lps_[pose];

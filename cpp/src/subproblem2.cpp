@@ -68,7 +68,7 @@ GraspInstance assemble_grasp(Space space, const std::vector<const FingerState*>&
     row += static_cast<int>(f->q.size());
   }
   g.G = grasp_matrix(space, g.contacts, g.object_origin);
-  g.object_inertia = object_mass_matrix(object, space);
+  g.object_inertia = object_mass_matrix(object, space, object_pose);
   return g;
 }
 

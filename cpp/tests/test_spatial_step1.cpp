@@ -7,6 +7,8 @@
 #include "graspopt/solid.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <random>
 
 using namespace graspopt;
 using Eigen::Vector3d;
@@ -162,6 +164,41 @@ TEST(SpatialStep1, BranchAndBoundEqualsExhaustiveOnAnyThreads) {
     EXPECT_EQ(bb.stats.rejected, ex.stats.rejected);
     EXPECT_LT(bb.stats.lp_solves, ex.stats.lp_solves) << "the bound prunes";
   }
+}
+
+// The embedded Case I turned by a random rotation, on a random subsample:
+// its exact circular cones give the planar ρ (a turn changes nothing for a
+// round cone, and out-of-plane forces only constrain), so the bracket must
+// hold around the planar search's ρ on the same candidates, and narrow as
+// the pyramids get more sides.
+TEST(SpatialStep1, BracketHoldsAndNarrows) {
+  const Scenario plane = graspopt_test_scenarios::small_case1();
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal;
+  for (int instance = 0; instance < 3; ++instance) {
+    const Eigen::Quaterniond q = Eigen::Quaterniond(normal(rng), normal(rng), normal(rng), normal(rng)).normalized();
+    Scenario s = graspopt_test_scenarios::turned(graspopt_test_scenarios::spatial_case1(), q.toRotationMatrix());
+    SearchOptions o;
+    o.subsample = 7000;  // half the candidates: a few dozen feasible ones
+    o.seed = 100 + static_cast<std::uint64_t>(instance);
+    const SearchResult exact = solve(plane, o);
+    ASSERT_EQ(exact.status, SearchStatus::Optimal);
+    std::vector<double> gaps;
+    for (int sides : {4, 8, 16}) {
+      s.cones.sides = sides;
+      const BracketResult b = solve_bracket(s, o);
+      ASSERT_EQ(b.inscribed.status, SearchStatus::Optimal) << sides;
+      ASSERT_EQ(b.circumscribed.status, SearchStatus::Optimal) << sides;
+      EXPECT_GE(b.upper(), exact.rho * (1 - 1e-9)) << "instance " << instance << ", " << sides << " sides";
+      EXPECT_LE(b.lower(), exact.rho * (1 + 1e-9)) << "instance " << instance << ", " << sides << " sides";
+      gaps.push_back(b.upper() - b.lower());
+      std::cout << "instance " << instance << " m " << sides << ": " << b.lower() << " <= " << exact.rho << " <= "
+                << b.upper() << "\n";
+    }
+    EXPECT_LT(gaps[2], gaps[0]) << "instance " << instance;
+    EXPECT_LT(gaps[2], 0.1 * exact.rho) << "instance " << instance;
+  }
+  EXPECT_THROW(solve_bracket(plane), std::invalid_argument);
 }
 
 }  // namespace

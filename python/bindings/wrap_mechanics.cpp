@@ -172,7 +172,8 @@ void wrap_mechanics(py::module_& m) {
       .def_readonly("inertia", &Object::inertia)
       .def_readonly("friction", &Object::friction)
       .def_readonly("candidates", &Object::candidates)
-      .def("mass_matrix", &object_mass_matrix, py::arg("space"), "M_B restricted to the space (D × D).")
+      .def("mass_matrix", py::overload_cast<const Object&, Space>(&object_mass_matrix), py::arg("space"),
+           "M_B restricted to the space (D × D).")
       .def(
           "placed_vertices",
           [](const Object& o, const Eigen::Matrix4d& pose) {

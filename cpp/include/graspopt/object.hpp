@@ -41,8 +41,12 @@ void normalize_normals(Object& object);
 /// \throws FieldError (a std::invalid_argument) naming the field that is wrong.
 void validate(const Object& object);
 
-/// \brief M_B of eq. (6) (D × D): diag(m, m, m, I) restricted to `space`.
+/// \brief M_B of eq. (6) (D × D): diag(m, m, m, I) restricted to `space`,
+/// I about the centre of mass in the object's axes (Σ_O).
 Eigen::MatrixXd object_mass_matrix(const Object& object, Space space);
+/// \brief The same in the hand frame with the object at `pose`: I turned
+/// to R I Rᵀ (spatial; a planar pose turns about z, which leaves I_zz).
+Eigen::MatrixXd object_mass_matrix(const Object& object, Space space, const Pose& pose);
 
 /// \brief The polygon's vertices placed at `pose`.
 std::vector<Eigen::Vector3d> placed_vertices(const Object& object, const Pose& pose);

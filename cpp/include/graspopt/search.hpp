@@ -137,4 +137,17 @@ Evaluation evaluate(const Scenario& scenario, const Candidate& candidate, Worker
 /// \brief Solve eq. (13) over the scenario's search space.
 SearchResult solve(const Scenario& scenario, const SearchOptions& options = {});
 
+/// \brief A spatial scenario solved with its m-sided friction pyramids
+/// (m = scenario.cones.sides) inscribed in the cones and circumscribed about
+/// them: ρ_in ≥ ρ (the exact cones) ≥ ρ_out. The inscribed optimum is safe
+/// for the real cones.
+struct BracketResult {
+  SearchResult inscribed;      ///< an upper bound on the exact ρ
+  SearchResult circumscribed;  ///< a lower bound on the exact ρ
+  double upper() const { return inscribed.rho; }
+  double lower() const { return circumscribed.rho; }
+};
+/// \throws std::invalid_argument for a planar scenario (its cones are exact).
+BracketResult solve_bracket(const Scenario& scenario, const SearchOptions& options = {});
+
 }  // namespace graspopt

@@ -57,7 +57,7 @@ class Subproblem1Workspace {
   const std::vector<const FingerTrack*>* fingers_ = nullptr;
   std::vector<VertexLp> lps_;
   std::vector<char> built_;
-  Eigen::MatrixXd object_inertia_;            // M_B of the scenario
+  std::vector<Eigen::MatrixXd> object_inertia_;  // M_B of the scenario at each pose (hand frame)
   Eigen::VectorXd torque_limits_;             // the objective's τ_max per joint (empty: max_k |τ_k|)
   const Scenario* prepared_for_ = nullptr;     // the scenario both belong to
   std::vector<const FingerLpBlocks*> blocks_;  // scratch of at()
