@@ -35,7 +35,9 @@ Clip3 clip(const ConvexSolid& s, const Eigen::Vector3d& a, const Eigen::Vector3d
   return c;
 }
 
-// The point of triangle (a, b, c) nearest p (Ericson, Real-Time Collision Detection, 5.1.5).
+}  // namespace
+
+// Ericson, Real-Time Collision Detection, 5.1.5.
 Eigen::Vector3d nearest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                     const Eigen::Vector3d& c) {
   const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
@@ -56,8 +58,6 @@ Eigen::Vector3d nearest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vecto
   const double denom = 1.0 / (va + vb + vc);
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
-
-}  // namespace
 
 ConvexSolid convex_solid(const TriangleMesh& mesh) {
   ConvexSolid s;

@@ -42,6 +42,10 @@ double segment_solid_distance(const ConvexSolid& solid, const Eigen::Vector3d& a
 /// from the boundary of a point of the segment inside it (0 outside).
 double segment_solid_depth(const ConvexSolid& solid, const Eigen::Vector3d& a, const Eigen::Vector3d& b);
 
+/// The point of triangle (a, b, c) nearest p.
+Eigen::Vector3d nearest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                    const Eigen::Vector3d& c);
+
 /// \brief The nearest points of segments [a0, a1] and [b0, b1] (first on a, second on b).
 std::pair<Eigen::Vector3d, Eigen::Vector3d> nearest_points(const Eigen::Vector3d& a0, const Eigen::Vector3d& a1,
                                                            const Eigen::Vector3d& b0, const Eigen::Vector3d& b1);

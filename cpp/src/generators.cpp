@@ -167,7 +167,8 @@ std::vector<std::vector<Eigen::VectorXd>> rotation_accelerations(const std::vect
 }
 
 Eigen::Vector3d counteracted_gravity(const Eigen::VectorXd& wrench, double mass) {
-  return Eigen::Vector3d(-wrench(0) / mass, -wrench(1) / mass, 0.0);
+  // A spatial wrench's force has a z component too.
+  return Eigen::Vector3d(-wrench(0) / mass, -wrench(1) / mass, wrench.size() == 6 ? -wrench(2) / mass : 0.0);
 }
 
 std::vector<WrenchVertex> half_circle_wrenches(double radius, int count, double mass,

@@ -4,6 +4,8 @@
 #include "graspopt/errors.hpp"
 #include "graspopt/geometry.hpp"
 
+#include "convex_solid.hpp"
+
 #include <kdl/chain.hpp>
 
 #include <cmath>
@@ -126,6 +128,25 @@ void validate(const Scenario& s) {
     throw FieldError("object.surface", "a spatial object is a solid: give its surface");
   if (s.space == Space::Planar && !s.object.surface.triangles.empty())
     throw FieldError("object.surface", "a planar object is its polygon (object.vertices), not a solid");
+  if (s.space == Space::Spatial) {
+    // A fingertip contact is a point of the surface (within the touching
+    // distance) with a normal into the object there.
+    const TriangleMesh& m = s.object.surface;
+    for (size_t i = 0; i < s.object.candidates.size(); ++i) {
+      const CandidatePoint& c = s.object.candidates[i];
+      const std::string name = "object.candidates[" + std::to_string(i) + "]";
+      bool on_surface = false, inward = false;
+      for (const Eigen::Vector3i& f : m.triangles) {
+        const Eigen::Vector3d &a = m.vertices[f[0]], &b = m.vertices[f[1]], &d = m.vertices[f[2]];
+        if ((geometry::nearest_on_triangle(c.point, a, b, d) - c.point).norm() > s.search.touch_tolerance) continue;
+        on_surface = true;
+        inward = inward || c.normal.dot((b - a).cross(d - a)) < 0.0;  // the triangle's outward normal
+      }
+      if (!on_surface)
+        throw FieldError(name + ".point", "must lie on the object's surface (within search.touch_tolerance)");
+      if (!inward) throw FieldError(name + ".normal", "must point into the object");
+    }
+  }
   if (s.space == Space::Spatial && s.cones.sides < 3)
     throw FieldError("cones.sides", "a friction pyramid needs at least 3 sides");
   if (s.reference) {

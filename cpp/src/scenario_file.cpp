@@ -2,6 +2,8 @@
 
 #include "graspopt/generators.hpp"
 #include "graspopt/hand_model.hpp"
+#include "graspopt/solid.hpp"
+#include "graspopt/spatial_generators.hpp"
 #include "graspopt/urdf_hand.hpp"
 
 #include <fcntl.h>
@@ -217,6 +219,9 @@ enum class Sign { Any, Positive, NonNegative };
 struct Reader {
   std::string source;
   std::string base_dir;  ///< where relative file names (hand.urdf) start; empty: the current directory
+  Space space = Space::Planar;  ///< the file's `space`: fixes the dimension of points, vectors and poses
+  bool spatial() const { return space == Space::Spatial; }
+  int dim() const { return spatial() ? 3 : 2; }
 
   [[noreturn]] void fail(const std::string& path, const std::string& detail) const {
     throw ScenarioError(source, path, detail);
@@ -322,7 +327,7 @@ struct Reader {
   std::vector<double> values(const Node* v, const std::string& path) const;
 };
 
-Eigen::Vector3d lift(const Eigen::VectorXd& v) { return Eigen::Vector3d(v(0), v(1), 0.0); }
+Eigen::Vector3d lift(const Eigen::VectorXd& v) { return v.size() == 3 ? Eigen::Vector3d(v) : Eigen::Vector3d(v(0), v(1), 0.0); }
 
 /// One TOML table being read. Its unknown keys are reported when it is opened,
 /// before any missing field of it, with the nearest allowed name.
@@ -443,12 +448,13 @@ Pose read_pose(const Reader& r, const Node* v, const std::string& path) {
     const Eigen::Matrix3d rot = m.topLeftCorner<3, 3>();
     if ((rot.transpose() * rot - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-9 || rot.determinant() < 0)
       r.fail(path, "expected a rotation (orthonormal, det +1) in the 4x4 matrix's top-left 3x3 block");
-    if (std::abs(m(2, 3)) > 1e-12 || (rot.col(2) - Eigen::Vector3d::UnitZ()).cwiseAbs().maxCoeff() > 1e-12)
+    if (!r.spatial() && (std::abs(m(2, 3)) > 1e-12 || (rot.col(2) - Eigen::Vector3d::UnitZ()).cwiseAbs().maxCoeff() > 1e-12))
       r.fail(path, "expected a planar pose: no translation along z and z axis unchanged");
     Pose p = Pose::Identity();
     p.matrix() = m;
     return p;
   }
+  if (r.spatial()) r.fail(path, "expected a pose as a 4x4 homogeneous matrix, got " + describe(v));
   if (!a || a->size() != 3) r.fail(path, "expected a planar pose [x, y, theta] or a 4x4 matrix, got " + describe(v));
   const Eigen::VectorXd x = r.vector(v, path, 3);
   return planar_pose(x(0), x(1), x(2));
@@ -457,6 +463,12 @@ Pose read_pose(const Reader& r, const Node* v, const std::string& path) {
 // ------------------------------------------------------------------------------------------- sections
 const std::vector<std::string> kLinkKeys = {"length", "tip", "mass", "com", "inertia", "lower", "upper", "radius",
                                             "torque_limit"};
+// A spatial file's keys are the planar ones and these (a planar file's
+// messages list only its own).
+std::vector<std::string> keys(const Reader& r, std::vector<std::string> planar, const std::vector<std::string>& spatial) {
+  if (r.spatial()) planar.insert(planar.end(), spatial.begin(), spatial.end());
+  return planar;
+}
 const std::vector<std::string> kFingerKeys = {"name", "mount", "links", "tip", "contact", "rest"};
 // The keys of a hand of links that a URDF hand (hand.urdf) does not take, and the other way round.
 const std::vector<std::string> kLinkHandFingerKeys = {"name", "mount", "links"};
@@ -477,8 +489,8 @@ Link read_link(const Reader& r, const Table& t) {
     length = t.number("length", Sign::Positive);
     tip = Eigen::Vector3d(length, 0.0, 0.0);
   } else {
-    const Eigen::VectorXd tip2 = t.vector("tip", 2);
-    length = std::hypot(tip2(0), tip2(1));
+    const Eigen::VectorXd tip2 = t.vector("tip", r.dim());
+    length = tip2.norm();
     if (!(length > 0)) r.fail(t.at("tip"), "expected a non-zero vector (the link's length must be positive)");
     tip = lift(tip2);
   }
@@ -488,7 +500,7 @@ Link read_link(const Reader& r, const Table& t) {
   if (length > kMaxLinkLength)
     r.fail(t.at(key), "expected a link length of at most " + shortest_repr(kMaxLinkLength) + " m, got " + shortest_repr(length));
   const double mass = t.number("mass", Sign::Positive);
-  const auto com2 = t.optional_vector("com", 2);
+  const auto com2 = t.optional_vector("com", r.dim());
   if (com2 && com2->norm() > kMaxLinkLength)
     r.fail(t.at("com"), "expected a centre of mass within " + shortest_repr(kMaxLinkLength) + " m of the joint, got " +
                             shortest_repr(com2->norm()) + " m");
@@ -522,7 +534,13 @@ Link read_link(const Reader& r, const Table& t) {
                               " (inverted joint limits)");
   const double radius = t.number("radius", 0.0, Sign::NonNegative);
   const double torque_limit = t.number("torque_limit", std::numeric_limits<double>::infinity(), Sign::Positive);
-  return Link{Eigen::Vector3d::UnitZ(), tip, mass, com, inertia, lower, upper, radius, torque_limit};
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  if (t.has("axis")) {
+    axis = t.vector("axis", 3);
+    if (!(axis.norm() > 1e-12)) r.fail(t.at("axis"), "expected a non-zero vector (the joint axis)");
+    axis.normalize();
+  }
+  return Link{axis, tip, mass, com, inertia, lower, upper, radius, torque_limit};
 }
 
 void read_base_segments(const Reader& r, const Table& t, Hand& hand) {
@@ -532,8 +550,8 @@ void read_base_segments(const Reader& r, const Table& t, Hand& hand) {
     const std::string p = index(t.at("base_segments"), i);
     const toml::array* seg = segs.get(i)->as_array();
     if (!seg || seg->size() != 2) r.fail(p, "expected a segment [[x0, y0], [x1, y1]], got " + describe(segs.get(i)));
-    const Eigen::VectorXd a = r.vector(seg->get(0), index(p, 0), 2);
-    hand.base_segments.emplace_back(lift(a), lift(r.vector(seg->get(1), index(p, 1), 2)));
+    const Eigen::VectorXd a = r.vector(seg->get(0), index(p, 0), r.dim());
+    hand.base_segments.emplace_back(lift(a), lift(r.vector(seg->get(1), index(p, 1), r.dim())));
   }
 }
 
@@ -573,7 +591,7 @@ Hand read_urdf_hand(const Reader& r, const Table& t, const std::vector<Table>& f
       r.fail(t.at("urdf"), e.what());
     }
   });
-  for (size_t i = 0; i < fingers_t.size(); ++i) {
+  for (size_t i = 0; i < fingers_t.size() && !r.spatial(); ++i) {  // the spatial step 1 takes any URDF finger
     const Table& ft = fingers_t[i];
     const Finger& f = model->finger(static_cast<int>(i));
     if (!f.planar())
@@ -623,7 +641,7 @@ Hand read_hand(const Reader& r, const Table& t) {
       mount = read_pose(r, ft.get("mount"), ft.at("mount"));
     }
     std::vector<Link> links;
-    for (const Table& lt : ft.tables("links", "an array of link tables ([[hand.fingers.links]])", kLinkKeys))
+    for (const Table& lt : ft.tables("links", "an array of link tables ([[hand.fingers.links]])", keys(r, kLinkKeys, {"axis"})))
       links.push_back(read_link(r, lt));
     hand.fingers.push_back(r.core(ft.path(), [&] { return Finger(links, mount, name); }));
   }
@@ -669,7 +687,114 @@ std::vector<CandidatePoint> read_candidates(const Reader& r, const Table& t, con
 
 constexpr double kDefaultG = 9.8;
 
+// A spatial object (docs/scenario-format.md, "Spatial scenarios"): a box,
+// cylinder, convex polyhedron or closed mesh, its mass given or from a
+// density, its candidates listed or generated on its surface.
+Object read_solid_object(const Reader& r, const Table& t) {
+  namespace fs = std::filesystem;
+  const std::string shape = r.string(t.raw("shape", "\"box\", \"cylinder\", \"polyhedron\" or \"mesh\""), t.at("shape"),
+                                     {"box", "cylinder", "polyhedron", "mesh"});
+  auto only = [&](const std::vector<std::string>& keys, const std::string& owner) {
+    for (const std::string& k : {"size", "radius", "height", "sides", "vertices", "file", "scale"})
+      if (std::find(keys.begin(), keys.end(), k) == keys.end()) t.forbid(k, "not a key of shape " + str_repr(owner));
+  };
+  for (const char* k : {"width", "weight", "g", "inertia"})
+    t.forbid(k, "not for a spatial object (its mass comes from 'mass' or 'density', its inertia from its shape)");
+  Box box;
+  Cylinder cylinder;
+  ConvexPolyhedron polyhedron;
+  TriangleMesh surface;
+  if (shape == "box") {
+    only({"size"}, shape);
+    box.half_extents = t.vector("size", 3) / 2.0;
+    if (!(box.half_extents.minCoeff() > 0)) r.fail(t.at("size"), "expected three positive side lengths");
+    surface = surface_mesh(box);
+    polyhedron = box_polyhedron(box);
+  } else if (shape == "cylinder") {
+    only({"radius", "height", "sides"}, shape);
+    cylinder.radius = t.number("radius", Sign::Positive);
+    cylinder.height = t.number("height", Sign::Positive);
+    const auto sides = t.integer("sides", 32, 3, 100000);
+    surface = surface_mesh(cylinder, static_cast<int>(sides));
+  } else if (shape == "polyhedron") {
+    only({"vertices"}, shape);
+    const toml::array& items = r.array(t.raw("vertices", "an array of [x, y, z] vertices"), t.at("vertices"),
+                                       "an array of [x, y, z] vertices", 4);
+    std::vector<Eigen::Vector3d> v;
+    for (size_t i = 0; i < items.size(); ++i) v.push_back(r.vector(items.get(i), index(t.at("vertices"), i), 3));
+    polyhedron = r.core(t.at("vertices"), [&] { return convex_hull(v); });
+    surface = surface_mesh(polyhedron);
+  } else {
+    only({"file", "scale"}, shape);
+    fs::path file(r.string(t.raw("file", "the mesh file's name"), t.at("file")));
+    if (file.is_relative() && !r.base_dir.empty()) file = fs::path(r.base_dir) / file;
+    const Eigen::Vector3d scale = t.has("scale") ? Eigen::Vector3d(t.vector("scale", 3)) : Eigen::Vector3d::Ones();
+    surface = r.core(t.at("file"), [&] {
+      TriangleMesh m = load_mesh(file.string(), scale);
+      check_closed_mesh(m);
+      return m;
+    });
+  }
+  // Σ_O is at the centre of mass: the shape is shifted by its centroid (0 for box and cylinder).
+  const std::string key = t.exactly_one({"mass", "density"});
+  const double amount = t.number(key, Sign::Positive);
+  MassProperties mp = shape == "box"        ? mass_properties(box, 1.0)
+                      : shape == "cylinder" ? mass_properties(cylinder, 1.0)
+                                            : r.core(t.at("shape"), [&] { return mass_properties(surface, 1.0); });
+  mp = key == "mass" ? with_mass(mp, amount) : with_mass(mp, amount * mp.volume);
+  for (Eigen::Vector3d& v : surface.vertices) v -= mp.centroid;
+  for (Eigen::Vector3d& v : polyhedron.vertices) v -= mp.centroid;
+  for (PolyhedronFace& f : polyhedron.faces) f.offset -= f.normal.dot(mp.centroid);
+
+  Object o;
+  o.surface = surface;
+  o.mass = mp.mass;
+  o.inertia = mp.inertia;
+  o.friction = t.number("friction", Sign::NonNegative);
+  const std::string what = "an array of {point, normal} tables or a generator table";
+  const Node* raw = t.raw("candidates", what);
+  const std::string path = t.at("candidates");
+  if (raw->is_table()) {
+    const Table g(r, raw, path, {"per_side", "spacing", "around", "along", "cap_spacing"});
+    auto not_for = [&](const std::vector<std::string>& keys) {
+      for (const std::string& k : keys) g.forbid(k, "not a generator of shape " + str_repr(shape));
+    };
+    constexpr std::int64_t kMaxPer = 10000;
+    if (shape == "box") {
+      not_for({"spacing", "around", "along", "cap_spacing"});
+      o.candidates = box_face_candidates(box, static_cast<int>(g.integer("per_side", std::nullopt, 1, kMaxPer)));
+    } else if (shape == "cylinder") {
+      not_for({"per_side", "spacing"});
+      o.candidates = cylinder_candidates(cylinder, static_cast<int>(g.integer("around", std::nullopt, 1, kMaxPer)),
+                                         static_cast<int>(g.integer("along", std::nullopt, 1, kMaxPer)),
+                                         g.number("cap_spacing", 0.0, Sign::NonNegative));
+    } else {
+      not_for({"per_side", "around", "along", "cap_spacing"});
+      const double spacing = g.number("spacing", Sign::Positive);
+      o.candidates = shape == "polyhedron" ? face_lattice_candidates(polyhedron, spacing)
+                                           : mesh_surface_candidates(surface, spacing);
+    }
+    if (o.candidates.size() > static_cast<size_t>(kMaxRangeValues))
+      r.fail(path, "expected at most " + std::to_string(kMaxRangeValues) + " candidate points, got " +
+                       std::to_string(o.candidates.size()));
+  } else {
+    const toml::array& items = r.array(raw, path, what, 1);
+    for (size_t i = 0; i < items.size(); ++i) {
+      const Table ct(r, items.get(i), index(path, i), {"point", "normal"});
+      const Eigen::Vector3d p = ct.vector("point", 3), n = ct.vector("normal", 3);
+      if (!(n.norm() > 1e-12)) r.fail(ct.at("normal"), "expected a non-zero vector (the inward normal)");
+      o.candidates.push_back({p, n});  // in Σ_O (the centre of mass)
+    }
+  }
+  return r.core("", [&] {
+    normalize_normals(o);
+    validate(o);
+    return o;
+  });
+}
+
 Object read_object(const Reader& r, const Table& t) {
+  if (r.spatial()) return read_solid_object(r, t);
   std::string inferred = "rectangle";
   if (!t.has("shape") && t.exactly_one({"width", "vertices"}) == "vertices") inferred = "polygon";
   const std::string shape = t.string("shape", inferred, {"rectangle", "polygon"});
@@ -744,7 +869,27 @@ struct Workspace {
 Workspace read_workspace(const Reader& r, const Table& t) {
   Workspace w;
   const std::string key = t.exactly_one({"poses", "rotation", "translation"});
-  if (key == "poses") {
+  if (r.spatial() && key == "rotation") {
+    const auto rt = t.table("rotation", {"axis", "about", "angles"});
+    const Eigen::Vector3d axis = rt->vector("axis", 3);
+    w.pivot = rt->vector("about", 3);
+    const auto angles = r.values(rt->raw("angles", "an array of angles or a range {min, max, step}"), rt->at("angles"));
+    w.poses = r.core(rt->at("axis"), [&] { return axis_rotation_workspace(axis, *w.pivot, angles); });
+  } else if (r.spatial() && key == "translation") {
+    const auto tt = t.table("translation", {"x", "y", "z", "rotation"});
+    const auto xs = r.values(tt->raw("x", "an array of x offsets or a range {min, max, step}"), tt->at("x"));
+    const auto ys = r.values(tt->raw("y", "an array of y offsets or a range {min, max, step}"), tt->at("y"));
+    const auto zs = r.values(tt->raw("z", "an array of z offsets or a range {min, max, step}"), tt->at("z"));
+    if (static_cast<double>(xs.size()) * ys.size() * zs.size() > static_cast<double>(kMaxRangeValues))
+      r.fail(tt->path(), "expected at most " + std::to_string(kMaxRangeValues) + " poses in all");
+    Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();
+    if (tt->has("rotation")) {
+      rot = r.matrix(tt->get("rotation"), tt->at("rotation"), 3, 3);
+      if (!(rot.transpose() * rot).isIdentity(1e-9) || rot.determinant() < 0)
+        r.fail(tt->at("rotation"), "expected a rotation (orthonormal, det +1)");
+    }
+    w.poses = translation_grid_workspace(xs, ys, zs, rot);
+  } else if (key == "poses") {
     const toml::array& items = r.array(t.raw("poses"), t.at("poses"), "an array of poses [x, y, theta]", 1);
     for (size_t i = 0; i < items.size(); ++i) w.poses.push_back(read_pose(r, items.get(i), index(t.at("poses"), i)));
   } else if (key == "rotation") {
@@ -775,13 +920,18 @@ std::vector<std::vector<Eigen::VectorXd>> read_accelerations(const Reader& r, co
   const std::string key = t.exactly_one({"vertices", "rotation", "per_pose"});
   if (key == "vertices") return std::vector<std::vector<Eigen::VectorXd>>(poses.size(), read_vertex_list(r, t.raw("vertices"), t.at("vertices"), D));
   if (key == "rotation") {
-    const auto rt = t.table("rotation", {"about", "angular_accelerations"});
-    const Eigen::Vector3d about = lift(rt->vector("about", 2));
+    const auto rt = t.table("rotation", keys(r, {"about", "angular_accelerations"}, {"axis"}));
+    const Eigen::Vector3d about = lift(rt->vector("about", r.dim()));
     const std::string what = "an array of angular accelerations (rad/s²)";
     const std::string at = rt->at("angular_accelerations");
     const toml::array& items = r.array(rt->raw("angular_accelerations", what), at, what, 1);
     std::vector<double> alphas;
     for (size_t i = 0; i < items.size(); ++i) alphas.push_back(r.number(items.get(i), index(at, i)));
+    if (r.spatial()) {
+      const Eigen::Vector3d axis = rt->vector("axis", 3);
+      if (!(axis.norm() > 1e-12)) r.fail(rt->at("axis"), "expected a non-zero vector (the rotation axis)");
+      return axis_rotation_accelerations(poses, axis, about, alphas);
+    }
     return rotation_accelerations(poses, about, alphas);
   }
   const std::string at = t.at("per_pose");
@@ -794,11 +944,22 @@ std::vector<std::vector<Eigen::VectorXd>> read_accelerations(const Reader& r, co
 }
 
 std::vector<std::vector<WrenchVertex>> read_wrenches(const Reader& r, const Table& t, size_t n_poses, int D, int d, double mass) {
-  const std::string key = t.exactly_one({"vertices", "half_circle"});
+  const std::string key = t.exactly_one(r.spatial() ? std::vector<std::string>{"vertices", "gravity_cap"}
+                                                    : std::vector<std::string>{"vertices", "half_circle"});
   std::optional<Eigen::Vector3d> common;
   if (auto g = t.optional_vector("gravity", d)) common = lift(*g);
   std::vector<WrenchVertex> verts;
-  if (key == "half_circle") {
+  if (key == "gravity_cap") {
+    t.forbid("gravity", "'gravity_cap' gives each vertex its gravity");
+    const auto ct = t.table("gravity_cap", {"count", "cap_angle", "up", "g"});
+    const auto count = ct->integer("count", std::nullopt, 1, kMaxRangeValues);
+    const double cap = ct->number("cap_angle", Sign::NonNegative);
+    if (cap > 3.141592653589793) r.fail(ct->at("cap_angle"), "expected an angle in [0, pi]");
+    const Eigen::Vector3d up = ct->has("up") ? Eigen::Vector3d(ct->vector("up", 3)) : Eigen::Vector3d::UnitZ();
+    if (!(up.norm() > 1e-12)) r.fail(ct->at("up"), "expected a non-zero vector (where the fingers must push)");
+    const double g = ct->number("g", kDefaultG, Sign::Positive);
+    verts = gravity_cap_wrenches(mass, g, up, cap, static_cast<int>(count));
+  } else if (key == "half_circle") {
     const auto ht = t.table("half_circle", {"radius", "count"});
     const double radius = ht->number("radius", Sign::Positive);
     const auto count = ht->integer("count", std::nullopt, 2, kMaxRangeValues);
@@ -826,11 +987,23 @@ std::vector<std::vector<WrenchVertex>> read_wrenches(const Reader& r, const Tabl
 
 SearchSpace read_search(const Reader& r, const Table& t) {
   SearchSpace s;
-  if (t.exactly_one({"bases", "base_x"}) == "bases") {
+  const std::string key = t.exactly_one(r.spatial() ? std::vector<std::string>{"bases", "base_x", "palms"}
+                                                    : std::vector<std::string>{"bases", "base_x"});
+  if (key == "palms") {  // whole palm poses
+    for (const char* k : {"base_y", "orientations"}) t.forbid(k, "'palms' gives whole palm poses");
+    const toml::array& items = r.array(t.raw("palms"), t.at("palms"), "an array of 4x4 palm poses", 1);
+    for (size_t i = 0; i < items.size(); ++i) {
+      const Pose p = read_pose(r, items.get(i), index(t.at("palms"), i));
+      s.bases.push_back(p.translation());
+      s.rotations.push_back(p.linear());
+    }
+  } else if (key == "bases") {
     t.forbid("base_y", "'bases' lists the base positions");
-    const toml::array& items = r.array(t.raw("bases"), t.at("bases"), "an array of [x, y] base positions", 1);
-    for (size_t i = 0; i < items.size(); ++i) s.bases.push_back(lift(r.vector(items.get(i), index(t.at("bases"), i), 2)));
+    const std::string what = r.spatial() ? "an array of [x, y, z] base positions" : "an array of [x, y] base positions";
+    const toml::array& items = r.array(t.raw("bases"), t.at("bases"), what, 1);
+    for (size_t i = 0; i < items.size(); ++i) s.bases.push_back(lift(r.vector(items.get(i), index(t.at("bases"), i), r.dim())));
   } else {
+    if (r.spatial()) r.fail(t.at("base_x"), "only for a planar scenario (give 'bases' or 'palms')");
     const auto bx = r.values(t.raw("base_x"), t.at("base_x"));
     const auto by = r.values(t.raw("base_y", "an array of y positions or a range {min, max, step}"), t.at("base_y"));
     // The grid's product, like each range, is capped before anything is made.
@@ -842,6 +1015,25 @@ SearchSpace read_search(const Reader& r, const Table& t) {
     s.grid_nx = static_cast<int>(bx.size());
     s.grid_ny = static_cast<int>(by.size());
   }
+  if (t.has("orientations")) {  // every position × every orientation, position outer
+    const toml::array& items = r.array(t.get("orientations"), t.at("orientations"), "an array of 3x3 rotations", 1);
+    std::vector<Eigen::Matrix3d> rots;
+    for (size_t i = 0; i < items.size(); ++i) {
+      const Eigen::Matrix3d m = r.matrix(items.get(i), index(t.at("orientations"), i), 3, 3);
+      if (!(m.transpose() * m).isIdentity(1e-9) || m.determinant() < 0)
+        r.fail(index(t.at("orientations"), i), "expected a rotation (orthonormal, det +1)");
+      rots.push_back(m);
+    }
+    if (static_cast<double>(s.bases.size()) * rots.size() > static_cast<double>(kMaxRangeValues))
+      r.fail(t.at("orientations"), "expected at most " + std::to_string(kMaxRangeValues) + " palm placements in all");
+    const std::vector<Eigen::Vector3d> positions = std::move(s.bases);
+    s.bases.clear();
+    for (const Eigen::Vector3d& p : positions)
+      for (const Eigen::Matrix3d& m : rots) {
+        s.bases.push_back(p);
+        s.rotations.push_back(m);
+      }
+  }
   s.enveloping_tolerance = t.number("enveloping_tolerance", 0.001, Sign::NonNegative);
   s.touch_tolerance = t.number("touch_tolerance", 1e-9, Sign::NonNegative);
   return s;
@@ -850,7 +1042,7 @@ SearchSpace read_search(const Reader& r, const Table& t) {
 std::optional<Candidate> read_reference(const Reader& r, const std::optional<Table>& t, size_t n_fingers, size_t n_points) {
   if (!t) return std::nullopt;
   Candidate c;
-  c.base = lift(t->vector("base", 2));
+  c.base = lift(t->vector("base", r.dim()));
   const std::string at = t->at("points");
   const toml::array& items = r.array(t->raw("points", "an array of " + std::to_string(n_fingers) + " candidate point indices"),
                                      at, "an array of candidate point indices");
@@ -923,7 +1115,7 @@ std::string file_stem(const std::string& path) {
 // ------------------------------------------------------------------------------------------- entry points
 LoadedScenario build_scenario(const toml::table& description, const std::string& source, const std::string& default_name,
                               const std::string& base_dir) {
-  const Reader r{source, base_dir};
+  Reader r{source, base_dir};
   const Table top(r, &description, "",
                   {"format", "name", "space", "hand", "object", "workspace", "required", "search", "reference", "solver"});
   const std::string format = top.string("format", kScenarioFormat);
@@ -934,12 +1126,13 @@ LoadedScenario build_scenario(const toml::table& description, const std::string&
   Scenario& s = out.scenario;
   s.name = top.string("name", default_name);
   if (s.name.empty()) r.fail("name", "expected a non-empty string");
-  top.string("space", "planar", {"planar"});
-  s.space = Space::Planar;
-  const int D = 3, d = 2;
+  s.space = top.string("space", "planar", {"planar", "spatial"}) == "spatial" ? Space::Spatial : Space::Planar;
+  r.space = s.space;
+  const int D = wrench_dim(s.space), d = point_dim(s.space);
   s.hand = read_hand(r, *top.table("hand", {"fingers", "base", "base_segments", "urdf", "palm"}));
-  s.object = read_object(r, *top.table("object", {"shape", "width", "height", "vertices", "mass", "weight", "g", "friction",
-                                                   "inertia", "candidates"}));
+  s.object = read_object(r, *top.table("object", keys(r, {"shape", "width", "height", "vertices", "mass", "weight", "g",
+                                                           "friction", "inertia", "candidates"},
+                                                        {"size", "radius", "sides", "file", "scale", "density"})));
   if (s.object.candidates.size() < s.hand.fingers.size())
     r.fail("object.candidates", "expected at least one candidate point per finger (" + std::to_string(s.hand.fingers.size()) +
                                     "), got " + std::to_string(s.object.candidates.size()));
@@ -950,9 +1143,10 @@ LoadedScenario build_scenario(const toml::table& description, const std::string&
   out.translation_grid = w.grid;
   const auto req = top.table("required", {"accelerations", "wrenches"});
   s.sets.accelerations = read_accelerations(r, *req->table("accelerations", {"vertices", "rotation", "per_pose"}), s.poses, D);
-  s.sets.wrenches = read_wrenches(r, *req->table("wrenches", {"vertices", "half_circle", "gravity"}), s.poses.size(), D, d,
+  s.sets.wrenches = read_wrenches(r, *req->table("wrenches", keys(r, {"vertices", "half_circle", "gravity"}, {"gravity_cap"})), s.poses.size(), D, d,
                                   s.object.mass);
-  s.search = read_search(r, *top.table("search", {"bases", "base_x", "base_y", "enveloping_tolerance", "touch_tolerance"}));
+  s.search = read_search(r, *top.table("search", keys(r, {"bases", "base_x", "base_y", "enveloping_tolerance", "touch_tolerance"},
+                                                        {"palms", "orientations"})));
   s.reference = read_reference(r, top.table("reference", {"base", "points"}, false), s.hand.fingers.size(),
                                s.object.candidates.size());
   read_solver(top.table("solver", {"threads", "epsilon", "exhaustive", "subsample", "seed", "cone_sides", "cone_approximation",

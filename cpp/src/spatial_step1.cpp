@@ -49,22 +49,6 @@ class SpatialStep1 final : public Step1 {
     reference_ = PlacedSolid{s.reference_pose, geometry::placed(solid, s.reference_pose)};
     for (const Pose& p : s.poses) poses_.push_back(PlacedSolid{p, geometry::placed(solid, p)});
     object_shapes_.push_back(Shape::mesh(s.object.surface));
-    // A candidate is a point of a face with an inward normal (the fingertip rule relies on it).
-    for (size_t i = 0; i < s.object.candidates.size(); ++i) {
-      const CandidatePoint& c = s.object.candidates[i];
-      const std::string name = "object.candidates[" + std::to_string(i) + "]";
-      bool on_face = false, inward = false, inside = true;
-      for (size_t f = 0; f < solid.normals.size(); ++f) {
-        const double d = solid.plane_distance(f, c.point);
-        inside = inside && d <= s.search.touch_tolerance;
-        if (std::abs(d) <= s.search.touch_tolerance) {
-          on_face = true;
-          inward = inward || c.normal.dot(-solid.normals[f]) > 0.0;
-        }
-      }
-      if (!on_face || !inside) throw FieldError(name + ".point", "must lie on a face of the object");
-      if (!inward) throw FieldError(name + ".normal", "must point into the object");
-    }
     const HandModel* urdf = s.hand.urdf.get();
     for (size_t i = 0; i < s.hand.fingers.size(); ++i) {
       const Finger& f = s.hand.fingers[i];
