@@ -3,6 +3,7 @@
 #include "gtest_support.hpp"
 #include "spatial_case1.hpp"
 
+#include "graspopt/hand_model.hpp"
 #include "graspopt/search.hpp"
 #include "graspopt/solid.hpp"
 
@@ -101,6 +102,56 @@ TEST(SpatialStep1, EachRuleFailsOnAHandBuiltScene) {
   const Eigen::Matrix3d down = Eigen::AngleAxisd(kPi / 2, Vector3d::UnitY()).toRotationMatrix();
   EXPECT_NE(evaluate(s, at(over, {0, 2})).rejection, Rejection::BaseObject);
   EXPECT_EQ(evaluate(s, at(over, {0, 2}, down)).rejection, Rejection::BaseObject);
+}
+
+// A URDF finger (tests/data/three_finger_hand.urdf, finger a: three z
+// joints from (0.02, 0, 0.01) on the palm, bending towards +y, a contact
+// sphere of radius 0.008 on its tip) on the −x face of a 0.04 cube, the palm
+// placed where the sphere at q = (−0.5, 0.8, 0.6) touches the face's centre: the sphere touches the point
+// at B_r, and the point it touches with stays fixed in the tip link as the
+// cube moves (paper, assumption 3). Off the finger's plane it is unreachable.
+TEST(SpatialStep1, UrdfFingerKeepsItsContactPointInTheTipLink) {
+  const double r = 0.008;
+  const auto hand = std::make_shared<const HandModel>(load_hand(
+      std::string(GRASPOPT_TEST_DATA_DIR) + "/three_finger_hand.urdf", "palm",
+      {FingerSpec{"a_tip", TipContact{Vector3d::Zero(), r}, std::nullopt}}));
+  Scenario s;
+  s.space = Space::Spatial;
+  const Box cube{Vector3d::Constant(0.02)};
+  s.object.surface = surface_mesh(cube);
+  const MassProperties m = with_mass(mass_properties(cube, 1.0), 0.1);
+  s.object.mass = m.mass;
+  s.object.inertia = m.inertia;
+  s.object.friction = 0.5;
+  s.object.candidates = {CandidatePoint{Vector3d(-0.02, 0.0, 0.0), Vector3d::UnitX()},
+                         CandidatePoint{Vector3d(-0.02, 0.005, 0.005), Vector3d::UnitX()}};
+  s.hand.fingers = hand->fingers();
+  s.hand.urdf = hand;
+  Pose moved = Pose::Identity();
+  moved.translation() = Vector3d(0.003, 0.002, 0.0);
+  moved.linear() = Eigen::AngleAxisd(0.05, Vector3d::UnitZ()).toRotationMatrix();
+  s.poses = {Pose::Identity(), moved};
+  Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
+  s.sets.accelerations.assign(2, {zero});
+  s.sets.wrenches.assign(2, {WrenchVertex{zero, Vector3d::Zero()}});
+  const Vector3d q0_touch = hand->contact_centre(0, Eigen::Vector3d(-0.5, 0.8, 0.6)) + r * Vector3d::UnitX();
+  s.search.bases = {Vector3d(-0.02, 0.0, 0.0) - q0_touch};  // finger a's plane is then z = 0
+  validate(s);
+  const Pose palm = s.search.palm(0);
+  const Evaluation e = evaluate(s, at(s.search.bases[0], {0}));
+  ASSERT_EQ(e.rejection, Rejection::None) << e.reason;
+  const FingerTrack& t = e.fingers[0];
+  const Vector3d n = s.object.candidates[0].normal, c = s.object.candidates[0].point;
+  EXPECT_LT((hand->contact_centre(0, t.reference.q, palm) - (c - r * n)).norm(), 1e-9) << "the sphere touches at B_r";
+  const Vector3d fixed = hand->tip_frame(0, t.reference.q, palm).inverse() * c;
+  for (size_t p = 0; p < s.poses.size(); ++p) {
+    const Vector3d target = s.poses[p] * c;
+    EXPECT_LT((hand->tip_frame(0, t.poses[p].q, palm) * fixed - target).norm(), 1e-9) << "pose " << p;
+    EXPECT_LT((t.poses[p].points.col(3) - target).norm(), 1e-15) << "the last link ends on the point";
+  }
+  // Turned, the contact point is still on the sphere: r from its centre.
+  EXPECT_NEAR((hand->contact_centre(0, t.poses[1].q, palm) - s.poses[1] * c).norm(), r, 1e-9);
+  EXPECT_EQ(evaluate(s, at(s.search.bases[0], {1})).rejection, Rejection::Unreachable) << "z = 0.005: off its plane";
 }
 
 TEST(SpatialStep1, EmbeddedCase1GivesThePlanarAnswer) {
