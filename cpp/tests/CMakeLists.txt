@@ -41,7 +41,8 @@ target_compile_definitions(test_urdf PRIVATE GRASPOPT_TEST_DATA_DIR="${PROJECT_S
 graspopt_add_test(test_solid)
 graspopt_add_test(test_spatial_lp)
 graspopt_add_test(test_spatial_step1)
-target_compile_definitions(test_spatial_step1 PRIVATE GRASPOPT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+target_compile_definitions(test_spatial_step1 PRIVATE GRASPOPT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+  GRASPOPT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 graspopt_add_test(test_scenario_spatial)
 
 # Meshes, FCL collision geometry, the hand model.

@@ -4,6 +4,8 @@
 #include "spatial_case1.hpp"
 
 #include "graspopt/hand_model.hpp"
+#include "graspopt/candidates.hpp"
+#include "graspopt/scenario_file.hpp"
 #include "graspopt/search.hpp"
 #include "graspopt/solid.hpp"
 
@@ -174,6 +176,28 @@ TEST(SpatialStep1, EmbeddedCase1GivesThePlanarAnswer) {
   std::cout << "feasible " << r.stats.feasible << " of " << r.stats.candidates << ", rho " << r.rho << " vs "
             << p.rho << " (diff " << r.rho - p.rho << ")\n";
 }
+
+// The paper's Cases I and II in full (examples/paper-case{1,2}.toml: 21 × 21
+// bases × 40 × 39 point pairs) embedded in 3-D the same way.
+void expect_paper_case_embedded(const std::string& file) {
+  const Scenario plane = load_scenario(std::string(GRASPOPT_EXAMPLES_DIR) + "/" + file).scenario;
+  const Scenario space = graspopt_test_scenarios::embedded_in_3d(plane, 0.03);
+  const SearchResult p = solve(plane), r = solve(space);
+  ASSERT_EQ(p.status, SearchStatus::Optimal);
+  ASSERT_EQ(r.status, SearchStatus::Optimal);
+  EXPECT_EQ(r.stats.candidates, p.stats.candidates);
+  EXPECT_EQ(r.stats.feasible, p.stats.feasible);
+  EXPECT_EQ(r.stats.enveloping, p.stats.enveloping);
+  EXPECT_EQ(r.stats.rejected, p.stats.rejected);
+  EXPECT_EQ(r.optimum_index, p.optimum_index);
+  EXPECT_NEAR(r.rho, p.rho, 1e-9 * p.rho);
+  EXPECT_EQ(r.optimum.enveloping(), p.optimum.enveloping());
+  std::cout << file << ": " << r.stats.candidates << " candidates, feasible " << r.stats.feasible << " (enveloping "
+            << r.stats.enveloping << "), rho " << r.rho << " vs " << p.rho << " (diff " << r.rho - p.rho << ")\n";
+}
+
+TEST(SpatialStep1, EmbeddedPaperCase1GivesThePlanarAnswer) { expect_paper_case_embedded("paper-case1.toml"); }
+TEST(SpatialStep1, EmbeddedPaperCase2GivesThePlanarAnswer) { expect_paper_case_embedded("paper-case2.toml"); }
 
 // The same with the whole scene turned (the palm then turned too): a half
 // turn about an in-plane axis, so the joint axes point along −z, and a turn
