@@ -209,6 +209,15 @@ class SpatialStep1 final : public Step1 {
       }
     }
 
+    // A URDF finger's links are solids too (FCL): each but the tip link
+    // (which touches by construction) and an enveloping one must stay clear.
+    if (s_.hand.urdf) {
+      const std::vector<Clearance> c =
+          s_.hand.urdf->finger_object(finger_index, Eigen::VectorXd(out.q), object_shapes_, obj.pose, palm);
+      for (int k = 0; k + 1 < links; ++k)
+        if (out.enveloping[k] < 0 && (c[k].colliding || c[k].distance <= touch)) return Rejection::LinkObject;
+    }
+
     // The last link meets the object only at its contact: its joint lies
     // strictly outside the plane of the face the contact is on (the object
     // is convex, so the whole link but the contact is then outside it).

@@ -156,6 +156,55 @@ TEST(SpatialStep1, UrdfFingerKeepsItsContactPointInTheTipLink) {
   EXPECT_EQ(evaluate(s, at(s.search.bases[0], {1})).rejection, Rejection::Unreachable) << "z = 0.005: off its plane";
 }
 
+// The same finger at q0 = (0.5, π/2 − 0.5, 0.1745): link 2 along +y at
+// x = c − 0.0028 (c: the face), link 3 tilted back 10° onto a point 0.005
+// below the face's top edge. Link 2's segment stays 0.0028 from the cube
+// (more than δ), but its collision box (0.014 thick) reaches 0.0042 into it.
+TEST(SpatialStep1, UrdfLinkGeometryMustClearTheObject) {
+  const double r = 0.008;
+  const Eigen::Vector3d q0(0.5, 3.141592653589793 / 2 - 0.5, 0.17453292519943295);
+  const auto hand = std::make_shared<const HandModel>(load_hand(
+      std::string(GRASPOPT_TEST_DATA_DIR) + "/three_finger_hand.urdf", "palm",
+      {FingerSpec{"a_tip", TipContact{Vector3d::Zero(), r}, Eigen::VectorXd(q0)}}));
+  Scenario s;
+  s.space = Space::Spatial;
+  const Box cube{Vector3d::Constant(0.02)};
+  s.object.surface = surface_mesh(cube);
+  const MassProperties m = with_mass(mass_properties(cube, 1.0), 0.1);
+  s.object.mass = m.mass;
+  s.object.inertia = m.inertia;
+  s.object.friction = 0.5;
+  const Vector3d point(-0.02, 0.015, 0.0);
+  s.object.candidates = {CandidatePoint{point, Vector3d::UnitX()}};
+  s.hand.fingers = hand->fingers();
+  s.hand.urdf = hand;
+  s.poses = {Pose::Identity()};
+  Eigen::VectorXd zero = Eigen::VectorXd::Zero(6);
+  s.sets.accelerations.assign(1, {zero});
+  s.sets.wrenches.assign(1, {WrenchVertex{zero, Vector3d::Zero()}});
+  s.search.bases = {point - (hand->contact_centre(0, q0) + r * Vector3d::UnitX())};
+  validate(s);
+  const Evaluation e = evaluate(s, at(s.search.bases[0], {0}));
+  EXPECT_EQ(e.rejection, Rejection::LinkObject) << e.reason;
+  // At the IK's own answer (the rest only steers it): link 2's segment lies
+  // wholly at x < −0.02 − δ, so it is more than δ from the cube, while a
+  // corner of its box (centred on the segment, 0.04 × 0.014 in the finger's
+  // plane z = 0) lies inside the cube.
+  const FingerTrack& t = e.fingers[0];
+  ASSERT_EQ(t.failed_pose, -1);
+  const Vector3d a2 = t.reference.points.col(1), a3 = t.reference.points.col(2);
+  EXPECT_LT(std::max(a2.x(), a3.x()), -0.02 - s.search.enveloping_tolerance);
+  const Vector3d u = (a3 - a2).normalized(), v = Vector3d::UnitZ().cross(u), centre = (a2 + a3) / 2;
+  EXPECT_NEAR((a3 - a2).norm(), 0.04, 1e-12);
+  bool corner_inside = false;
+  for (double su : {-1.0, 1.0})
+    for (double sv : {-1.0, 1.0}) {
+      const Vector3d corner = centre + su * 0.02 * u + sv * 0.007 * v;
+      corner_inside = corner_inside || (corner.cwiseAbs().array() < 0.02).all();
+    }
+  EXPECT_TRUE(corner_inside) << "a2 " << a2.transpose() << ", a3 " << a3.transpose();
+}
+
 TEST(SpatialStep1, EmbeddedCase1GivesThePlanarAnswer) {
   const Scenario plane = graspopt_test_scenarios::small_case1();
   const Scenario space = graspopt_test_scenarios::spatial_case1();
