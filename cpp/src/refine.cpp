@@ -42,16 +42,17 @@ double grid_step(const std::vector<Eigen::Vector3d>& bases, int axis) {
 // LP blocks at every pose; the first rule broken (None: all feasible).
 Rejection track_all(const Step1& step1, const Scenario& s, const Eigen::Vector3d& base, const std::vector<int>& points,
                     bool full_check, std::vector<FingerTrack>& tracks) {
+  const Pose palm = palm_pose(base, Eigen::Matrix3d::Identity());  // refinement is planar: the palm is not turned
   tracks.clear();
   for (size_t i = 0; i < points.size(); ++i) {
     FingerWorkspace ws(s.hand.fingers[i]);
-    tracks.push_back(step1.track_finger(static_cast<int>(i), base, points[i], ws));
+    tracks.push_back(step1.track_finger(static_cast<int>(i), palm, points[i], ws));
     if (!tracks.back().feasible()) continue;
     for (int p = 0; p < static_cast<int>(s.poses.size()); ++p) step1.add_lp_blocks_at(ws, tracks.back(), p);
   }
   std::vector<const FingerTrack*> f;
   for (const FingerTrack& t : tracks) f.push_back(&t);
-  if (full_check) return step1.check_candidate(step1.base_clear(base), f);
+  if (full_check) return step1.check_candidate(step1.base_clear(palm), f);
   for (const FingerTrack* t : f)
     if (!t->feasible()) return t->rejection;
   return Rejection::None;

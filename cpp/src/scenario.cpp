@@ -4,12 +4,25 @@
 #include "graspopt/errors.hpp"
 #include "graspopt/geometry.hpp"
 
+#include "convex_solid.hpp"
+
 #include <kdl/chain.hpp>
 
 #include <cmath>
 #include <stdexcept>
 
 namespace graspopt {
+
+Pose palm_pose(const Eigen::Vector3d& position, const Eigen::Matrix3d& rotation) {
+  Pose p = Pose::Identity();
+  p.linear() = rotation;
+  p.translation() = position;
+  return p;
+}
+
+Pose SearchSpace::palm(size_t b) const {
+  return palm_pose(bases[b], rotations.empty() ? Eigen::Matrix3d::Identity() : rotations[b]);
+}
 
 const char* to_string(Objective objective) {
   return objective == Objective::MaxTorque ? "max_torque" : "max_torque_ratio";
@@ -72,6 +85,19 @@ void validate(const Scenario& s) {
   }
   if (s.search.bases.empty()) throw FieldError("search.bases", "the base grid has no points");
   for (size_t b = 0; b < s.search.bases.size(); ++b) check::finite(s.search.bases[b], "search.bases[" + std::to_string(b) + "]");
+  if (!s.search.rotations.empty()) {
+    if (s.space == Space::Planar) throw FieldError("search.rotations", "a planar palm does not turn (leave it empty)");
+    if (s.search.rotations.size() != s.search.bases.size())
+      throw FieldError("search.rotations", "expected one rotation per base (" + std::to_string(s.search.bases.size()) +
+                                               "), got " + std::to_string(s.search.rotations.size()));
+    for (size_t b = 0; b < s.search.rotations.size(); ++b) {
+      const Eigen::Matrix3d& r = s.search.rotations[b];
+      const std::string name = "search.rotations[" + std::to_string(b) + "]";
+      check::finite(r, name);
+      if (!(r.transpose() * r).isIdentity(1e-9) || !(r.determinant() > 0.0))
+        throw FieldError(name, "must be a rotation (orthonormal, determinant +1)");
+    }
+  }
   if (s.search.grid_nx * s.search.grid_ny != 0 &&
       static_cast<size_t>(s.search.grid_nx) * static_cast<size_t>(s.search.grid_ny) != s.search.bases.size())
     throw FieldError("search.grid", "nx · ny must equal the number of bases");
@@ -98,6 +124,29 @@ void validate(const Scenario& s) {
       if (!inward) throw FieldError(name + ".normal", "must point into the object");
     }
   }
+  if (s.space == Space::Spatial && s.object.surface.triangles.empty())
+    throw FieldError("object.surface", "a spatial object is a solid: give its surface");
+  if (s.space == Space::Planar && !s.object.surface.triangles.empty())
+    throw FieldError("object.surface", "a planar object is its polygon (object.vertices), not a solid");
+  if (s.space == Space::Spatial) {
+    // A fingertip contact is a point of the surface (within the touching
+    // distance) with a normal into the object there.
+    const TriangleMesh& m = s.object.surface;
+    for (size_t i = 0; i < s.object.candidates.size(); ++i) {
+      const CandidatePoint& c = s.object.candidates[i];
+      const std::string name = "object.candidates[" + std::to_string(i) + "]";
+      bool on_surface = false, inward = false;
+      for (const Eigen::Vector3i& f : m.triangles) {
+        const Eigen::Vector3d &a = m.vertices[f[0]], &b = m.vertices[f[1]], &d = m.vertices[f[2]];
+        if ((geometry::nearest_on_triangle(c.point, a, b, d) - c.point).norm() > s.search.touch_tolerance) continue;
+        on_surface = true;
+        inward = inward || c.normal.dot((b - a).cross(d - a)) < 0.0;  // the triangle's outward normal
+      }
+      if (!on_surface)
+        throw FieldError(name + ".point", "must lie on the object's surface (within search.touch_tolerance)");
+      if (!inward) throw FieldError(name + ".normal", "must point into the object");
+    }
+  }
   if (s.space == Space::Spatial && s.cones.sides < 3)
     throw FieldError("cones.sides", "a friction pyramid needs at least 3 sides");
   if (s.reference) {
@@ -107,6 +156,7 @@ void validate(const Scenario& s) {
       if (p < 0 || p >= static_cast<int>(s.object.candidates.size()))
         throw FieldError("reference.points", "index out of range");
     check::finite(s.reference->base, "reference.base");
+    check::finite(s.reference->rotation, "reference.rotation");
   }
 }
 
