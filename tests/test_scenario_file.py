@@ -431,8 +431,14 @@ def test_integers_beyond_the_core_types():
     d["solver"]["threads"] = 2 ** 70
     with pytest.raises(ScenarioError, match=r"solver\.threads: expected an integer of at most 64 bits"):
         build(d, source="big.toml")
-    with pytest.raises(ScenarioError, match=r"big\.toml: not valid TOML"):
+    # a TOML syntax error names the field on its line (toml++ gives only the line)
+    with pytest.raises(ScenarioError, match=r"big\.toml: extra\.x: not valid TOML") as e:
         loads(dump(small_description()) + "\n[extra]\nx = 99999999999999999999\n", source="big.toml")
+    assert e.value.field == "extra.x"
+    text = dump(small_description()).replace("mass = 0.025", "mass = 1e999", 1)
+    with pytest.raises(ScenarioError, match=r"not valid TOML") as e:
+        loads(text, source="big.toml")
+    assert e.value.field == "hand.fingers[0].links[0].mass"
 
 
 def test_deeply_nested_expression_is_an_error():

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <climits>
@@ -19,6 +20,7 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <map>
 #include <locale.h>
 #include <set>
 #include <sstream>
@@ -966,6 +968,78 @@ LoadedScenario build_scenario(const toml::table& description, const std::string&
   return out;
 }
 
+namespace {
+
+// A bare (possibly dotted) TOML key, spaces around its dots dropped; "" if not one.
+std::string bare_key(std::string_view k) {
+  std::string out;
+  bool word = false, gap = false;
+  for (char c : k) {
+    if (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-') {
+      if (gap && word) return "";
+      out += c, word = true, gap = false;
+    } else if (c == '.') {
+      if (!word) return "";
+      out += c, word = false, gap = false;
+    } else if (c == ' ' || c == '\t') {
+      gap = true;
+    } else {
+      return "";
+    }
+  }
+  return word ? out : "";
+}
+
+// The field a TOML syntax error lies in, from the text (the parser gives
+// only a line): the key assigned on that line or last before it, under the
+// last table header, arrays of tables indexed as the reader's fields are.
+// "" when the line is not under a recognisable key.
+std::string field_at_line(std::string_view text, size_t line) {
+  std::string table, key;
+  std::map<std::string, int> arrays;  // array-of-tables path -> tables seen so far
+  size_t pos = 0;
+  for (size_t n = 1; n <= line && pos <= text.size(); ++n) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view l = text.substr(pos, end - pos);
+    pos = end + 1;
+    while (!l.empty() && (l.front() == ' ' || l.front() == '\t')) l.remove_prefix(1);
+    if (!l.empty() && l.front() == '[') {
+      const bool array = l.size() > 1 && l[1] == '[';
+      const size_t close = l.find(']');
+      if (close == std::string_view::npos) return "";
+      const std::string name = bare_key(l.substr(array ? 2 : 1, close - (array ? 2 : 1)));
+      if (name.empty()) return "";
+      if (array) {
+        ++arrays[name];
+        for (auto it = arrays.upper_bound(name); it != arrays.end() && it->first.rfind(name + ".", 0) == 0;)
+          it = arrays.erase(it);
+      }
+      table.clear();
+      std::string prefix;
+      for (size_t start = 0; start <= name.size();) {
+        const size_t dot = std::min(name.find('.', start), name.size());
+        prefix += (start ? "." : "") + name.substr(start, dot - start);
+        table += (start ? "." : "") + name.substr(start, dot - start);
+        const auto it = arrays.find(prefix);
+        if (it != arrays.end()) table += "[" + std::to_string(it->second - 1) + "]";
+        start = dot + 1;
+      }
+      key.clear();
+      continue;
+    }
+    const size_t eq = l.find('=');
+    if (eq != std::string_view::npos) {
+      const std::string k = bare_key(l.substr(0, eq));
+      if (!k.empty()) key = k;
+    }
+  }
+  if (key.empty()) return table;
+  return table.empty() ? key : table + "." + key;
+}
+
+}  // namespace
+
 LoadedScenario parse_scenario(std::string_view text, const std::string& source, const std::string& default_name,
                               const std::string& base_dir) {
   toml::table table;
@@ -973,7 +1047,7 @@ LoadedScenario parse_scenario(std::string_view text, const std::string& source, 
     table = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     const auto& at = e.source().begin;
-    throw ScenarioError(source, "", "not valid TOML: " + std::string(e.description()) + " (at line " + std::to_string(at.line) +
+    throw ScenarioError(source, field_at_line(text, at.line), "not valid TOML: " + std::string(e.description()) + " (at line " + std::to_string(at.line) +
                                         ", column " + std::to_string(at.column) + ")");
   }
   LoadedScenario out = build_scenario(table, source, default_name, base_dir);

@@ -76,9 +76,10 @@ std::vector<double> best_per_base(const Scenario& s, const SearchOptions& option
                                   const std::vector<FingerTrack*>& tracks, const std::vector<size_t>& candidate_tracks) {
   const int fingers = table.fingers();
   std::vector<double> best(s.search.bases.size(), std::numeric_limits<double>::quiet_NaN());
-  SearchOptions quiet = options;  // no progress callback, the optimum alone
+  SearchOptions quiet = options;  // no progress callback, the optimum alone, no limit (only after an optimum)
   quiet.progress = nullptr;
   quiet.top = 1;
+  quiet.time_limit = 0.0;
   std::vector<size_t> first{0};  // each base's candidates: [first[k], first[k + 1])
   for (size_t i = 1; i <= candidates.size(); ++i)
     if (i == candidates.size() || candidates[i].index / table.per_base() != candidates[i - 1].index / table.per_base())
@@ -123,6 +124,20 @@ std::vector<CandidateValue> candidate_values(const std::vector<detail::FeasibleC
   return out;
 }
 
+// A proven lower bound on the optimum: the least bound of the candidates
+// (an exact ρ_C, or the largest vertex value solved, which ρ_C is at least);
+// one ruled out has a bound above the incumbent, so it is never the least
+// (docs/decisions.md, "Stopping early"). NaN while some candidate has none.
+double least_bound(const detail::MethodResult& found) {
+  double least = lp::kInfinity;
+  for (size_t i = 0; i < found.lower.size(); ++i) {
+    if (found.infeasible[i]) continue;
+    if (std::isnan(found.lower[i])) return std::numeric_limits<double>::quiet_NaN();
+    least = std::min(least, found.lower[i]);
+  }
+  return least;
+}
+
 }  // namespace
 
 const char* to_string(SearchStatus status) {
@@ -130,6 +145,7 @@ const char* to_string(SearchStatus status) {
     case SearchStatus::Optimal: return "optimal";
     case SearchStatus::Infeasible: return "infeasible";
     case SearchStatus::Interrupted: return "interrupted";
+    case SearchStatus::Stopped: return "stopped";
   }
   return "?";
 }
@@ -167,6 +183,9 @@ Candidate candidate_at(const Scenario& s, long index) {
 }
 
 Evaluation evaluate(const Scenario& s, const Candidate& candidate, int threads) {
+  if (threads < 0 || threads > kMaxThreads)
+    throw std::invalid_argument("threads: expected 0 (every core) to " + std::to_string(kMaxThreads) + ", got " +
+                                std::to_string(threads));
   Workers workers(std::min(resolve_threads(threads), std::max(1, static_cast<int>(s.poses.size()))));
   return evaluate(s, candidate, workers);
 }
@@ -237,6 +256,11 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     throw std::invalid_argument("epsilon: must be a finite non-negative number");
   if (options.subsample < 0) throw std::invalid_argument("subsample: must not be negative");
   if (options.top < 1) throw std::invalid_argument("top: expected at least 1, got " + std::to_string(options.top));
+  if (!(options.time_limit >= 0.0))
+    throw std::invalid_argument("time_limit: expected a non-negative number of seconds (0: no limit)");
+  if (options.threads < 0 || options.threads > kMaxThreads)
+    throw std::invalid_argument("threads: expected 0 (every core) to " + std::to_string(kMaxThreads) + ", got " +
+                                std::to_string(options.threads));
   const int threads = resolve_threads(options.threads);
   Workers workers(threads);
   SearchResult out;
@@ -251,7 +275,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
 
   // Step 1: the LIST of feasible candidates, in index order.
   const std::unique_ptr<const Step1> step1 = make_step1(s);
-  detail::SearchProgress progress(options);
+  detail::SearchProgress progress(options, t0);
   detail::Step1Table table(s, *step1, list.empty() ? nullptr : &list, workers, progress);
   detail::FeasibleSet feasible = detail::gather_feasible(table, workers);
   // (kept for the per-base searches when they are asked for, else moved)
@@ -284,8 +308,12 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     out.base_best = best_per_base(s, options, workers, table, feasible.candidates, feasible.tracks,
                                   feasible.candidate_tracks);
   if (progress.interrupted()) {
-    out.status = SearchStatus::Interrupted;
-    out.reason = "stopped before the optimum was proved";
+    // What is known so far: the best candidate solved (if any) and the bound.
+    out.status = progress.timed_out() ? SearchStatus::Stopped : SearchStatus::Interrupted;
+    out.reason = progress.timed_out() ? "the time limit (" + std::to_string(options.time_limit) +
+                                            " s) was reached before the optimum was proved"
+                                      : "stopped before the optimum was proved";
+    out.lower_bound = least_bound(found);
   } else if (chosen < 0) {
     out.status = SearchStatus::Infeasible;
     out.reason = feasible.candidates.empty()
@@ -293,6 +321,8 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
                      : "every candidate that passes step 1 has a vertex LP with no solution";
   } else {
     out.status = SearchStatus::Optimal;
+  }
+  if (chosen >= 0) {
     out.optimum_index = chosen;
     const auto done_already = found.evaluations.find(chosen);
     out.optimum = done_already != found.evaluations.end() ? std::move(done_already->second)
@@ -309,6 +339,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       out.top.push_back(done != found.evaluations.end() ? std::move(done->second)
                                                         : evaluate(s, candidate_at(s, index), workers));
     }
+    if (out.status == SearchStatus::Optimal) out.lower_bound = out.rho;
   }
   // The search's tracks and blocks, freed here so that the timed solve
   // includes it, each by the thread that made it (docs/decisions.md, "Speed").

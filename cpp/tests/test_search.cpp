@@ -10,6 +10,7 @@
 #include <graspopt/candidates.hpp>
 #include <graspopt/diagnose.hpp>
 #include <graspopt/errors.hpp>
+#include <graspopt/parallel.hpp>
 #include <graspopt/search.hpp>
 
 #include <cmath>
@@ -117,11 +118,60 @@ TEST(Search, ProgressReportsAndStops) {
   EXPECT_FALSE(stopped.reason.empty());
 }
 
+// Stopped early (the callback at each of its first reports of the search
+// phase, or the time limit): the best candidate solved so far is no better
+// than the optimum, and the lower bound no higher.
+TEST(Search, StoppedEarlyKeepsTheBestSoFarAndAProvenBound) {
+  const Scenario s = graspopt_test_scenarios::small_case1();
+  const SearchResult& full = branch_and_bound();
+  ASSERT_EQ(full.status, SearchStatus::Optimal);
+  EXPECT_EQ(full.lower_bound, full.rho);
+  for (int stop_at = 1; stop_at <= 4; ++stop_at) {
+    SCOPED_TRACE("stopped at search report " + std::to_string(stop_at));
+    SearchOptions o;
+    int reports = 0;
+    o.progress = [&](const graspopt::Progress& p) { return std::string(p.phase) != "search" || ++reports < stop_at; };
+    const SearchResult r = graspopt::solve(s, o);
+    if (r.status == SearchStatus::Optimal) break;  // fewer reports than that
+    ASSERT_EQ(r.status, SearchStatus::Interrupted);
+    // Every candidate has its probe value by the first report of the search.
+    ASSERT_FALSE(std::isnan(r.lower_bound));
+    EXPECT_LE(r.lower_bound, full.rho + 1e-12);
+    if (r.optimum_index >= 0) {
+      EXPECT_GE(r.rho, full.rho - 1e-12);
+      EXPECT_LE(r.lower_bound, r.rho);
+      EXPECT_NEAR(r.optimum.result.rho, r.rho, 1e-12);
+    }
+  }
+  SearchOptions o;
+  o.time_limit = 1e-9;  // over before step 1 ends: nothing bounded
+  const SearchResult quick = graspopt::solve(s, o);
+  EXPECT_EQ(quick.status, SearchStatus::Stopped);
+  EXPECT_NE(quick.reason.find("time limit"), std::string::npos) << quick.reason;
+  EXPECT_TRUE(std::isnan(quick.lower_bound));
+  EXPECT_EQ(quick.optimum_index, -1);
+  o.time_limit = 3600.0;  // generous: the optimum, as without a limit
+  const SearchResult slow = graspopt::solve(s, o);
+  ASSERT_EQ(slow.status, SearchStatus::Optimal);
+  EXPECT_EQ(slow.optimum_index, full.optimum_index);
+  EXPECT_EQ(slow.rho, full.rho);
+}
+
 TEST(Search, RefusesInvalidOptions) {
   const Scenario s = graspopt_test_scenarios::small_case1();
   SearchOptions o;
   o.subsample = -1;
   EXPECT_INVALID(graspopt::solve(s, o), "subsample");
+  for (double limit : {std::nan(""), -1.0}) {
+    o = SearchOptions{};
+    o.time_limit = limit;
+    EXPECT_INVALID(graspopt::solve(s, o), "time_limit");
+  }
+  for (int threads : {-1, graspopt::kMaxThreads + 1}) {
+    o = SearchOptions{};
+    o.threads = threads;
+    EXPECT_INVALID(graspopt::solve(s, o), "threads");
+  }
   for (double epsilon : {std::nan(""), -1e-9, std::numeric_limits<double>::infinity()}) {
     SCOPED_TRACE("epsilon " + std::to_string(epsilon));
     o = SearchOptions{};

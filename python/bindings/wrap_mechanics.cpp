@@ -213,9 +213,23 @@ void wrap_mechanics(py::module_& m) {
            py::arg("kind") = ContactKind::Fingertip)
       .def_readwrite("finger", &Contact::finger)
       .def_readwrite("link", &Contact::link)
-      .def_readwrite("point", &Contact::point)
-      .def_readwrite("normal", &Contact::normal)
-      .def_readwrite("friction", &Contact::friction)
+      // Checked as the constructor checks them: a NaN set afterwards would reach the LP.
+      .def_property(
+          "point", [](const Contact& c) { return c.point; },
+          [](Contact& c, const Eigen::VectorXd& p) { c.point = lift_point(p, "point"); })
+      .def_property(
+          "normal", [](const Contact& c) { return c.normal; },
+          [](Contact& c, const Eigen::VectorXd& n) {
+            const Eigen::Vector3d v = lift_point(n, "normal");
+            if (v.norm() < 1e-12) throw std::invalid_argument("normal: must not be zero");
+            c.normal = v.normalized();
+          })
+      .def_property(
+          "friction", [](const Contact& c) { return c.friction; },
+          [](Contact& c, double mu) {
+            check::non_negative(mu, "friction");
+            c.friction = mu;
+          })
       .def_readwrite("kind", &Contact::kind);
   m.def(
       "grasp_matrix",

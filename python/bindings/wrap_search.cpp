@@ -1,5 +1,6 @@
 // Python bindings of the scenario, step 1, Subproblem 1 and the search.
 #include "graspopt/diagnose.hpp"
+#include "graspopt/parallel.hpp"
 #include "graspopt/search.hpp"
 #include "pose_cast.hpp"
 
@@ -9,11 +10,27 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
+
 namespace py = pybind11;
 using namespace graspopt;
 
 namespace graspopt_python {
 namespace {
+
+// A thread count from any Python integer (numpy's too): one beyond the core's
+// range is a ValueError naming it, not pybind11's TypeError.
+int thread_count(const py::object& v) {
+  if (PyBool_Check(v.ptr()) || !PyIndex_Check(v.ptr())) throw py::type_error("threads: expected an integer");
+  const py::int_ i = py::reinterpret_steal<py::int_>(PyNumber_Index(v.ptr()));
+  if (!i) throw py::error_already_set();
+  int overflow = 0;
+  const long long n = PyLong_AsLongLongAndOverflow(i.ptr(), &overflow);
+  if (overflow || n < 0 || n > kMaxThreads)
+    throw std::invalid_argument("threads: expected 0 (every core) to " + std::to_string(kMaxThreads) + ", got " +
+                                py::str(i).cast<std::string>());
+  return static_cast<int>(n);
+}
 
 py::dict stats_dict(const SearchStats& s) {
   py::dict d;
@@ -66,6 +83,10 @@ void wrap_search(py::module_& m) {
 
   py::class_<SearchSpace>(m, "SearchSpace", "Candidate base positions and step 1's tolerances.")
       .def(py::init([](const Eigen::MatrixXd& bases, int nx, int ny, double delta, double touch) {
+             if (nx < 0 || ny < 0)
+               throw std::invalid_argument(std::string(nx < 0 ? "grid_nx" : "grid_ny") +
+                                           ": expected a non-negative grid size (0: not a grid), got " +
+                                           std::to_string(nx < 0 ? nx : ny));
              SearchSpace s;
              for (Eigen::Index i = 0; i < bases.rows(); ++i)
                s.bases.push_back(lift_point(bases.row(i).transpose(), "bases"));
@@ -216,11 +237,20 @@ void wrap_search(py::module_& m) {
 
   py::class_<SearchResult>(m, "SearchResult", "The answer to eq. (13).")
       .def_property_readonly("status", [](const SearchResult& r) { return std::string(to_string(r.status)); },
-                             "\"optimal\", \"infeasible\" or \"interrupted\".")
+                             "\"optimal\", \"infeasible\", \"stopped\" (the time limit) or \"interrupted\" "
+                             "(the progress callback or Ctrl-C).")
       .def_readonly("reason", &SearchResult::reason)
       .def_property_readonly("rho", [](const SearchResult& r) {
-        return r.status == SearchStatus::Optimal ? py::object(py::float_(r.rho)) : py::none();
+        // stopped or interrupted: the best found so far
+        return r.optimum_index >= 0 ? py::object(py::float_(r.rho)) : py::none();
       })
+      .def_property_readonly(
+          "lower_bound",
+          [](const SearchResult& r) {
+            return std::isnan(r.lower_bound) ? py::none() : py::object(py::float_(r.lower_bound));
+          },
+          "A proven lower bound on the optimum rho (rho itself when optimal; None when stopped before every "
+          "candidate had one, or infeasible).")
       .def_readonly("optimum_index", &SearchResult::optimum_index)
       .def_readonly("optimum", &SearchResult::optimum)
       .def_readonly("top", &SearchResult::top, "The `top` best candidates, best first, each evaluated.")
@@ -295,18 +325,25 @@ void wrap_search(py::module_& m) {
       "(base clear of the object x candidate point) first failing that rule at that pose (column 0: B_r; "
       "tracks['none'][finger][0]: feasible tracks); candidates[rule]: candidates first failing it; "
       "examples: a few failures per rule (finger -1: the base's or the pair's rule; pose -1: B_r).");
-  m.def("evaluate", py::overload_cast<const Scenario&, const Candidate&, int>(&evaluate), py::arg("scenario"), py::arg("candidate"), py::arg("threads") = 1,
-        py::call_guard<py::gil_scoped_release>(),
+  m.def("evaluate",
+        [](const Scenario& s, const Candidate& c, const py::object& threads) {
+          const int n = thread_count(threads);
+          py::gil_scoped_release release;
+          return evaluate(s, c, n);
+        },
+        py::arg("scenario"), py::arg("candidate"), py::arg("threads") = 1,
         "Step 1 and Subproblem 1 of one candidate (its poses swept on `threads` threads, 0: every core).");
   m.def(
       "solve",
-      [](const Scenario& s, int threads, bool exhaustive, double epsilon, long subsample, std::uint64_t seed,
-         std::optional<py::function> progress, int top, bool keep_values, bool per_base) {
+      [](const Scenario& s, const py::object& threads, bool exhaustive, double epsilon, long subsample,
+         std::uint64_t seed, std::optional<py::function> progress, int top, bool keep_values, bool per_base,
+         double time_limit) {
         SearchOptions o;
+        o.time_limit = time_limit;
         o.per_base = per_base;
         o.top = top;
         o.keep_values = keep_values;
-        o.threads = threads;
+        o.threads = thread_count(threads);
         o.exhaustive = exhaustive;
         o.epsilon = epsilon;
         o.subsample = subsample;
@@ -359,8 +396,9 @@ void wrap_search(py::module_& m) {
       },
       py::arg("scenario"), py::arg("threads") = 0, py::arg("exhaustive") = false, py::arg("epsilon") = 1e-9,
       py::arg("subsample") = 0, py::arg("seed") = 0, py::arg("progress") = std::nullopt, py::arg("top") = 1,
-      py::arg("keep_values") = false, py::arg("per_base") = false,
-      "Solve eq. (13): the branch and bound (or exhaustive search) over the candidates.");
+      py::arg("keep_values") = false, py::arg("per_base") = false, py::arg("time_limit") = 0.0,
+      "Solve eq. (13): the branch and bound (or exhaustive search) over the candidates. time_limit > 0: stop "
+      "after that many seconds (status \"stopped\": rho and optimum the best found so far, lower_bound proven).");
 }
 
 }  // namespace graspopt_python

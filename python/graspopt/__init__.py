@@ -8,7 +8,27 @@ is easier in Python: scenario file entry points (``load``, ``loads``, ``build``,
 ``dump``, ``ScenarioError``), result.json, figures and the ``graspopt`` command line.
 """
 
-from ._core import *  # noqa: F401,F403
-from ._core import __version__, diagnose, evaluate, solve  # noqa: F401
-from .scenario_file import ScenarioError, build, dump, load, load_file, loads  # noqa: F401
-from . import paper  # noqa: E402,F401  (graspopt.paper.case1() after a plain import graspopt)
+import sys as _sys
+
+
+def _ctrl_c_in(e: BaseException) -> bool:
+    """The exception is Ctrl-C, or an import error it caused (numpy's import turns it into one)."""
+    while e is not None:
+        if isinstance(e, KeyboardInterrupt):
+            return True
+        e = e.__cause__ or e.__context__
+    return False
+
+
+try:
+    from ._core import *  # noqa: F401,F403
+    from ._core import __version__, diagnose, evaluate, solve  # noqa: F401
+    from .scenario_file import ScenarioError, build, dump, load, load_file, loads  # noqa: F401
+    from . import paper  # noqa: E402,F401  (graspopt.paper.case1() after a plain import graspopt)
+except BaseException as _e:
+    # The command line (`graspopt`, or `python -m graspopt`: argv[0] is "-m" while the package loads)
+    # exits 130 on Ctrl-C, as during a command, with no traceback; an importing program gets the exception.
+    if _ctrl_c_in(_e) and (_sys.argv[:1] == ["-m"] or _sys.argv[0].rsplit("/", 1)[-1] == "graspopt"):
+        _sys.stderr.write("graspopt: interrupted\n")
+        raise SystemExit(130) from None
+    raise

@@ -2,6 +2,10 @@
 
 import sys
 
-from .cli import main
+try:
+    from .cli import main
+except KeyboardInterrupt:  # Ctrl-C while the command line loads: as during a command (the package's own import: __init__)
+    sys.stderr.write("graspopt: interrupted\n")
+    sys.exit(130)
 
 sys.exit(main())

@@ -1,17 +1,24 @@
 """The ``graspopt`` command line.
 
-    graspopt solve FILE [--out DIR] [--threads N] [--exhaustive] [--subsample N --seed S] [--quiet] [--no-figures]
+    graspopt solve FILE [--out DIR] [--threads N] [--exhaustive] [--subsample N --seed S] [--time-limit SECONDS]
+                        [--quiet] [--no-figures]
     graspopt evaluate FILE --base X Y --points I J ... [--out DIR] [--quiet] [--no-figures]
+    graspopt validate FILE
 
 Exit status: 0 success, 1 no candidate feasible (result.json still written),
-2 a bad scenario file or option, 130 interrupted (Ctrl-C).
+2 a bad scenario file or option, 3 stopped at --time-limit (result.json "stopped"),
+130 interrupted (Ctrl-C; during a solve a "stopped" result.json is written).
 """
 
 from __future__ import annotations
 
 import argparse
+import errno
+import fcntl
 import math
 import os
+import shutil
+import signal
 import sys
 import tempfile
 import time
@@ -25,7 +32,7 @@ from .result_json import (clean, evaluation_dict, point_dim, reference_json, res
                           torque_ratios, write_json_atomic, write_values_csv)
 from .scenario_file import ScenarioError, load_file
 
-EXIT_OK, EXIT_INFEASIBLE, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+EXIT_OK, EXIT_INFEASIBLE, EXIT_BAD_INPUT, EXIT_STOPPED, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
 
 
 class _Parser(argparse.ArgumentParser):
@@ -58,6 +65,13 @@ def _finite_float(text: str) -> float:
         raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
     if not math.isfinite(v):
         raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return v
+
+
+def _time_limit(text: str) -> float:
+    v = _finite_float(text)
+    if v <= 0:
+        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, got {text!r}")
     return v
 
 
@@ -110,6 +124,9 @@ def make_parser() -> argparse.ArgumentParser:
                    help="write every feasible candidate's value ρ_C, or the bound that ruled it out, to this CSV file")
     s.add_argument("--max-candidates", type=_positive_int, metavar="N", default=MAX_CANDIDATES,
                    help=f"refuse a search space of more than N candidates before any work (default {MAX_CANDIDATES:.0e})")
+    s.add_argument("--time-limit", type=_time_limit, metavar="SECONDS",
+                   help="stop the search after SECONDS: result.json 'stopped' with the best grasp so far and a proven "
+                        "lower bound on rho (exit 3)")
 
     e = sub.add_parser("evaluate", help="evaluate one candidate grasp (step 1 and Subproblem 1)")
     e.add_argument("file", metavar="FILE", help="scenario file (TOML, see docs/scenario-format.md)")
@@ -127,6 +144,8 @@ def make_parser() -> argparse.ArgumentParser:
     d.add_argument("--json", metavar="PATH", help="also write the counts and examples as JSON to PATH")
     d.add_argument("--max-candidates", type=_positive_int, metavar="N", default=MAX_CANDIDATES,
                    help=f"refuse a search space of more than N candidates before any work (default {MAX_CANDIDATES:.0e})")
+    v = sub.add_parser("validate", help="load and check a scenario file, nothing solved: exit 0, or 2 naming the field")
+    v.add_argument("file", metavar="FILE", help="scenario file (TOML, see docs/scenario-format.md)")
     return p
 
 
@@ -246,6 +265,110 @@ def _check_writable(out_dir: Path, option: str = "--out") -> None:
         raise _OptionError(f"{option}: cannot write in {out_dir}: {e.strerror or e}") from None
 
 
+class _OutputFolder:
+    """--out written as a whole: the files go to a staging folder beside it, which replaces it at commit();
+    a run that fails or is interrupted before then leaves the previous run's files as they were. A lock
+    file beside the folder (fcntl.flock, released when the process ends) keeps a second solve out.
+    Files in the old folder that graspopt does not write are carried over into the new one."""
+
+    OURS = {"result.json", "grasp.png", "base_map.png", "worst_case.png"}
+
+    def __init__(self, out_dir: Path):
+        self.final = out_dir
+        if out_dir.exists() and not out_dir.is_dir():
+            raise _OptionError(f"--out: {out_dir} exists and is not a folder")
+        here = Path.cwd().resolve()
+        if out_dir.resolve() == here or out_dir.resolve() in here.parents:
+            raise _OptionError(f"--out: {out_dir} is the current folder or holds it; it is replaced as a whole, "
+                               "so choose a folder of its own")
+        parent = out_dir.parent
+        try:
+            parent.mkdir(parents=True, exist_ok=True)
+            self._lock = open(parent / f".{out_dir.name}.lock", "a")
+        except OSError as e:
+            raise _OptionError(f"--out: cannot write in {out_dir}: {e.strerror or e}") from None
+        try:
+            fcntl.flock(self._lock.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError as e:
+            if e.errno not in (errno.EAGAIN, errno.EACCES, errno.EWOULDBLOCK):
+                raise _OptionError(f"--out: cannot lock {self._lock.name}: {e.strerror or e}") from None
+            self._lock.close()
+            raise _OptionError(f"--out: {out_dir} is being written by another graspopt run (lock {parent}/"
+                               f".{out_dir.name}.lock); wait for it to finish or choose another folder") from None
+        try:
+            self.path = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.new-", dir=parent))
+        except OSError as e:
+            self._lock.close()
+            raise _OptionError(f"--out: cannot write in {out_dir}: {e.strerror or e}") from None
+        os.chmod(self.path, 0o777 & ~_umask())
+
+    def commit(self) -> None:
+        """The staging folder becomes --out (SIGINT held off meanwhile: two renames, never half done)."""
+        held = _hold_sigint()
+        try:
+            old = None
+            if self.final.exists():
+                for entry in self.final.iterdir():  # what is not ours stays
+                    if entry.name not in self.OURS and not entry.name.startswith(".graspopt-probe."):
+                        os.rename(entry, self.path / entry.name)
+                old = Path(tempfile.mkdtemp(prefix=f".{self.final.name}.old-", dir=self.final.parent))
+                os.rename(self.final, old / "out")
+            os.rename(self.path, self.final)
+            if old is not None:
+                shutil.rmtree(old, ignore_errors=True)
+        finally:
+            _release_sigint(held)
+
+    def close(self) -> None:
+        """The staging folder removed if it is still there (not committed), then the lock released."""
+        shutil.rmtree(self.path, ignore_errors=True)
+        self._lock.close()
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def _hold_sigint():
+    try:
+        return signal.signal(signal.SIGINT, signal.SIG_IGN)
+    except ValueError:  # not the main thread: nothing to hold
+        return None
+
+
+def _release_sigint(previous) -> None:
+    if previous is not None:
+        signal.signal(signal.SIGINT, previous)
+
+
+class _CtrlC:
+    """During a solve, the first Ctrl-C asks the search to stop (the progress callback returns False) so that
+    what it found is written; a second one raises KeyboardInterrupt at once."""
+
+    def __init__(self):
+        self.hit = False
+        self.previous = None
+
+    def _handler(self, signum, frame):
+        if self.hit:
+            raise KeyboardInterrupt
+        self.hit = True
+
+    def __enter__(self):
+        try:
+            self.previous = signal.signal(signal.SIGINT, self._handler)
+        except ValueError:  # not the main thread
+            self.previous = None
+        return self
+
+    def __exit__(self, *exc):
+        if self.previous is not None:
+            signal.signal(signal.SIGINT, self.previous)
+        return False
+
+
 def _cmd_solve(args) -> int:
     loaded = _load(args.file)
     sc = loaded.scenario
@@ -265,31 +388,61 @@ def _cmd_solve(args) -> int:
             raise _OptionError("--epsilon: expected a non-negative number")
         opts["epsilon"] = args.epsilon
     opts["threads"] = _cap_threads(opts["threads"])
+    if args.time_limit is not None:
+        opts["time_limit"] = args.time_limit
     _check_size(sc, args, opts.get("subsample", 0))
     out_dir = Path(args.out) if args.out else _default_out(sc)
-    _check_writable(out_dir)
     if args.values is not None:
         _check_writable(Path(args.values).parent, "--values")
-
-    bar = _ProgressBar(enabled=not args.quiet, unit=rho_unit(sc))
+    folder = _OutputFolder(out_dir)
     try:
-        result = _core.solve(sc, threads=opts["threads"], exhaustive=opts["exhaustive"], epsilon=opts["epsilon"],
-                             subsample=opts["subsample"], seed=opts["seed"], progress=bar, top=args.top,
-                             keep_values=args.values is not None, per_base=not args.no_figures)
+        return _solve_into(args, loaded, opts, folder)
     finally:
-        bar.close()
-    if result.status == "interrupted":
-        print(f"graspopt: {args.file}: interrupted: {result.reason}", file=sys.stderr)
-        return EXIT_INTERRUPTED
+        folder.close()
+
+
+def _solve_into(args, loaded, opts: dict, folder: "_OutputFolder") -> int:
+    sc = loaded.scenario
+    bar = _ProgressBar(enabled=not args.quiet, unit=rho_unit(sc))
+
+    with _CtrlC() as ctrl_c:
+        def progress(done, total, incumbent, phase):
+            bar(done, total, incumbent, phase)
+            return not ctrl_c.hit
+
+        try:
+            result = _core.solve(sc, threads=opts["threads"], exhaustive=opts["exhaustive"], epsilon=opts["epsilon"],
+                                 subsample=opts["subsample"], seed=opts["seed"], progress=progress, top=args.top,
+                                 keep_values=args.values is not None, per_base=not args.no_figures,
+                                 time_limit=opts.get("time_limit", 0.0))
+        finally:
+            bar.close()
+    stopped = result.status in ("stopped", "interrupted")
+    reason = None
+    if ctrl_c.hit:
+        reason = "interrupted by Ctrl-C (SIGINT) before the optimum was proved"
     ref = reference_json(sc)
-    data = result_dict(sc, result, source=str(args.file), reference=ref, options=opts)
-    path = write_json_atomic(out_dir / "result.json", data)
+    data = result_dict(sc, result, source=str(args.file), reference=ref, options=opts, reason=reason if stopped else None)
+    write_json_atomic(folder.path / "result.json", data)
+    # A stopped search has no base map and proves no grasp: result.json alone.
+    figures = [] if args.no_figures or stopped or ctrl_c.hit else _draw(
+        lambda figs: figs.write_all(loaded, result, folder.path, threads=opts["threads"]))
+    folder.commit()
+    path = folder.final / "result.json"
+    figures = [folder.final / f.name for f in figures]
     if args.values is not None:
         write_values_csv(args.values, sc, result)
 
-    figures = [] if args.no_figures else _draw(lambda figs: figs.write_all(loaded, result, out_dir, threads=opts["threads"]))
-
     q = args.quiet
+    if stopped:
+        best = "no grasp solved yet" if result.rho is None else f"best so far ρ = {result.rho:.6f} {rho_unit(sc)}"
+        bound = "none proven yet" if result.lower_bound is None else f"{result.lower_bound:.6f} {rho_unit(sc)}"
+        print(f"graspopt: {args.file}: stopped: {reason or result.reason}; {best}, lower bound {bound}; "
+              f"wrote {path}", file=sys.stderr)
+        return EXIT_INTERRUPTED if ctrl_c.hit else EXIT_STOPPED
+    if ctrl_c.hit:  # the search had finished: its result is written, but the run was interrupted
+        print(f"graspopt: {args.file}: interrupted after the search (figures not drawn); wrote {path}", file=sys.stderr)
+        return EXIT_INTERRUPTED
     if result.status == "optimal":
         ev = result.optimum
         kind = "enveloping grasp" if ev.enveloping else "fingertip grasp (one contact per finger)"
@@ -321,6 +474,14 @@ def _say_grasp(quiet: bool, sc, ev, epsilon: Optional[float]) -> None:
         f"{epsilon:.4g}" + (" (no force closure)" if epsilon == 0 else ""))
     _say(quiet, f"  Ferrari–Canny ε (L1, torques divided by the object's largest radius): {eps}; "
                 "for reference, not what is optimised")
+
+
+def _cmd_validate(args) -> int:
+    sc = _load(args.file).scenario
+    n, bases = sc.candidate_count, len(sc.search.bases)
+    print(f"{args.file}: valid: {n:,} candidates ({bases:,} bases x {n // bases:,} point tuples), "
+          f"{len(sc.hand.fingers)} fingers, {len(sc.object.candidates)} candidate points, {len(sc.poses)} poses")
+    return EXIT_OK
 
 
 def _cmd_evaluate(args) -> int:
@@ -440,13 +601,19 @@ class _OptionError(Exception):
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
-    parser = make_parser()
-    args = parser.parse_args(argv)
+    try:
+        parser = make_parser()
+        args = parser.parse_args(argv)
+    except KeyboardInterrupt:
+        print("graspopt: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
     try:
         if args.command == "solve":
             return _cmd_solve(args)
         if args.command == "diagnose":
             return _cmd_diagnose(args)
+        if args.command == "validate":
+            return _cmd_validate(args)
         return _cmd_evaluate(args)
     except ScenarioError as e:
         print(f"graspopt: error: {e}", file=sys.stderr)

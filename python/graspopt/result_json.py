@@ -191,27 +191,33 @@ def stats_json(stats: dict) -> dict:
 
 
 def result_dict(scenario, result, *, source: Optional[str] = None, reference: Any = "compute",
-                options: Optional[dict] = None) -> dict:
-    """result.json for a SearchResult. ``reference``: a precomputed reference_json() pair, or "compute"."""
+                options: Optional[dict] = None, reason: Optional[str] = None) -> dict:
+    """result.json for a SearchResult. ``reference``: a precomputed reference_json() pair, or "compute".
+    A search stopped early (the time limit, the progress callback, Ctrl-C) is status "stopped" with the best
+    grasp found so far (or none) and ``lower_bound``; ``reason`` overrides the result's own."""
     ref_json, _ = reference_json(scenario) if reference == "compute" else reference
     optimal = result.status == "optimal"
+    stopped = result.status in ("stopped", "interrupted")
+    best = optimal or (stopped and result.optimum_index >= 0)
     out: dict[str, Any] = {
         "format": FORMAT,
         "scenario": source if source is not None else scenario.name,
         "name": scenario.name,
-        "status": result.status,
+        "status": "stopped" if stopped else result.status,
     }
     if not optimal:
-        out["reason"] = result.reason or "no candidate is feasible"
-    out["rho"] = result.rho if optimal else None
+        out["reason"] = reason or result.reason or "no candidate is feasible"
+    out["rho"] = result.rho if best else None
+    if stopped:
+        out["lower_bound"] = None if result.lower_bound is None else _num(result.lower_bound)
     add_objective(out, scenario)
-    if optimal:
+    if best:
         ev = result.optimum
         out["optimum_index"] = int(result.optimum_index)
         out["optimum"] = optimum_json(scenario, ev)
         out["worst"] = worst_json(scenario, ev)
         out["values"] = values_summary(scenario, ev)
-        if len(result.top) > 1:  # the k best, proved (solve with top=k)
+        if optimal and len(result.top) > 1:  # the k best, proved (solve with top=k)
             out["top"] = [{"rank": k + 1, "index": int(i), "rho": float(e.rho),
                            "base": _vec(e.candidate.base, point_dim(scenario)),
                            "points": [int(p) for p in e.candidate.points], "worst": worst_json(scenario, e)}

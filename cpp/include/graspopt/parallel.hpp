@@ -9,6 +9,10 @@
 namespace graspopt {
 
 /// The thread count to use: `requested`, or every core when it is 0.
+/// The most threads a search or an evaluation takes (more is refused): far
+/// beyond any useful count, well below what starting them would exhaust.
+constexpr int kMaxThreads = 1024;
+
 inline int resolve_threads(int requested) {
   if (requested > 0) return requested;
   const unsigned hw = std::thread::hardware_concurrency();

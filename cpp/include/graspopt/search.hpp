@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -31,7 +32,8 @@ struct Progress {
 enum class SearchStatus {
   Optimal,      ///< the optimum is proved
   Infeasible,   ///< no candidate is feasible (see SearchResult::reason)
-  Interrupted,  ///< the progress callback stopped it first
+  Interrupted,  ///< the progress callback stopped it first (the best found so far and lower_bound as for Stopped)
+  Stopped,      ///< SearchOptions::time_limit was reached first: the best found so far and SearchResult::lower_bound
 };
 const char* to_string(SearchStatus status);
 
@@ -54,6 +56,11 @@ struct SearchOptions {
   bool per_base = false;
   long subsample = 0;       ///< > 0: search only this many candidates drawn at random
   std::uint64_t seed = 0;   ///< of the subsample
+  /// > 0: stop once this many seconds (wall clock, from the start of the
+  /// solve) have passed, checked after step 1 and between the steps of the
+  /// search; the result is then SearchStatus::Stopped. 0 (or more than
+  /// 10^9): no limit.
+  double time_limit = 0.0;
   /// Called now and then from the calling thread; return false to stop
   /// (the result's status is then SearchStatus::Interrupted).
   std::function<bool(const Progress&)> progress;
@@ -109,9 +116,14 @@ const char* to_string(CandidateValue::Kind kind);
 struct SearchResult {
   SearchStatus status = SearchStatus::Infeasible;
   std::string reason;  ///< why, when not optimal
+  /// ρ of `optimum`; when stopped (or interrupted), of the best candidate solved so far (infinite: none).
   double rho = lp::kInfinity;
-  long optimum_index = -1;  ///< in the fixed candidate order (candidates.hpp)
-  Evaluation optimum;       ///< the optimal candidate, evaluated
+  /// When stopped (or interrupted): a proven lower bound on the optimum ρ
+  /// (the least bound of the candidates not ruled out, docs/decisions.md,
+  /// "Stopping early"); NaN when some candidate has none yet. ρ itself when optimal.
+  double lower_bound = std::numeric_limits<double>::quiet_NaN();
+  long optimum_index = -1;  ///< in the fixed candidate order (candidates.hpp); when stopped, the best so far (-1: none)
+  Evaluation optimum;       ///< the optimal candidate (when stopped, the best so far), evaluated
   /// The SearchOptions::top best candidates, best first (top[0] is the
   /// optimum), each evaluated; fewer when fewer are feasible.
   std::vector<Evaluation> top;

@@ -112,7 +112,8 @@ void BranchAndBound::probe() {
   std::vector<char> infeasible(nodes_.size(), 0);
   ctx_.progress.parallel_for(ctx_.workers, static_cast<long>(nodes_.size()), [&](long i, int thread) {
     Node& n = nodes_[i];
-    if (!n.alive) return;
+    // A stop heard between the slices skips the rest: their bounds stay unknown.
+    if (!n.alive || ctx_.progress.interrupted()) return;
     ThreadState& t = ctx_.per_thread[thread];
     t.sp1.begin(s_, ctx_.candidates[i].fingers);
     const VertexResult r = solve_at(s_, t.sp1.at(all_[x0_].pose), all_[x0_], lp::kInfinity, VertexOutput::ValueOnly);
@@ -305,7 +306,7 @@ void BranchAndBound::refine() {
   if (seeded_) start_helper();
 
   const auto refine_start = Clock::now();
-  while (!heap_.empty() && !ctx_.progress.interrupted()) {
+  while (!heap_.empty() && ctx_.progress.poll()) {
     std::pop_heap(heap_.begin(), heap_.end(), worse);
     const size_t c = heap_.back();
     heap_.pop_back();
@@ -319,9 +320,12 @@ void BranchAndBound::refine() {
     stay(c, std::min(rival, incumbent_for(rival) + eps_));
     if (ctx_.progress.settled() % 256 == 0) ctx_.progress.report();
   }
-  settle_pending();
+  // Stopped: the pending candidate keeps its bound (its sweep would take
+  // longer than the limit allows), the rest of the heap is not ruled out.
+  if (!ctx_.progress.interrupted()) settle_pending();
   beside_.finish();
   ctx_.stats.refine_seconds = since(refine_start);
+  if (ctx_.progress.interrupted()) return;
   // What is left unsolved was ruled out by the bound.
   for (size_t c : heap_) {
     if (nodes_[c].alive && !nodes_[c].solved) {

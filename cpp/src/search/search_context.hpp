@@ -38,9 +38,13 @@ struct alignas(64) ThreadState {
 /// (k = options.top): a candidate above it cannot be among the k best.
 class SearchProgress {
  public:
-  explicit SearchProgress(const SearchOptions& options)
+  /// `deadline`: options.time_limit after `start` (none without a limit).
+  SearchProgress(const SearchOptions& options, Clock::time_point start = Clock::now())
       : callback_(options.progress), top_(static_cast<size_t>(options.top)) {
     best_.reserve(top_ + 1);
+    // Beyond 10^9 s (30 years) a limit is none: the sum would overflow the clock.
+    if (options.time_limit > 0.0 && options.time_limit <= 1e9)
+      deadline_ = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_limit));
   }
   /// The search proper starts, over `feasible` candidates.
   void begin_search(long feasible) { total_ = feasible; }
@@ -48,6 +52,8 @@ class SearchProgress {
   bool report() { return report_phase("search", settled_, total_); }
   /// The same for a phase of work before the search proper.
   bool report_phase(const char* phase, long done, long total) {
+    last_report_ = Clock::now();
+    if (!interrupted_ && last_report_ >= deadline_) interrupted_ = timed_out_ = true;
     if (callback_ && !interrupted_)
       interrupted_ = !callback_(Progress{done, total, best_.empty() ? lp::kInfinity : best_.front(), phase});
     return !interrupted_;
@@ -58,7 +64,7 @@ class SearchProgress {
   template <class Body>
   void parallel_for(Workers& workers, long n, const Body& body, long chunk, const char* phase, long offset,
                     long total) {
-    if (!callback_) {
+    if (!callback_ && deadline_ == Clock::time_point::max()) {
       workers.parallel_for(n, body, chunk);
       return;
     }
@@ -70,6 +76,16 @@ class SearchProgress {
       report_phase(phase, offset + end, total);  // a stop asked now takes effect after step 1
     }
   }
+  /// Between steps of the search: the time limit, and the callback (so
+  /// Ctrl-C) every 0.1 s; false once stopped.
+  bool poll() {
+    if (interrupted_) return false;
+    const auto now = Clock::now();
+    if (now >= deadline_ || (callback_ && now - last_report_ >= std::chrono::milliseconds(100))) report();
+    return !interrupted_;
+  }
+  /// The stop came from the time limit.
+  bool timed_out() const { return timed_out_; }
   bool has_callback() const { return static_cast<bool>(callback_); }
   void settle() { ++settled_; }
   void settled_up_to(long n) { settled_ = n; }
@@ -90,6 +106,9 @@ class SearchProgress {
   size_t top_;
   std::vector<double> best_;  // the least values proved, ascending, at most top_
   bool interrupted_ = false;
+  bool timed_out_ = false;
+  Clock::time_point deadline_ = Clock::time_point::max();
+  Clock::time_point last_report_ = Clock::now();
 };
 
 /// Everything a method of the search (branch and bound, exhaustive) works on.

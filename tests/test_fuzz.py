@@ -1,0 +1,263 @@
+"""Property-based fuzzing (hypothesis) of the scenario loader and the command
+line: structured mutations of the paper's two files and of the URDF-hand
+scenario (types, magnitudes from 5e-324 to 1e308, huge integers, NaN/inf,
+empty and long lists, unknown and missing fields, nesting) and random bytes.
+
+Invariants: graspopt.load raises nothing but ScenarioError (or succeeds),
+whose field is one the file has (or the table that lacks it); the command line
+exits 0, 1 or 2 within a time bound, never a traceback or a signal, and its
+exit-2 message names that field.
+
+A fixed small budget runs in the normal test run; GRASPOPT_FUZZ_EXAMPLES=N
+runs N examples per property, with a fresh random seed (README, "Reliability").
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import tomllib
+from pathlib import Path
+
+import pytest
+
+hypothesis = pytest.importorskip("hypothesis")
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+import graspopt  # noqa: E402
+from graspopt.scenario_file import dump  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[1]
+DATA = Path(__file__).resolve().parent / "data"
+LONG = int(os.environ.get("GRASPOPT_FUZZ_EXAMPLES", "0"))
+CLI_TIMEOUT = 120  # seconds per command-line run: well beyond any load
+
+
+def fuzz_settings(default: int):
+    """`default` examples, derandomized, in the normal run; GRASPOPT_FUZZ_EXAMPLES random ones otherwise."""
+    return settings(max_examples=LONG or default, deadline=None, derandomize=not LONG, database=None,
+                    suppress_health_check=list(HealthCheck))
+
+
+def _urdf_case() -> str:
+    text = (REPO / "examples/paper-case1.toml").read_text()
+    start, end = text.index("[hand.base]"), text.index("# A 0.05 x 0.10")
+    hand = ('[hand]\nurdf = "planar_two_finger_hand.urdf"\npalm = "palm"\n'
+            '[[hand.fingers]]\ntip = "l_tip"\n[[hand.fingers]]\ntip = "r_tip"\n')
+    return text[:start] + hand + "\n" + text[end:]
+
+
+BASES = {
+    "case1": tomllib.loads((REPO / "examples/paper-case1.toml").read_text()),
+    "case2": tomllib.loads((REPO / "examples/paper-case2.toml").read_text()),
+    "urdf": tomllib.loads(_urdf_case()),
+}
+
+# ------------------------------------------------------------------------------------------ strategies
+EXTREME = [0, -0.0, 1, -1, 5e-324, -5e-324, 2.2250738585072014e-308, 1e-300, 1e-9, 0.5, 1e9, 1e154, 1e200, 1e308,
+           -1e308, math.inf, -math.inf, math.nan, 2**31 - 1, 2**31, 2**32, 2**53 + 1, 2**63 - 1, -2**63, 2**63,
+           2**64, 10**30, 10**400]
+NASTY_STRINGS = ["", " ", "pi", "pi/2", "-pi", "2*pi/3", "pi/0", "1e999", "nan", "inf", "(" * 10000 + "pi" + ")" * 10000,
+                 "-" * 10000 + "1", "pi*" * 5000 + "pi", "\x00", "rod", "rectangle", "planar", "spatial", "..", "/", "é"]
+KEYS = st.from_regex(r"\A[a-z_]{1,12}\Z")
+
+scalars = st.one_of(
+    st.sampled_from(EXTREME),
+    st.integers(),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.booleans(),
+    st.sampled_from(NASTY_STRINGS),
+    st.text(max_size=12),
+)
+values = st.recursive(
+    scalars,
+    lambda inner: st.one_of(st.lists(inner, max_size=5), st.dictionaries(KEYS, inner, max_size=4)),
+    max_leaves=12,
+)
+
+
+def _paths(doc, prefix=()):
+    """Every (container, key) path in a parsed TOML document."""
+    items = doc.items() if isinstance(doc, dict) else enumerate(doc) if isinstance(doc, list) else ()
+    for k, v in items:
+        yield prefix + (k,)
+        yield from _paths(v, prefix + (k,))
+
+
+def _parent(doc, path):
+    for k in path[:-1]:
+        doc = doc[k]
+    return doc
+
+
+@st.composite
+def mutated(draw):
+    """(base name, the mutated document)."""
+    name = draw(st.sampled_from(sorted(BASES)))
+    doc = tomllib.loads(dump(BASES[name]))  # a deep copy
+    for _ in range(draw(st.integers(1, 4))):
+        paths = list(_paths(doc))
+        if not paths:
+            break
+        path = draw(st.sampled_from(paths))
+        parent, key = _parent(doc, path), path[-1]
+        old = parent[key]
+        op = draw(st.sampled_from(["replace", "replace", "scale", "delete", "unknown", "wrap", "resize", "nest"]))
+        if op == "replace":
+            parent[key] = draw(values)
+        elif op == "scale" and isinstance(old, (int, float)) and not isinstance(old, bool):
+            factor = draw(st.sampled_from([0, -1, 5e-324, 1e-300, 1e-9, 1e9, 1e300, 1e308, math.inf, math.nan]))
+            parent[key] = old * factor if not isinstance(factor, int) else old * factor
+        elif op == "delete":
+            del parent[key]
+        elif op == "unknown" and isinstance(old, dict):
+            old[draw(KEYS)] = draw(values)
+        elif op == "wrap":
+            parent[key] = draw(st.sampled_from([[old], {"value": old}, [old, old]]))
+        elif op == "resize" and isinstance(old, list):
+            n = draw(st.sampled_from([0, 1, 2, 3, 100, 5000]))
+            parent[key] = (old * (n // max(1, len(old)) + 1))[:n] if old else [0.0] * n
+        elif op == "nest":
+            deep = old
+            for _ in range(draw(st.sampled_from([2, 30]))):
+                deep = [deep]
+            parent[key] = deep
+        else:
+            parent[key] = draw(values)
+    return name, doc
+
+
+def _text(doc) -> str:
+    try:
+        return dump(doc)
+    except TypeError:  # a value TOML cannot hold (dump refuses it): written as a string instead
+        return dump({k: (v if isinstance(v, (dict, list, str, int, float, bool)) else str(v)) for k, v in doc.items()})
+
+
+@st.composite
+def corrupted_bytes(draw):
+    """A paper file with random byte edits, or a pathological text."""
+    kind = draw(st.sampled_from(["edits", "edits", "truncate", "deep"]))
+    name = draw(st.sampled_from(sorted(BASES)))
+    data = bytearray((_urdf_case() if name == "urdf" else (REPO / f"examples/paper-{name}.toml").read_text()).encode())
+    if kind == "truncate":
+        return bytes(data[:draw(st.integers(0, len(data)))])
+    if kind == "deep":
+        n = draw(st.sampled_from([10, 1000, 100_000]))
+        return draw(st.sampled_from([b"a = " + b"[" * n + b"]" * n, b"a = " + b"{b = " * n + b"1" + b"}" * n,
+                                     b"[" + b"a." * n + b"b]\n", bytes(data) + b"\nx = " + b"[" * n]))
+    for _ in range(draw(st.integers(1, 8))):
+        i = draw(st.integers(0, len(data)))
+        op = draw(st.sampled_from(["insert", "delete", "replace"]))
+        byte = draw(st.one_of(st.integers(0, 255), st.sampled_from(list(b"[]{}=\"'#.,\n\\0123456789e-+"))))
+        if op == "insert":
+            data.insert(i, byte)
+        elif i < len(data):
+            if op == "delete":
+                del data[i]
+            else:
+                data[i] = byte
+    return bytes(data)
+
+
+# ------------------------------------------------------------------------------------------ checks
+_TOKEN = re.compile(r"([^.\[\]]+)|\[(\d+)\]")
+
+
+def _field_in(doc, field: str) -> bool:
+    """The dotted field exists in the document, or it is missing from a table that does."""
+    tokens = [int(i) if i else k for k, i in _TOKEN.findall(field)]
+    node = doc
+    for n, t in enumerate(tokens):
+        if isinstance(node, dict) and t in node or isinstance(node, list) and isinstance(t, int) and t < len(node):
+            node = node[t]
+        else:
+            return n == len(tokens) - 1 and isinstance(node, (dict, list))
+    return True
+
+
+def _load_checked(path: Path, text: bytes):
+    """graspopt.load on the file: a Scenario, or the ScenarioError (checked to name a field of the file)."""
+    try:
+        return graspopt.load(path), None
+    except graspopt.ScenarioError as e:
+        try:
+            doc = tomllib.loads(text.decode("utf-8"))
+        except (UnicodeDecodeError, tomllib.TOMLDecodeError, RecursionError):
+            doc = None  # not TOML to Python either: the message is the parser's
+        if doc is not None:
+            assert e.field, f"a valid TOML file refused without naming a field: {e}"
+            assert _field_in(doc, e.field), f"{e.field!r} is not a field of the file: {e}"
+        return None, e
+
+
+def _write(tmp: Path, data: bytes) -> Path:
+    path = tmp / "case.toml"
+    path.write_bytes(data)
+    link = tmp / "planar_two_finger_hand.urdf"
+    if not link.exists():
+        link.write_bytes((DATA / "planar_two_finger_hand.urdf").read_bytes())
+    return path
+
+
+def run_cli(*args: str) -> subprocess.CompletedProcess:
+    r = subprocess.run([sys.executable, "-m", "graspopt", *args], capture_output=True, text=True,
+                       timeout=CLI_TIMEOUT, env=dict(os.environ, MPLBACKEND="Agg"))
+    assert r.returncode in (0, 1, 2), (r.returncode, r.stderr[-2000:])
+    assert "Traceback" not in r.stderr, r.stderr[-4000:]
+    return r
+
+
+# ------------------------------------------------------------------------------------------ properties
+@fuzz_settings(100)
+@given(mutated())
+def test_load_mutated_documents(case):
+    _, doc = case
+    with tempfile.TemporaryDirectory() as tmp:
+        text = _text(doc).encode()
+        _load_checked(_write(Path(tmp), text), text)
+
+
+@fuzz_settings(60)
+@given(corrupted_bytes())
+def test_load_corrupted_bytes(data):
+    with tempfile.TemporaryDirectory() as tmp:
+        _load_checked(_write(Path(tmp), data), data)
+
+
+@fuzz_settings(60)
+@given(mutated())
+def test_build_mutated_descriptions(case):
+    """graspopt.build on the same documents as dicts (the binding's own conversion of Python values)."""
+    _, doc = case
+    try:
+        graspopt.build(doc, base_dir=DATA)
+    except graspopt.ScenarioError as e:
+        assert e.field and _field_in(doc, e.field), e
+
+
+@fuzz_settings(8)
+@given(st.one_of(mutated().map(lambda c: _text(c[1]).encode()), corrupted_bytes()))
+def test_cli_validate_on_fuzzed_files(data):
+    """The command line on the same inputs: exit 0 or 2, no traceback; exit 2 names the loader's field."""
+    with tempfile.TemporaryDirectory() as tmp:
+        path = _write(Path(tmp), data)
+        scenario, error = _load_checked(path, data)
+        r = run_cli("validate", str(path))
+        assert r.returncode == (2 if error is not None else 0), (r.returncode, r.stderr)
+        if error is not None and error.field:
+            assert error.field in r.stderr, (error.field, r.stderr)
+
+
+@pytest.mark.parametrize("name", sorted(BASES))
+def test_cli_validate_accepts_the_unmutated_files(tmp_path, name):
+    path = _write(tmp_path, (_urdf_case() if name == "urdf" else
+                             (REPO / f"examples/paper-{name}.toml").read_text()).encode())
+    r = run_cli("validate", str(path))
+    assert r.returncode == 0, r.stderr
+    assert f"{graspopt.load(path).candidate_count:,} candidates" in r.stdout
