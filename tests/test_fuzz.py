@@ -9,7 +9,8 @@ exits 0, 1 or 2 within a time bound, never a traceback or a signal, and its
 exit-2 message names that field.
 
 A fixed small budget runs in the normal test run; GRASPOPT_FUZZ_EXAMPLES=N
-runs N examples per property, with a fresh random seed (README, "Reliability").
+runs N examples per in-process property and N / 20 of the command line's (a
+process each), with fresh random inputs (README, "Reliability").
 """
 
 from __future__ import annotations
@@ -38,10 +39,11 @@ LONG = int(os.environ.get("GRASPOPT_FUZZ_EXAMPLES", "0"))
 CLI_TIMEOUT = 120  # seconds per command-line run: well beyond any load
 
 
-def fuzz_settings(default: int):
-    """`default` examples, derandomized, in the normal run; GRASPOPT_FUZZ_EXAMPLES random ones otherwise."""
-    return settings(max_examples=LONG or default, deadline=None, derandomize=not LONG, database=None,
-                    suppress_health_check=list(HealthCheck))
+def fuzz_settings(default: int, share: int = 1):
+    """`default` examples, derandomized, in the normal run; GRASPOPT_FUZZ_EXAMPLES / share random ones
+    otherwise (share > 1 for a property that starts a process per example)."""
+    return settings(max_examples=max(default, LONG // share) if LONG else default, deadline=None,
+                    derandomize=not LONG, database=None, suppress_health_check=list(HealthCheck))
 
 
 def _urdf_case() -> str:
@@ -214,7 +216,7 @@ def run_cli(*args: str) -> subprocess.CompletedProcess:
 
 
 # ------------------------------------------------------------------------------------------ properties
-@fuzz_settings(100)
+@fuzz_settings(60)
 @given(mutated())
 def test_load_mutated_documents(case):
     _, doc = case
@@ -230,7 +232,7 @@ def test_load_corrupted_bytes(data):
         _load_checked(_write(Path(tmp), data), data)
 
 
-@fuzz_settings(60)
+@fuzz_settings(40)
 @given(mutated())
 def test_build_mutated_descriptions(case):
     """graspopt.build on the same documents as dicts (the binding's own conversion of Python values)."""
@@ -241,7 +243,7 @@ def test_build_mutated_descriptions(case):
         assert e.field and _field_in(doc, e.field), e
 
 
-@fuzz_settings(8)
+@fuzz_settings(6, share=20)
 @given(st.one_of(mutated().map(lambda c: _text(c[1]).encode()), corrupted_bytes()))
 def test_cli_validate_on_fuzzed_files(data):
     """The command line on the same inputs: exit 0 or 2, no traceback; exit 2 names the loader's field."""

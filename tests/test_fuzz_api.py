@@ -255,3 +255,49 @@ def test_mesh_files_never_crash(mesh, ext, cut):
             graspopt.load_mesh(str(path))
         except ALLOWED:
             pass
+
+
+# ------------------------------------------------------------------------------------------ regressions (issue 17)
+def test_search_space_refuses_negative_grid_sizes():
+    for nx, ny, field in ((-2, -2, "grid_nx"), (2, -1, "grid_ny")):
+        with pytest.raises(ValueError, match=field):
+            graspopt.SearchSpace(np.zeros((4, 2)), nx, ny)
+
+
+def test_contact_fields_are_checked_when_set():
+    c = graspopt.Contact(0, 1, [0.01, 0.08], [1.0, 0.0], 0.5)
+    for field, value in (("point", [math.nan, 0.0]), ("point", [1.0]), ("normal", [0.0, 0.0]),
+                         ("normal", [math.inf, 0.0]), ("friction", math.nan), ("friction", -0.1)):
+        with pytest.raises(ValueError, match=field):
+            setattr(c, field, value)
+    assert np.array_equal(c.point, [0.01, 0.08, 0.0]) and c.friction == 0.5  # unchanged by the refusals
+    c.normal = [0.0, 2.0]  # normalised, as the constructor does
+    assert np.allclose(c.normal, [0.0, 1.0, 0.0])
+
+
+@pytest.mark.parametrize("threads", [2**31, 2**70, -1, 1025, np.int64(2**40)])
+def test_threads_out_of_range_is_a_value_error(threads):
+    with pytest.raises(ValueError, match="threads"):
+        graspopt.solve(S, threads=threads)
+    with pytest.raises(ValueError, match="threads"):
+        graspopt.evaluate(S, CAND, threads)
+
+
+def test_numpy_integer_threads_are_accepted():
+    assert graspopt.evaluate(S, CAND, np.int64(1)).rho == graspopt.evaluate(S, CAND, 1).rho
+
+
+def test_build_accepts_numpy_arrays_and_scalars():
+    import tomllib
+    plain = tomllib.loads((DATA.parent.parent / "examples" / "paper-case1.toml").read_text())
+    d = tomllib.loads((DATA.parent.parent / "examples" / "paper-case1.toml").read_text())
+    d["workspace"]["rotation"]["angles"] = np.array(d["workspace"]["rotation"]["angles"])
+    d["workspace"]["rotation"]["about"] = np.array(d["workspace"]["rotation"]["about"])
+    d["object"]["candidates"] = {"vertical_sides": np.int64(20)}
+    d["required"]["wrenches"]["half_circle"]["count"] = np.int32(33)
+    d["reference"]["points"] = np.array([10, 30])
+    d["search"]["base_x"]["step"] = np.float64(0.005)
+    a, b = graspopt.build(d), graspopt.build(plain)
+    assert a.candidate_count == b.candidate_count
+    assert all(np.array_equal(p, q) for p, q in zip(a.poses, b.poses))
+    assert graspopt.evaluate(a, a.reference).rho == graspopt.evaluate(b, b.reference).rho
