@@ -104,7 +104,7 @@ def test_cli_time_limit_writes_a_stopped_result(tmp_path):
     assert "Traceback" not in r.stderr and "stopped" in r.stderr
     data = json.loads((tmp_path / "out" / "result.json").read_text())
     _schema_valid(data)
-    assert data["status"] == "stopped" and "time limit" in data["reason"]
+    assert data["status"] == "stopped" and "time limit (1e-09 s)" in data["reason"]
     assert data["rho"] is None and data["optimum"] is None and data["lower_bound"] is None
     assert data["options"]["time_limit"] == 1e-9
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["result.json"]

@@ -16,6 +16,7 @@
 #include <limits>
 #include <memory>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 
 namespace graspopt {
@@ -310,8 +311,9 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   if (progress.interrupted()) {
     // What is known so far: the best candidate solved (if any) and the bound.
     out.status = progress.timed_out() ? SearchStatus::Stopped : SearchStatus::Interrupted;
-    out.reason = progress.timed_out() ? "the time limit (" + std::to_string(options.time_limit) +
-                                            " s) was reached before the optimum was proved"
+    std::ostringstream limit;  // as the user wrote it (1e-09, 2.5), not std::to_string's six decimals
+    limit << options.time_limit;
+    out.reason = progress.timed_out() ? "the time limit (" + limit.str() + " s) was reached before the optimum was proved"
                                       : "stopped before the optimum was proved";
     out.lower_bound = least_bound(found);
   } else if (chosen < 0) {
