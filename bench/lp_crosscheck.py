@@ -43,7 +43,10 @@ def one(kind: str, seed: int, index: int, rtol: float):
     size = "large" if index % LARGE_EVERY == LARGE_EVERY - 1 else "small"
     lp, ref = random_case(rng, kind, size)
     ours = _core.lp_solve(*lp)
-    status, objective = highs_solve(*ref)
+    try:
+        status, objective = highs_solve(*ref)
+    except AssertionError as e:  # HiGHS itself ends without a verdict ("Unknown"): nothing to compare with
+        return "undecided by HiGHS", f"HiGHS: {e} (ours: {ours['status']})"
     if ours["status"] != status:
         return status, f"status: ours {ours['status']}, HiGHS {status}"
     if status == "optimal":
@@ -108,8 +111,10 @@ def main(argv=None) -> int:
     for kind in KINDS:
         statuses = ", ".join(f"{s} {n:,}" for s, n in sorted(seen[kind].items()))
         print(f"  {kind:24s} {sum(seen[kind].values()):>8,}  ({statuses})")
-    print(f"  mismatches: {len(bad)}")
-    for kind, seed, i, problem in bad[:50]:
+    undecided = [b for b in bad if b[3].startswith("HiGHS:")]
+    bad = [b for b in bad if not b[3].startswith("HiGHS:")]
+    print(f"  mismatches: {len(bad)}; HiGHS without a verdict (not compared): {len(undecided)}")
+    for kind, seed, i, problem in undecided[:20] + bad[:50]:
         print(f"    --replay {kind} {seed} {i}: {problem}")
     print(f"  {seconds:.1f} s ({a.jobs} process{'es' if a.jobs != 1 else ''})")
     return 1 if bad else 0
