@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import math
 import multiprocessing
+import os
 import sys
 import time
 from collections import Counter
@@ -70,11 +71,13 @@ def _chunk(job):
     return kind, seen, bad
 
 
-def crosscheck(count: int, seed: int = 0, rtol: float = 1e-9, jobs: int = 1, chunk: int = 500):
-    """Run `count` LPs spread evenly over the kinds; returns (per kind Counter of statuses, mismatches)."""
+def crosscheck(count: int, seed: int = 0, rtol: float = 1e-9, jobs: int = 1, chunk: int = 500, log=None):
+    """Run `count` LPs spread evenly over the kinds; returns (per kind Counter of statuses, mismatches).
+    `log`: a file told, after each chunk, how many LPs are done and how many mismatched so far."""
     per_kind = [count // len(KINDS) + (k < count % len(KINDS)) for k in range(len(KINDS))]
-    work = [(kind, seed, s, min(s + chunk, n), rtol)
-            for kind, n in zip(KINDS, per_kind) for s in range(0, n, chunk)]
+    # Chunks of every kind in turn, so that a run cut short has covered every kind alike.
+    work = sorted([(kind, seed, s, min(s + chunk, n), rtol)
+                   for kind, n in zip(KINDS, per_kind) for s in range(0, n, chunk)], key=lambda w: (w[2], KINDS.index(w[0])))
     seen = {kind: Counter() for kind in KINDS}
     bad = []
     if jobs > 1:
@@ -83,6 +86,10 @@ def crosscheck(count: int, seed: int = 0, rtol: float = 1e-9, jobs: int = 1, chu
             for kind, s, b in results:
                 seen[kind].update(s)
                 bad.extend(b)
+                if log:
+                    done = sum(sum(c.values()) for c in seen.values())
+                    log.write(f"{time.strftime('%H:%M:%S')} {done} LPs done, {len(bad)} listed\n")
+                    log.flush()
     else:
         for job in work:
             kind, s, b = _chunk(job)
@@ -97,6 +104,7 @@ def main(argv=None) -> int:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--rtol", type=float, default=1e-9, help="objective tolerance, relative (default 1e-9)")
     p.add_argument("--jobs", type=int, default=1, help="processes (default 1)")
+    p.add_argument("--log", metavar="FILE", help="append progress after each chunk of 500 LPs")
     p.add_argument("--replay", nargs=3, metavar=("KIND", "SEED", "INDEX"), help="run one LP and print the verdict")
     a = p.parse_args(argv)
     if a.replay:
@@ -104,7 +112,8 @@ def main(argv=None) -> int:
         print(one(kind, seed, index, a.rtol))
         return 0
     t0 = time.monotonic()
-    seen, bad = crosscheck(a.count, a.seed, a.rtol, a.jobs)
+    with open(a.log, "a") if a.log else open(os.devnull, "w") as log:
+        seen, bad = crosscheck(a.count, a.seed, a.rtol, a.jobs, log=log)
     seconds = time.monotonic() - t0
     total = sum(sum(c.values()) for c in seen.values())
     print(f"graspopt dense simplex vs HiGHS: {total:,} random LPs, seed {a.seed}, objective rtol {a.rtol:g}")
