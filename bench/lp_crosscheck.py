@@ -33,7 +33,11 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 
 from graspopt import _core  # noqa: E402
-from test_lp_highs import KINDS, check_feasible, highs_solve, random_case  # noqa: E402
+from highs_reference import solve_lp  # noqa: E402
+from test_lp_highs import KINDS, check_feasible, random_case  # noqa: E402
+
+# HiGHS at 1e-10 feasibility: at its default 1e-7 its objective may be 1e-8 off (one LP in 100,000 was).
+HIGHS_TOLERANCE = 1e-10
 
 LARGE_EVERY = 50  # one LP in this many is of the large size
 
@@ -45,7 +49,7 @@ def one(kind: str, seed: int, index: int, rtol: float):
     lp, ref = random_case(rng, kind, size)
     ours = _core.lp_solve(*lp)
     try:
-        status, objective = highs_solve(*ref)
+        status, objective, _ = solve_lp(*ref, tolerance=HIGHS_TOLERANCE)
     except AssertionError as e:  # HiGHS itself ends without a verdict ("Unknown"): nothing to compare with
         return "undecided by HiGHS", f"HiGHS: {e} (ours: {ours['status']})"
     if ours["status"] != status:

@@ -11,9 +11,10 @@ import numpy as np
 INF = math.inf
 
 
-def highs_model(c, A, row_lower, row_upper, col_lower, col_upper) -> highspy.Highs:
+def highs_model(c, A, row_lower, row_upper, col_lower, col_upper, tolerance=None) -> highspy.Highs:
     """A quiet, seeded HiGHS instance holding min cᵀx, row_lower ≤ A x ≤ row_upper,
-    col_lower ≤ x ≤ col_upper (A dense, passed column-wise)."""
+    col_lower ≤ x ≤ col_upper (A dense, passed column-wise); `tolerance`: its primal and
+    dual feasibility tolerances (default HiGHS's, 1e-7)."""
     A = np.asarray(A, dtype=float).reshape(-1, len(c))
     n = A.shape[1]
     lp = highspy.HighsLp()
@@ -37,11 +38,14 @@ def highs_model(c, A, row_lower, row_upper, col_lower, col_upper) -> highspy.Hig
     h = highspy.Highs()
     h.setOptionValue("output_flag", False)
     h.setOptionValue("random_seed", 0)
+    if tolerance is not None:
+        h.setOptionValue("primal_feasibility_tolerance", tolerance)
+        h.setOptionValue("dual_feasibility_tolerance", tolerance)
     h.passModel(lp)
     return h
 
 
-def solve_lp(c, A_eq, b_eq, A_ub, b_ub, lower, upper):
+def solve_lp(c, A_eq, b_eq, A_ub, b_ub, lower, upper, tolerance=None):
     """min cᵀx s.t. A_eq x = b_eq, A_ub x ≤ b_ub, lower ≤ x ≤ upper, by HiGHS.
 
     Returns (status, objective, x) with status "optimal", "infeasible" or
@@ -52,7 +56,7 @@ def solve_lp(c, A_eq, b_eq, A_ub, b_ub, lower, upper):
     b_eq = np.asarray(b_eq, dtype=float).reshape(-1)
     b_ub = np.asarray(b_ub, dtype=float).reshape(-1)
     h = highs_model(c, np.vstack([A_eq, A_ub]), np.concatenate([b_eq, np.full(len(b_ub), -INF)]),
-                    np.concatenate([b_eq, b_ub]), lower, upper)
+                    np.concatenate([b_eq, b_ub]), lower, upper, tolerance)
     h.run()
     status = h.getModelStatus()
     S = highspy.HighsModelStatus
@@ -64,6 +68,6 @@ def solve_lp(c, A_eq, b_eq, A_ub, b_ub, lower, upper):
         return "unbounded", None, None
     if status == S.kUnboundedOrInfeasible:
         # Decide with a zero objective: feasible means unbounded.
-        zero, _, _ = solve_lp(np.zeros(n), A_eq, b_eq, A_ub, b_ub, lower, upper)
+        zero, _, _ = solve_lp(np.zeros(n), A_eq, b_eq, A_ub, b_ub, lower, upper, tolerance)
         return ("unbounded" if zero == "optimal" else "infeasible"), None, None
     raise AssertionError(f"HiGHS status {h.modelStatusToString(status)}")

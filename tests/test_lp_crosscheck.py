@@ -16,3 +16,13 @@ def test_dense_simplex_matches_highs_on_a_sample():
     assert bad == []
     assert all(sum(seen[k].values()) == 150 for k in KINDS)
     assert seen["infeasible"]["infeasible"] == 150 and seen["unbounded"]["unbounded"] > 0
+
+
+def test_known_defect_unbounded_lp_reported_optimal():
+    """Found by the 100,000-LP run (README, "Reliability"), not fixed yet: on this unbounded LP (HiGHS proves
+    it, at 1e-7 and at 1e-10) our simplex returns "optimal" at |x| ~ 1e12 with an equality row off by 0.14.
+    Kept here so that the fix shows (this test fails then: turn it around)."""
+    from lp_crosscheck import one
+
+    status, problem = one("unbounded", 0, 6226, 1e-9)
+    assert status == "unbounded" and problem == "status: ours optimal, HiGHS unbounded"
