@@ -6,6 +6,8 @@ as HiGHS and the same objective to 1e-9 relative (the full command runs
 import sys
 from pathlib import Path
 
+import pytest
+
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
 
 from lp_crosscheck import KINDS, crosscheck  # noqa: E402
@@ -18,11 +20,12 @@ def test_dense_simplex_matches_highs_on_a_sample():
     assert seen["infeasible"]["infeasible"] == 150 and seen["unbounded"]["unbounded"] > 0
 
 
-def test_known_defect_unbounded_lp_reported_optimal():
-    """Found by the 100,000-LP run (README, "Reliability"), not fixed yet: on this unbounded LP (HiGHS proves
-    it, at 1e-7 and at 1e-10) our simplex returns "optimal" at |x| ~ 1e12 with an equality row off by 0.14.
-    Kept here so that the fix shows (this test fails then: turn it around)."""
+@pytest.mark.xfail(strict=True, reason="known defect, not fixed yet: our simplex calls this unbounded LP optimal")
+def test_unbounded_lp_found_by_the_100000_run():
+    """Found by the 100,000-LP run (README, "Reliability"): HiGHS proves this LP unbounded (at 1e-7 and at
+    1e-10); our simplex returns "optimal" at |x| ~ 1e12 with an equality row off by 0.14. It asserts the right
+    answer and is expected to fail until the simplex is fixed (strict: the fix turns it into a failure to
+    remove the mark)."""
     from lp_crosscheck import one
 
-    status, problem = one("unbounded", 0, 6226, 1e-9)
-    assert status == "unbounded" and problem == "status: ours optimal, HiGHS unbounded"
+    assert one("unbounded", 0, 6226, 1e-9) == ("unbounded", None)

@@ -215,7 +215,9 @@ ERRORS = [
     ("other", _set("reference.points", [10, 40]), "reference.points[1]", "below 40"),
     ("other", _set("reference.points", [10]), "reference.points", "one candidate point index per finger"),
     ("other", _set("search.base_x", {"min": 0.0, "max": 0.01, "step": 0.003}), "search.base_x.step", "whole number"),
-    ("other", _set("space", "spatial"), "space", "planar"),
+    # a planar file turned spatial: its object's planar shape is what is wrong then
+    ("other", _set("space", "spatial"), "object.shape", "'box', 'cylinder', 'polyhedron', 'mesh'"),
+    ("other", _set("space", "conformal"), "space", "planar"),
     ("other", _set("object.mass", 1.0), "object.weight", "exactly one"),
 ]
 

@@ -174,4 +174,6 @@ def test_sigint_at_moments_of_the_import():
         p.send_signal(signal.SIGINT)
         _, stderr = p.communicate(timeout=120)
         assert "Traceback" not in stderr, (delay, stderr)
-        assert p.returncode in (0, 130), (delay, p.returncode, stderr)
+        # −SIGINT: the signal came as the finished command's interpreter shut down (Python restores the
+        # default handler then), which a shell shows as 130 too; a quiet machine validates in under 0.2 s.
+        assert p.returncode in (0, 130, -signal.SIGINT), (delay, p.returncode, stderr)

@@ -160,7 +160,7 @@ TEST(ScenarioSpatial, EveryBadFieldIsNamed) {
   EXPECT_EQ(field_of(replaced(good, "axis = [0, 0, 1]\nlower", "axis = [0, 0, 0]\nlower")), "hand.fingers[1].links[1].axis");
   EXPECT_EQ(field_of(replaced(good, "about = [-0.005, -0.065, 0]", "about = [-0.005, -0.065]")), "workspace.rotation.about");
   EXPECT_EQ(field_of(replaced(good, "angular_accelerations", "axis = [0, 0, 1]\nangular_accelerations")),
-            "");  // a duplicate key: not valid TOML
+            "required.accelerations.rotation.axis");  // a duplicate key: not valid TOML, named by its line
   EXPECT_EQ(field_of(replaced(good, "bases = [", "base_x = [0.0]\nbase_y = [0.0]\nbazes = [")), "search.bazes");
   EXPECT_EQ(field_of(replaced(good, "bases = [", "palms = [[[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 2]]]\nbases = [")),
             "search.palms");  // palms and bases: exactly one

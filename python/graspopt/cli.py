@@ -205,11 +205,14 @@ def describe_grasp(scenario, ev, indent: str = "  ") -> list[str]:
         p = np.asarray(scenario.object.candidates[k].point)[:d]
         name = finger.name or f"finger {i + 1}"
         text = f"{indent}{name}: fingertip on point {k} at {_fmt_vec(p)}"
-        env = [(link, v) for link, v in enumerate(track.reference.enveloping) if v >= 0]
+        if scenario.space == _core.Space.SPATIAL:  # a link envelops a sharp edge, at the contact's point
+            env = [f"link {c.link + 1} envelops an edge at {_fmt_vec(np.asarray(c.point)[:d])}"
+                   for c in track.reference.contacts if c.kind == _core.ContactKind.ENVELOPING]
+        else:
+            env = [f"link {link + 1} envelops object vertex {v} at {_fmt_vec(np.asarray(scenario.object.vertices[v])[:d])}"
+                   for link, v in enumerate(track.reference.enveloping) if v >= 0]
         if env:
-            text += "; " + ", ".join(
-                f"link {link + 1} envelops object vertex {v} at {_fmt_vec(np.asarray(scenario.object.vertices[v])[:d])}"
-                for link, v in env)
+            text += "; " + ", ".join(env)
         lines.append(text)
     return lines
 
@@ -416,7 +419,8 @@ def _solve_into(args, loaded, opts: dict, folder: "_OutputFolder") -> int:
         try:
             result = _core.solve(sc, threads=opts["threads"], exhaustive=opts["exhaustive"], epsilon=opts["epsilon"],
                                  subsample=opts["subsample"], seed=opts["seed"], progress=progress, top=args.top,
-                                 keep_values=args.values is not None, per_base=not args.no_figures,
+                                 keep_values=args.values is not None,
+                                 per_base=not args.no_figures and sc.space == _core.Space.PLANAR,  # base map: planar
                                  time_limit=opts.get("time_limit", 0.0))
         finally:
             bar.close()
@@ -432,7 +436,7 @@ def _solve_into(args, loaded, opts: dict, folder: "_OutputFolder") -> int:
     write_json_atomic(folder.path / "result.json", data)
     # A stopped search has no base map and proves no grasp: result.json alone.
     figures = [] if args.no_figures or stopped or ctrl_c.hit else _draw(
-        lambda figs: figs.write_all(loaded, result, folder.path, threads=opts["threads"], refined=refined))
+        lambda figs: figs.write_all(loaded, result, folder.path, threads=opts["threads"], refined=refined), sc)
     folder.commit()
     path = folder.final / "result.json"
     figures = [folder.final / f.name for f in figures]
@@ -494,6 +498,8 @@ def _say_grasp(quiet: bool, sc, ev, epsilon: Optional[float]) -> None:
     """The grasp in words, where its worst case is, and its Ferrari–Canny ε."""
     for line in describe_grasp(sc, ev) + _worst_lines(sc, ev):
         _say(quiet, line)
+    if sc.space == _core.Space.SPATIAL:
+        return  # ε is planar only for now (result_json.epsilon_quality)
     eps = "not computed (too many primitive wrenches for the exact hull)" if epsilon is None else (
         f"{epsilon:.4g}" + (" (no force closure)" if epsilon == 0 else ""))
     _say(quiet, f"  Ferrari–Canny ε (L1, torques divided by the object's largest radius): {eps}; "
@@ -541,7 +547,7 @@ def _cmd_evaluate(args) -> int:
     if args.out:
         path = write_json_atomic(Path(args.out) / "result.json", data)
         figures = [] if args.no_figures or not ev.feasible else _draw(
-            lambda figs: figs.write_evaluation(loaded, ev, args.out))
+            lambda figs: figs.write_evaluation(loaded, ev, args.out), sc)
         _say(q, f"  wrote {path}" + (", " + ", ".join(str(f.name) for f in figures) if figures else ""))
     return EXIT_OK if data["status"] == "optimal" else EXIT_INFEASIBLE
 
@@ -610,8 +616,13 @@ def _cmd_diagnose(args) -> int:
     return EXIT_OK if d["candidates"]["none"] > 0 else EXIT_INFEASIBLE
 
 
-def _draw(write) -> list:
-    """write(the figures module) -> the paths it wrote; nothing, with a warning, without matplotlib."""
+def _draw(write, scenario) -> list:
+    """write(the figures module) -> the paths it wrote; nothing, with a warning, without matplotlib or for a
+    spatial scenario (its figures, graspopt.figures3d's grasp.html and grasp.png, are not wired to the
+    command line yet)."""
+    if scenario.space == _core.Space.SPATIAL:
+        print("graspopt: note: no figures for a spatial scenario yet (result.json only)", file=sys.stderr)
+        return []
     try:
         from . import figures as figs  # matplotlib only when drawing
     except ImportError as e:  # matplotlib is an optional dependency (graspopt[figures])

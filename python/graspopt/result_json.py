@@ -100,7 +100,9 @@ def epsilon_quality(scenario, ev) -> Optional[float]:
     """The Ferrari–Canny ε (L1) of the grasp's contacts at B_r, torques about the
     object's reference point divided by its largest radius (GraspIt!'s choices,
     docs/decisions.md). For reference only: the search optimises ρ. None when
-    the exact hull has too many primitive wrenches to enumerate."""
+    the exact hull has too many primitive wrenches to enumerate, and for a spatial object."""
+    if scenario.space == _core.Space.SPATIAL:
+        return None  # the object's largest radius needs its surface, not yet bound to Python
     contacts = [c for track in ev.fingers for c in track.reference.contacts]
     pose = np.asarray(scenario.reference_pose)
     reference = pose[:3, 3]

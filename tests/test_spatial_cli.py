@@ -1,0 +1,102 @@
+"""A spatial scenario file from end to end through the command line: the
+paper's Case I written as `space = "spatial"` (z-axis joints, a box 3 cm
+deep, the planar file's candidates, bases and sets lifted to 3-D, an aligned
+4-sided inscribed pyramid, whose section in the plane is the planar cone)
+solves to the planar answer: the same feasible count, optimum and ρ. The two
+runs share no step-1 code (planar_step1 against spatial_step1) and read
+different file formats, so agreement checks both."""
+
+from __future__ import annotations
+
+import json
+import tomllib
+
+import numpy as np
+import pytest
+
+import graspopt
+from graspopt import cli
+
+from test_cli import REPO, validate
+
+CASE1 = REPO / "examples" / "paper-case1.toml"
+
+
+def spatial_case1(depth: float = 0.03) -> dict:
+    """The description of Case I in the spatial format, from the planar file and its loaded scenario."""
+    d = tomllib.loads(CASE1.read_text())
+    sc = graspopt.load_file(str(CASE1)).scenario
+    o = d["object"]
+    pivot = [*d["workspace"]["rotation"]["about"], 0.0]
+    s = dict(d, space="spatial", name="case1-3d")
+    s.pop("reference")
+    s["object"] = {"shape": "box", "size": [o["width"], o["height"], depth], "mass": sc.object.mass,
+                   "friction": o["friction"],
+                   "candidates": [{"point": [float(x) for x in c.point], "normal": [float(x) for x in c.normal]}
+                                  for c in sc.object.candidates]}
+    s["workspace"] = {"rotation": {"axis": [0, 0, 1], "about": pivot, "angles": d["workspace"]["rotation"]["angles"]}}
+    alphas = d["required"]["accelerations"]["rotation"]["angular_accelerations"]
+    # (f_x, f_y, m_z) -> (f_x, f_y, 0, 0, 0, m_z): the same wrench, with the gravity it counteracts
+    wrenches = [{"wrench": [float(w.wrench[0]), float(w.wrench[1]), 0.0, 0.0, 0.0, float(w.wrench[2])],
+                 "gravity": [float(x) for x in w.gravity]} for w in sc.sets.wrenches[0]]
+    s["required"] = {"accelerations": {"rotation": {"axis": [0, 0, 1], "about": pivot, "angular_accelerations": alphas}},
+                     "wrenches": {"vertices": wrenches}}
+    search = {k: v for k, v in d["search"].items() if k not in ("base_x", "base_y")}
+    search["bases"] = [[float(b[0]), float(b[1]), 0.0] for b in np.asarray(sc.search.bases)]
+    s["search"] = search
+    s["solver"] = dict(d["solver"], cone_sides=4, cone_approximation="inscribed")
+    return s
+
+
+@pytest.fixture(scope="module")
+def planar_result():
+    return json.loads(_solve(CASE1, "planar").read_text())
+
+
+_tmp = {}
+
+
+def _solve(path, name):
+    out = _tmp["dir"] / name
+    assert cli.main(["solve", str(path), "--out", str(out), "--quiet", "--no-figures"]) == 0
+    return out / "result.json"
+
+
+@pytest.fixture(autouse=True, scope="module")
+def _module_tmp(tmp_path_factory):
+    _tmp["dir"] = tmp_path_factory.mktemp("spatial_cli")
+
+
+def test_spatial_case1_file_solves_to_the_planar_answer(planar_result):
+    path = _tmp["dir"] / "case1-3d.toml"
+    path.write_text(graspopt.dump(spatial_case1()))
+    data = json.loads(_solve(path, "spatial").read_text())
+    validate(data)
+    assert data["status"] == "optimal"
+    assert data["rho"] == pytest.approx(planar_result["rho"], rel=1e-9, abs=0)
+    assert data["rho"] == pytest.approx(0.302161, abs=5e-7)  # docs/paper-examples.md's Case I, as ours
+    for key in ("candidates", "feasible", "enveloping"):
+        assert data["stats"][key] == planar_result["stats"][key], key
+    assert data["stats"]["rejected"] == planar_result["stats"]["rejected"]
+    opt, ref = data["optimum"], planar_result["optimum"]
+    assert opt["points"] == ref["points"]
+    assert np.array(opt["base"]) == pytest.approx([*ref["base"], 0.0], abs=1e-15)
+    assert np.array(opt["fingertips"])[:, :2] == pytest.approx(np.array(ref["fingertips"]), abs=1e-15)
+    assert np.array(opt["joint_angles"]) == pytest.approx(np.array(ref["joint_angles"]), abs=1e-9)
+
+
+def test_a_deeper_box_changes_nothing(planar_result):
+    """Depth is out of the plane: every contact and link stays at z = 0, so the answer is the same."""
+    data_path = _tmp["dir"] / "deep.toml"
+    data_path.write_text(graspopt.dump(spatial_case1(depth=0.2)))
+    data = json.loads(_solve(data_path, "deep").read_text())
+    assert data["rho"] == pytest.approx(planar_result["rho"], rel=1e-9, abs=0)
+
+
+def test_spatial_solve_writes_no_planar_figures_and_says_so(capsys):
+    path = _tmp["dir"] / "fig.toml"
+    path.write_text(graspopt.dump(spatial_case1()))
+    out = _tmp["dir"] / "fig"
+    assert cli.main(["solve", str(path), "--out", str(out)]) == 0
+    assert sorted(p.name for p in out.iterdir()) == ["result.json"]
+    assert "no figures for a spatial scenario" in capsys.readouterr().err
