@@ -12,7 +12,6 @@ load_mesh, closed and outward, with the volume and centroid of its polygonal
 closed form."""
 
 import base64
-import importlib.metadata
 import importlib.util
 import json
 import math
@@ -29,6 +28,8 @@ import matplotlib.image  # noqa: E402
 import graspopt  # noqa: E402
 from graspopt import figures3d  # noqa: E402
 from graspopt.figures3d import SpatialContact, SpatialScene  # noqa: E402
+
+from test_urdf import allegro_path  # noqa: E402  (the installed Allegro URDF, or a skip)
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 
@@ -88,18 +89,6 @@ def two_finger_scene(approximation="inscribed", mu=0.5, sides=4):
                         palm=[[] for _ in poses], contacts=contacts, worst_pose=worst, forces=forces, friction=mu,
                         cone_sides=sides, cone_approximation=approximation, finger_names=["left", "right"],
                         torques=[np.array([0.12, -0.05]), np.array([-0.2, 0.08])], rho=0.2)
-
-
-def allegro_path():
-    """The Allegro hand's URDF in the installed example-robot-data (data only, no module)."""
-    try:
-        dist = importlib.metadata.distribution("example-robot-data")
-    except importlib.metadata.PackageNotFoundError:
-        pytest.skip("example-robot-data is not installed (a test dependency: scripts/setup.sh --test)")
-    for f in dist.files or []:
-        if str(f).endswith("allegro_hand_description/urdf/allegro_right_hand.urdf"):
-            return pathlib.Path(dist.locate_file(f))
-    pytest.skip("example-robot-data has no Allegro hand here")
 
 
 ALLEGRO_TIPS = ["link_3.0_tip", "link_7.0_tip", "link_11.0_tip", "link_15.0_tip"]
