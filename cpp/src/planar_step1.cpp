@@ -169,16 +169,9 @@ class PlanarStep1 final : public Step1 {
     const Pose to_finger = ik_[finger].finger_frame(translation(base));
     t.rejection = finger_at_pose(s_, reference_, ik_[finger], to_finger, finger, base, point, ws, t.reference);
     if (!t.feasible()) return;
-    t.poses.resize(poses_.size());
-    for (size_t i = 0; i < poses_.size(); ++i) {
-      Rejection r = finger_at_pose(s_, poses_[i], ik_[finger], to_finger, finger, base, point, ws, t.poses[i]);
-      if (r == Rejection::None && t.poses[i].enveloping != t.reference.enveloping) r = Rejection::ContactChange;
-      if (r != Rejection::None) {
-        t.rejection = r;
-        t.failed_pose = static_cast<int>(i);
-        return;
-      }
-    }
+    detail::track_poses(poses_.size(), t, [&](size_t i, FingerPose& fp) {
+      return finger_at_pose(s_, poses_[i], ik_[finger], to_finger, finger, base, point, ws, fp);
+    });
   }
 
   bool fingers_clear(const std::vector<const FingerTrack*>& fingers) const override {

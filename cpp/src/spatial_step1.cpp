@@ -92,18 +92,10 @@ class SpatialStep1 final : public Step1 {
     t.rejection = reference_ik(finger, palm, point, t.reference, tip_point);
     if (t.feasible()) t.rejection = finger_at_pose(reference_, finger, palm, point, ws, t.reference);
     if (!t.feasible()) return;
-    t.poses.resize(poses_.size());
-    for (size_t i = 0; i < poses_.size(); ++i) {
-      FingerPose& fp = t.poses[i];
-      Rejection r = pose_ik(poses_[i], finger, palm, point, tip_point, fp);
-      if (r == Rejection::None) r = finger_at_pose(poses_[i], finger, palm, point, ws, fp);
-      if (r == Rejection::None && fp.enveloping != t.reference.enveloping) r = Rejection::ContactChange;
-      if (r != Rejection::None) {
-        t.rejection = r;
-        t.failed_pose = static_cast<int>(i);
-        return;
-      }
-    }
+    detail::track_poses(poses_.size(), t, [&](size_t i, FingerPose& fp) {
+      const Rejection r = pose_ik(poses_[i], finger, palm, point, tip_point, fp);
+      return r == Rejection::None ? finger_at_pose(poses_[i], finger, palm, point, ws, fp) : r;
+    });
   }
 
   bool fingers_clear(const std::vector<const FingerTrack*>& fingers) const override {

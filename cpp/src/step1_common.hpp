@@ -16,6 +16,25 @@ bool finger_poses_clear(const Scenario& s, const std::vector<const FingerPose*>&
 /// The same at B_r and at every pose of S_B.
 bool tracks_clear(const Scenario& s, const std::vector<const FingerTrack*>& fingers);
 
+/// The pose loop of Step1::track_finger, after B_r: `at_pose(i, fp)` (the
+/// first rule finger pose i breaks) at every pose of S_B in order, then the
+/// same contacts as at B_r; the track records the first failure and stops.
+/// A template: it runs for every track of a search.
+template <class AtPose>
+void track_poses(size_t poses, FingerTrack& t, AtPose&& at_pose) {
+  t.poses.resize(poses);
+  for (size_t i = 0; i < poses; ++i) {
+    FingerPose& fp = t.poses[i];
+    Rejection r = at_pose(i, fp);
+    if (r == Rejection::None && fp.enveloping != t.reference.enveloping) r = Rejection::ContactChange;
+    if (r != Rejection::None) {
+      t.rejection = r;
+      t.failed_pose = static_cast<int>(i);
+      return;
+    }
+  }
+}
+
 /// How a kind of step 1 makes the mechanics of one finger pose of a track:
 /// `pose` indexes S_B, −1 is B_r.
 using FingerStateAt = std::function<FingerState(int pose, const FingerPose& fp)>;
