@@ -4,6 +4,7 @@
 #include "graspopt/finger.hpp"
 #include "graspopt/inverse_kinematics.hpp"
 #include "graspopt/object.hpp"
+#include "mesh_cast.hpp"
 #include "pose_cast.hpp"
 
 #include <pybind11/eigen.h>
@@ -172,6 +173,10 @@ void wrap_mechanics(py::module_& m) {
       .def_readonly("inertia", &Object::inertia)
       .def_readonly("friction", &Object::friction)
       .def_readonly("candidates", &Object::candidates)
+      .def_property_readonly(
+          "surface",
+          [](const Object& o) { return o.surface.triangles.empty() ? py::object(py::none()) : py::object(from_mesh(o.surface)); },
+          "Spatial: the closed surface in the object frame, (vertices N×3, outward triangles M×3); None for a planar object.")
       .def("mass_matrix", py::overload_cast<const Object&, Space>(&object_mass_matrix), py::arg("space"),
            "M_B restricted to the space (D × D).")
       .def(

@@ -50,6 +50,11 @@ py::dict stats_dict(const SearchStats& s) {
   return d;
 }
 
+// A search's ρ, or None when it has no grasp (infeasible, or stopped before one).
+py::object optional_rho(const SearchResult& r) {
+  return r.optimum_index >= 0 ? py::object(py::float_(r.rho)) : py::object(py::none());
+}
+
 }  // namespace
 
 void wrap_search(py::module_& m) {
@@ -104,18 +109,36 @@ void wrap_search(py::module_& m) {
                                for (size_t i = 0; i < s.bases.size(); ++i) b.row(static_cast<Eigen::Index>(i)) = s.bases[i];
                                return b;
                              })
+      .def_readonly("rotations", &SearchSpace::rotations,
+                    "Per base, the palm's orientation (3×3); empty: every palm unturned (planar: always empty).")
+      .def(
+          "palm",
+          [](const SearchSpace& s, long b) {
+            if (b < 0 || static_cast<size_t>(b) >= s.bases.size())
+              throw py::index_error("palm: base " + std::to_string(b) + " is not one of the " +
+                                    std::to_string(s.bases.size()) + " bases");
+            return from_pose(s.palm(static_cast<size_t>(b)));
+          },
+          py::arg("base"), "Base b's palm pose (4×4): its position, turned by its rotation.")
       .def_readonly("grid_nx", &SearchSpace::grid_nx)
       .def_readonly("grid_ny", &SearchSpace::grid_ny)
       .def_readonly("enveloping_tolerance", &SearchSpace::enveloping_tolerance)
       .def_readonly("touch_tolerance", &SearchSpace::touch_tolerance);
 
   py::class_<Candidate>(m, "Candidate", "A candidate grasp: base position and one candidate point per finger.")
-      .def(py::init([](const Eigen::VectorXd& base, std::vector<int> points) {
-             return Candidate{lift_point(base, "base"), std::move(points)};
+      .def(py::init([](const Eigen::VectorXd& base, std::vector<int> points, const Eigen::Matrix3d& rotation) {
+             // the same checks as a pose's rotation block (a spatial palm's orientation)
+             Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+             m.topLeftCorner<3, 3>() = rotation;
+             to_pose(m);
+             return Candidate{lift_point(base, "base"), std::move(points), rotation};
            }),
-           py::arg("base"), py::arg("points"))
+           py::arg("base"), py::arg("points"), py::arg("rotation") = Eigen::Matrix3d::Identity())
       .def_readonly("base", &Candidate::base)
       .def_readonly("points", &Candidate::points)
+      .def_readonly("rotation", &Candidate::rotation, "The palm's orientation (spatial; the identity in the plane).")
+      .def_property_readonly("palm", [](const Candidate& c) { return from_pose(c.palm()); },
+                             "The palm pose (4×4): base turned by rotation.")
       .def("__repr__", [](const Candidate& c) {
         std::string p;
         for (int i : c.points) p += (p.empty() ? "" : ", ") + std::to_string(i);
@@ -168,7 +191,17 @@ void wrap_search(py::module_& m) {
                              "τ_max per joint (fingers in order) when the objective is MAX_TORQUE_RATIO; empty otherwise")
       .def_readonly("reference", &Scenario::reference)
       .def_property_readonly("candidate_count", &count_candidates)
-      .def("candidate_at", &candidate_at, py::arg("index"), "The candidate with this index in the fixed order.");
+      .def("candidate_at", &candidate_at, py::arg("index"), "The candidate with this index in the fixed order.")
+      .def(
+          "with_cone_approximation",
+          [](const Scenario& s, ConeApproximation approximation) {
+            if (s.space != Space::Spatial)
+              throw std::invalid_argument("with_cone_approximation: a planar scenario's friction cones are exact");
+            Scenario out = s;
+            out.cones.approximation = approximation;
+            return out;
+          },
+          py::arg("approximation"), "A copy with every friction cone replaced by the other m-sided pyramid (spatial).");
 
   py::class_<FingerPose>(m, "FingerPose", "One finger at one pose: joints, link points, contacts, mechanics.")
       .def_property_readonly("q", [](const FingerPose& f) { return Eigen::VectorXd(f.q); })
@@ -240,10 +273,7 @@ void wrap_search(py::module_& m) {
                              "\"optimal\", \"infeasible\", \"stopped\" (the time limit) or \"interrupted\" "
                              "(the progress callback or Ctrl-C).")
       .def_readonly("reason", &SearchResult::reason)
-      .def_property_readonly("rho", [](const SearchResult& r) {
-        // stopped or interrupted: the best found so far
-        return r.optimum_index >= 0 ? py::object(py::float_(r.rho)) : py::none();
-      })
+      .def_property_readonly("rho", &optional_rho)  // stopped or interrupted: the best found so far
       .def_property_readonly(
           "lower_bound",
           [](const SearchResult& r) {
@@ -325,6 +355,33 @@ void wrap_search(py::module_& m) {
       "(base clear of the object x candidate point) first failing that rule at that pose (column 0: B_r; "
       "tracks['none'][finger][0]: feasible tracks); candidates[rule]: candidates first failing it; "
       "examples: a few failures per rule (finger -1: the base's or the pair's rule; pose -1: B_r).");
+  py::class_<BracketResult>(m, "BracketResult",
+                            "A spatial scenario solved with the inscribed and the circumscribed m-sided pyramid: "
+                            "upper = ρ_in ≥ ρ_exact ≥ lower = ρ_out.")
+      .def_readonly("inscribed", &BracketResult::inscribed, "The search with inscribed pyramids (safe for the real cone).")
+      .def_readonly("circumscribed", &BracketResult::circumscribed, "The search with circumscribed pyramids.")
+      .def_property_readonly("upper", [](const BracketResult& b) { return optional_rho(b.inscribed); })
+      .def_property_readonly("lower", [](const BracketResult& b) { return optional_rho(b.circumscribed); })
+      .def_property_readonly("width", [](const BracketResult& b) {
+        const py::object up = optional_rho(b.inscribed), low = optional_rho(b.circumscribed);
+        return up.is_none() || low.is_none() ? py::object(py::none())
+                                              : py::object(py::float_(b.upper() - b.lower()));
+      });
+  m.def(
+      "solve_bracket",
+      [](const Scenario& s, const py::object& threads, bool exhaustive, double epsilon, double time_limit) {
+        SearchOptions o;
+        o.threads = thread_count(threads);
+        o.exhaustive = exhaustive;
+        o.epsilon = epsilon;
+        o.time_limit = time_limit;
+        py::gil_scoped_release release;
+        return solve_bracket(s, o);
+      },
+      py::arg("scenario"), py::arg("threads") = 1, py::arg("exhaustive") = false, py::arg("epsilon") = SearchOptions{}.epsilon,
+      py::arg("time_limit") = 0.0,
+      "Solve a spatial scenario twice, with inscribed and circumscribed pyramids (C++ solve_bracket): "
+      "ρ_in ≥ ρ_exact ≥ ρ_out. ValueError for a planar scenario (its cones are exact).");
   m.def("evaluate",
         [](const Scenario& s, const Candidate& c, const py::object& threads) {
           const int n = thread_count(threads);

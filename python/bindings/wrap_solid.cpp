@@ -5,6 +5,7 @@
 // not as a class of its own.
 #include "graspopt/solid.hpp"
 #include "graspopt/spatial_generators.hpp"
+#include "mesh_cast.hpp"
 #include "pose_cast.hpp"
 
 #include <pybind11/eigen.h>
@@ -17,24 +18,6 @@ using namespace graspopt;
 namespace graspopt_python {
 
 namespace {
-
-using VertexArray = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-using TriangleArray = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
-
-TriangleMesh to_mesh(const VertexArray& vertices, const TriangleArray& triangles) {
-  TriangleMesh m;
-  for (Eigen::Index i = 0; i < vertices.rows(); ++i) m.vertices.push_back(vertices.row(i).transpose());
-  for (Eigen::Index i = 0; i < triangles.rows(); ++i) m.triangles.push_back(triangles.row(i).transpose());
-  return m;
-}
-
-py::tuple from_mesh(const TriangleMesh& m) {
-  VertexArray v(m.vertices.size(), 3);
-  TriangleArray t(m.triangles.size(), 3);
-  for (size_t i = 0; i < m.vertices.size(); ++i) v.row(i) = m.vertices[i].transpose();
-  for (size_t i = 0; i < m.triangles.size(); ++i) t.row(i) = m.triangles[i].transpose();
-  return py::make_tuple(v, t);
-}
 
 std::vector<Eigen::Vector3d> rows_of(const VertexArray& points) {
   std::vector<Eigen::Vector3d> out;

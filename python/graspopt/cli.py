@@ -1,8 +1,8 @@
 """The ``graspopt`` command line.
 
     graspopt solve FILE [--out DIR] [--threads N] [--exhaustive] [--subsample N --seed S] [--time-limit SECONDS]
-                        [--quiet] [--no-figures]
-    graspopt evaluate FILE --base X Y --points I J ... [--out DIR] [--quiet] [--no-figures]
+                        [--quiet] [--no-figures] [--no-bracket]
+    graspopt evaluate FILE (--base X Y [Z] | --palm K) --points I J ... [--out DIR] [--quiet] [--no-figures]
     graspopt validate FILE
 
 Exit status: 0 success, 1 no candidate feasible (result.json still written),
@@ -30,7 +30,7 @@ import numpy as np
 from . import _core
 from .result_json import (clean, evaluation_dict, point_dim, reference_json, result_dict, rho_unit, split_per_finger,
                           torque_ratios, write_json_atomic, write_values_csv)
-from .result_json import refined_json
+from .result_json import bracket_json, refined_json
 from .scenario_file import ScenarioError, load_file
 
 EXIT_OK, EXIT_INFEASIBLE, EXIT_BAD_INPUT, EXIT_STOPPED, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
@@ -119,6 +119,8 @@ def make_parser() -> argparse.ArgumentParser:
     s.add_argument("--epsilon", type=_finite_float, metavar="E", help="tie tolerance of the bound (default: the file's solver.epsilon, itself 1e-9 by default)")
     s.add_argument("--quiet", action="store_true", help="no progress bar and no summary (errors still go to stderr)")
     s.add_argument("--no-figures", action="store_true", help="write result.json only")
+    s.add_argument("--no-bracket", action="store_true",
+                   help="spatial: solve with the file's friction pyramid only, not both (result.json without 'bracket')")
     s.add_argument("--refine", action="store_true",
                    help="refine the grid optimum continuously (base and contacts; planar) and add result.json's 'refined'")
     s.add_argument("--top", type=_positive_int, metavar="K", default=1,
@@ -133,7 +135,11 @@ def make_parser() -> argparse.ArgumentParser:
 
     e = sub.add_parser("evaluate", help="evaluate one candidate grasp (step 1 and Subproblem 1)")
     e.add_argument("file", metavar="FILE", help="scenario file (TOML, see docs/scenario-format.md)")
-    e.add_argument("--base", type=_finite_float, nargs=2, metavar=("X", "Y"), required=True, help="base position")
+    where = e.add_mutually_exclusive_group(required=True)
+    where.add_argument("--base", type=_finite_float, nargs="+", metavar="X",
+                       help="base position: X Y (planar), X Y Z (spatial, the palm unturned)")
+    where.add_argument("--palm", type=_non_negative_int, metavar="K",
+                       help="spatial: the K-th palm placement of the file's search (position and rotation)")
     e.add_argument("--points", type=_non_negative_int, nargs="+", metavar="I", required=True,
                    help="candidate point index per finger")
     e.add_argument("--out", metavar="DIR", help="write DIR/result.json, grasp.png and worst_case.png (default: nothing written)")
@@ -199,7 +205,7 @@ def _fmt_vec(v) -> str:
 
 def describe_grasp(scenario, ev, indent: str = "  ") -> list[str]:
     d = point_dim(scenario)
-    lines = [f"{indent}base at {_fmt_vec(np.asarray(ev.candidate.base)[:d])}"]
+    lines = [f"{indent}base at {_fmt_vec(np.asarray(ev.candidate.base)[:d])}" + _palm_turn(scenario, ev.candidate)]
     for i, (finger, track) in enumerate(zip(scenario.hand.fingers, ev.fingers)):
         k = ev.candidate.points[i]
         p = np.asarray(scenario.object.candidates[k].point)[:d]
@@ -215,6 +221,22 @@ def describe_grasp(scenario, ev, indent: str = "  ") -> list[str]:
             text += "; " + ", ".join(env)
         lines.append(text)
     return lines
+
+
+def _palm_turn(scenario, candidate) -> str:
+    """Spatial: the palm's rotation as an angle about an axis (nothing for the identity, nor in the plane)."""
+    if scenario.space != _core.Space.SPATIAL:
+        return ""
+    R = np.asarray(candidate.rotation, dtype=float)
+    angle = math.acos(max(-1.0, min(1.0, (np.trace(R) - 1) / 2)))
+    if angle < 1e-9:
+        return ", palm unturned"
+    if math.pi - angle < 1e-6:  # a half turn: the axis from R + I's largest column
+        col = (R + np.eye(3))[:, int(np.argmax(np.diag(R)))]
+        axis = col / np.linalg.norm(col)
+    else:
+        axis = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]]) / (2 * math.sin(angle))
+    return f", palm turned {math.degrees(angle):.4g}° about {_fmt_vec(axis)}"
 
 
 def _worst_lines(scenario, ev) -> list[str]:
@@ -277,7 +299,7 @@ class _OutputFolder:
     file beside the folder (fcntl.flock, released when the process ends) keeps a second solve out.
     Files in the old folder that graspopt does not write are carried over into the new one."""
 
-    OURS = {"result.json", "grasp.png", "base_map.png", "worst_case.png", "refined.png"}
+    OURS = {"result.json", "grasp.png", "base_map.png", "worst_case.png", "refined.png", "grasp.html"}
 
     def __init__(self, out_dir: Path):
         self.final = out_dir
@@ -416,12 +438,23 @@ def _solve_into(args, loaded, opts: dict, folder: "_OutputFolder") -> int:
             bar(done, total, incumbent, phase)
             return not ctrl_c.hit
 
+        limit, started = opts.get("time_limit", 0.0), time.monotonic()
+
+        def run(scenario, first: bool = True):
+            # --time-limit bounds the whole command: the bracket's second search gets what the first left
+            left = limit if first or not limit else max(1e-3, limit - (time.monotonic() - started))
+            return _core.solve(scenario, threads=opts["threads"], exhaustive=opts["exhaustive"], epsilon=opts["epsilon"],
+                               subsample=opts["subsample"], seed=opts["seed"], progress=progress,
+                               top=args.top if first else 1, keep_values=first and args.values is not None,
+                               per_base=first and not args.no_figures and sc.space == _core.Space.PLANAR,  # planar map
+                               time_limit=left)
+
         try:
-            result = _core.solve(sc, threads=opts["threads"], exhaustive=opts["exhaustive"], epsilon=opts["epsilon"],
-                                 subsample=opts["subsample"], seed=opts["seed"], progress=progress, top=args.top,
-                                 keep_values=args.values is not None,
-                                 per_base=not args.no_figures and sc.space == _core.Space.PLANAR,  # base map: planar
-                                 time_limit=opts.get("time_limit", 0.0))
+            result = run(sc)
+            other = None  # the search with the other pyramid, for the bracket
+            if (sc.space == _core.Space.SPATIAL and not args.no_bracket and not ctrl_c.hit
+                    and result.status in ("optimal", "infeasible")):
+                other = run(sc.with_cone_approximation(_other_pyramid(sc)), first=False)
         finally:
             bar.close()
     stopped = result.status in ("stopped", "interrupted")
@@ -430,6 +463,13 @@ def _solve_into(args, loaded, opts: dict, folder: "_OutputFolder") -> int:
         reason = "interrupted by Ctrl-C (SIGINT) before the optimum was proved"
     ref = reference_json(sc)
     data = result_dict(sc, result, source=str(args.file), reference=ref, options=opts, reason=reason if stopped else None)
+    bracket_note = None
+    if other is not None and not ctrl_c.hit:
+        if other.status in ("optimal", "infeasible"):
+            inscribed, circumscribed = (result, other) if _inscribed(sc) else (other, result)
+            data["bracket"] = bracket_json(sc, inscribed, circumscribed)
+        else:  # the time limit ran out in the second search: the file's own answer stands, unbracketed
+            bracket_note = f"  bracket: none, the {_other_pyramid(sc).name.lower()} pyramid's search stopped ({other.reason})"
     refined = _refine(sc, result) if args.refine and not stopped and not ctrl_c.hit else None
     if refined is not None:
         data["refined"] = refined_json(sc, refined)
@@ -465,6 +505,10 @@ def _solve_into(args, loaded, opts: dict, folder: "_OutputFolder") -> int:
         _say(q, f"{sc.name}: infeasible: {result.reason or 'no candidate is feasible'}")
         if data["stats"]["feasible"] == 0:
             _say(q, f"  to see which step-1 rules reject the candidates, and where: graspopt diagnose {args.file}")
+    if "bracket" in data:
+        _say(q, bracket_line(sc, data["bracket"], args.file))
+    elif bracket_note:
+        _say(q, bracket_note)
     if refined is not None:
         _say(q, refined_line(sc, refined))
     ref_json, _ = ref
@@ -476,6 +520,28 @@ def _solve_into(args, loaded, opts: dict, folder: "_OutputFolder") -> int:
     _say(q, _stats_line(data["stats"]))
     _say(q, f"  wrote {path}" + (", " + ", ".join(str(f.name) for f in figures) if figures else ""))
     return EXIT_OK if result.status == "optimal" else EXIT_INFEASIBLE
+
+
+def _inscribed(sc) -> bool:
+    return sc.cones.approximation == _core.ConeApproximation.INSCRIBED
+
+
+def _other_pyramid(sc):
+    """The pyramid the file did not choose: the bracket's other side."""
+    return _core.ConeApproximation.CIRCUMSCRIBED if _inscribed(sc) else _core.ConeApproximation.INSCRIBED
+
+
+def bracket_line(sc, b: dict, file) -> str:
+    """The bracket in words: ρ_in ≥ ρ_exact ≥ ρ_out, its width, which answer is the safe one."""
+    unit, m = rho_unit(sc), b["sides"]
+    if b["inscribed"] is None or b["circumscribed"] is None:
+        side = "inscribed" if b["inscribed"] is None else "circumscribed"
+        return f"  bracket ({m}-sided pyramids): no feasible grasp under the {side} pyramid, so no bracket"
+    chosen = "inscribed" if _inscribed(sc) else "circumscribed"
+    return (f"  bracket ({m}-sided pyramids): {b['inscribed']:.6f} ≥ ρ_exact ≥ {b['circumscribed']:.6f} {unit}, "
+            f"width {b['width']:.3g} ({100 * b['width'] / b['inscribed']:.2g} %); the optimum above is the "
+            f"{chosen} one" + ("" if chosen == "inscribed" else " (the inscribed one is safe for the real cone)")
+            + f"; more sides narrow it (solver.cone_sides in {Path(str(file)).name})")
 
 
 def _refine(sc, result):
@@ -528,8 +594,8 @@ def _cmd_evaluate(args) -> int:
         raise _OptionError("--points: expected distinct candidate points (one per finger)")
     if args.out:
         _check_writable(Path(args.out))
+    cand = _evaluated_candidate(sc, args)
     t0 = time.perf_counter()
-    cand = _core.Candidate(np.array(args.base, dtype=float), list(args.points))
     ev = _core.evaluate(sc, cand)
     seconds = time.perf_counter() - t0
     data = evaluation_dict(sc, ev, source=str(args.file), seconds=seconds)
@@ -550,6 +616,23 @@ def _cmd_evaluate(args) -> int:
             lambda figs: figs.write_evaluation(loaded, ev, args.out), sc)
         _say(q, f"  wrote {path}" + (", " + ", ".join(str(f.name) for f in figures) if figures else ""))
     return EXIT_OK if data["status"] == "optimal" else EXIT_INFEASIBLE
+
+
+def _evaluated_candidate(sc, args):
+    """evaluate's candidate: --base X Y (planar) or X Y Z (spatial, palm unturned), or --palm K (spatial)."""
+    spatial = sc.space == _core.Space.SPATIAL
+    if args.palm is not None:
+        if not spatial:
+            raise _OptionError("--palm: a planar scenario has no palm placements; give --base X Y")
+        bases = np.asarray(sc.search.bases)
+        if args.palm >= len(bases):
+            raise _OptionError(f"--palm: expected an index below {len(bases)} (the file's palm placements), "
+                               f"got {args.palm}")
+        return _core.Candidate(bases[args.palm], list(args.points), np.asarray(sc.search.palm(args.palm))[:3, :3])
+    want = 3 if spatial else 2
+    if len(args.base) != want:
+        raise _OptionError(f"--base: expected {want} numbers ({'X Y Z' if spatial else 'X Y'}), got {len(args.base)}")
+    return _core.Candidate(np.array(args.base, dtype=float), list(args.points))
 
 
 def _where(pose: int) -> str:
@@ -617,16 +700,16 @@ def _cmd_diagnose(args) -> int:
 
 
 def _draw(write, scenario) -> list:
-    """write(the figures module) -> the paths it wrote; nothing, with a warning, without matplotlib or for a
-    spatial scenario (its figures, graspopt.figures3d's grasp.html and grasp.png, are not wired to the
-    command line yet)."""
-    if scenario.space == _core.Space.SPATIAL:
-        print("graspopt: note: no figures for a spatial scenario yet (result.json only)", file=sys.stderr)
-        return []
-    try:
-        from . import figures as figs  # matplotlib only when drawing
-    except ImportError as e:  # matplotlib is an optional dependency (graspopt[figures])
-        print(f"graspopt: warning: no figures ({e}); install matplotlib or pass --no-figures", file=sys.stderr)
+    """write(the figures module) -> the paths it wrote: graspopt.figures for a planar scenario, graspopt.figures3d
+    (grasp.html, grasp.png) for a spatial one; nothing, with a warning, without matplotlib (or plotly)."""
+    try:  # matplotlib (and for 3-D plotly) only when drawing: optional dependencies (graspopt[figures])
+        if scenario.space == _core.Space.SPATIAL:
+            import plotly  # noqa: F401  (grasp.html)
+            from . import figures3d as figs
+        else:
+            from . import figures as figs
+    except ImportError as e:
+        print(f"graspopt: warning: no figures ({e}); install matplotlib and plotly or pass --no-figures", file=sys.stderr)
         return []
     return write(figs)
 

@@ -403,10 +403,10 @@ def _nice(x: float) -> float:
     return max(m * e for m in (1, 2, 5) if m * e <= x * (1 + 1e-12))
 
 
-def torque_bars(ax, finger_names, torques, rho: float, sym: str, pose, limits=None, legend_loc="lower right"):
+def torque_bars(ax, finger_names, torques, rho: float, sym: str, where: str, limits=None, legend_loc="lower right"):
     """The joint torques at the worst case as bars, one colour per finger, ±ρ
     dashed. torques: per finger, its joints' τ (N·m); limits (per finger, per
-    joint τ_max) when the objective is the ratio: then the bars are τ_k / τ_max,k.
+    joint τ_max) when the objective is the ratio: then the bars are τ_k / τ_max,k; where: the worst pose's name.
     Shared by the planar worst_case.png and the spatial grasp.png (figures3d)."""
     ratio = limits is not None
     labels, vals, cols = [], [], []
@@ -426,7 +426,7 @@ def torque_bars(ax, finger_names, torques, rho: float, sym: str, pose, limits=No
     ax.set_ylabel("joint torque over its limit, τ_k / τ_max,k" if ratio else "joint torque τ [N·m]")
     ax.set_ylim(-1.15 * rho, 1.15 * rho)
     ax.legend(fontsize=8, loc=legend_loc)
-    ax.set_title(f"joint torques at the worst case (pose {pose})", fontsize=10)
+    ax.set_title(f"joint torques at the worst case ({where})", fontsize=10)
     ax.grid(True, axis="y", lw=0.3)
 
 
@@ -445,7 +445,7 @@ def draw_worst_case(loaded, ev, rho: Optional[float] = None):
     # With per-joint limits in the objective each bar is τ_k / τ_max,k, so ±ρ bounds them all.
     limits = ([np.asarray(sc.hand.fingers[i].effort_limits, dtype=float) for i in range(len(torques))]
               if ratio_objective(sc) else None)
-    torque_bars(a0, [_finger_name(sc, i) for i in range(len(torques))], torques, rho, sym, pose, limits)
+    torque_bars(a0, [_finger_name(sc, i) for i in range(len(torques))], torques, rho, sym, f"pose {pose}", limits)
 
     markers = _draw_grasp(a1, sc, ev, pose, contacts=False)
     verts = np.asarray(sc.object.placed_vertices(sc.poses[pose]))[:, :2]

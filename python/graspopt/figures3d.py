@@ -495,7 +495,7 @@ def draw_grasp(scene: SpatialScene):
     if bars:
         ax = fig.add_subplot(gs[-1])
         torque_bars(ax, [scene.finger_name(i) for i in range(len(scene.torques))], scene.torques, scene.rho, "ρ",
-                    scene.worst_pose, legend_loc="best")  # clear of the bars' value labels
+                    scene.pose_name(scene.worst_pose), legend_loc="best")  # clear of the bars' value labels
     handles = [Patch(facecolor=(0.8, 0.8, 0.8, 0.5), edgecolor="0.5", label="object")]
     handles += [Patch(facecolor=finger_colour(i), label=scene.finger_name(i)) for i in range(scene.finger_count)]
     if any(scene.palm):
@@ -525,3 +525,79 @@ def grasp_png(scene: SpatialScene, path) -> Path:
     fig.savefig(path, dpi=DPI)
     plt.close(fig)
     return Path(path)
+
+
+# ----------------------------------------------------------------------------------------------- from a solve
+LINK_RADIUS = 0.006  # m: how thick a link of radius 0 (a segment, as step 1 sees it) is drawn
+
+
+def _finger_pose(track, k: int):
+    """A FingerTrack at scene pose k (0: B_r, k ≥ 1: S_B's pose k − 1)."""
+    return track.reference if k == 0 else track.poses[k - 1]
+
+
+def _palm_meshes(scenario, candidate, sides: int) -> list:
+    """The hand's base segments (the palm's outline step 1 keeps off the object) as capsules, placed by the palm pose."""
+    R, t = np.asarray(candidate.rotation, float), np.asarray(candidate.base, float)
+    return [capsule_mesh(t + R @ np.asarray(a, float), t + R @ np.asarray(b, float), LINK_RADIUS, sides)
+            for a, b in scenario.hand.base_segments]
+
+
+def scene_from_evaluation(scenario, ev, name: Optional[str] = None, sides: int = 16) -> SpatialScene:
+    """The SpatialScene of one evaluated, feasible spatial grasp (``graspopt.evaluate`` or a search's optimum):
+    the object's surface placed at B_r and at every pose of S_B, each finger's links as capsules along the joint
+    chain step 1 checked (their own radius, or LINK_RADIUS for a segment), the contacts at each pose and, at the
+    worst case, the contact forces (on the object) and the joint torques."""
+    from .result_json import split_per_finger  # the worst case cut per finger, as result.json reports it
+
+    if scenario.space != _core.Space.SPATIAL:
+        raise ValueError("scene_from_evaluation: a spatial scenario is needed (planar grasps: graspopt.figures)")
+    if not ev.feasible:
+        raise ValueError(f"scene_from_evaluation: the grasp is infeasible ({ev.reason or ev.rejection})")
+    vertices, triangles = scenario.object.surface
+    poses = [np.asarray(scenario.reference_pose)] + [np.asarray(P) for P in scenario.poses]
+    radii = [[max(float(link.radius), LINK_RADIUS if link.radius == 0 else 0.0) for link in f.links]
+             for f in scenario.hand.fingers]
+    palm = _palm_meshes(scenario, ev.candidate, sides)
+    fingers, contacts = [], []
+    for k in range(len(poses)):
+        at, cs = [], []
+        for i, track in enumerate(ev.fingers):
+            fp = _finger_pose(track, k)
+            pts = np.asarray(fp.points, float)
+            at.append([capsule_mesh(a, b, r, sides) for a, b, r in zip(pts[:-1], pts[1:], radii[i])
+                       if np.linalg.norm(b - a) > 1e-9])
+            cs += [SpatialContact(i, c.point, c.normal, "enveloping" if c.kind == _core.ContactKind.ENVELOPING
+                                  else "fingertip") for c in fp.contacts]
+        fingers.append(at)
+        contacts.append(cs)
+    torques, forces, _ = split_per_finger(scenario, ev)
+    worst = int(ev.worst[0]) + 1
+    approximation = ("circumscribed" if scenario.cones.approximation == _core.ConeApproximation.CIRCUMSCRIBED
+                     else "inscribed")
+    return SpatialScene(
+        name=name or scenario.name, object_vertices=vertices, object_triangles=triangles, poses=poses,
+        fingers=fingers, palm=[palm] * len(poses), contacts=contacts, worst_pose=worst,
+        forces=[f for per in forces for f in per], friction=float(scenario.object.friction),
+        cone_sides=int(scenario.cones.sides), cone_approximation=approximation,
+        finger_names=[f.name or f"finger {i + 1}" for i, f in enumerate(scenario.hand.fingers)],
+        pose_names=["B_r"] + [f"pose {p}" for p in range(len(poses) - 1)],
+        torques=[list(t) for t in torques], rho=float(ev.rho),
+        hand_note=f"links drawn as capsules on their joint chains (a segment link as {LINK_RADIUS * 1000:g} mm)")
+
+
+def write_evaluation(loaded, ev, out_dir, name: Optional[str] = None) -> list:
+    """grasp.html and grasp.png of one feasible spatial grasp (figures.write_evaluation's counterpart), the page
+    opening on its worst pose."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    scene = scene_from_evaluation(loaded.scenario, ev, name)
+    return [grasp_html(scene, out / "grasp.html", start=scene.worst_pose), grasp_png(scene, out / "grasp.png")]
+
+
+def write_all(loaded, result, out_dir, threads: int = 0, refined=None) -> list:
+    """A spatial search's figures (figures.write_all's counterpart): grasp.html and grasp.png of the optimum;
+    nothing when no grasp is feasible (no base map: palms are not a plane grid)."""
+    if result.status != "optimal":
+        return []
+    return write_evaluation(loaded, result.optimum, out_dir)

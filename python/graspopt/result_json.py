@@ -133,7 +133,30 @@ def optimum_json(scenario, ev) -> dict:
         "enveloping": bool(ev.enveloping),
         "enveloped_vertices": envelops,
         "epsilon_quality": epsilon_quality(scenario, ev),
+        **palm_json(scenario, ev.candidate),
     }
+
+
+def palm_json(scenario, candidate) -> dict:
+    """Spatial: {"palm": its position and rotation (rows)}; planar: nothing (the base is the whole placement)."""
+    if scenario.space != _core.Space.SPATIAL:
+        return {}
+    return {"palm": {"position": _vec(candidate.base), "rotation": [_vec(row) for row in np.asarray(candidate.rotation)]}}
+
+
+def bracket_json(scenario, inscribed, circumscribed) -> dict:
+    """The bracket ρ_in ≥ ρ_exact ≥ ρ_out of two searches of one spatial scenario, with the inscribed and the
+    circumscribed m-sided pyramid (SearchResult each); the inscribed optimum is the answer safe for the real cone."""
+    def rho(r):
+        return _num(r.rho) if r.status == "optimal" else None
+
+    upper, lower = rho(inscribed), rho(circumscribed)
+    width = None if upper is None or lower is None else upper - lower
+    if width is not None and abs(width) <= 1e-12 * max(1.0, abs(upper)):
+        width = 0.0  # the two models agree (e.g. forces in a plane of an aligned pyramid): round-off is no width
+    out = {"sides": int(scenario.cones.sides), "inscribed": upper, "circumscribed": lower, "width": width,
+           "circumscribed_optimum": optimum_json(scenario, circumscribed.optimum) if lower is not None else None}
+    return out
 
 
 def worst_json(scenario, ev) -> dict:
