@@ -56,9 +56,9 @@ def planar_result():
 _tmp = {}
 
 
-def _solve(path, name):
+def _solve(path, name, *options):
     out = _tmp["dir"] / name
-    assert cli.main(["solve", str(path), "--out", str(out), "--quiet", "--no-figures"]) == 0
+    assert cli.main(["solve", str(path), "--out", str(out), "--quiet", "--no-figures", *options]) == 0
     return out / "result.json"
 
 
@@ -89,14 +89,19 @@ def test_a_deeper_box_changes_nothing(planar_result):
     """Depth is out of the plane: every contact and link stays at z = 0, so the answer is the same."""
     data_path = _tmp["dir"] / "deep.toml"
     data_path.write_text(graspopt.dump(spatial_case1(depth=0.2)))
-    data = json.loads(_solve(data_path, "deep").read_text())
+    data = json.loads(_solve(data_path, "deep", "--no-bracket").read_text())
     assert data["rho"] == pytest.approx(planar_result["rho"], rel=1e-9, abs=0)
 
 
-def test_spatial_solve_writes_no_planar_figures_and_says_so(capsys):
-    path = _tmp["dir"] / "fig.toml"
-    path.write_text(graspopt.dump(spatial_case1()))
-    out = _tmp["dir"] / "fig"
-    assert cli.main(["solve", str(path), "--out", str(out)]) == 0
-    assert sorted(p.name for p in out.iterdir()) == ["result.json"]
-    assert "no figures for a spatial scenario" in capsys.readouterr().err
+def test_the_bracket_of_the_aligned_four_sided_pyramid_is_closed(planar_result):
+    """The aligned 4-sided pyramids bound a contact's in-plane tangential force t by μ n either way (inscribed:
+    |t| + |t_z| ≤ μ n; circumscribed: |t| ≤ μ n and |t_z| ≤ μ n), and an out-of-plane force t_z costs no torque
+    of these z-axis joints but balances nothing the in-plane sets ask: so both searches give the planar ρ, and
+    the command line's bracket (both pyramids solved) has width 0."""
+    data = json.loads((_tmp["dir"] / "spatial" / "result.json").read_text())
+    b = data["bracket"]
+    assert b["sides"] == 4
+    assert b["inscribed"] == pytest.approx(planar_result["rho"], rel=1e-9, abs=0)
+    assert b["circumscribed"] == pytest.approx(planar_result["rho"], rel=1e-9, abs=0)
+    assert b["width"] == pytest.approx(0.0, abs=1e-12)
+    assert b["circumscribed_optimum"]["points"] == planar_result["optimum"]["points"]
