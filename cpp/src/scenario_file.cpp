@@ -697,7 +697,7 @@ Object read_solid_object(const Reader& r, const Table& t) {
   const std::string shape = r.string(t.raw("shape", "\"box\", \"cylinder\", \"polyhedron\" or \"mesh\""), t.at("shape"),
                                      {"box", "cylinder", "polyhedron", "mesh"});
   auto only = [&](const std::vector<std::string>& keys, const std::string& owner) {
-    for (const std::string& k : {"size", "radius", "height", "sides", "vertices", "file", "scale"})
+    for (const char* k : {"size", "radius", "height", "sides", "vertices", "file", "scale"})
       if (std::find(keys.begin(), keys.end(), k) == keys.end()) t.forbid(k, "not a key of shape " + str_repr(owner));
   };
   for (const char* k : {"width", "weight", "g", "inertia"})
