@@ -19,6 +19,7 @@ set(GRASPOPT_SOURCES
   src/spatial_step1.cpp
   src/step1_common.cpp
   src/convex_solid.cpp
+  src/mesh_solid.cpp
   src/search/step1_table.cpp
   src/search/lp_block_cache.cpp
   src/search/refinement_helper.cpp

@@ -59,7 +59,7 @@ Eigen::Vector3d nearest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vecto
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
-ConvexSolid convex_solid(const TriangleMesh& mesh) {
+std::optional<ConvexSolid> convex_solid_if_convex(const TriangleMesh& mesh) {
   ConvexSolid s;
   double extent = 0.0;
   for (const auto& v : mesh.vertices) extent = std::max(extent, v.cwiseAbs().maxCoeff());
@@ -81,9 +81,7 @@ ConvexSolid convex_solid(const TriangleMesh& mesh) {
   }
   for (size_t i = 0; i < s.normals.size(); ++i)
     for (const auto& v : mesh.vertices)
-      if (s.plane_distance(i, v) > tol)
-        throw std::invalid_argument("object: step 1 of a spatial scenario takes convex objects; a vertex lies " +
-                                    std::to_string(s.plane_distance(i, v)) + " m outside a face's plane");
+      if (s.plane_distance(i, v) > tol) return std::nullopt;
   // Each undirected edge with the planes of the triangles on it: sharp when they differ.
   std::map<std::pair<int, int>, std::vector<size_t>> planes_at;
   for (size_t t = 0; t < mesh.triangles.size(); ++t)

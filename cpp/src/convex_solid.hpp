@@ -9,6 +9,7 @@
 #include "graspopt/types.hpp"
 
 #include <array>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -27,10 +28,9 @@ struct ConvexSolid {
   double plane_distance(size_t i, const Eigen::Vector3d& x) const { return normals[i].dot(x) - offsets[i]; }
 };
 
-/// \brief The solid a closed mesh bounds, when convex.
-/// \throws std::invalid_argument if a vertex lies outside a face's plane by
-///   more than 1e-9 × the mesh's extent (not convex).
-ConvexSolid convex_solid(const TriangleMesh& mesh);
+/// \brief The solid a closed mesh bounds, when convex; none when a vertex
+/// lies outside a face's plane by more than 1e-9 × the mesh's extent.
+std::optional<ConvexSolid> convex_solid_if_convex(const TriangleMesh& mesh);
 
 /// The same solid moved by `pose`.
 ConvexSolid placed(const ConvexSolid& solid, const Pose& pose);

@@ -1,11 +1,14 @@
 // The spatial step 1 (docs/decisions.md, "Spatial step 1"): the planar
-// rules (planar_step1.cpp) on a convex solid in 3-D. Links are the segments
+// rules (planar_step1.cpp) on a solid in 3-D. Links are the segments
 // between a finger's joint origins and its contact point; the object's sharp
 // edges play the part of the polygon's vertices (what a link may envelop);
-// the palm pose turns the whole hand.
+// the palm pose turns the whole hand. A convex object is half-spaces
+// (convex_solid.hpp), any other closed mesh a MeshSolid (mesh_solid.hpp:
+// "Non-convex objects in spatial step 1").
 #include "spatial_step1.hpp"
 
 #include "convex_solid.hpp"
+#include "mesh_solid.hpp"
 #include "step1_common.hpp"
 
 #include "graspopt/collision.hpp"
@@ -23,7 +26,8 @@ namespace {
 
 struct PlacedSolid {
   Pose pose;
-  geometry::ConvexSolid solid;
+  Pose inverse;                 // hand frame → object frame (the mesh path's queries)
+  geometry::ConvexSolid solid;  // the convex path's solid, placed (empty on the mesh path)
 };
 
 // Joint angles of one finger for one target, or why there are none.
@@ -42,12 +46,23 @@ Eigen::Vector3d normal_toward(const Eigen::Vector3d& along, const Eigen::Vector3
 
 class SpatialStep1 final : public Step1 {
  public:
-  explicit SpatialStep1(const Scenario& s) : s_(s) {
+  SpatialStep1(const Scenario& s, detail::SpatialObjectPath path) : s_(s) {
     if (s.object.surface.triangles.empty())
       throw FieldError("object.surface", "a spatial scenario's object needs its surface (a box, cylinder, polyhedron or mesh)");
-    const geometry::ConvexSolid solid = geometry::convex_solid(s.object.surface);
-    reference_ = PlacedSolid{s.reference_pose, geometry::placed(solid, s.reference_pose)};
-    for (const Pose& p : s.poses) poses_.push_back(PlacedSolid{p, geometry::placed(solid, p)});
+    std::optional<geometry::ConvexSolid> convex;
+    if (path == detail::SpatialObjectPath::Automatic) convex = geometry::convex_solid_if_convex(s.object.surface);
+    if (!convex) {
+      try {
+        mesh_ = std::make_shared<const geometry::MeshSolid>(s.object.surface);
+      } catch (const std::invalid_argument& e) {
+        throw FieldError("object.surface", std::string("must bound a solid: ") + e.what());
+      }
+    }
+    auto place = [&](const Pose& p) {
+      return PlacedSolid{p, p.inverse(), convex ? geometry::placed(*convex, p) : geometry::ConvexSolid{}};
+    };
+    reference_ = place(s.reference_pose);
+    for (const Pose& p : s.poses) poses_.push_back(place(p));
     object_shapes_.push_back(Shape::mesh(s.object.surface));
     const HandModel* urdf = s.hand.urdf.get();
     for (size_t i = 0; i < s.hand.fingers.size(); ++i) {
@@ -66,9 +81,13 @@ class SpatialStep1 final : public Step1 {
 
   bool base_clear(const Pose& palm) const override {
     auto clear_at = [&](const PlacedSolid& obj) {
-      for (const auto& seg : s_.hand.base_segments)
-        if (geometry::segment_solid_distance(obj.solid, palm * seg.first, palm * seg.second) <= s_.search.touch_tolerance)
+      const double touch = s_.search.touch_tolerance;
+      for (const auto& seg : s_.hand.base_segments) {
+        const Eigen::Vector3d a = palm * seg.first, b = palm * seg.second;
+        if (mesh_ ? mesh_->segment_within(obj.inverse * a, obj.inverse * b, touch)
+                  : geometry::segment_solid_distance(obj.solid, a, b) <= touch)
           return false;
+      }
       if (s_.hand.urdf) {  // the URDF palm's own collision geometry, through FCL
         const Clearance c = s_.hand.urdf->palm_object(object_shapes_, obj.pose, palm);
         if (c.colliding || c.distance <= s_.search.touch_tolerance) return false;
@@ -170,10 +189,26 @@ class SpatialStep1 final : public Step1 {
     out.points.resize(3, links + 1);
     link_points(finger, ws, palm, out.q, out.points);
     if (s_.hand.urdf) out.points.col(links) = target;  // the last link reaches its contact, not its frame's origin
-    const double delta = s_.search.enveloping_tolerance, touch = s_.search.touch_tolerance;
-    const geometry::ConvexSolid& solid = obj.solid;
+    const double touch = s_.search.touch_tolerance;
     out.enveloping.setConstant(links, -1);
+    const Rejection r = mesh_ ? mesh_links(obj, target, out) : convex_links(obj.solid, target, out);
+    if (r != Rejection::None) return r;
 
+    // A URDF finger's links are solids too (FCL): each but the tip link
+    // (which touches by construction) and an enveloping one must stay clear.
+    if (s_.hand.urdf) {
+      const std::vector<Clearance> c =
+          s_.hand.urdf->finger_object(finger_index, Eigen::VectorXd(out.q), object_shapes_, obj.pose, palm);
+      for (int k = 0; k + 1 < links; ++k)
+        if (out.enveloping[k] < 0 && (c[k].colliding || c[k].distance <= touch)) return Rejection::LinkObject;
+    }
+    return Rejection::None;
+  }
+
+  // The link rules on a convex solid (hand frame), out.enveloping filled.
+  Rejection convex_links(const geometry::ConvexSolid& solid, const Eigen::Vector3d& target, FingerPose& out) const {
+    const double delta = s_.search.enveloping_tolerance, touch = s_.search.touch_tolerance;
+    const int links = static_cast<int>(out.enveloping.size());
     // Links before the last: clear of the object, or enveloping one sharp
     // edge within δ and reaching no deeper than δ into the object.
     for (int k = 0; k + 1 < links; ++k) {
@@ -195,15 +230,6 @@ class SpatialStep1 final : public Step1 {
       }
     }
 
-    // A URDF finger's links are solids too (FCL): each but the tip link
-    // (which touches by construction) and an enveloping one must stay clear.
-    if (s_.hand.urdf) {
-      const std::vector<Clearance> c =
-          s_.hand.urdf->finger_object(finger_index, Eigen::VectorXd(out.q), object_shapes_, obj.pose, palm);
-      for (int k = 0; k + 1 < links; ++k)
-        if (out.enveloping[k] < 0 && (c[k].colliding || c[k].distance <= touch)) return Rejection::LinkObject;
-    }
-
     // The last link meets the object only at its contact: its joint lies
     // strictly outside the plane of the face the contact is on (the object
     // is convex, so the whole link but the contact is then outside it).
@@ -220,6 +246,35 @@ class SpatialStep1 final : public Step1 {
     return Rejection::None;
   }
 
+  // The same rules on any closed mesh (docs/decisions.md, "Non-convex
+  // objects in spatial step 1"), in the object's frame: the ridges (convex
+  // sharp edges) are what a link may envelop, the depth is measured to the
+  // surface, and the last link is tested against every triangle.
+  Rejection mesh_links(const PlacedSolid& obj, const Eigen::Vector3d& target, FingerPose& out) const {
+    const double delta = s_.search.enveloping_tolerance, touch = s_.search.touch_tolerance;
+    const int links = static_cast<int>(out.enveloping.size());
+    const geometry::MeshSolid& m = *mesh_;
+    for (int k = 0; k + 1 < links; ++k) {
+      const Eigen::Vector3d a = obj.inverse * out.points.col(k), b = obj.inverse * out.points.col(k + 1);
+      const std::vector<int> near = m.ridges_within(a, b, delta);
+      if (near.size() > 1) return Rejection::LinkObject;
+      if (near.size() == 1) {
+        if (m.reaches_deeper(a, b, delta)) return Rejection::LinkObject;
+        // The centre must lie into the solid from the ridge (always so on a
+        // convex solid): else the normal would pull (a handle's inner edge).
+        const auto& ridge = m.ridges()[near[0]];
+        const Eigen::Vector3d p = geometry::nearest_points(a, b, ridge.first, ridge.second).second;
+        if (!m.enters_at_ridge(near[0], -p)) return Rejection::LinkObject;
+        out.enveloping[k] = near[0];
+      } else if (m.segment_within(a, b, touch)) {
+        return Rejection::LinkObject;
+      }
+    }
+    if (!m.meets_only_at(obj.inverse * out.points.col(links - 1), obj.inverse * target, touch))
+      return Rejection::LinkObject;
+    return Rejection::None;
+  }
+
   // The contacts of an allowed finger pose: the fingertip first, then one per enveloping link.
   std::vector<Contact> contacts_of(const PlacedSolid& obj, int finger_index, int point, const FingerPose& fp) const {
     const int links = static_cast<int>(fp.enveloping.size());
@@ -229,9 +284,15 @@ class SpatialStep1 final : public Step1 {
                                s_.object.friction, ContactKind::Fingertip});
     for (int k = 0; k + 1 < links; ++k) {
       if (fp.enveloping[k] < 0) continue;
-      const auto& edge = obj.solid.edges[fp.enveloping[k]];
       const Eigen::Vector3d a = fp.points.col(k), b = fp.points.col(k + 1);
-      const Eigen::Vector3d p = geometry::nearest_points(a, b, edge.first, edge.second).second;  // on the object
+      Eigen::Vector3d p;  // the edge's point nearest the link: on the object
+      if (mesh_) {
+        const auto& edge = mesh_->ridges()[fp.enveloping[k]];
+        p = obj.pose * geometry::nearest_points(obj.inverse * a, obj.inverse * b, edge.first, edge.second).second;
+      } else {
+        const auto& edge = obj.solid.edges[fp.enveloping[k]];
+        p = geometry::nearest_points(a, b, edge.first, edge.second).second;
+      }
       contacts.push_back(Contact{finger_index, k, p, normal_toward(b - a, obj.pose.translation(), p),
                                  s_.object.friction, ContactKind::Enveloping});
     }
@@ -247,6 +308,7 @@ class SpatialStep1 final : public Step1 {
   const Scenario& s_;
   PlacedSolid reference_;
   std::vector<PlacedSolid> poses_;
+  std::shared_ptr<const geometry::MeshSolid> mesh_;  // the mesh path (object frame); null: convex
   std::vector<Shape> object_shapes_;  // the surface, for FCL queries of a URDF palm
   std::vector<GeneralIk> general_;     // per finger
   std::vector<std::optional<PlanarFingerIk>> planar_;
@@ -256,8 +318,8 @@ class SpatialStep1 final : public Step1 {
 }  // namespace
 
 namespace detail {
-std::unique_ptr<const Step1> make_spatial_step1(const Scenario& scenario) {
-  return std::make_unique<SpatialStep1>(scenario);
+std::unique_ptr<const Step1> make_spatial_step1(const Scenario& scenario, SpatialObjectPath path) {
+  return std::make_unique<SpatialStep1>(scenario, path);
 }
 }  // namespace detail
 

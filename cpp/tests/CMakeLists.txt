@@ -44,6 +44,9 @@ graspopt_add_test(test_spatial_step1)
 target_compile_definitions(test_spatial_step1 PRIVATE GRASPOPT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
   GRASPOPT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 graspopt_add_test(test_scenario_spatial)
+# Non-convex objects in the spatial step 1: the tests reach the internal geometry (cpp/src).
+graspopt_add_test(test_nonconvex)
+target_include_directories(test_nonconvex PRIVATE ${PROJECT_SOURCE_DIR}/cpp/src)
 
 # Meshes, FCL collision geometry, the hand model.
 graspopt_add_test(test_collision)
