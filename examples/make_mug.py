@@ -13,6 +13,7 @@ mitred at 45° at both bends. Its ends are the wall's own facets (holes cut
 in the outer wall's grid), so the surface stays one closed manifold.
 
 Run: python3 examples/make_mug.py [OUT.obj]
+     python3 examples/make_mug.py --candidates   (needs graspopt: the list in examples/mug.toml)
 """
 
 from __future__ import annotations
@@ -99,7 +100,40 @@ def write_obj(path, vertices, triangles) -> None:
             f.write("f {} {} {}\n".format(*(int(k) + 1 for k in t)))
 
 
+def mug_candidates(obj_path) -> list[tuple[np.ndarray, np.ndarray, str]]:
+    """examples/mug.toml's candidate points: the centroids of the mug's triangles as
+    graspopt reads and samples the mesh (`{ spacing = 0.1 }`: one per triangle, in
+    Σ_O, the centre of mass) on the faces a hand on the cup's -x side can reach:
+    the outer wall's facets at 55, 75, 95 and 115 degrees either side of +x (z from
+    30 to 70 and 80 to 100 mm up), and on the near side the rim (facets at 145-215
+    degrees) and the cavity's wall (155-205 degrees): (point, inward normal, where)."""
+    import graspopt  # only for this list: the mesh as graspopt reads it (assimp's single precision)
+
+    v, t = graspopt.load_mesh(str(obj_path))
+    v = v - graspopt.mesh_mass_properties(v, t, 1.0).centroid  # as the scenario reader does
+    shift = graspopt.mesh_mass_properties(*mug_mesh(), 1.0).centroid  # Σ_O in make_mug's frame
+    out = []
+    for c in graspopt.mesh_surface_candidates(v, t, 0.1):
+        p, n = np.asarray(c.point), np.asarray(c.normal)
+        x, y, z = p + shift  # back in this file's frame (cup axis x = y = 0), to choose
+        deg = math.degrees(math.atan2(y, x)) % 360
+        mid = lambda *ds: any(abs(deg - d) < 5 for d in ds)  # noqa: E731 (a facet's middle 5° away)
+        near = lambda lo, hi: lo < deg < hi  # noqa: E731
+        if abs(n[2]) < 1e-9 and n[:2] @ [x, y] < 0 and (Z2 < z < Z3 or z > Z4) and mid(55, 75, 95, 115, 245, 265, 285, 305):
+            out.append((p, n, "outer wall"))
+        elif n[2] < -0.5 and z > H - 1e-6 and near(140, 220):
+            out.append((p, n, "rim"))
+        elif abs(n[2]) < 1e-9 and n[:2] @ [x, y] > 0 and near(150, 210) and z > 0.06:
+            out.append((p, n, "cavity wall"))
+    return out
+
+
 if __name__ == "__main__":
+    if sys.argv[1:] == ["--candidates"]:
+        for p, n, where in mug_candidates(Path(__file__).with_name("mug.obj")):
+            p, n = (float(c) + 0.0 for c in p), (float(c) + 0.0 for c in n)  # + 0.0: no -0
+            print("  {{ point = [{!r}, {!r}, {!r}], normal = [{!r}, {!r}, {!r}] }},  # {}".format(*p, *n, where))
+        sys.exit(0)
     out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).with_name("mug.obj")
     write_obj(out, *mug_mesh())
     print(out)
