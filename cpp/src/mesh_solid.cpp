@@ -136,18 +136,17 @@ void MeshSolid::near(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double 
   query.axis.col(2) = query.axis.col(0).cross(query.axis.col(1));
   query.To = (a + b) / 2;
   query.extent = Eigen::Vector3d(length / 2 + pad, pad, pad);
-  int stack[128];  // the tree is balanced: depth ~ log2(triangles)
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const auto& node = bvh_->getBV(stack[--top]);
+  thread_local std::vector<int> stack;  // nodes to visit (reused: no allocation per query)
+  stack.assign(1, 0);
+  while (!stack.empty()) {
+    const auto& node = bvh_->getBV(stack.back());
+    stack.pop_back();
     if (!node.bv.obb.overlap(query)) continue;
     if (node.isLeaf()) {
       out.push_back(node.primitiveId());
     } else {
-      if (top + 2 > 128) throw std::logic_error("MeshSolid: bounding-volume tree deeper than 128");
-      stack[top++] = node.rightChild();
-      stack[top++] = node.leftChild();
+      stack.push_back(node.rightChild());
+      stack.push_back(node.leftChild());
     }
   }
 }

@@ -12,6 +12,7 @@
 #include "mesh_solid.hpp"
 #include "spatial_step1.hpp"
 
+#include "graspopt/errors.hpp"
 #include "graspopt/search.hpp"
 #include "graspopt/solid.hpp"
 
@@ -417,6 +418,21 @@ TEST(NonConvexStep1, UShapeRulesEachFailOnce) {
   const FingerTrack refused =
       make_step1(pulled)->track_finger(0, at_point(w.base - Vector3d(0, 0, 0.025), kDown), 3, ws_pulled);
   EXPECT_EQ(refused.rejection, Rejection::LinkObject);
+}
+
+// A non-convex surface that bounds no solid (a triangle missing: not
+// closed) is refused by name when step 1 is made; the U itself is not.
+TEST(NonConvexStep1, AnOpenSurfaceIsRefusedByName) {
+  Scenario s = scene(u_mesh(), u_points(), {Pose::Identity()});
+  EXPECT_NO_THROW(make_step1(s));
+  s.object.surface.triangles.pop_back();
+  try {
+    make_step1(s);
+    ADD_FAILURE() << "accepted an open surface";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field(), "object.surface");
+    EXPECT_NE(std::string(e.what()).find("not closed"), std::string::npos) << e.what();
+  }
 }
 
 // Branch and bound proves what exhaustive search finds on the U, on 1 and 2 threads.
