@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Install what graspopt needs on Debian 12 and build it; quick when all is there.
 #   setup.sh         what the main job (scripts/paper.sh) runs: the C++ libraries
-#                    (apt-get), the build tools, numpy, matplotlib and plotly (pip), graspopt.
+#                    (apt-get), the build tools, numpy, matplotlib and plotly (pip), graspopt,
+#                    and example-robot-data (the Allegro hand of examples/allegro-box.toml).
 #   setup.sh --test  the same, and the test-only packages (scripts/test.sh).
 # graspopt itself: `pip install .`, skipped when the sources are unchanged.
 set -euo pipefail
@@ -45,8 +46,10 @@ import importlib.util, sys
 print(" ".join(a.split(":")[0] for a in sys.argv[1:] if importlib.util.find_spec(a.split(":")[1]) is None))
 EOF
 )"
-# example-robot-data (tests: the Allegro hand's URDF) ships data and no module: look for its distribution.
-if [ "$TEST" -eq 1 ] && ! "$PYTHON" -c "import importlib.metadata as m; m.distribution('example-robot-data')" 2>/dev/null; then
+# example-robot-data: the Allegro hand's URDF for examples/allegro-box.toml (and the tests). Data for the
+# example, not a dependency of the library (docs/decisions.md, "The Allegro example's data"), so the main set-up
+# installs it too. It ships data and no module: look for its distribution.
+if ! "$PYTHON" -c "import importlib.metadata as m; m.distribution('example-robot-data')" 2>/dev/null; then
   need_pip+=(example-robot-data)
 fi
 if [ ${#need_pip[@]} -gt 0 ]; then

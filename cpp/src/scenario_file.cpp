@@ -557,15 +557,48 @@ void read_base_segments(const Reader& r, const Table& t, Hand& hand) {
   }
 }
 
+// package://PKG/rest (docs/scenario-format.md, "URDF hands"): the first
+// directory of GRASPOPT_PACKAGE_PATH, then of ROS_PACKAGE_PATH, that is named
+// PKG or holds a folder PKG; the file inside it is then the loader's to find.
+std::string package_file(const Reader& r, const std::string& at, const std::string& name) {
+  namespace fs = std::filesystem;
+  const std::string rest = name.substr(std::string("package://").size());
+  const size_t slash = rest.find('/');
+  if (slash == 0 || slash == std::string::npos || slash + 1 == rest.size())
+    r.fail(at, "expected package://PACKAGE/path/to/file.urdf, got " + str_repr(name));
+  const std::string pkg = rest.substr(0, slash), inside = rest.substr(slash + 1);
+  std::string searched;
+  for (const char* var : {"GRASPOPT_PACKAGE_PATH", "ROS_PACKAGE_PATH"}) {
+    const char* value = std::getenv(var);
+    std::string dirs = value ? value : "";
+    searched += std::string(searched.empty() ? "" : "; ") + var + (value ? " = " + str_repr(dirs) : " unset");
+    std::stringstream list(dirs);
+    for (std::string dir; std::getline(list, dir, ':');) {
+      if (dir.empty()) continue;
+      while (dir.size() > 1 && dir.back() == '/') dir.pop_back();  // ".../PKG/" is named PKG too
+      std::error_code ec;
+      const fs::path d(dir);
+      if (d.filename() == pkg && fs::is_directory(d, ec)) return (d / inside).string();
+      if (fs::is_directory(d / pkg, ec)) return (d / pkg / inside).string();
+    }
+  }
+  r.fail(at, "package " + str_repr(pkg) + " not found (searched " + searched +
+                 "): install example-robot-data (pip install example-robot-data; graspopt's Python loader then finds "
+                 "its robots) or set GRASPOPT_PACKAGE_PATH to a directory that is named " + str_repr(pkg) +
+                 " or holds it");
+}
+
 // `[hand] urdf = ..., palm = ...` with `[[hand.fingers]] tip, contact, rest`
 // (docs/scenario-format.md, "URDF hands"). The planar search runs such a hand
 // only when every finger is planar and touches with its tip link's origin.
 Hand read_urdf_hand(const Reader& r, const Table& t, const std::vector<Table>& fingers_t) {
   t.forbid("base", "conflicts with 'hand.urdf': a URDF hand's fingers are placed by its URDF");
   namespace fs = std::filesystem;
-  fs::path urdf(r.string(t.get("urdf"), t.at("urdf")));
-  if (urdf.empty()) r.fail(t.at("urdf"), "expected the URDF file's name, got an empty string");
-  if (urdf.is_relative() && !r.base_dir.empty()) urdf = fs::path(r.base_dir) / urdf;
+  const std::string name = r.string(t.get("urdf"), t.at("urdf"));
+  if (name.empty()) r.fail(t.at("urdf"), "expected the URDF file's name, got an empty string");
+  const bool package = name.rfind("package://", 0) == 0;
+  fs::path urdf(package ? package_file(r, t.at("urdf"), name) : name);
+  if (!package && urdf.is_relative() && !r.base_dir.empty()) urdf = fs::path(r.base_dir) / urdf;
   const std::string palm = r.string(t.raw("palm", "the palm link's name"), t.at("palm"));
   std::vector<FingerSpec> specs;
   for (const Table& ft : fingers_t) {

@@ -11,12 +11,16 @@ field is checked there before anything is built, and a problem raises
 :class:`ScenarioError` (a ``ValueError``) whose message names the file, the
 field as a dotted path (``hand.fingers[0].links[1].mass``) and what was
 expected. A description dict becomes a TOML table at the binding (numpy arrays
-count as lists). The format is described field by field in
+count as lists). ``hand.urdf = "package://PKG/..."`` is looked up in
+GRASPOPT_PACKAGE_PATH, to which these entry points append the installed
+example-robot-data's robots folder. The format is described field by field in
 ``docs/scenario-format.md``.
 """
 
 from __future__ import annotations
 
+import functools
+import importlib.metadata
 import json
 import math
 import os
@@ -57,6 +61,37 @@ class LoadedScenario:
     translation_grid: bool = False      # the workspace is a translation grid
 
 
+# ----------------------------------------------------------------------------------------------- package://
+PACKAGE_PATH = "GRASPOPT_PACKAGE_PATH"
+
+
+@functools.lru_cache(maxsize=1)
+def _example_robot_data() -> Optional[str]:
+    """The robots folder of the installed example-robot-data distribution
+    (.../cmeel.prefix/share/example-robot-data/robots; it ships data and no module), or None."""
+    try:
+        dist = importlib.metadata.distribution("example-robot-data")
+    except importlib.metadata.PackageNotFoundError:
+        return None
+    marker = "share/example-robot-data/robots/"
+    for f in dist.files or []:
+        name = str(f).replace(os.sep, "/")
+        if marker in name:
+            return str(dist.locate_file(name[:name.index(marker) + len(marker) - 1]))
+    return None
+
+
+def _package_path():
+    """Make example-robot-data's robots findable by ``hand.urdf = "package://PKG/..."``: its folder is
+    appended to GRASPOPT_PACKAGE_PATH (the core's reader searches it, then ROS_PACKAGE_PATH)."""
+    robots = _example_robot_data()
+    if robots is None:
+        return
+    dirs = [d for d in os.environ.get(PACKAGE_PATH, "").split(":") if d]
+    if robots not in dirs:
+        os.environ[PACKAGE_PATH] = ":".join(dirs + [robots])
+
+
 def _loaded(d: dict) -> LoadedScenario:
     return LoadedScenario(d["scenario"], d["solver"], d["description"], d["source"],
                           None if d["pivot"] is None else np.asarray(d["pivot"], dtype=float), d["translation_grid"])
@@ -67,6 +102,7 @@ def build_loaded(description: dict, source: str = "<description>", default_name:
                  base_dir=None) -> LoadedScenario:
     """Check a description (the TOML structure as a dict) and build its scenario, with the file's extras.
     Relative file names in it (``hand.urdf``) start at ``base_dir`` (default: the current directory)."""
+    _package_path()
     return _loaded(_core._build_scenario(description, source, default_name, _dir(base_dir)))
 
 
@@ -77,6 +113,7 @@ def build(description: dict, source: str = "<description>", base_dir=None) -> _c
 
 def load_file(path) -> LoadedScenario:
     """A scenario file, with its solver options and drawing hints."""
+    _package_path()
     return _loaded(_core._load_scenario_file(os.fspath(path)))
 
 
@@ -88,6 +125,7 @@ def load(path) -> _core.Scenario:
 def loads(text: str, source: str = "<string>", base_dir=None) -> _core.Scenario:
     """The validated Scenario of TOML text; relative file names (``hand.urdf``) start at ``base_dir``
     (default: the current directory)."""
+    _package_path()
     return _loaded(_core._parse_scenario(text, source, base_dir=_dir(base_dir))).scenario
 
 
