@@ -23,8 +23,9 @@ OUT = Path(__file__).resolve().parent / "out"
 CASE1 = ROOT / "examples" / "paper-case1.toml"
 CASE2 = ROOT / "examples" / "paper-case2.toml"
 # The real interpreter (a pyenv/venv shim in front of `python3` would add its
-# own start-up to every child-process figure).
-PYTHON = os.path.realpath(sys.executable)
+# own start-up to every child-process figure). In a venv, its own python: the
+# resolved binary would be the base interpreter, without the venv's graspopt.
+PYTHON = sys.executable if sys.prefix != sys.base_prefix else os.path.realpath(sys.executable)
 
 
 def retry_import():
