@@ -230,3 +230,38 @@ def test_a_candidate_s_rotation_must_be_one():
     turned = graspopt.Candidate(np.array([0.1, 0.2, 0.3]), [0, 1], _rot_z(0.3))
     P = np.asarray(turned.palm)
     assert P[:3, :3] == pytest.approx(_rot_z(0.3), abs=1e-15) and P[:3, 3] == pytest.approx([0.1, 0.2, 0.3])
+
+
+def test_a_urdf_hand_is_drawn_with_its_own_collision_shapes():
+    """The Allegro example's optimum: the palm is the URDF's collision box (0.0408 × 0.1130 × 0.095 at
+    (−0.0093, 0, −0.0475) in palm_link, read off allegro_right_hand.urdf here) placed by the palm pose, and
+    at every pose each fingertip's sphere (the URDF's radius 0.012 collision sphere on its tip link) is
+    centred where the hand's forward kinematics puts the contact sphere, the contact on its surface."""
+    pytest.importorskip("plotly")
+    from test_urdf import allegro_path  # noqa: F401  (skips without example-robot-data)
+
+    allegro_path()
+    from test_allegro_box import EXAMPLE
+
+    sc = graspopt.load_file(str(EXAMPLE)).scenario
+    ev = graspopt.evaluate(sc, sc.candidate_at(18663805))  # the example's optimum (README)
+    assert ev.feasible
+    scene = figures3d.scene_from_evaluation(sc, ev)
+    assert "collision shapes" in scene.hand_note
+    P = np.asarray(ev.candidate.palm)
+    half, offset = np.array([0.0408, 0.1130, 0.095]) / 2, np.array([-0.0093, 0.0, -0.0475])
+    corners = np.array([offset + half * [sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+    (v, _), = scene.palm[0]
+    placed = corners @ P[:3, :3].T + P[:3, 3]
+    assert sorted(map(tuple, np.round(v, 12))) == sorted(map(tuple, np.round(placed, 12)))
+    hand = sc.hand.urdf
+    for k in range(len(scene.poses)):
+        for i, track in enumerate(ev.fingers):
+            fp = track.reference if k == 0 else track.poses[k - 1]
+            centre = np.asarray(hand.contact_centre(i, np.asarray(fp.q), P))
+            spheres = [m for m in scene.fingers[k][i]
+                       if np.allclose(np.linalg.norm(m[0] - m[0].mean(axis=0), axis=1), 0.012, atol=1e-9)]
+            assert len(spheres) == 1
+            assert spheres[0][0].mean(axis=0) == pytest.approx(centre, abs=1e-9)
+            tip = np.asarray(fp.contacts[0].point)
+            assert np.linalg.norm(tip - centre) == pytest.approx(0.012, abs=1e-9)

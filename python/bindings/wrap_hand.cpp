@@ -150,6 +150,27 @@ void wrap_hand(py::module_& m) {
         return out;
       })
       .def("__len__", &HandModel::size)
+      .def_property_readonly("palm_shapes", [](const HandModel& h) { return h.geometry().palm; },
+                             "The palm's collision shapes, in the palm frame.")
+      .def(
+          "link_shapes",
+          [](const HandModel& h, int i) {
+            if (i < 0 || static_cast<size_t>(i) >= h.size())
+              throw py::index_error("link_shapes: finger " + std::to_string(i) + " is not one of the " +
+                                    std::to_string(h.size()) + " fingers");
+            return h.geometry().links[static_cast<size_t>(i)];
+          },
+          py::arg("finger"), "Per link of the finger (link k moves with joint k): its collision shapes, in its frame.")
+      .def(
+          "link_frames",
+          [](const HandModel& h, int i, const Eigen::VectorXd& q, const Eigen::Matrix4d& base) {
+            if (i < 0 || static_cast<size_t>(i) >= h.size())
+              throw py::index_error("link_frames: finger " + std::to_string(i) + " is not one of the " +
+                                    std::to_string(h.size()) + " fingers");
+            return from_poses(link_frames(h.fingers()[static_cast<size_t>(i)], to_pose(base), q));
+          },
+          py::arg("finger"), py::arg("q"), py::arg("base") = kIdentity,
+          "Link k's frame (4×4, world) for each joint k at angles q and palm pose base, then the tip link's.")
       .def(
           "joint_points",
           [](const HandModel& h, int i, const Eigen::VectorXd& q, const Eigen::Matrix4d& base) {

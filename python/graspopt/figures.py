@@ -416,13 +416,26 @@ def torque_bars(ax, finger_names, torques, rho: float, sym: str, where: str, lim
             vals.append(t / limits[i][j] if ratio else t)
             cols.append(_colour(i))
     ax.bar(range(len(vals)), vals, color=cols)
+    grouped = len(vals) > 6  # many joints: number them under each bar, the finger's name once beneath its group
+    if grouped:
+        labels = [f"{j + 1}" for ts in torques for j in range(len(ts))]
     for k, v in enumerate(vals):
         ax.annotate(f"{v:+.3f}", (k, v), xytext=(0, 3 if v >= 0 else -3), textcoords="offset points", ha="center",
-                    va="bottom" if v >= 0 else "top", fontsize=8)
+                    va="bottom" if v >= 0 else "top", fontsize=6 if grouped else 8)
     ax.axhline(rho, color="red", ls="--", lw=1, label=f"±{sym} = ±{rho:.4f} {'' if ratio else 'N·m'}".rstrip())
     ax.axhline(-rho, color="red", ls="--", lw=1)
     ax.axhline(0, color="black", lw=0.6)
     ax.set_xticks(range(len(vals)), labels, fontsize=8)
+    if grouped:
+        start = 0
+        for i, ts in enumerate(torques):
+            ax.annotate(finger_names[i], ((start + start + len(ts) - 1) / 2, 0), xycoords=("data", "axes fraction"),
+                        xytext=(0, -22), textcoords="offset points", ha="center", va="top", fontsize=8,
+                        color=_colour(i))
+            if i:
+                ax.axvline(start - 0.5, color="0.75", lw=0.6)
+            start += len(ts)
+        ax.set_xlabel("joint, per finger", fontsize=8, labelpad=22)
     ax.set_ylabel("joint torque over its limit, τ_k / τ_max,k" if ratio else "joint torque τ [N·m]")
     ax.set_ylim(-1.15 * rho, 1.15 * rho)
     ax.legend(fontsize=8, loc=legend_loc)

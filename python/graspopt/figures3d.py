@@ -543,11 +543,35 @@ def _palm_meshes(scenario, candidate, sides: int) -> list:
             for a, b in scenario.hand.base_segments]
 
 
+def _capsule_chain(points, radii, sides: int) -> list:
+    """A finger's links as capsules along its joint chain (radii per link; missing or 0: LINK_RADIUS)."""
+    pts = np.asarray(points, float)
+    out = []
+    for k, (a, b) in enumerate(zip(pts[:-1], pts[1:])):
+        if np.linalg.norm(b - a) > 1e-9:
+            r = radii[k] if k < len(radii) and radii[k] > 0 else LINK_RADIUS
+            out.append(capsule_mesh(a, b, r, sides))
+    return out
+
+
+def _urdf_links(model, i: int, q, palm, sides: int) -> Optional[list]:
+    """Finger i of a URDF hand at joint angles q: its links' own collision shapes placed by the chain's frames;
+    None when a shape cannot be drawn (a mesh: the bindings do not give its triangles)."""
+    frames = model.link_frames(i, np.asarray(q, float), palm)
+    try:
+        return [shape_mesh(shape, frame, sides) for shapes, frame in zip(model.link_shapes(i), frames)
+                for shape in shapes]
+    except ValueError:
+        return None
+
+
 def scene_from_evaluation(scenario, ev, name: Optional[str] = None, sides: int = 16) -> SpatialScene:
     """The SpatialScene of one evaluated, feasible spatial grasp (``graspopt.evaluate`` or a search's optimum):
-    the object's surface placed at B_r and at every pose of S_B, each finger's links as capsules along the joint
-    chain step 1 checked (their own radius, or LINK_RADIUS for a segment), the contacts at each pose and, at the
-    worst case, the contact forces (on the object) and the joint torques."""
+    the object's surface placed at B_r and at every pose of S_B, the contacts at each pose and, at the worst
+    case, the contact forces (on the object) and the joint torques. The hand: a URDF hand's own collision
+    shapes (palm and links, where they are boxes, spheres, cylinders or capsules); otherwise each finger's
+    links as capsules along the joint chain step 1 checked (their own radius, or LINK_RADIUS for a segment)
+    and the palm as the hand's base segments."""
     from .result_json import split_per_finger  # the worst case cut per finger, as result.json reports it
 
     if scenario.space != _core.Space.SPATIAL:
@@ -556,17 +580,25 @@ def scene_from_evaluation(scenario, ev, name: Optional[str] = None, sides: int =
         raise ValueError(f"scene_from_evaluation: the grasp is infeasible ({ev.reason or ev.rejection})")
     vertices, triangles = scenario.object.surface
     poses = [np.asarray(scenario.reference_pose)] + [np.asarray(P) for P in scenario.poses]
-    radii = [[max(float(link.radius), LINK_RADIUS if link.radius == 0 else 0.0) for link in f.links]
-             for f in scenario.hand.fingers]
-    palm = _palm_meshes(scenario, ev.candidate, sides)
+    radii = [[float(link.radius) for link in f.links] for f in scenario.hand.fingers]
+    model, palm_pose = scenario.hand.urdf, np.asarray(ev.candidate.palm)
+    shown = "capsules on their joint chains"
+    if model is not None:
+        try:
+            palm = [shape_mesh(shape, palm_pose, sides) for shape in model.palm_shapes]
+        except ValueError:
+            palm = []
+    else:
+        palm = _palm_meshes(scenario, ev.candidate, sides)
     fingers, contacts = [], []
     for k in range(len(poses)):
         at, cs = [], []
         for i, track in enumerate(ev.fingers):
             fp = _finger_pose(track, k)
-            pts = np.asarray(fp.points, float)
-            at.append([capsule_mesh(a, b, r, sides) for a, b, r in zip(pts[:-1], pts[1:], radii[i])
-                       if np.linalg.norm(b - a) > 1e-9])
+            links = _urdf_links(model, i, fp.q, palm_pose, sides) if model is not None else None
+            if links is not None:
+                shown = "the URDF's collision shapes"
+            at.append(links if links is not None else _capsule_chain(fp.points, radii[i], sides))
             cs += [SpatialContact(i, c.point, c.normal, "enveloping" if c.kind == _core.ContactKind.ENVELOPING
                                   else "fingertip") for c in fp.contacts]
         fingers.append(at)
@@ -583,7 +615,8 @@ def scene_from_evaluation(scenario, ev, name: Optional[str] = None, sides: int =
         finger_names=[f.name or f"finger {i + 1}" for i, f in enumerate(scenario.hand.fingers)],
         pose_names=["B_r"] + [f"pose {p}" for p in range(len(poses) - 1)],
         torques=[list(t) for t in torques], rho=float(ev.rho),
-        hand_note=f"links drawn as capsules on their joint chains (a segment link as {LINK_RADIUS * 1000:g} mm)")
+        hand_note=("links: the URDF's collision shapes" if shown.startswith("the URDF") else
+                   f"links drawn as capsules on their joint chains (a segment link as {LINK_RADIUS * 1000:g} mm)"))
 
 
 def write_evaluation(loaded, ev, out_dir, name: Optional[str] = None) -> list:
