@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# The main job: solve the paper's two examples and write their results and
-# figures under results/ (results/paper-case1/, results/paper-case2/).
+# The main job: solve the paper's two examples and the two spatial ones, and
+# write their results and figures under results/ (results/paper-case1/,
+# results/paper-case2/, results/allegro-box/, results/mug/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh  # what the solve and its figures need; no test-only packages
-for case in paper-case1 paper-case2; do
+bash scripts/setup.sh  # what the solves and their figures need; no test-only packages
+for case in paper-case1 paper-case2 allegro-box mug; do
   python3 -m graspopt solve "examples/$case.toml" --out "results/$case" "$@"
 done
