@@ -9,6 +9,7 @@
 #include <cmath>
 #include <memory>
 #include <set>
+#include <utility>
 #include <stdexcept>
 
 namespace graspopt {
@@ -38,11 +39,10 @@ double grid_step(const std::vector<Eigen::Vector3d>& bases, int axis) {
   return step;
 }
 
-// Tracks of every finger at `base` on candidate points `points`, with their
-// LP blocks at every pose; the first rule broken (None: all feasible).
-Rejection track_all(const Step1& step1, const Scenario& s, const Eigen::Vector3d& base, const std::vector<int>& points,
+// Tracks of every finger from the palm at `palm` on candidate points
+// `points`, with their LP blocks at every pose; the first rule broken (None: all feasible).
+Rejection track_all(const Step1& step1, const Scenario& s, const Pose& palm, const std::vector<int>& points,
                     bool full_check, std::vector<FingerTrack>& tracks) {
-  const Pose palm = palm_pose(base, Eigen::Matrix3d::Identity());  // refinement is planar: the palm is not turned
   tracks.clear();
   for (size_t i = 0; i < points.size(); ++i) {
     FingerWorkspace ws(s.hand.fingers[i]);
@@ -56,6 +56,13 @@ Rejection track_all(const Step1& step1, const Scenario& s, const Eigen::Vector3d
   for (const FingerTrack* t : f)
     if (!t->feasible()) return t->rejection;
   return Rejection::None;
+}
+
+// exp of a rotation vector ω, turning R: the identity turn (R itself) at ω = 0.
+Eigen::Matrix3d turned(const Eigen::Vector3d& omega, const Eigen::Matrix3d& R) {
+  const double angle = omega.norm();
+  if (angle == 0.0) return R;
+  return Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix() * R;
 }
 
 // The first finger whose contacts (enveloping vertex per link) differ from `structure`, or −1.
@@ -93,111 +100,290 @@ double sensitivity(const lp::Problem& plus, const lp::Problem& minus, double spa
 
 }  // namespace
 
+CandidatePoint RefineProblem::Chart::at(const Eigen::Vector2d& u) const {
+  if (dims == 1) return CandidatePoint{origin + u[0] * axes.col(0), normal};
+  return CandidatePoint{origin + u[0] * axes.col(0) + u[1] * axes.col(1), normal};
+}
+
+// The polygon side the contact lies on (nearest, with the candidate's
+// normal); u_0 is the arc length from the side's first vertex.
+RefineProblem::Chart RefineProblem::side_chart(int finger, const CandidatePoint& c, const RefineOptions& options) const {
+  const std::vector<Eigen::Vector3d>& V = scenario_.object.vertices;
+  const int n = static_cast<int>(V.size());
+  int best = -1;
+  double best_distance = lp::kInfinity;
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d a = V[k], b = V[(k + 1) % n];
+    const double L = (b - a).norm();
+    if (L <= 0.0) continue;
+    const Eigen::Vector3d t = (b - a) / L;
+    const Eigen::Vector3d inward(-t.y(), t.x(), 0.0);
+    const double s = std::clamp((c.point - a).dot(t), 0.0, L);
+    const double d = (a + s * t - c.point).norm();
+    if (inward.dot(c.normal) > 0.99 && d < best_distance) best = k, best_distance = d;
+  }
+  if (best < 0 || best_distance > 1e-9 * (1.0 + c.point.norm()))
+    throw std::invalid_argument("refine: finger " + std::to_string(finger + 1) +
+                                "'s contact does not lie on a side of the polygon with its normal");
+  Chart chart;
+  chart.index = best;
+  chart.dims = 1;
+  chart.origin = V[best];
+  const double length = (V[(best + 1) % n] - V[best]).norm();
+  const Eigen::Vector3d tangent = (V[(best + 1) % n] - V[best]) / length;
+  chart.axes.col(0) = tangent;
+  chart.normal = Eigen::Vector3d(-tangent.y(), tangent.x(), 0.0);
+  chart.margin = std::max(options.side_margin * length, 2.0 * step_);
+  chart.box_lo = Eigen::Vector2d(0.0, 0.0);
+  chart.box_hi = Eigen::Vector2d(length, 0.0);
+  return chart;
+}
+
+// The face the contact lies on: the surface triangles coplanar with one it
+// lies on whose outward normal opposes the candidate's (a convex polygon
+// for a convex solid). Chart: origin at the candidate, u along the face's
+// longest boundary edge, v = n_out × u; the face's inward normal held.
+RefineProblem::Chart RefineProblem::face_chart(int finger, const CandidatePoint& c, const RefineOptions& options) const {
+  const TriangleMesh& mesh = scenario_.object.surface;
+  const double tol = std::max(scenario_.search.touch_tolerance, 1e-9) * (1.0 + c.point.norm());
+  auto outward = [&](const Eigen::Vector3i& t) {
+    const Eigen::Vector3d n = (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    return n.norm() > 0.0 ? Eigen::Vector3d(n.normalized()) : Eigen::Vector3d::Zero();
+  };
+  auto distance_to_triangle = [&](const Eigen::Vector3i& t, const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
+    double d = std::abs(n.dot(p - mesh.vertices[t[0]]));
+    for (int e = 0; e < 3; ++e) {  // outside an edge: add how far (in the plane)
+      const Eigen::Vector3d a = mesh.vertices[t[e]], b = mesh.vertices[t[(e + 1) % 3]];
+      d = std::max(d, -n.cross((b - a).normalized()).dot(p - a));
+    }
+    return d;
+  };
+  int seed = -1;
+  for (size_t k = 0; k < mesh.triangles.size() && seed < 0; ++k) {
+    const Eigen::Vector3d n = outward(mesh.triangles[k]);
+    if (-n.dot(c.normal) > 0.99 && distance_to_triangle(mesh.triangles[k], c.point, n) <= tol) seed = static_cast<int>(k);
+  }
+  if (seed < 0)
+    throw std::invalid_argument("refine: finger " + std::to_string(finger + 1) +
+                                "'s contact does not lie on a face of the object's surface with its normal");
+  const Eigen::Vector3d n = outward(mesh.triangles[seed]);
+  const Eigen::Vector3d on = mesh.vertices[mesh.triangles[seed][0]];
+  // The face's triangles, and its boundary: the edges only one of them has.
+  std::vector<std::pair<int, int>> edges;
+  int first = seed;
+  for (size_t k = 0; k < mesh.triangles.size(); ++k) {
+    const Eigen::Vector3i& t = mesh.triangles[k];
+    if (outward(t).dot(n) < 1.0 - 1e-9) continue;
+    bool coplanar = true;
+    for (int e = 0; e < 3; ++e) coplanar = coplanar && std::abs(n.dot(mesh.vertices[t[e]] - on)) <= tol;
+    if (!coplanar) continue;
+    first = std::min(first, static_cast<int>(k));
+    for (int e = 0; e < 3; ++e) edges.emplace_back(t[e], t[(e + 1) % 3]);
+  }
+  std::vector<std::pair<int, int>> boundary;
+  for (const auto& e : edges)
+    if (std::find(edges.begin(), edges.end(), std::make_pair(e.second, e.first)) == edges.end()) boundary.push_back(e);
+  Chart chart;
+  chart.index = first;
+  chart.dims = 2;
+  chart.origin = c.point;
+  chart.normal = -n;
+  double longest = 0.0;
+  for (const auto& e : boundary) {
+    const Eigen::Vector3d d = mesh.vertices[e.second] - mesh.vertices[e.first];
+    if (d.norm() > longest) longest = d.norm(), chart.axes.col(0) = d / d.norm();
+  }
+  chart.axes.col(1) = n.cross(chart.axes.col(0));
+  chart.margin = std::max(options.side_margin * longest, 2.0 * step_);
+  // The polygon: inside each boundary edge (counter-clockwise seen from
+  // outside, so the face is on its left), m·(x − a) ≥ 0, m = n × edge.
+  chart.box_lo.setConstant(lp::kInfinity);
+  chart.box_hi.setConstant(-lp::kInfinity);
+  std::vector<Eigen::Vector2d> rows;
+  std::vector<double> offsets;
+  for (const auto& e : boundary) {
+    const Eigen::Vector3d a = mesh.vertices[e.first], b = mesh.vertices[e.second];
+    const Eigen::Vector2d ua = chart.axes.transpose() * (a - chart.origin);
+    chart.box_lo = chart.box_lo.cwiseMin(ua);
+    chart.box_hi = chart.box_hi.cwiseMax(ua);
+    const Eigen::Vector3d m = n.cross((b - a).normalized());
+    rows.push_back(-(chart.axes.transpose() * m));  // a_row·u ≤ b_row
+    offsets.push_back(m.dot(chart.origin - a));
+  }
+  // Keep only the edges the shrunk bounding box does not already imply (a
+  // rectangle's are all implied: its u runs along an edge).
+  const Eigen::Vector2d lo = chart.box_lo.array() + chart.margin, hi = chart.box_hi.array() - chart.margin;
+  std::vector<int> kept;
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const double corner = std::max(rows[r][0] * lo[0], rows[r][0] * hi[0]) + std::max(rows[r][1] * lo[1], rows[r][1] * hi[1]);
+    if (corner > offsets[r] - chart.margin + 1e-12 * (1.0 + std::abs(offsets[r]))) kept.push_back(static_cast<int>(r));
+  }
+  chart.edge_normals.resize(kept.size(), 2);
+  chart.edge_offsets.resize(kept.size());
+  for (size_t r = 0; r < kept.size(); ++r) {
+    chart.edge_normals.row(r) = rows[kept[r]].transpose();
+    chart.edge_offsets[r] = offsets[kept[r]];
+  }
+  return chart;
+}
+
 RefineProblem::RefineProblem(const Scenario& scenario, const Evaluation& grid, const RefineOptions& options)
     : scenario_(scenario) {
-  if (scenario.space != Space::Planar)
-    throw std::invalid_argument("refine: only planar scenarios can be refined (the spatial contact parameters are not built yet)");
   if (!grid.feasible) throw std::invalid_argument("refine: the grid grasp is not feasible (" + grid.reason + ")");
   if (!(options.difference_step > 0.0)) throw std::invalid_argument("options.difference_step: must be positive");
   if (!(options.side_margin >= 0.0 && options.side_margin < 0.5))
     throw std::invalid_argument("options.side_margin: expected 0 <= margin < 0.5");
+  if (!(options.rotation_box >= 0.0 && options.rotation_box <= 0.5 * 3.14159265358979323846))
+    throw std::invalid_argument("options.rotation_box: expected 0 <= box <= pi/2 (rad)");
+  const bool spatial = scenario.space == Space::Spatial;
+  if (!spatial && options.rotation_box > 0.0)
+    throw std::invalid_argument("options.rotation_box: a planar palm does not turn");
   const int F = static_cast<int>(scenario.hand.fingers.size());
   if (static_cast<int>(grid.candidate.points.size()) != F || static_cast<int>(grid.fingers.size()) != F)
     throw std::invalid_argument("refine: the grid grasp has not one point and one track per finger");
   step_ = options.difference_step;
-  grid_base_ = grid.candidate.base;
-  const std::vector<Eigen::Vector3d>& V = scenario.object.vertices;
-  const int n = static_cast<int>(V.size());
+  grid_rotation_ = grid.candidate.rotation;
+  held_ = Eigen::VectorXd::Zero(6 + 2 * F);
+  held_.head<3>() = grid.candidate.base;
   for (int i = 0; i < F; ++i) {
     const int point = grid.candidate.points[i];
     if (point < 0 || point >= static_cast<int>(scenario.object.candidates.size()))
       throw std::invalid_argument("refine: finger " + std::to_string(i + 1) + "'s point is not a candidate");
     const CandidatePoint& c = scenario.object.candidates[point];
-    // The side the contact lies on: nearest, with the candidate's normal.
-    int best = -1;
-    double best_distance = lp::kInfinity;
-    for (int k = 0; k < n; ++k) {
-      const Eigen::Vector3d a = V[k], b = V[(k + 1) % n];
-      const double L = (b - a).norm();
-      if (L <= 0.0) continue;
-      const Eigen::Vector3d t = (b - a) / L;
-      const Eigen::Vector3d inward(-t.y(), t.x(), 0.0);
-      const double s = std::clamp((c.point - a).dot(t), 0.0, L);
-      const double d = (a + s * t - c.point).norm();
-      if (inward.dot(c.normal) > 0.99 && d < best_distance) best = k, best_distance = d;
-    }
-    if (best < 0 || best_distance > 1e-9 * (1.0 + c.point.norm()))
-      throw std::invalid_argument("refine: finger " + std::to_string(i + 1) + "'s contact (candidate " +
-                                  std::to_string(point) + ") does not lie on a side of the polygon with its normal");
-    Side side;
-    side.index = best;
-    side.origin = V[best];
-    side.length = (V[(best + 1) % n] - V[best]).norm();
-    side.tangent = (V[(best + 1) % n] - V[best]) / side.length;
-    side.normal = Eigen::Vector3d(-side.tangent.y(), side.tangent.x(), 0.0);
-    sides_.push_back(side);
-    grid_arc_.push_back((c.point - side.origin).dot(side.tangent));
+    Chart chart = spatial ? face_chart(i, c, options) : side_chart(i, c, options);
+    chart.slot = 6 + 2 * i;
+    if (!spatial) held_[chart.slot] = (c.point - chart.origin).dot(chart.axes.col(0));  // the spatial chart starts at 0
+    charts_.push_back(chart);
     structure_.push_back(grid.fingers[i].reference.enveloping.cast<int>());
   }
-  // Parameters: the base's free axes, then every finger's contact.
+  // Parameters: the base's free axes, the palm's rotation, then every finger's contact.
   std::vector<double> start, lower, upper;
-  for (int axis = 0; axis < 2; ++axis) {
-    const double box = options.base_box >= 0.0 ? options.base_box : grid_step(scenario.search.bases, axis);
-    if (!(box > 0.0)) continue;  // a fixed axis is no parameter
-    kinds_.push_back(axis == 0 ? Kind::BaseX : Kind::BaseY);
-    finger_of_.push_back(-1);
-    start.push_back(grid_base_[axis]);
-    lower.push_back(grid_base_[axis] - box);
-    upper.push_back(grid_base_[axis] + box);
-  }
-  for (int i = 0; i < F; ++i) {
-    const double margin = std::max(options.side_margin * sides_[i].length, 2.0 * step_);
-    const double lo = margin, hi = sides_[i].length - margin;
-    if (!(hi > lo)) throw std::invalid_argument("refine: finger " + std::to_string(i + 1) + "'s side is too short to move on");
-    kinds_.push_back(Kind::Contact);
-    finger_of_.push_back(i);
-    start.push_back(std::clamp(grid_arc_[i], lo, hi));
+  auto add = [&](Kind kind, int index, int coordinate, int slot, double lo, double hi) {
+    params_.push_back(Parameter{kind, index, coordinate, slot});
+    start.push_back(std::clamp(held_[slot], lo, hi));
     lower.push_back(lo);
     upper.push_back(hi);
+  };
+  // An axis of a single value has no grid step: planar, it is fixed; spatial,
+  // it gets the finest step of the other axes (the palm's z over an xy grid).
+  std::vector<double> steps;
+  for (int axis = 0; axis < (spatial ? 3 : 2); ++axis) steps.push_back(grid_step(scenario.search.bases, axis));
+  double finest = 0.0;
+  for (double st : steps)
+    if (st > 0.0 && (finest == 0.0 || st < finest)) finest = st;
+  for (int axis = 0; axis < static_cast<int>(steps.size()); ++axis) {
+    const double box = options.base_box >= 0.0 ? options.base_box : steps[axis] > 0.0 ? steps[axis] : spatial ? finest : 0.0;
+    if (!(box > 0.0)) continue;  // a fixed axis is no parameter
+    add(Kind::Base, axis, 0, axis, held_[axis] - box, held_[axis] + box);
+  }
+  if (options.rotation_box > 0.0)
+    for (int axis = 0; axis < 3; ++axis) add(Kind::Rotation, axis, 0, 3 + axis, -options.rotation_box, options.rotation_box);
+  for (int i = 0; i < F; ++i) {
+    const Chart& chart = charts_[i];
+    for (int c = 0; c < chart.dims; ++c) {
+      const double lo = chart.box_lo[c] + chart.margin, hi = chart.box_hi[c] - chart.margin;
+      if (!(hi > lo))
+        throw std::invalid_argument("refine: finger " + std::to_string(i + 1) + "'s " + (spatial ? "face" : "side") +
+                                    " is too short to move on");
+      add(Kind::Contact, i, c, chart.slot + c, lo, hi);
+    }
   }
   start_ = Eigen::Map<Eigen::VectorXd>(start.data(), start.size());
   lower_ = Eigen::Map<Eigen::VectorXd>(lower.data(), lower.size());
   upper_ = Eigen::Map<Eigen::VectorXd>(upper.data(), upper.size());
+  // A spatial start outside its shrunk face (past an edge the box does not
+  // imply): pulled towards the face's centre until inside.
+  if (spatial) {
+    Eigen::VectorXd f = full(start_);
+    for (const Chart& chart : charts_) {
+      const Eigen::Vector2d u = f.segment<2>(chart.slot), centre = 0.5 * (chart.box_lo + chart.box_hi);
+      double t = 1.0;
+      for (Eigen::Index r = 0; r < chart.edge_offsets.size(); ++r) {
+        const double room = chart.edge_offsets[r] - chart.margin - chart.edge_normals.row(r).dot(centre);
+        const double go = chart.edge_normals.row(r).dot(u - centre);
+        if (go > room) t = std::min(t, std::max(0.0, room / go));
+      }
+      f.segment<2>(chart.slot) = centre + t * (u - centre);
+    }
+    for (int k = 0; k < parameters(); ++k) start_[k] = f[params_[k].slot];
+  }
   for (int p = 0; p < static_cast<int>(scenario.poses.size()); ++p) vertex_count_ += vertices_at(scenario, p);
 }
 
 std::vector<std::string> RefineProblem::names() const {
+  static const char* axis[] = {"x", "y", "z"};
   std::vector<std::string> out;
-  for (size_t k = 0; k < kinds_.size(); ++k)
-    out.push_back(kinds_[k] == Kind::BaseX   ? std::string("base x")
-                  : kinds_[k] == Kind::BaseY ? std::string("base y")
-                                             : "finger " + std::to_string(finger_of_[k] + 1) + " contact");
+  for (const Parameter& p : params_) {
+    if (p.kind == Kind::Base) out.push_back(std::string("base ") + axis[p.index]);
+    if (p.kind == Kind::Rotation) out.push_back(std::string("palm rotation ") + axis[p.index]);
+    if (p.kind == Kind::Contact)
+      out.push_back("finger " + std::to_string(p.index + 1) + " contact" +
+                    (charts_[p.index].dims == 1 ? "" : p.coordinate == 0 ? " u" : " v"));
+  }
   return out;
 }
 
-ContinuousGrasp RefineProblem::grasp_at(const Eigen::VectorXd& theta) const {
+Eigen::VectorXd RefineProblem::full(const Eigen::VectorXd& theta) const {
   if (theta.size() != parameters())
     throw std::invalid_argument("refine: expected " + std::to_string(parameters()) + " parameters, got " +
                                 std::to_string(theta.size()));
+  Eigen::VectorXd f = held_;
+  for (int k = 0; k < parameters(); ++k) f[params_[k].slot] = theta[k];
+  return f;
+}
+
+Pose RefineProblem::palm_at(const Eigen::VectorXd& f) const {
+  return palm_pose(f.head<3>(), turned(f.segment<3>(3), grid_rotation_));
+}
+
+Eigen::Vector2d RefineProblem::coordinates(const Eigen::VectorXd& f, int finger) const {
+  return f.segment<2>(charts_[finger].slot);
+}
+
+ContinuousGrasp RefineProblem::grasp_at(const Eigen::VectorXd& theta) const {
+  const Eigen::VectorXd f = full(theta);
   ContinuousGrasp g;
-  g.base = grid_base_;
-  g.arc = grid_arc_;
-  for (size_t k = 0; k < kinds_.size(); ++k) {
-    if (kinds_[k] == Kind::BaseX) g.base.x() = theta[k];
-    if (kinds_[k] == Kind::BaseY) g.base.y() = theta[k];
-    if (kinds_[k] == Kind::Contact) g.arc[finger_of_[k]] = theta[k];
-  }
-  for (size_t i = 0; i < sides_.size(); ++i) {
-    g.sides.push_back(sides_[i].index);
-    g.contacts.push_back(CandidatePoint{sides_[i].origin + g.arc[i] * sides_[i].tangent, sides_[i].normal});
+  g.base = f.head<3>();
+  g.rotation = turned(f.segment<3>(3), grid_rotation_);
+  for (size_t i = 0; i < charts_.size(); ++i) {
+    g.sides.push_back(charts_[i].index);
+    if (charts_[i].dims == 1) g.arc.push_back(f[charts_[i].slot]);
+    g.contacts.push_back(charts_[i].at(coordinates(f, static_cast<int>(i))));
   }
   return g;
+}
+
+void RefineProblem::linear_constraints(Eigen::MatrixXd& C, Eigen::VectorXd& d) const {
+  std::vector<Eigen::VectorXd> rows;
+  std::vector<double> rhs;
+  for (size_t i = 0; i < charts_.size(); ++i) {
+    const Chart& chart = charts_[i];
+    for (Eigen::Index r = 0; r < chart.edge_offsets.size(); ++r) {
+      Eigen::VectorXd row = Eigen::VectorXd::Zero(parameters());
+      double b = chart.edge_offsets[r] - chart.margin;
+      for (int c = 0; c < chart.dims; ++c) {
+        const auto k = std::find_if(params_.begin(), params_.end(), [&](const Parameter& p) {
+          return p.kind == Kind::Contact && p.index == static_cast<int>(i) && p.coordinate == c;
+        });
+        if (k == params_.end()) b -= chart.edge_normals(r, c) * held_[chart.slot + c];
+        else row[k - params_.begin()] = chart.edge_normals(r, c);
+      }
+      if (row.isZero(0.0)) continue;  // only held coordinates: nothing to constrain
+      rows.push_back(row);
+      rhs.push_back(b);
+    }
+  }
+  C.resize(rows.size(), parameters());
+  d.resize(rows.size());
+  for (size_t r = 0; r < rows.size(); ++r) C.row(r) = rows[r].transpose(), d[r] = rhs[r];
 }
 
 Scenario RefineProblem::scenario_at(const Eigen::VectorXd& theta) const {
   const ContinuousGrasp g = grasp_at(theta);
   Scenario s = scenario_;
   s.search.bases = {g.base};
+  s.search.rotations.clear();
+  if (s.space == Space::Spatial) s.search.rotations = {g.rotation};
   s.search.grid_nx = s.search.grid_ny = 0;
   s.object.candidates = g.contacts;
   s.reference.reset();
@@ -205,9 +391,11 @@ Scenario RefineProblem::scenario_at(const Eigen::VectorXd& theta) const {
 }
 
 Candidate RefineProblem::candidate_at(const Eigen::VectorXd& theta) const {
+  const ContinuousGrasp g = grasp_at(theta);
   Candidate c;
-  c.base = grasp_at(theta).base;
-  for (size_t i = 0; i < sides_.size(); ++i) c.points.push_back(static_cast<int>(i));
+  c.base = g.base;
+  c.rotation = g.rotation;
+  for (size_t i = 0; i < charts_.size(); ++i) c.points.push_back(static_cast<int>(i));
   return c;
 }
 
@@ -217,23 +405,51 @@ RefineValue RefineProblem::value(const Eigen::VectorXd& theta, bool gradient) co
     out.reason = "the parameters are not " + std::to_string(parameters()) + " finite numbers";
     return out;
   }
-  const int F = static_cast<int>(sides_.size());
+  const int F = static_cast<int>(charts_.size());
   const int K = parameters();
   const double h = step_;
-  // Candidates: finger i's contact at 3i, shifted by +h at 3i+1 and −h at 3i+2.
-  const ContinuousGrasp g = grasp_at(theta);
+  const Eigen::VectorXd f = full(theta);
+  // A spatial contact must stay inside its face with room for ± h (the
+  // optimiser may step a little past the linear constraints).
+  for (int i = 0; i < F; ++i) {
+    const Chart& chart = charts_[i];
+    if (chart.dims == 1) continue;  // a side's bounds are the box
+    const Eigen::Vector2d u = coordinates(f, i);
+    bool inside = (u.array() >= chart.box_lo.array() + h).all() && (u.array() <= chart.box_hi.array() - h).all();
+    for (Eigen::Index r = 0; r < chart.edge_offsets.size(); ++r)
+      inside = inside && chart.edge_normals.row(r).dot(u) <= chart.edge_offsets[r] - h;
+    if (!inside) {
+      out.reason = "finger " + std::to_string(i + 1) + "'s contact leaves its face";
+      return out;
+    }
+  }
+  // Candidates: finger i's contact first in its block, then shifted by +h
+  // and −h along each chart coordinate (planar: 3i, 3i+1, 3i+2).
   Scenario s = scenario_at(theta);
   s.object.candidates.clear();
-  for (int i = 0; i < F; ++i)
-    for (double shift : {0.0, h, -h})
-      s.object.candidates.push_back(
-          CandidatePoint{sides_[i].origin + (g.arc[i] + shift) * sides_[i].tangent, sides_[i].normal});
-  const std::unique_ptr<const Step1> step1 = make_step1(s);
   std::vector<int> points;
-  for (int i = 0; i < F; ++i) points.push_back(3 * i);
+  for (int i = 0; i < F; ++i) {
+    points.push_back(static_cast<int>(s.object.candidates.size()));
+    const Eigen::Vector2d u = coordinates(f, i);
+    s.object.candidates.push_back(charts_[i].at(u));
+    for (int c = 0; c < charts_[i].dims; ++c)
+      for (double shift : {h, -h}) {
+        Eigen::Vector2d v = u;
+        v[c] += shift;
+        s.object.candidates.push_back(charts_[i].at(v));
+      }
+  }
+  std::unique_ptr<const Step1> step1;
+  try {
+    step1 = make_step1(s);
+  } catch (const std::invalid_argument& e) {  // a point step 1 will not take (off the surface)
+    out.reason = std::string("step 1: ") + e.what();
+    return out;
+  }
+  const Pose palm = palm_at(f);
 
   std::vector<FingerTrack> tracks;
-  const Rejection r = track_all(*step1, s, g.base, points, true, tracks);
+  const Rejection r = track_all(*step1, s, palm, points, true, tracks);
   if (r != Rejection::None) {
     out.reason = std::string("step 1: ") + to_string(r);
     return out;
@@ -250,15 +466,14 @@ RefineValue RefineProblem::value(const Eigen::VectorXd& theta, bool gradient) co
   if (gradient) {
     for (int k = 0; k < K; ++k)
       for (int side = 0; side < 2; ++side) {
-        const double sign = side == 0 ? 1.0 : -1.0;
-        Eigen::Vector3d base = g.base;
+        const Parameter& p = params_[k];
+        Eigen::VectorXd g = f;
         std::vector<int> pts = points;
-        if (kinds_[k] == Kind::BaseX) base.x() += sign * h;
-        if (kinds_[k] == Kind::BaseY) base.y() += sign * h;
-        if (kinds_[k] == Kind::Contact) pts[finger_of_[k]] += 1 + side;
+        if (p.kind == Kind::Contact) pts[p.index] += 1 + 2 * p.coordinate + side;
+        else g[p.slot] += side == 0 ? h : -h;
         std::vector<FingerTrack>& t = shifted[2 * k + side];
         usable[2 * k + side] =
-            track_all(*step1, s, base, pts, false, t) == Rejection::None && changed_structure(t, structure_) < 0;
+            track_all(*step1, s, palm_at(g), pts, false, t) == Rejection::None && changed_structure(t, structure_) < 0;
       }
     for (int k = 0; k < K; ++k)
       if (!usable[2 * k] && !usable[2 * k + 1]) out.pinned.push_back(k);
@@ -269,7 +484,6 @@ RefineValue RefineProblem::value(const Eigen::VectorXd& theta, bool gradient) co
     out.gradient.resize(vertex_count_, K);
   }
 
-  const Eigen::MatrixXd mass = object_mass_matrix(s.object, s.space);
   const Eigen::VectorXd limits = objective_torque_limits(s);
   VertexLp lp;
   lp.keep_duals(gradient);
@@ -277,6 +491,7 @@ RefineValue RefineProblem::value(const Eigen::VectorXd& theta, bool gradient) co
   out.rho = -lp::kInfinity;
   int row = 0;
   for (int p = 0; p < static_cast<int>(s.poses.size()); ++p) {
+    const Eigen::MatrixXd mass = object_mass_matrix(s.object, s.space, s.poses[p]);  // M_B turns with the object
     prepare_pose(s, tracks, p, mass, limits, lp);
     for (int q = 0; q < 2 * K; ++q)
       if (usable[q]) prepare_pose(s, shifted[q], p, mass, limits, lp_shifted[q]);
@@ -334,11 +549,8 @@ RefineValue RefineProblem::value(const Eigen::VectorXd& theta, bool gradient) co
 
 void RefineProblem::fix(int k) {
   if (k < 0 || k >= parameters()) throw std::invalid_argument("refine: no parameter " + std::to_string(k));
-  if (kinds_[k] == Kind::BaseX) grid_base_.x() = start_[k];
-  if (kinds_[k] == Kind::BaseY) grid_base_.y() = start_[k];
-  if (kinds_[k] == Kind::Contact) grid_arc_[finger_of_[k]] = start_[k];
-  kinds_.erase(kinds_.begin() + k);
-  finger_of_.erase(finger_of_.begin() + k);
+  held_[params_[k].slot] = start_[k];
+  params_.erase(params_.begin() + k);
   auto drop = [k](Eigen::VectorXd& v) {
     Eigen::VectorXd w(v.size() - 1);
     w << v.head(k), v.tail(v.size() - k - 1);
@@ -410,6 +622,24 @@ void vertex_constraints(unsigned m, double* result, unsigned n, const double* x,
   }
 }
 
+// C θ − d ≤ 0: spatial contacts inside their faces.
+struct FaceRows {
+  Eigen::MatrixXd C;
+  Eigen::VectorXd d;
+};
+
+void face_constraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
+  const FaceRows& f = *static_cast<const FaceRows*>(data);
+  const int K = static_cast<int>(n) - 1;
+  const Eigen::VectorXd theta = Eigen::Map<const Eigen::VectorXd>(x, K);
+  for (unsigned i = 0; i < m; ++i) {
+    result[i] = f.C.row(i).dot(theta) - f.d[i];
+    if (!grad) continue;
+    for (int k = 0; k < K; ++k) grad[i * n + k] = f.C(i, k);
+    grad[i * n + K] = 0.0;
+  }
+}
+
 const char* to_string(nlopt::result r) {
   switch (r) {
     case nlopt::SUCCESS: return "success";
@@ -463,6 +693,22 @@ RefineResult refine(const Scenario& scenario, const Evaluation& grid, const Refi
       problem->fix(*k);
     }
   }
+  // So is one along which step 1 holds but both neighbours' vertex LPs
+  // fail (a spatial two-contact grasp: a contact leaving the plane the
+  // moments need; docs/decisions.md, "Spatial refinement"). These probes are
+  // not the optimiser's evaluations.
+  const bool start_feasible = problem->parameters() > 0 && problem->value(problem->start(), false).feasible;
+  for (int k = problem->parameters() - 1; k >= 0 && start_feasible; --k) {
+    bool moves = false;
+    for (double sign : {1.0, -1.0}) {
+      Eigen::VectorXd theta = problem->start();
+      theta[k] += sign * options.difference_step;
+      moves = moves || problem->value(theta, false).feasible;
+    }
+    if (moves) continue;
+    out.fixed.push_back(problem->names()[k]);
+    problem->fix(k);
+  }
   if (problem->parameters() == 0) {
     out.reason = "no parameter can move: every neighbour of the grid grasp is infeasible";
     return finish();
@@ -477,6 +723,8 @@ RefineResult refine(const Scenario& scenario, const Evaluation& grid, const Refi
     return finish();
   }
   e.penalty = 2.0 * first.rho + 1.0;
+  FaceRows faces;
+  problem->linear_constraints(faces.C, faces.d);
 
   std::vector<double> lo(problem->lower().data(), problem->lower().data() + K);
   std::vector<double> hi(problem->upper().data(), problem->upper().data() + K);
@@ -507,6 +755,8 @@ RefineResult refine(const Scenario& scenario, const Evaluation& grid, const Refi
       opt.set_min_objective(objective, nullptr);
       opt.add_inequality_mconstraint(vertex_constraints, &e,
                                      std::vector<double>(problem->vertices(), 1e-10 * (1.0 + first.rho)));
+      if (faces.C.rows() > 0)
+        opt.add_inequality_mconstraint(face_constraints, &faces, std::vector<double>(faces.C.rows(), 1e-12));
       opt.set_xtol_abs(options.xtol);
       opt.set_ftol_abs(options.ftol);
       opt.set_maxeval(options.max_evaluations - e.evaluations);

@@ -11,7 +11,8 @@ using namespace graspopt;
 namespace graspopt_python {
 namespace {
 
-RefineOptions make_options(const std::string& algorithm, double base_box, int max_evaluations, double side_margin) {
+RefineOptions make_options(const std::string& algorithm, double base_box, int max_evaluations, double side_margin,
+                           double rotation_box) {
   RefineOptions o;
   if (algorithm == "slsqp")
     o.algorithm = RefineAlgorithm::Slsqp;
@@ -24,6 +25,7 @@ RefineOptions make_options(const std::string& algorithm, double base_box, int ma
   o.base_box = base_box;
   o.max_evaluations = max_evaluations;
   o.side_margin = side_margin;
+  o.rotation_box = rotation_box;
   return o;
 }
 
@@ -32,9 +34,11 @@ RefineOptions make_options(const std::string& algorithm, double base_box, int ma
 void wrap_refine(py::module_& m) {
   py::class_<ContinuousGrasp>(m, "ContinuousGrasp", "A grasp off the grid: a base and one contact point per finger.")
       .def_readonly("base", &ContinuousGrasp::base)
+      .def_readonly("rotation", &ContinuousGrasp::rotation, "the palm's orientation (spatial; identity planar)")
       .def_readonly("contacts", &ContinuousGrasp::contacts, "per finger: CandidatePoint (object frame)")
-      .def_readonly("sides", &ContinuousGrasp::sides, "per finger: the polygon side (vertex k to k+1)")
-      .def_readonly("arc", &ContinuousGrasp::arc, "per finger: distance along that side from its first vertex (m)");
+      .def_readonly("sides", &ContinuousGrasp::sides,
+                    "per finger: the polygon side (vertex k to k+1); spatial: the first surface triangle of its face")
+      .def_readonly("arc", &ContinuousGrasp::arc, "planar, per finger: distance along that side from its first vertex (m)");
 
   py::class_<RefineResult>(m, "RefineResult", "What a continuous refinement found (grid optimum kept when not refined).")
       .def_readonly("refined", &RefineResult::refined)
@@ -58,17 +62,28 @@ void wrap_refine(py::module_& m) {
                std::to_string(r.grid_rho) + " rho=" + std::to_string(r.rho) + ">";
       });
 
-  py::class_<RefineProblem>(m, "RefineProblem", "The continuous problem around a feasible grid grasp (planar).")
+  py::class_<RefineProblem>(m, "RefineProblem", "The continuous problem around a feasible grid grasp.")
       .def(py::init([](const Scenario& s, const Evaluation& e, const std::string& algorithm, double base_box,
-                       double side_margin) { return RefineProblem(s, e, make_options(algorithm, base_box, 200, side_margin)); }),
+                       double side_margin, double rotation_box) {
+             return RefineProblem(s, e, make_options(algorithm, base_box, 200, side_margin, rotation_box));
+           }),
            py::arg("scenario"), py::arg("grid"), py::arg("algorithm") = "slsqp", py::arg("base_box") = -1.0,
-           py::arg("side_margin") = 1e-3, py::keep_alive<1, 2>())
+           py::arg("side_margin") = 1e-3, py::arg("rotation_box") = 0.0, py::keep_alive<1, 2>())
       .def_property_readonly("names", &RefineProblem::names)
       .def_property_readonly("start", &RefineProblem::start)
       .def_property_readonly("lower", &RefineProblem::lower)
       .def_property_readonly("upper", &RefineProblem::upper)
       .def("grasp_at", &RefineProblem::grasp_at, py::arg("theta"))
       .def("fix", &RefineProblem::fix, py::arg("k"), "hold parameter k at its start value")
+      .def_property_readonly(
+          "linear_constraints",
+          [](const RefineProblem& p) {
+            Eigen::MatrixXd C;
+            Eigen::VectorXd d;
+            p.linear_constraints(C, d);
+            return py::make_tuple(C, d);
+          },
+          "(C, d): C theta <= d keeps spatial contacts inside their faces")
       .def("scenario_at", &RefineProblem::scenario_at, py::arg("theta"))
       .def("candidate_at", &RefineProblem::candidate_at, py::arg("theta"))
       .def(
@@ -90,28 +105,29 @@ void wrap_refine(py::module_& m) {
 
   const char* doc =
       "Refine a feasible grid grasp (a SearchResult's optimum or an Evaluation) continuously: base within\n"
-      "base_box (negative: one grid step) and each contact along its side, contact structure fixed. The\n"
+      "base_box (negative: one grid step), the palm's rotation vector within rotation_box (spatial; 0: held)\n"
+      "and each contact along its side (spatial: in its face), contact structure fixed. The\n"
       "answer's rho is evaluate()'s, never the optimiser's; when not refined the grid grasp stands.";
   m.def(
       "refine",
       [](const Scenario& s, const SearchResult& r, const std::string& algorithm, double base_box, int max_evaluations,
-         double side_margin) {
-        const RefineOptions o = make_options(algorithm, base_box, max_evaluations, side_margin);
+         double side_margin, double rotation_box) {
+        const RefineOptions o = make_options(algorithm, base_box, max_evaluations, side_margin, rotation_box);
         py::gil_scoped_release release;
         return refine(s, r, o);
       },
       py::arg("scenario"), py::arg("result"), py::arg("algorithm") = "slsqp", py::arg("base_box") = -1.0,
-      py::arg("max_evaluations") = 200, py::arg("side_margin") = 1e-3, doc);
+      py::arg("max_evaluations") = 200, py::arg("side_margin") = 1e-3, py::arg("rotation_box") = 0.0, doc);
   m.def(
       "refine",
       [](const Scenario& s, const Evaluation& e, const std::string& algorithm, double base_box, int max_evaluations,
-         double side_margin) {
-        const RefineOptions o = make_options(algorithm, base_box, max_evaluations, side_margin);
+         double side_margin, double rotation_box) {
+        const RefineOptions o = make_options(algorithm, base_box, max_evaluations, side_margin, rotation_box);
         py::gil_scoped_release release;
         return refine(s, e, o);
       },
       py::arg("scenario"), py::arg("result"), py::arg("algorithm") = "slsqp", py::arg("base_box") = -1.0,
-      py::arg("max_evaluations") = 200, py::arg("side_margin") = 1e-3, doc);
+      py::arg("max_evaluations") = 200, py::arg("side_margin") = 1e-3, py::arg("rotation_box") = 0.0, doc);
 }
 
 }  // namespace graspopt_python

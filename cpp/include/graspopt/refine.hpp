@@ -15,9 +15,11 @@
 // evaluated again by step 1 at every pose and a full Subproblem 1
 // (evaluate()); when that fails or is no better, the grid optimum stands.
 //
-// Today the parameters are planar (a contact moves along one side of the
-// polygon); a spatial kind would add its own parameter kinds (a point on a
-// face: two coordinates) behind the same RefineProblem interface.
+// Each contact moves in a chart of the surface it lies on: planar, the
+// arc length along its polygon side; spatial, two coordinates in the plane
+// of its face (the coplanar triangles of Object::surface around it), the
+// face's inward normal held. One optimiser for both (docs/decisions.md,
+// "Spatial refinement").
 #pragma once
 
 #include "graspopt/scenario.hpp"
@@ -42,7 +44,12 @@ struct RefineOptions {
   /// optimum's base; negative: one grid step of the search space on that
   /// axis (0 where the search space has a single value: the axis is fixed).
   double base_box = -1.0;
-  /// A contact stays this fraction of its side's length away from both ends.
+  /// Spatial only: half-width (rad) of the box the palm's rotation vector
+  /// ω moves in (R = exp(ω) R_grid, ω in the hand frame); 0: the
+  /// orientation is held (the default, docs/decisions.md).
+  double rotation_box = 0.0;
+  /// A contact stays this fraction of its side's length (spatial: of its
+  /// face's longest edge) away from the side's ends (the face's edges).
   double side_margin = 1e-3;
   int max_evaluations = 200;  ///< value (and gradient) evaluations, all runs together
   /// Further runs from the best point: after an infeasible point (in a
@@ -56,9 +63,12 @@ struct RefineOptions {
 /// \brief A grasp off the grid: a base and one contact point per finger.
 struct ContinuousGrasp {
   Eigen::Vector3d base = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< the palm's orientation (spatial)
   std::vector<CandidatePoint> contacts;  ///< per finger, object frame (point, inward normal)
-  std::vector<int> sides;                ///< per finger: the polygon side (vertex k → k+1) it lies on
-  std::vector<double> arc;               ///< per finger: distance from that side's first vertex (m)
+  /// Per finger: the polygon side (vertex k → k+1) it lies on; spatial: the
+  /// first (lowest) index of the surface triangles of its face.
+  std::vector<int> sides;
+  std::vector<double> arc;               ///< planar, per finger: distance from that side's first vertex (m)
 };
 
 /// \brief The vertex values (and their gradients) at one parameter point.
@@ -77,22 +87,26 @@ struct RefineValue {
 };
 
 /// \brief The continuous problem around one feasible grid grasp: its
-/// parameters, bounds and values. Throws std::invalid_argument when the
-/// scenario is not planar or a contact does not lie on a side.
+/// parameters, bounds and values. Throws std::invalid_argument when a
+/// contact does not lie on a side (planar) or a face (spatial) with its normal.
 class RefineProblem {
  public:
   RefineProblem(const Scenario& scenario, const Evaluation& grid, const RefineOptions& options = {});
 
-  int parameters() const { return static_cast<int>(kinds_.size()); }
-  /// Parameter names, for messages: "base x", "base y", "finger 1 contact".
+  int parameters() const { return static_cast<int>(params_.size()); }
+  /// Parameter names, for messages: "base x", "base y", "finger 1 contact"
+  /// (spatial: "base z", "palm rotation x", "finger 1 contact u"/"v").
   std::vector<std::string> names() const;
   const Eigen::VectorXd& start() const { return start_; }  ///< the grid grasp
   const Eigen::VectorXd& lower() const { return lower_; }
   const Eigen::VectorXd& upper() const { return upper_; }
   int vertices() const { return vertex_count_; }
+  /// Linear constraints C θ ≤ d keeping spatial contacts inside their faces
+  /// (beyond the bounds, which are each face's bounding box); none planar.
+  void linear_constraints(Eigen::MatrixXd& C, Eigen::VectorXd& d) const;
 
   ContinuousGrasp grasp_at(const Eigen::VectorXd& theta) const;
-  /// The scenario with the one base of `theta` and candidate i = finger i's contact.
+  /// The scenario with the one palm of `theta` and candidate i = finger i's contact.
   Scenario scenario_at(const Eigen::VectorXd& theta) const;
   /// The candidate of scenario_at: its base, points 0..F−1.
   Candidate candidate_at(const Eigen::VectorXd& theta) const;
@@ -104,21 +118,41 @@ class RefineProblem {
   void fix(int k);
 
  private:
-  enum class Kind { BaseX, BaseY, Contact };
-  struct Side {
-    int index = 0;
-    Eigen::Vector3d origin, tangent, normal;
-    double length = 0.0;
+  enum class Kind { Base, Rotation, Contact };
+  struct Parameter {
+    Kind kind = Kind::Base;
+    int index = 0;       // base or rotation axis; the finger of a contact
+    int coordinate = 0;  // a contact's chart coordinate
+    int slot = 0;        // in held_
   };
-  std::vector<CandidatePoint> contacts_at(const Eigen::VectorXd& theta, double shift, bool perturbed) const;
+  // A contact's chart: point = origin + Σ_c u_c axes.col(c), normal held.
+  struct Chart {
+    int index = 0;  // the side, or the face's first triangle
+    int dims = 1;   // 1: along a side; 2: in a face's plane
+    Eigen::Vector3d origin = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::Zero();
+    Eigen::Matrix<double, 3, 2> axes = Eigen::Matrix<double, 3, 2>::Zero();
+    int slot = 0;  // u_0 in held_
+    // The face's polygon in chart coordinates: rows a·u ≤ b (spatial).
+    Eigen::Matrix<double, Eigen::Dynamic, 2> edge_normals;
+    Eigen::VectorXd edge_offsets;
+    Eigen::Vector2d box_lo = Eigen::Vector2d::Zero(), box_hi = Eigen::Vector2d::Zero();  // the polygon's (the side's) extent
+    double margin = 0.0;
+    CandidatePoint at(const Eigen::Vector2d& u) const;
+  };
+  Chart side_chart(int finger, const CandidatePoint& c, const RefineOptions& options) const;
+  Chart face_chart(int finger, const CandidatePoint& c, const RefineOptions& options) const;
+  Eigen::VectorXd full(const Eigen::VectorXd& theta) const;  // held_ with theta's parameters in their slots
+  Pose palm_at(const Eigen::VectorXd& full) const;
+  Eigen::Vector2d coordinates(const Eigen::VectorXd& full, int finger) const;
 
   Scenario scenario_;
-  std::vector<Kind> kinds_;
-  std::vector<int> finger_of_;  // for Contact parameters
-  std::vector<Side> sides_;     // per finger
+  std::vector<Parameter> params_;
+  std::vector<Chart> charts_;  // per finger
   std::vector<Eigen::VectorXi> structure_;  // per finger: enveloping vertex per link at B_r
-  Eigen::Vector3d grid_base_ = Eigen::Vector3d::Zero();
-  std::vector<double> grid_arc_;
+  Eigen::Matrix3d grid_rotation_ = Eigen::Matrix3d::Identity();
+  // Every parameter's value: base (3), rotation vector (3), then each
+  // finger's chart coordinates; what is not a parameter is held here.
+  Eigen::VectorXd held_;
   Eigen::VectorXd start_, lower_, upper_;
   double step_ = 1e-6;
   int vertex_count_ = 0;
