@@ -42,7 +42,9 @@ struct RefineOptions {
   RefineAlgorithm algorithm = RefineAlgorithm::Slsqp;
   /// Half-width (m) of the box the base moves in, per axis, around the grid
   /// optimum's base; negative: one grid step of the search space on that
-  /// axis (0 where the search space has a single value: the axis is fixed).
+  /// axis (where the search space has a single value on it: planar, the
+  /// axis is fixed; spatial, the finest step of the other axes, and fixed
+  /// only when there is none: a one-base scenario).
   double base_box = -1.0;
   /// Spatial only: half-width (rad) of the box the palm's rotation vector
   /// ω moves in (R = exp(ω) R_grid, ω in the hand frame); 0: the
