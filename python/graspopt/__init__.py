@@ -34,8 +34,8 @@ except BaseException as _e:
     raise
 
 
-def solve_refined(scenario, *, algorithm: str = "slsqp", base_box: float = -1.0, max_evaluations: int = 200,
-                  **solve_options):
+def solve_refined(scenario, *, algorithm: str = "slsqp", base_box: float = -1.0, rotation_box: float = 0.0,
+                  max_evaluations: int = 200, **solve_options):
     """Solve on the grid (``solve(scenario, **solve_options)``), then refine its optimum continuously.
 
     Returns ``(result, refined)``: the SearchResult and the RefineResult (whose ``rho`` is always a
@@ -45,4 +45,5 @@ def solve_refined(scenario, *, algorithm: str = "slsqp", base_box: float = -1.0,
     result = solve(scenario, **solve_options)
     if result.status != "optimal":
         return result, None
-    return result, refine(scenario, result, algorithm=algorithm, base_box=base_box, max_evaluations=max_evaluations)
+    return result, refine(scenario, result, algorithm=algorithm, base_box=base_box, rotation_box=rotation_box,
+                          max_evaluations=max_evaluations)

@@ -554,9 +554,10 @@ def refined_line(sc, refined) -> str:
     unit = rho_unit(sc)
     if not refined.refined:
         return f"  refined: none, the grid optimum stands ({refined.reason}; {refined.evaluations} evaluations)"
-    tips = ", ".join(_fmt_vec(c.point[:2]) for c in refined.grasp.contacts)
+    d = point_dim(sc)
+    tips = ", ".join(_fmt_vec(c.point[:d]) for c in refined.grasp.contacts)
     return (f"  refined: ρ = {refined.rho:.6f} {unit} (grid {refined.grid_rho:.6f}, −{refined.improvement:.3g}), "
-            f"base {_fmt_vec(refined.grasp.base[:2])}, contacts {tips}; {refined.evaluations} evaluations, "
+            f"base {_fmt_vec(refined.grasp.base[:d])}, contacts {tips}; {refined.evaluations} evaluations, "
             f"{refined.stop_reason}, verified by step 1 and Subproblem 1")
 
 
