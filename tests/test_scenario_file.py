@@ -265,7 +265,8 @@ def test_core_errors_become_scenario_errors(tmp_path):
     d = small_description()
     d["object"] = {"vertices": [[0.0, 0.0], [0.0, 0.1], [0.1, 0.0]], "mass": 1.0, "friction": 0.5,
                    "candidates": {"per_edge": 2}}
-    with pytest.raises(ScenarioError, match=r"object\.vertices: expected a convex polygon listed counter-clockwise"):
+    with pytest.raises(ScenarioError,
+                       match=r"object\.vertices: expected a simple polygon listed counter-clockwise: the vertices are listed clockwise"):
         build(d, source="x.toml")
     d = small_description()
     d["hand"]["fingers"][0]["links"][0]["inertia"] = [[1, 0, 0], [0, -1, 0], [0, 0, 1]]

@@ -3,6 +3,7 @@
 #include "graspopt/solid.hpp"
 
 #include "graspopt/errors.hpp"
+#include "graspopt/geometry.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -38,17 +39,10 @@ void validate(const Object& object) {
       throw FieldError("object.surface", e.what());
     }
   } else {
-    if (object.vertices.size() < 3) throw FieldError("object.vertices", "a polygon needs at least 3 vertices");
     for (size_t i = 0; i < object.vertices.size(); ++i)
       check::finite(object.vertices[i], "object.vertices[" + std::to_string(i) + "]");
-    const size_t n = object.vertices.size();
-    for (size_t i = 0; i < n; ++i) {
-      const Eigen::Vector3d e1 = object.vertices[(i + 1) % n] - object.vertices[i];
-      const Eigen::Vector3d e2 = object.vertices[(i + 2) % n] - object.vertices[(i + 1) % n];
-      if (e1.cross(e2).z() <= 0.0)
-        throw FieldError("object.vertices", "must be a convex polygon, counter-clockwise (fails at vertex " +
-                                    std::to_string((i + 1) % n) + ")");
-    }
+    const std::string problem = geometry::simple_polygon_problem(object.vertices);
+    if (!problem.empty()) throw FieldError("object.vertices", problem);
   }
   check::positive(object.mass, "object.mass");
   check::finite(object.inertia, "object.inertia");

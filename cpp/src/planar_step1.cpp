@@ -1,6 +1,8 @@
-// The planar step 1 (docs/decisions.md, "Step 1"): exact 2-D geometry of
-// segment links against the convex polygon, closed-form inverse kinematics
-// of two-link fingers, capsules between fingers.
+// The planar step 1 (docs/decisions.md, "Step 1" and "Non-convex planar
+// objects"): exact 2-D geometry of segment links against the polygon,
+// closed-form inverse kinematics of two-link fingers, capsules between
+// fingers. A convex polygon takes the convex rules (half-planes, clipping);
+// any other simple polygon the general ones, chosen once per scenario.
 #include "planar_step1.hpp"
 
 #include "step1_common.hpp"
@@ -20,7 +22,9 @@ namespace {
 struct PlacedObject {
   Pose pose;
   std::vector<Eigen::Vector3d> vertices;
-  geometry::ConvexPolygon polygon;
+  geometry::ConvexPolygon polygon;  // its edges' lines (any polygon); half-planes when convex
+  geometry::SimplePolygon simple;
+  bool general = false;  // the non-convex rules (a non-convex polygon, or forced)
 };
 
 Pose translation(const Eigen::Vector3d& t) {
@@ -29,9 +33,51 @@ Pose translation(const Eigen::Vector3d& t) {
   return p;
 }
 
-PlacedObject place(const Object& object, const Pose& pose) {
+PlacedObject place(const Object& object, const Pose& pose, bool general) {
   const auto v = placed_vertices(object, pose);
-  return PlacedObject{pose, v, geometry::ConvexPolygon(v)};
+  return PlacedObject{pose, v, geometry::ConvexPolygon(v), geometry::SimplePolygon(v), general};
+}
+
+double link_object_distance(const PlacedObject& obj, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return obj.general ? geometry::segment_polygon_distance(obj.simple, a, b)
+                     : geometry::segment_polygon_distance(obj.polygon, a, b);
+}
+
+bool reaches_deeper(const PlacedObject& obj, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double delta) {
+  return obj.general ? geometry::segment_reaches_deeper(obj.simple, a, b, delta)
+                     : geometry::segment_penetration_depth(obj.polygon, a, b) > delta;
+}
+
+// The last link [joint, tip] meets the object only at the fingertip: the
+// joint lies strictly outside the line of the side the fingertip is on (of
+// one of them, at a convex corner; of both, at a reflex one). A convex
+// object then has the whole link but the tip outside it; any other must
+// also keep the link clear of every other side.
+bool last_link_clear(const PlacedObject& obj, const Eigen::Vector3d& joint, const Eigen::Vector3d& tip, double touch) {
+  const int n = static_cast<int>(obj.polygon.normals.size());
+  // Convex: near a side's line is near the side. Otherwise near the side itself.
+  auto on = [&](int e) {
+    return (obj.general ? geometry::point_segment_distance(tip, obj.vertices[e], obj.vertices[(e + 1) % n])
+                        : std::abs(obj.polygon.edge_distance(e, tip.head<2>()))) <= touch;
+  };
+  double outside_any = -std::numeric_limits<double>::infinity(), outside_all = -outside_any;
+  bool on_side = false, at_reflex = false;
+  for (int e = 0; e < n; ++e) {
+    if (!on(e)) continue;
+    on_side = true;
+    const double out = obj.polygon.edge_distance(e, joint.head<2>());
+    outside_any = std::max(outside_any, out);
+    outside_all = std::min(outside_all, out);
+    // A tip on two sides is at their shared vertex: a reflex one leaves only the wedge outside both lines.
+    at_reflex = at_reflex || (obj.simple.reflex[(e + 1) % n] && on((e + 1) % n));
+  }
+  if (!on_side) return false;
+  if (!obj.general) return outside_any > touch;
+  if (!((at_reflex ? outside_all : outside_any) > touch)) return false;
+  for (int e = 0; e < n; ++e)
+    if (!on(e) && geometry::segment_segment_distance(joint, tip, obj.vertices[e], obj.vertices[(e + 1) % n]) <= touch)
+      return false;
+  return true;
 }
 
 // The unit normal of the segment a→b on the side of `toward`.
@@ -66,8 +112,9 @@ Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, const Plana
   const double delta = s.search.enveloping_tolerance, touch = s.search.touch_tolerance;
   out.enveloping.setConstant(links, -1);
 
-  // Links before the last: clear of the object, or enveloping one vertex
-  // within δ and reaching no deeper than δ into the object.
+  // Links before the last: clear of the object, or enveloping one convex
+  // vertex within δ and reaching no deeper than δ into the object (a
+  // reflex vertex within δ cannot be enveloped: rejected).
   for (int k = 0; k + 1 < links; ++k) {
     const Eigen::Vector3d a = out.points.col(k), b = out.points.col(k + 1);
     int near = -1, count = 0;
@@ -79,26 +126,14 @@ Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, const Plana
     }
     if (count > 1) return Rejection::LinkObject;
     if (count == 1) {
-      if (geometry::segment_penetration_depth(obj.polygon, a, b) > delta) return Rejection::LinkObject;
+      if (obj.simple.reflex[near] || reaches_deeper(obj, a, b, delta)) return Rejection::LinkObject;
       out.enveloping[k] = near;
-    } else if (geometry::segment_polygon_distance(obj.polygon, a, b) <= touch) {
+    } else if (link_object_distance(obj, a, b) <= touch) {
       return Rejection::LinkObject;
     }
   }
 
-  // The last link meets the object only at its fingertip: its joint lies
-  // strictly outside the line of the side the fingertip is on (the object is
-  // convex, so the whole link but the tip is then outside it).
-  const Eigen::Vector3d joint = out.points.col(links - 1);
-  double outside = -std::numeric_limits<double>::infinity();
-  bool on_side = false;
-  for (size_t e = 0; e < obj.polygon.normals.size(); ++e) {
-    if (std::abs(obj.polygon.edge_distance(static_cast<int>(e), target.head<2>())) <= touch) {
-      on_side = true;
-      outside = std::max(outside, obj.polygon.edge_distance(static_cast<int>(e), joint.head<2>()));
-    }
-  }
-  if (!on_side || !(outside > touch)) return Rejection::LinkObject;
+  if (!last_link_clear(obj, out.points.col(links - 1), target, touch)) return Rejection::LinkObject;
 
   return Rejection::None;
 }
@@ -113,9 +148,15 @@ std::vector<Contact> contacts_of(const Scenario& s, const PlacedObject& obj, int
                              s.object.friction, ContactKind::Fingertip});
   for (int k = 0; k + 1 < links; ++k) {
     if (fp.enveloping[k] < 0) continue;
-    const Eigen::Vector3d& v = obj.vertices[fp.enveloping[k]];
-    contacts.push_back(Contact{finger_index, k, v,
-                               normal_toward(fp.points.col(k), fp.points.col(k + 1), obj.pose.translation(), v),
+    const int vertex = fp.enveloping[k];
+    const Eigen::Vector3d& v = obj.vertices[vertex];
+    // Into the object: toward its centre (convex), or into the corner's angle (any polygon).
+    Eigen::Vector3d toward = obj.pose.translation();
+    if (obj.general) {
+      toward = v;
+      toward.head<2>() += obj.simple.inward_bisector(vertex);
+    }
+    contacts.push_back(Contact{finger_index, k, v, normal_toward(fp.points.col(k), fp.points.col(k + 1), toward, v),
                                s.object.friction, ContactKind::Enveloping});
   }
   return contacts;
@@ -131,9 +172,9 @@ FingerState mechanics_of(const Scenario& s, const PlacedObject& obj, FingerWorks
 // each finger's closed-form inverse kinematics, made once.
 class PlanarStep1 final : public Step1 {
  public:
-  explicit PlanarStep1(const Scenario& scenario)
-      : s_(scenario), reference_(place(scenario.object, scenario.reference_pose)) {
-    for (const Pose& p : scenario.poses) poses_.push_back(place(scenario.object, p));
+  PlanarStep1(const Scenario& scenario, bool general)
+      : s_(scenario), reference_(place(scenario.object, scenario.reference_pose, general)) {
+    for (const Pose& p : scenario.poses) poses_.push_back(place(scenario.object, p, general));
     for (const Finger& f : scenario.hand.fingers) {
       if (f.joints() > detail::kMaxStepLinks)
         throw std::invalid_argument("hand.fingers: step 1 takes fingers of at most " +
@@ -147,8 +188,7 @@ class PlanarStep1 final : public Step1 {
     const Eigen::Vector3d base = palm.translation();
     auto clear_at = [&](const PlacedObject& obj) {
       for (const auto& seg : s_.hand.base_segments)
-        if (geometry::segment_polygon_distance(obj.polygon, base + seg.first, base + seg.second) <=
-            s_.search.touch_tolerance)
+        if (link_object_distance(obj, base + seg.first, base + seg.second) <= s_.search.touch_tolerance)
           return false;
       return true;
     };
@@ -202,8 +242,10 @@ class PlanarStep1 final : public Step1 {
 }  // namespace
 
 namespace detail {
-std::unique_ptr<const Step1> make_planar_step1(const Scenario& scenario) {
-  return std::make_unique<PlanarStep1>(scenario);
+std::unique_ptr<const Step1> make_planar_step1(const Scenario& scenario, bool general_rules) {
+  // Convexity is kept by every rigid pose: decided once, on Σ_O's polygon.
+  const bool general = general_rules || !geometry::SimplePolygon(scenario.object.vertices).convex;
+  return std::make_unique<PlanarStep1>(scenario, general);
 }
 }  // namespace detail
 

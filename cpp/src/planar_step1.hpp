@@ -8,10 +8,7 @@
 namespace graspopt {
 namespace detail {
 
-/// Step 1 of a planar scenario: exact 2-D geometry, closed-form inverse
-/// kinematics of two-link fingers. Throws std::invalid_argument for a
-/// finger it cannot take.
-std::unique_ptr<const Step1> make_planar_step1(const Scenario& scenario);
+// make_planar_step1 is declared in graspopt/step1.hpp, where the tests reach it.
 
 }  // namespace detail
 }  // namespace graspopt

@@ -1,6 +1,7 @@
 #include "graspopt/scenario_file.hpp"
 
 #include "graspopt/generators.hpp"
+#include "graspopt/geometry.hpp"
 #include "graspopt/hand_model.hpp"
 #include "graspopt/solid.hpp"
 #include "graspopt/spatial_generators.hpp"
@@ -810,14 +811,10 @@ Object read_object(const Reader& r, const Table& t) {
   } else {
     for (const char* k : {"width", "height"}) t.forbid(k, "shape is 'polygon' (give vertices)");
     const toml::array& items = r.array(t.raw("vertices", "an array of [x, y] vertices"), t.at("vertices"),
-                                       "an array of [x, y] vertices (convex, counter-clockwise)", 3);
+                                       "an array of [x, y] vertices (a simple polygon, counter-clockwise)", 3);
     for (size_t i = 0; i < items.size(); ++i) vertices.push_back(lift(r.vector(items.get(i), index(t.at("vertices"), i), 2)));
-    const size_t n = vertices.size();
-    for (size_t i = 0; i < n; ++i) {
-      const Eigen::Vector3d e1 = vertices[(i + 1) % n] - vertices[i], e2 = vertices[(i + 2) % n] - vertices[(i + 1) % n];
-      if (e1.x() * e2.y() - e1.y() * e2.x() <= 0)
-        r.fail(t.at("vertices"), "expected a convex polygon listed counter-clockwise (fails at vertex " + std::to_string((i + 1) % n) + ")");
-    }
+    const std::string problem = geometry::simple_polygon_problem(vertices);
+    if (!problem.empty()) r.fail(t.at("vertices"), "expected a simple polygon listed counter-clockwise: " + problem);
   }
   const std::string key = t.exactly_one({"mass", "weight"});
   const double g = t.number("g", kDefaultG, Sign::Positive);

@@ -17,6 +17,8 @@ graspopt_add_test(test_lp)
 graspopt_add_test(test_subproblem2)
 graspopt_add_test(test_parallel)
 graspopt_add_test(test_step1)
+# Non-convex planar objects: geometry, step 1's rules, searches.
+graspopt_add_test(test_polygon)
 graspopt_add_test(test_search)
 
 # The installed package works for a downstream project: install into a

@@ -1,5 +1,5 @@
 // graspopt: exact planar geometry of links (segments) against the object
-// (a convex polygon), for step 1's contact and interference rules
+// (a polygon: convex, or any simple one), for step 1's contact and interference rules
 // (docs/decisions.md, "Step 1"). Exact rather than through FCL's GJK,
 // whose tolerances (about 1e-6) cannot resolve the spec's touching distance
 // of 1e-9 or the depth δ of an enveloping overlap; finger against finger,
@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 
+#include <string>
 #include <vector>
 
 namespace graspopt {
@@ -15,6 +16,10 @@ namespace geometry {
 
 /// Distance from point p to the segment [a, b] (x-y plane).
 double point_segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
+/// Distance between the segments [a, b] and [p, q] (x-y plane).
+double segment_segment_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& p,
+                                const Eigen::Vector3d& q);
 
 /// \brief A convex polygon (counter-clockwise), with outward edge normals.
 struct ConvexPolygon {
@@ -41,6 +46,33 @@ double segment_polygon_distance(const ConvexPolygon& poly, const Eigen::Vector3d
 /// distance from the polygon's boundary of a point of the segment inside it
 /// (0 when the segment stays outside).
 double segment_penetration_depth(const ConvexPolygon& poly, const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
+/// \brief A simple polygon (counter-clockwise, not self-intersecting), convex
+/// or not; the rules for a non-convex one are in docs/decisions.md
+/// ("Non-convex planar objects").
+struct SimplePolygon {
+  std::vector<Eigen::Vector2d> vertices;
+  std::vector<char> reflex;  ///< per vertex: the boundary turns clockwise there (interior angle > π)
+  bool convex = true;        ///< no vertex is reflex
+  explicit SimplePolygon(const std::vector<Eigen::Vector3d>& ccw_vertices);
+  /// Is x inside? (crossing number: exact off the boundary, either on it)
+  bool contains(const Eigen::Vector2d& x) const;
+  /// The unit vector at vertex v halving its interior angle (into the polygon near v).
+  Eigen::Vector2d inward_bisector(int v) const;
+};
+
+/// \brief Why `vertices` is not a simple counter-clockwise polygon that
+/// turns at every vertex ("" when it is): the vertex or edges at fault named.
+std::string simple_polygon_problem(const std::vector<Eigen::Vector3d>& vertices);
+
+/// Distance from the segment [a, b] to the polygon (0 when they meet or the segment is inside).
+double segment_polygon_distance(const SimplePolygon& poly, const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
+/// \brief Does a point of the segment [a, b] lie inside the polygon farther
+/// than `depth` from its boundary? (For a convex polygon: is
+/// segment_penetration_depth > depth.)
+bool segment_reaches_deeper(const SimplePolygon& poly, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                            double depth);
 
 /// \brief Segment-to-segment distance through FCL's closed-form capsule
 /// distance (capsules of the given radii; the result is the gap between the

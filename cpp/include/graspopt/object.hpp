@@ -1,4 +1,4 @@
-// graspopt: the grasped object: a convex polygon (planar) with its mass,
+// graspopt: the grasped object: a simple polygon (planar) with its mass,
 // inertia, friction and candidate contact points, all in the object frame
 // Σ_O (origin at the centre of mass).
 #pragma once
@@ -19,7 +19,7 @@ struct CandidatePoint {
 /// \brief A rigid object. Planar objects have z = 0 everywhere and are
 /// their polygon; spatial objects are the solid their surface bounds.
 struct Object {
-  std::vector<Eigen::Vector3d> vertices;            ///< convex polygon, counter-clockwise about z (planar)
+  std::vector<Eigen::Vector3d> vertices;            ///< simple polygon (convex or not), counter-clockwise about z (planar)
   /// Spatial: the closed surface (outward triangles) in Σ_O; empty for planar objects.
   TriangleMesh surface;
   double mass = 0.0;                                ///< kg
