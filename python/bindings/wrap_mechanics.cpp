@@ -146,7 +146,7 @@ void wrap_mechanics(py::module_& m) {
            py::arg("point"), py::arg("normal"))
       .def_readwrite("point", &CandidatePoint::point)
       .def_readwrite("normal", &CandidatePoint::normal);
-  py::class_<Object>(m, "Object", "A rigid convex polygon with mass, inertia, friction and candidate points.")
+  py::class_<Object>(m, "Object", "A rigid object (planar: a simple polygon; spatial: its closed surface too) with mass, inertia, friction and candidate points.")
       .def(py::init([](const Eigen::MatrixXd& vertices, double mass, const Eigen::Matrix3d& inertia,
                        double friction, std::vector<CandidatePoint> candidates) {
              Object o;
