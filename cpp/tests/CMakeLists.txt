@@ -19,6 +19,7 @@ graspopt_add_test(test_parallel)
 graspopt_add_test(test_step1)
 # Non-convex planar objects: geometry, step 1's rules, searches.
 graspopt_add_test(test_polygon)
+target_include_directories(test_polygon PRIVATE ${PROJECT_SOURCE_DIR}/cpp/src)  # make_planar_step1 (internal)
 graspopt_add_test(test_search)
 
 # The installed package works for a downstream project: install into a

@@ -6,6 +6,7 @@
 // against exhaustive search on random U-shaped scenarios, and the general
 // rules against the convex ones on random convex scenarios.
 #include "gtest_support.hpp"
+#include "planar_step1.hpp"
 
 #include <graspopt/generators.hpp>
 #include <graspopt/geometry.hpp>
