@@ -116,6 +116,7 @@ const char* to_string(Status status) {
     case Status::Unbounded: return "unbounded";
     case Status::CutOff: return "cutoff";
     case Status::IterationLimit: return "iteration_limit";
+    case Status::NumericalFailure: return "numerical_failure";
   }
   return "unknown";
 }
@@ -527,7 +528,14 @@ struct Workspace::Impl {
         }
       }
       if (q < 0) return phase1 ? Phase::Infeasible : Phase::Done;
-      // Ratio test: basic i moves by -theta * alpha_i.
+      // Ratio test: basic i moves by -theta * alpha_i. An entry below
+      // kPivotTolerance relative to the column's largest is cancelled rounding,
+      // not a breakpoint: on a near-singular basis a column can hold entries of
+      // 1e5 beside rounding of 1e-9, and pivoting on that rounding "blocks" a
+      // true ray at |x| ~ 1e12 (bench/lp_crosscheck.py --replay unbounded 0 6226).
+      double column_max = 1.0;
+      for (int i = 0; i < m; ++i) column_max = std::max(column_max, std::abs(T(i, q)));
+      const double pivot_tolerance = kPivotTolerance * column_max;
       double theta_max = kInfinity;
       auto limits = [&](int i, double alpha, double& exact, double& relaxed, signed char& bound) -> bool {
         const int p = basis[i];
@@ -567,7 +575,7 @@ struct Workspace::Impl {
         double best_ratio = kInfinity;
         for (int i = 0; i < m; ++i) {
           const double alpha = dir * T(i, q);
-          if (std::abs(alpha) <= kPivotTolerance) continue;
+          if (std::abs(alpha) <= pivot_tolerance) continue;
           if (!limits(i, alpha, exact, relaxed, bnd)) continue;
           exact = std::max(exact, 0.0);
           if (r < 0 || exact < best_ratio - kDegenerateStep ||
@@ -581,14 +589,14 @@ struct Workspace::Impl {
       } else {
         for (int i = 0; i < m; ++i) {
           const double alpha = dir * T(i, q);
-          if (std::abs(alpha) <= kPivotTolerance) continue;
+          if (std::abs(alpha) <= pivot_tolerance) continue;
           if (limits(i, alpha, exact, relaxed, bnd) && relaxed < theta_max) theta_max = relaxed;
         }
         double big = 0.0;
         for (int i = 0; i < m; ++i) {
           const double alpha = dir * T(i, q);
           const double aa = std::abs(alpha);
-          if (aa <= kPivotTolerance) continue;
+          if (aa <= pivot_tolerance) continue;
           if (!limits(i, alpha, exact, relaxed, bnd)) continue;
           if (exact <= theta_max && aa > big) {
             big = aa;
@@ -744,9 +752,15 @@ Solution solve(const Problem& problem, Workspace& workspace, const Options& opti
     Phase phase;
     double bound = -kInfinity;
     if (!pinf && dinf == 0) {
-      if (!S.verified() && S.since_refactor > 0) {
-        S.refactor_current();
-        continue;
+      if (!S.verified()) {
+        if (S.since_refactor > 0) {
+          S.refactor_current();
+          continue;
+        }
+        // A freshly refactored basis whose solution misses the rows or whose
+        // reduced costs are not dual feasible: the basis is too ill-conditioned
+        // to certify anything, so no "optimal" (docs/lp.md, "Final check").
+        return conclude(Status::NumericalFailure);
       }
       S.store_basis();
       const double obj = problem.c.dot(S.x.head(S.n));

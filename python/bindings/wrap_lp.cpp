@@ -90,8 +90,8 @@ scipy.optimize.linprog); -inf/+inf bounds are allowed.
 cutoff: stop with status "cutoff" once the optimum is proved to exceed it; then
 "objective" is the proven lower bound.
 Returns a dict: status ("optimal", "infeasible", "unbounded", "cutoff",
-"iteration_limit"), objective, x (empty unless optimal), iterations (simplex
-pivots), warm_started.  Bad sizes or NaN raise ValueError.
+"iteration_limit", "numerical_failure"), objective, x (empty unless optimal),
+iterations (simplex pivots), warm_started.  Bad sizes or NaN raise ValueError.
 )doc";
 
 }  // namespace

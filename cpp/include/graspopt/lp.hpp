@@ -38,6 +38,9 @@ enum class Status {
   Unbounded,
   CutOff,          ///< proved: the optimum exceeds Options::cutoff
   IterationLimit,  ///< gave up (should not happen on well-posed problems)
+  /// the basis reached fails the final check even after a refactor: too
+  /// ill-conditioned to certify a verdict (should not happen on well-posed problems)
+  NumericalFailure,
 };
 
 const char* to_string(Status status);
