@@ -301,3 +301,95 @@ def test_build_accepts_numpy_arrays_and_scalars():
     assert a.candidate_count == b.candidate_count
     assert all(np.array_equal(p, q) for p, q in zip(a.poses, b.poses))
     assert graspopt.evaluate(a, a.reference).rho == graspopt.evaluate(b, b.reference).rho
+
+
+# ------------------------------------------------------------------------------------------ refinement
+def _small(**change) -> "graspopt.Scenario":
+    """The paper's Case I on 3 x 3 bases around its optimum (cheap to solve and refine), `change` applied."""
+    import tomllib
+    d = tomllib.loads((DATA.parent.parent / "examples" / "paper-case1.toml").read_text())
+    d["search"]["base_x"] = {"min": 0.005, "max": 0.015, "step": 0.005}
+    d["search"]["base_y"] = {"min": -0.07, "max": -0.06, "step": 0.005}
+    for key, value in change.items():
+        section, field = key.split("__")
+        d[section][field] = value
+    return graspopt.build(d)
+
+
+SMALL = _small()
+SMALL_RESULT = graspopt.solve(SMALL, threads=1)
+HEAVY = _small(object__weight=6.0)  # the same grid and candidates, another object: other values
+HEAVY_RESULT = graspopt.solve(HEAVY, threads=1)
+FAR = _small(search__base_x={"min": 0.5, "max": 0.51, "step": 0.005})  # out of reach: nothing feasible
+FAR_RESULT = graspopt.solve(FAR, threads=1)
+STOPPED_RESULT = graspopt.solve(SMALL, threads=1, time_limit=1e-9)
+INFEASIBLE_EVALUATION = graspopt.evaluate(SMALL, graspopt.Candidate([0.5, 0.5], [0, 20]), 1)
+REFINE_NASTY = [None, math.nan, math.inf, -math.inf, -1, 0, 1e308, 5e-324, 2**63, "x", "", object(), [], np.zeros(3),
+                S, SMALL, HEAVY, SMALL_RESULT, HEAVY_RESULT, FAR_RESULT, STOPPED_RESULT, SMALL_RESULT.optimum,
+                HEAVY_RESULT.optimum, INFEASIBLE_EVALUATION, CAND, "slsqp", "mma", "cobyla", np.float64(0.001)]
+
+
+def test_refinement_fixtures_are_what_they_say():
+    assert SMALL_RESULT.status == HEAVY_RESULT.status == "optimal" and SMALL_RESULT.rho != HEAVY_RESULT.rho
+    assert FAR_RESULT.status == "infeasible" and STOPPED_RESULT.status == "stopped"
+    assert not INFEASIBLE_EVALUATION.feasible
+
+
+@fuzz_settings(40)
+@given(st.lists(st.sampled_from(REFINE_NASTY), min_size=1, max_size=2),
+       st.lists(st.integers(0, 5), min_size=1, max_size=2), st.booleans())
+def test_refine_with_wrong_arguments(values, where, problem):
+    """graspopt.refine (or RefineProblem) with one or two of scenario, result, algorithm, base_box,
+    max_evaluations (kept small: a huge count is a long refinement, not a fault), side_margin replaced."""
+    args = [SMALL, SMALL_RESULT, "slsqp", -1.0, 3, 1e-3]
+    for v, i in zip(values, where):
+        args[i] = v if i != 4 or not isinstance(v, int) or abs(v) < 10 else v % 7
+    try:
+        if problem:
+            p = graspopt.RefineProblem(args[0], args[1], args[2], args[3], args[5])
+            p.value(p.start, True)
+        else:
+            r = graspopt.refine(*args)
+            assert isinstance(r, graspopt.RefineResult)
+            assert r.refined or r.reason
+    except ALLOWED:
+        pass
+
+
+def test_refine_refuses_a_result_of_another_scenario():
+    """The same grid and candidates, another object weight: the result's grasp has another ρ here."""
+    for sc, res in ((SMALL, HEAVY_RESULT), (HEAVY, SMALL_RESULT), (SMALL, HEAVY_RESULT.optimum)):
+        with pytest.raises(ValueError, match="not this scenario's"):
+            graspopt.refine(sc, res, max_evaluations=3)
+        with pytest.raises(ValueError, match="not this scenario's"):
+            graspopt.RefineProblem(sc, res if isinstance(res, graspopt.Evaluation) else res.optimum)
+    assert graspopt.refine(HEAVY, HEAVY_RESULT, max_evaluations=3).grid_rho == HEAVY_RESULT.rho  # its own: fine
+
+
+def test_refine_refuses_nan_and_infinite_options():
+    for kw in ({"base_box": math.nan}, {"base_box": math.inf}, {"side_margin": math.nan}):
+        with pytest.raises(ValueError, match=next(iter(kw))):
+            graspopt.refine(SMALL, SMALL_RESULT, **kw)
+        if "base_box" in kw:  # solve_refined's own option (side_margin is refine's only)
+            with pytest.raises(ValueError, match="base_box"):
+                graspopt.solve_refined(SMALL, threads=1, **kw)
+
+
+def test_refine_of_a_result_without_optimum_says_why():
+    """A stopped or infeasible search, an infeasible evaluation: not refined, the reason given (no exception:
+    the grid answer stands, as result.json writes it); solve_refined gives None."""
+    for res in (STOPPED_RESULT, FAR_RESULT):
+        r = graspopt.refine(SMALL if res is STOPPED_RESULT else FAR, res)
+        assert not r.refined and "no proven optimum" in r.reason
+    r = graspopt.refine(SMALL, INFEASIBLE_EVALUATION)
+    assert not r.refined and "not feasible" in r.reason
+    assert graspopt.solve_refined(FAR, threads=1)[1] is None
+
+
+def test_refine_problem_refuses_non_finite_parameters():
+    p = graspopt.RefineProblem(SMALL, SMALL_RESULT.optimum)
+    for theta in (np.full(len(p.start), math.nan), np.where(np.arange(len(p.start)) == 0, math.inf, p.start)):
+        for method in (p.grasp_at, p.scenario_at, p.candidate_at):
+            with pytest.raises(ValueError, match="finite"):
+                method(theta)
+        assert not p.value(theta, False)["feasible"]

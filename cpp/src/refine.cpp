@@ -93,11 +93,23 @@ double sensitivity(const lp::Problem& plus, const lp::Problem& minus, double spa
 
 }  // namespace
 
+void check_grid_of(const Scenario& scenario, const Evaluation& grid) {
+  if (!grid.feasible) return;  // nothing to refine: RefineProblem gives the reason
+  const Evaluation again = evaluate(scenario, grid.candidate, 1);  // throws for a candidate outside the scenario
+  if (!again.feasible || !(std::abs(again.rho() - grid.rho()) <= 1e-12 * std::max(1.0, std::abs(grid.rho()))))
+    throw std::invalid_argument("refine: the grid grasp is not this scenario's (evaluated here: " +
+                                (again.feasible ? "rho = " + std::to_string(again.rho()) : again.reason) +
+                                "; given: rho = " + std::to_string(grid.rho()) + ")");
+}
+
 RefineProblem::RefineProblem(const Scenario& scenario, const Evaluation& grid, const RefineOptions& options)
     : scenario_(scenario) {
   if (scenario.space != Space::Planar)
     throw std::invalid_argument("refine: only planar scenarios can be refined (the spatial contact parameters are not built yet)");
   if (!grid.feasible) throw std::invalid_argument("refine: the grid grasp is not feasible (" + grid.reason + ")");
+  if (!std::isfinite(options.base_box))
+    throw std::invalid_argument("options.base_box: expected a number of metres (negative: one grid step), got " +
+                                std::to_string(options.base_box));
   if (!(options.difference_step > 0.0)) throw std::invalid_argument("options.difference_step: must be positive");
   if (!(options.side_margin >= 0.0 && options.side_margin < 0.5))
     throw std::invalid_argument("options.side_margin: expected 0 <= margin < 0.5");
@@ -179,6 +191,7 @@ ContinuousGrasp RefineProblem::grasp_at(const Eigen::VectorXd& theta) const {
   if (theta.size() != parameters())
     throw std::invalid_argument("refine: expected " + std::to_string(parameters()) + " parameters, got " +
                                 std::to_string(theta.size()));
+  if (!theta.allFinite()) throw std::invalid_argument("refine: the parameters must be finite numbers");
   ContinuousGrasp g;
   g.base = grid_base_;
   g.arc = grid_arc_;
@@ -443,6 +456,7 @@ RefineResult refine(const Scenario& scenario, const Evaluation& grid, const Refi
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
     return out;
   };
+  check_grid_of(scenario, grid);
   std::unique_ptr<RefineProblem> problem;
   try {
     if (options.max_evaluations < 1) throw std::invalid_argument("options.max_evaluations: expected at least 1");

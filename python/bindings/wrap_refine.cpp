@@ -5,6 +5,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
+
 namespace py = pybind11;
 using namespace graspopt;
 
@@ -21,6 +23,9 @@ RefineOptions make_options(const std::string& algorithm, double base_box, int ma
     o.algorithm = RefineAlgorithm::Cobyla;
   else
     throw py::value_error("algorithm: expected 'slsqp', 'mma' or 'cobyla', got '" + algorithm + "'");
+  // NaN or inf is a caller's mistake (an exception), where an option out of range is a reason (refine's answer).
+  if (!std::isfinite(base_box)) throw py::value_error("base_box: expected a finite number (negative: one grid step)");
+  if (!std::isfinite(side_margin)) throw py::value_error("side_margin: expected a finite number");
   o.base_box = base_box;
   o.max_evaluations = max_evaluations;
   o.side_margin = side_margin;
@@ -60,7 +65,11 @@ void wrap_refine(py::module_& m) {
 
   py::class_<RefineProblem>(m, "RefineProblem", "The continuous problem around a feasible grid grasp (planar).")
       .def(py::init([](const Scenario& s, const Evaluation& e, const std::string& algorithm, double base_box,
-                       double side_margin) { return RefineProblem(s, e, make_options(algorithm, base_box, 200, side_margin)); }),
+                       double side_margin) {
+             const RefineOptions o = make_options(algorithm, base_box, 200, side_margin);
+             check_grid_of(s, e);
+             return RefineProblem(s, e, o);
+           }),
            py::arg("scenario"), py::arg("grid"), py::arg("algorithm") = "slsqp", py::arg("base_box") = -1.0,
            py::arg("side_margin") = 1e-3, py::keep_alive<1, 2>())
       .def_property_readonly("names", &RefineProblem::names)

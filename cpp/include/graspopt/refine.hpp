@@ -76,6 +76,11 @@ struct RefineValue {
   long lp_solves = 0;
 };
 
+/// Throws std::invalid_argument when `grid` is feasible but not this scenario's
+/// evaluation of its candidate (evaluate() here gives another ρ, or none): an
+/// Evaluation or a SearchResult of another scenario is a caller's mistake, not a reason.
+void check_grid_of(const Scenario& scenario, const Evaluation& grid);
+
 /// \brief The continuous problem around one feasible grid grasp: its
 /// parameters, bounds and values. Throws std::invalid_argument when the
 /// scenario is not planar or a contact does not lie on a side.
