@@ -1,12 +1,14 @@
 """Property-based fuzzing (hypothesis) of the scenario loader and the command
-line: structured mutations of the paper's two files and of the URDF-hand
-scenario (types, magnitudes from 5e-324 to 1e308, huge integers, NaN/inf,
+line: structured mutations of the paper's two files, of the URDF-hand
+scenario and of a small spatial scenario (types, magnitudes from 5e-324 to 1e308, huge integers, NaN/inf,
 empty and long lists, unknown and missing fields, nesting) and random bytes.
 
 Invariants: graspopt.load raises nothing but ScenarioError (or succeeds),
 whose field is one the file has (or the table that lacks it); the command line
 exits 0, 1 or 2 within a time bound, never a traceback or a signal, and its
-exit-2 message names that field.
+exit-2 message names that field. `solve` (with `--refine` on the paper's
+Case I over 3 x 3 bases; plain on the spatial scenario) on mutations of
+those two exits 0, 1, 2 or 3 (stopped by --time-limit) likewise.
 
 A fixed small budget runs in the normal test run; GRASPOPT_FUZZ_EXAMPLES=N
 runs N examples per in-process property and N / 20 of the command line's (a
@@ -15,6 +17,7 @@ process each), with fresh random inputs (README, "Reliability").
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import re
@@ -54,11 +57,113 @@ def _urdf_case() -> str:
     return text[:start] + hand + "\n" + text[end:]
 
 
-BASES = {
-    "case1": tomllib.loads((REPO / "examples/paper-case1.toml").read_text()),
-    "case2": tomllib.loads((REPO / "examples/paper-case2.toml").read_text()),
-    "urdf": tomllib.loads(_urdf_case()),
+# A small spatial scenario (docs/scenario-format.md, "Spatial scenarios"): the paper's fingers of links
+# (one joint axis written out) at a 5 x 10 x 3 cm box, 8 explicit candidates, 4 bases, 3 poses, 5 wrenches:
+# 224 candidates, solved in ~10 ms.
+SPATIAL = """\
+format = "graspopt-scenario/1"
+name = "fuzz-spatial"
+space = "spatial"
+
+[hand.base]
+spacing = 0.03
+
+[[hand.fingers]]
+name = "finger 1"
+[[hand.fingers.links]]
+length = 0.05
+mass = 0.025
+inertia = "rod"
+lower = "pi/2"
+upper = "pi"
+[[hand.fingers.links]]
+length = 0.05
+mass = 0.025
+inertia = "rod"
+lower = "-pi"
+upper = 0.0
+
+[[hand.fingers]]
+name = "finger 2"
+[[hand.fingers.links]]
+length = 0.05
+mass = 0.025
+inertia = "rod"
+lower = 0.0
+upper = "pi/2"
+[[hand.fingers.links]]
+length = 0.05
+mass = 0.025
+inertia = "rod"
+axis = [0, 0, 1]
+lower = 0.0
+upper = "pi"
+
+[object]
+shape = "box"
+size = [0.05, 0.10, 0.03]
+mass = 0.408
+friction = 0.5
+candidates = [
+  { point = [-0.025, -0.0175, 0.0], normal = [1.0, 0.0, 0.0] },
+  { point = [-0.025, -0.0025, 0.0], normal = [1.0, 0.0, 0.0] },
+  { point = [-0.025, 0.0125, 0.0], normal = [1.0, 0.0, 0.0] },
+  { point = [-0.025, 0.0275, 0.0], normal = [1.0, 0.0, 0.0] },
+  { point = [0.025, -0.0175, 0.0], normal = [-1.0, 0.0, 0.0] },
+  { point = [0.025, -0.0025, 0.0], normal = [-1.0, 0.0, 0.0] },
+  { point = [0.025, 0.0125, 0.0], normal = [-1.0, 0.0, 0.0] },
+  { point = [0.025, 0.0275, 0.0], normal = [-1.0, 0.0, 0.0] },
+]
+
+[workspace.rotation]
+axis = [0, 0, 1]
+about = [-0.005, -0.065, 0.0]
+angles = [-0.1, 0.0, 0.1]
+
+[required.accelerations.rotation]
+axis = [0, 0, 1]
+about = [-0.005, -0.065, 0.0]
+angular_accelerations = [0.5, -0.5]
+
+[required.wrenches]
+vertices = [
+  { wrench = [4.0, 0.0, 0.0, 0.0, 0.0, 0.0], gravity = [-9.8, 0.0, 0.0] },
+  { wrench = [2.8284271247461903, 2.8284271247461903, 0.0, 0.0, 0.0, 0.0], gravity = [-6.929646455628167, -6.929646455628167, 0.0] },
+  { wrench = [0.0, 4.0, 0.0, 0.0, 0.0, 0.0], gravity = [0.0, -9.8, 0.0] },
+  { wrench = [-2.8284271247461903, 2.8284271247461903, 0.0, 0.0, 0.0, 0.0], gravity = [6.929646455628167, -6.929646455628167, 0.0] },
+  { wrench = [-4.0, 0.0, 0.0, 0.0, 0.0, 0.0], gravity = [9.8, 0.0, 0.0] },
+]
+
+[search]
+bases = [[0.01, -0.065, 0.0], [0.005, -0.065, 0.0], [0.01, -0.07, 0.0], [0.0, -0.08, 0.0]]
+enveloping_tolerance = 0.001
+touch_tolerance = 1e-9
+
+[solver]
+threads = 1
+cone_sides = 4
+cone_approximation = "inscribed"
+"""
+
+
+def _small_case() -> str:
+    """The paper's Case I on 3 x 3 bases around its optimum (test_cli.small_toml's): cheap to solve and refine."""
+    d = tomllib.loads((REPO / "examples/paper-case1.toml").read_text())
+    d["name"] = "small"
+    d["search"]["base_x"] = {"min": 0.005, "max": 0.015, "step": 0.005}
+    d["search"]["base_y"] = {"min": -0.07, "max": -0.06, "step": 0.005}
+    return dump(d)
+
+
+TEXTS = {
+    "case1": (REPO / "examples/paper-case1.toml").read_text(),
+    "case2": (REPO / "examples/paper-case2.toml").read_text(),
+    "urdf": _urdf_case(),
+    "spatial": SPATIAL,
 }
+BASES = {name: tomllib.loads(text) for name, text in TEXTS.items()}
+# What the solve properties run: both solve fast (the paper's full cases would take seconds each).
+SOLVE_BASES = {"spatial": BASES["spatial"], "small": tomllib.loads(_small_case())}
 
 # ------------------------------------------------------------------------------------------ strategies
 EXTREME = [0, -0.0, 1, -1, 5e-324, -5e-324, 2.2250738585072014e-308, 1e-300, 1e-9, 0.5, 1e9, 1e154, 1e200, 1e308,
@@ -98,10 +203,10 @@ def _parent(doc, path):
 
 
 @st.composite
-def mutated(draw):
+def mutated(draw, bases=BASES):
     """(base name, the mutated document)."""
-    name = draw(st.sampled_from(sorted(BASES)))
-    doc = tomllib.loads(dump(BASES[name]))  # a deep copy
+    name = draw(st.sampled_from(sorted(bases)))
+    doc = tomllib.loads(dump(bases[name]))  # a deep copy
     for _ in range(draw(st.integers(1, 4))):
         paths = list(_paths(doc))
         if not paths:
@@ -146,7 +251,7 @@ def corrupted_bytes(draw):
     """A paper file with random byte edits, or a pathological text."""
     kind = draw(st.sampled_from(["edits", "edits", "truncate", "deep"]))
     name = draw(st.sampled_from(sorted(BASES)))
-    data = bytearray((_urdf_case() if name == "urdf" else (REPO / f"examples/paper-{name}.toml").read_text()).encode())
+    data = bytearray(TEXTS[name].encode())
     if kind == "truncate":
         return bytes(data[:draw(st.integers(0, len(data)))])
     if kind == "deep":
@@ -258,8 +363,54 @@ def test_cli_validate_on_fuzzed_files(data):
 
 @pytest.mark.parametrize("name", sorted(BASES))
 def test_cli_validate_accepts_the_unmutated_files(tmp_path, name):
-    path = _write(tmp_path, (_urdf_case() if name == "urdf" else
-                             (REPO / f"examples/paper-{name}.toml").read_text()).encode())
+    path = _write(tmp_path, TEXTS[name].encode())
     r = run_cli("validate", str(path))
     assert r.returncode == 0, r.stderr
     assert f"{graspopt.load(path).candidate_count:,} candidates" in r.stdout
+
+
+def run_solve(path: Path, out: Path, refine: bool) -> subprocess.CompletedProcess:
+    args = ["solve", str(path), "--out", str(out), "--no-figures", "--quiet", "--time-limit", "30"]
+    r = subprocess.run([sys.executable, "-m", "graspopt", *args, *(["--refine"] if refine else [])],
+                       capture_output=True, text=True, timeout=CLI_TIMEOUT, env=dict(os.environ, MPLBACKEND="Agg"))
+    assert r.returncode in (0, 1, 2, 3), (r.returncode, r.stderr[-2000:])
+    assert "Traceback" not in r.stderr, r.stderr[-4000:]
+    return r
+
+
+@pytest.mark.parametrize("name", sorted(SOLVE_BASES))
+def test_cli_solves_the_unmutated_solve_bases(tmp_path, name):
+    path = _write(tmp_path, dump(SOLVE_BASES[name]).encode())
+    r = run_solve(path, tmp_path / "out", refine=name == "small")
+    assert r.returncode == 0, r.stderr
+    data = json.loads((tmp_path / "out" / "result.json").read_text())
+    assert data["status"] == "optimal"
+    assert ("refined" in data) == (name == "small")
+
+
+@fuzz_settings(25)
+@given(mutated(SOLVE_BASES))
+def test_load_mutated_solve_bases(case):
+    _, doc = case
+    with tempfile.TemporaryDirectory() as tmp:
+        text = _text(doc).encode()
+        _load_checked(_write(Path(tmp), text), text)
+
+
+@fuzz_settings(5, share=20)
+@given(mutated(SOLVE_BASES))
+def test_cli_solve_on_fuzzed_spatial_and_refined_files(case):
+    """`solve` (--refine on the planar one) on mutated files: exit 2 exactly when the loader refuses the
+    file, naming its field; otherwise 0 (a result), 1 (infeasible) or 3 (stopped), never a traceback."""
+    name, doc = case
+    with tempfile.TemporaryDirectory() as tmp:
+        data = _text(doc).encode()
+        path = _write(Path(tmp), data)
+        scenario, error = _load_checked(path, data)
+        r = run_solve(path, Path(tmp) / "out", refine=name == "small")
+        if error is not None:
+            assert r.returncode == 2, (r.returncode, r.stderr)
+            if error.field:
+                assert error.field in r.stderr, (error.field, r.stderr)
+        elif r.returncode == 2:  # a limit checked before the search (e.g. --max-candidates): a message, no field
+            assert r.stderr.strip(), r
