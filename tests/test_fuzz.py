@@ -239,6 +239,29 @@ def mutated(draw, bases=BASES):
     return name, doc
 
 
+@st.composite
+def perturbed(draw, bases=SOLVE_BASES):
+    """(base name, the document with one or two gentle changes that mostly still load: a number scaled or
+    its sign flipped, a list item dropped or repeated): inputs that reach the solve and the refinement."""
+    name = draw(st.sampled_from(sorted(bases)))
+    doc = tomllib.loads(dump(bases[name]))
+    for _ in range(draw(st.integers(1, 2))):
+        paths = [p for p in _paths(doc) if isinstance(_parent(doc, p)[p[-1]], (int, float, list))
+                 and not isinstance(_parent(doc, p)[p[-1]], bool)]
+        path = draw(st.sampled_from(paths))
+        parent, key = _parent(doc, path), path[-1]
+        old = parent[key]
+        if isinstance(old, list):
+            if len(old) > 1 and draw(st.booleans()):
+                del old[draw(st.integers(0, len(old) - 1))]
+            elif old:
+                old.insert(draw(st.integers(0, len(old))), draw(st.sampled_from(old)))
+        else:
+            factor = draw(st.sampled_from([-1.0, 0.0, 1e-3, 0.5, 0.9, 1.1, 2.0, 10.0, 1e3]))
+            parent[key] = type(old)(old * factor) if isinstance(old, float) else int(old * factor)
+    return name, doc
+
+
 def _text(doc) -> str:
     try:
         return dump(doc)
@@ -389,7 +412,7 @@ def test_cli_solves_the_unmutated_solve_bases(tmp_path, name):
 
 
 @fuzz_settings(25)
-@given(mutated(SOLVE_BASES))
+@given(st.one_of(mutated(SOLVE_BASES), perturbed()))
 def test_load_mutated_solve_bases(case):
     _, doc = case
     with tempfile.TemporaryDirectory() as tmp:
@@ -397,8 +420,8 @@ def test_load_mutated_solve_bases(case):
         _load_checked(_write(Path(tmp), text), text)
 
 
-@fuzz_settings(5, share=20)
-@given(mutated(SOLVE_BASES))
+@fuzz_settings(6, share=20)
+@given(st.one_of(mutated(SOLVE_BASES), perturbed()))
 def test_cli_solve_on_fuzzed_spatial_and_refined_files(case):
     """`solve` (--refine on the planar one) on mutated files: exit 2 exactly when the loader refuses the
     file, naming its field; otherwise 0 (a result), 1 (infeasible) or 3 (stopped), never a traceback."""
