@@ -420,3 +420,19 @@ def test_magnitudes_are_refused_at_load_naming_the_field(edit, field):
     with pytest.raises(graspopt.ScenarioError) as e:
         graspopt.build(d)
     assert e.value.field == field, str(e.value)
+
+
+def test_an_internal_failure_of_the_core_is_exit_4_with_a_message(tmp_path, monkeypatch, capsys):
+    """A RuntimeError from the core (what a vertex LP's numerical_failure raises) is a defect of graspopt, not of
+    the file: exit 4 and one line naming the file, never a traceback."""
+    from graspopt import cli
+
+    def fails(*args, **kwargs):
+        raise RuntimeError("vertex LP: numerical_failure")
+
+    monkeypatch.setattr(cli._core, "solve", fails)
+    path = small_toml(tmp_path)
+    assert cli.main(["solve", str(path), "--out", str(tmp_path / "o"), "--quiet"]) == 4
+    err = capsys.readouterr().err
+    assert "internal error" in err and str(path) in err and "numerical_failure" in err and "Traceback" not in err
+    assert not (tmp_path / "o" / "result.json").exists()

@@ -7,7 +7,7 @@
 
 Exit status: 0 success, 1 no candidate feasible (result.json still written),
 2 a bad scenario file or option, 3 stopped at --time-limit (result.json "stopped"),
-130 interrupted (Ctrl-C; during a solve a "stopped" result.json is written).
+4 an internal failure of the core (a defect, e.g. a vertex LP that failed numerically), 130 interrupted (Ctrl-C; during a solve a "stopped" result.json is written).
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ from .result_json import (clean, evaluation_dict, point_dim, reference_json, res
 from .result_json import bracket_json, refined_json
 from .scenario_file import ScenarioError, load_file
 
-EXIT_OK, EXIT_INFEASIBLE, EXIT_BAD_INPUT, EXIT_STOPPED, EXIT_INTERRUPTED = 0, 1, 2, 3, 130
+EXIT_OK, EXIT_INFEASIBLE, EXIT_BAD_INPUT, EXIT_STOPPED, EXIT_INTERNAL, EXIT_INTERRUPTED = 0, 1, 2, 3, 4, 130
 
 
 class _Parser(argparse.ArgumentParser):
@@ -750,6 +750,10 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except KeyboardInterrupt:
         print("graspopt: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except RuntimeError as e:  # the core's own failure (a vertex LP's numerical_failure): a message, not a traceback
+        print(f"graspopt: internal error: {args.file}: {e} (a defect of graspopt: please report it with the file)",
+              file=sys.stderr)
+        return EXIT_INTERNAL
 
 
 if __name__ == "__main__":  # pragma: no cover
