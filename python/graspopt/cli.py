@@ -566,7 +566,7 @@ def _say_grasp(quiet: bool, sc, ev, epsilon: Optional[float]) -> None:
     for line in describe_grasp(sc, ev) + _worst_lines(sc, ev):
         _say(quiet, line)
     if sc.space == _core.Space.SPATIAL:
-        return  # ε is planar only for now (result_json.epsilon_quality)
+        return  # no ε for a spatial grasp (result_json.epsilon_quality: the 6-D exact hull is too slow)
     eps = "not computed (too many primitive wrenches for the exact hull)" if epsilon is None else (
         f"{epsilon:.4g}" + (" (no force closure)" if epsilon == 0 else ""))
     _say(quiet, f"  Ferrari–Canny ε (L1, torques divided by the object's largest radius): {eps}; "
