@@ -102,8 +102,9 @@ def epsilon_quality(scenario, ev) -> Optional[float]:
     docs/decisions.md). For reference only: the search optimises ρ. None when
     the exact hull has too many primitive wrenches to enumerate, and for a spatial object."""
     if scenario.space == _core.Space.SPATIAL:
-        # The 6-D exact hull enumerates C(K, 6) facets of K = contacts x sides primitive wrenches: 1.2 s for
-        # the embedded Case I's 3 contacts x 8, ~8 s (C(32, 6) = 906,192 subsets) for the Allegro's 4 x 8: too slow for a reference figure.
+        # The 6-D exact hull enumerates C(K, 6) subsets of K = contacts x sides primitive wrenches: 1.2 s
+        # for the embedded Case I's 3 contacts x 8, ~8 s for the Allegro's 4 x 8 (C(32, 6) = 906,192):
+        # too slow for a reference figure (docs/decisions.md).
         return None
     contacts = [c for track in ev.fingers for c in track.reference.contacts]
     pose = np.asarray(scenario.reference_pose)
