@@ -539,7 +539,8 @@ def bracket_line(sc, b: dict, file) -> str:
         return f"  bracket ({m}-sided pyramids): no feasible grasp under the {side} pyramid, so no bracket"
     chosen = "inscribed" if _inscribed(sc) else "circumscribed"
     return (f"  bracket ({m}-sided pyramids): {b['inscribed']:.6f} ≥ ρ_exact ≥ {b['circumscribed']:.6f} {unit}, "
-            f"width {b['width']:.3g} ({100 * b['width'] / b['inscribed']:.2g} %); the optimum above is the "
+            f"width {b['width']:.3g}" + (f" ({100 * b['width'] / b['inscribed']:.2g} %)" if b["inscribed"] > 0 else "")
+            + "; the optimum above is the "
             f"{chosen} one" + ("" if chosen == "inscribed" else " (the inscribed one is safe for the real cone)")
             + f"; more sides narrow it (solver.cone_sides in {Path(str(file)).name})")
 
