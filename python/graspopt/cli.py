@@ -122,7 +122,8 @@ def make_parser() -> argparse.ArgumentParser:
     s.add_argument("--no-bracket", action="store_true",
                    help="spatial: solve with the file's friction pyramid only, not both (result.json without 'bracket')")
     s.add_argument("--refine", action="store_true",
-                   help="refine the grid optimum continuously (base and contacts; planar) and add result.json's 'refined'")
+                   help="refine the grid optimum continuously (the base or palm position and each contact on its side "
+                        "or face) and add result.json's 'refined'")
     s.add_argument("--top", type=_positive_int, metavar="K", default=1,
                    help="prove the K best grasps, not only the optimum (result.json's 'top'; default 1)")
     s.add_argument("--values", metavar="CSV",
