@@ -267,8 +267,10 @@ def _pose_tiles(ax, loaded, ev):
     ax.set_ylim(-(rows - 1) * th, th)
     ax.set_aspect("equal")
     ax.axis("off")
-    ax.set_title(f"the grasp at each of the {n} poses of S_B\n(dotted: the object at B_r; red frame: the worst case)",
-                 fontsize=9)
+    key = "(dotted: the object at B_r; red frame: the worst case)"
+    if cols < 3:  # one or two tiles wide: the key on two lines, or it runs off the figure
+        key = "(dotted: the object at B_r;\nred frame: the worst case)"
+    ax.set_title(f"the grasp at each of the {n} poses of S_B\n{key}", fontsize=9)
     return cols, rows, tw / th
 
 
