@@ -1,7 +1,8 @@
-"""--out is written as a whole: a staging folder beside it replaces it at the
-end, so a run that fails or is interrupted leaves the previous run's files
-byte for byte, a new result.json never sits beside an old figure, and a lock
-beside the folder makes a second solve into it refuse (exit 2)."""
+"""--out is written all or nothing: the files go to a staging folder inside it
+and are moved into place at the end, so a run that fails or is interrupted
+leaves the previous run's files byte for byte, a new result.json never sits
+beside an old figure, and a lock beside the folder makes a second solve into
+it refuse (exit 2). (What graspopt may replace there: test_output_safety.py.)"""
 
 from __future__ import annotations
 
@@ -23,8 +24,10 @@ def snapshot(folder: Path) -> dict:
 
 
 def leftovers(out: Path) -> list:
-    """Staging or old folders beside --out (the lock file stays, by design)."""
-    return sorted(p.name for p in out.parent.iterdir() if p.name.startswith(f".{out.name}.") and not p.name.endswith(".lock"))
+    """Staging folders inside --out, and anything graspopt left beside it (the lock file stays, by design)."""
+    inside = [p.name for p in out.iterdir() if p.name.startswith(".graspopt-")] if out.is_dir() else []
+    beside = [p.name for p in out.parent.iterdir() if p.name.startswith(f".{out.name}.") and not p.name.endswith(".lock")]
+    return sorted(inside + beside)
 
 
 @pytest.fixture
@@ -65,18 +68,25 @@ def test_a_failed_write_leaves_the_previous_files(previous, monkeypatch, capsys)
 
 def test_a_new_run_replaces_the_folder_as_a_whole(previous):
     path, out, files = previous
-    (out / "notes.txt").write_text("mine")  # not graspopt's: carried over
-    assert cli.main(["solve", str(path), "--out", str(out), "--threads", "1", "--quiet", "--no-figures"]) == 0
+    (out / "notes.txt").write_text("mine")  # not graspopt's: refused, unless --into-existing, then left as it is
+    assert cli.main(["solve", str(path), "--out", str(out), "--threads", "1", "--quiet", "--no-figures"]) == 2
+    assert cli.main(["solve", str(path), "--out", str(out), "--threads", "1", "--quiet", "--no-figures",
+                     "--into-existing"]) == 0
     assert sorted(p.name for p in out.iterdir()) == ["notes.txt", "result.json"], "no old figure beside the new result"
     assert (out / "notes.txt").read_text() == "mine"
     assert leftovers(out) == []
 
 
-def test_out_may_not_be_the_current_folder(tmp_path, monkeypatch, capsys):
+def test_out_may_be_the_current_folder_only_if_it_holds_nothing_else(tmp_path, monkeypatch, capsys):
     path = small_toml(tmp_path)
-    monkeypatch.chdir(tmp_path)
+    monkeypatch.chdir(tmp_path)  # holds the scenario file
     assert cli.main(["solve", str(path), "--out", ".", "--quiet"]) == 2
-    assert "--out" in capsys.readouterr().err
+    assert "--out" in capsys.readouterr().err and path.exists()
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    monkeypatch.chdir(empty)
+    assert cli.main(["solve", str(path), "--out", ".", "--quiet", "--no-figures"]) == 0
+    assert sorted(p.name for p in empty.iterdir()) == ["result.json"]
 
 
 def test_a_second_solve_into_a_locked_folder_refuses(tmp_path, capsys):
@@ -103,7 +113,7 @@ def test_two_concurrent_solves_one_refuses(tmp_path):
     deadline = time.monotonic() + 120
     held = False
     while not held and first.poll() is None and time.monotonic() < deadline:
-        held = any(p.name.startswith(".out.new-") for p in tmp_path.iterdir())
+        held = out.is_dir() and any(p.name.startswith(".graspopt-new-") for p in out.iterdir())
         time.sleep(0.01)
     if not held:
         first.communicate()

@@ -1,26 +1,25 @@
 """The ``graspopt`` command line.
 
-    graspopt solve FILE [--out DIR] [--threads N] [--exhaustive] [--subsample N --seed S] [--time-limit SECONDS]
-                        [--quiet] [--no-figures] [--no-bracket]
-    graspopt evaluate FILE (--base X Y [Z] | --palm K) --points I J ... [--out DIR] [--quiet] [--no-figures]
+    graspopt solve FILE [--out DIR [--into-existing]] [--threads N] [--exhaustive] [--subsample N --seed S]
+                        [--time-limit SECONDS] [--quiet] [--no-figures] [--no-bracket]
+    graspopt evaluate FILE (--base X Y [Z] | --palm K) --points I J ... [--out DIR [--into-existing]] [--quiet]
+                           [--no-figures]
     graspopt validate FILE
 
 Exit status: 0 success, 1 no candidate feasible (result.json still written),
 2 a bad scenario file or option, 3 stopped at --time-limit (result.json "stopped"),
-4 an internal failure of the core (a defect, e.g. a vertex LP that failed numerically), 130 interrupted (Ctrl-C; during a solve a "stopped" result.json is written).
+4 an internal failure of the core (a defect, e.g. a vertex LP that failed numerically), 130 interrupted (Ctrl-C; during a solve a "stopped" result.json is written),
+143 terminated (SIGTERM; nothing half-written, no staging folder left).
 """
 
 from __future__ import annotations
 
 import argparse
-import errno
-import fcntl
+import contextlib
 import math
 import os
-import shutil
 import signal
 import sys
-import tempfile
 import time
 from pathlib import Path
 from typing import Optional, Sequence
@@ -28,12 +27,14 @@ from typing import Optional, Sequence
 import numpy as np
 
 from . import _core
+from .output_files import OutputError, OutputFolder, output_file
 from .result_json import (clean, evaluation_dict, point_dim, reference_json, result_dict, rho_unit, split_per_finger,
                           torque_ratios, write_json_atomic, write_values_csv)
 from .result_json import bracket_json, refined_json
 from .scenario_file import ScenarioError, load_file
 
 EXIT_OK, EXIT_INFEASIBLE, EXIT_BAD_INPUT, EXIT_STOPPED, EXIT_INTERNAL, EXIT_INTERRUPTED = 0, 1, 2, 3, 4, 130
+EXIT_TERMINATED = 128 + signal.SIGTERM
 
 
 class _Parser(argparse.ArgumentParser):
@@ -102,6 +103,10 @@ def _cap_threads(threads: int) -> int:
     return threads
 
 
+INTO_EXISTING_HELP = ("let --out be a folder that holds files graspopt did not write: they are left as they are, and "
+                      "only graspopt's own files (result.json and the figures) are replaced")
+
+
 def make_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="graspopt", description="Optimal grasps under required acceleration and equilibrium-force "
                                              "sets (Watanabe & Yoshikawa 2003).")
@@ -111,7 +116,9 @@ def make_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("solve", help="solve a scenario file: write DIR/result.json and figures")
     s.add_argument("file", metavar="FILE", help="scenario file (TOML, see docs/scenario-format.md)")
-    s.add_argument("--out", metavar="DIR", help="output folder (default: results/<scenario name>)")
+    s.add_argument("--out", metavar="DIR", help="output folder (default: results/<scenario name>); graspopt "
+                   "replaces only its own files in it, and refuses a folder holding others")
+    s.add_argument("--into-existing", action="store_true", help=INTO_EXISTING_HELP)
     s.add_argument("--threads", type=_non_negative_int, metavar="N", help="threads (0: every core; default: the file's solver.threads)")
     s.add_argument("--exhaustive", action="store_true", default=None, help="solve every feasible candidate instead of branch and bound")
     s.add_argument("--subsample", type=_non_negative_int, metavar="N", help="search only N candidates drawn at random")
@@ -127,7 +134,8 @@ def make_parser() -> argparse.ArgumentParser:
     s.add_argument("--top", type=_positive_int, metavar="K", default=1,
                    help="prove the K best grasps, not only the optimum (result.json's 'top'; default 1)")
     s.add_argument("--values", metavar="CSV",
-                   help="write every feasible candidate's value ρ_C, or the bound that ruled it out, to this CSV file")
+                   help="write every feasible candidate's value ρ_C, or the bound that ruled it out, to this CSV file "
+                        "(a new or a regular file, not one of the run's own)")
     s.add_argument("--max-candidates", type=_positive_int, metavar="N", default=MAX_CANDIDATES,
                    help=f"refuse a search space of more than N candidates before any work (default {MAX_CANDIDATES:.0e})")
     s.add_argument("--time-limit", type=_time_limit, metavar="SECONDS",
@@ -143,7 +151,9 @@ def make_parser() -> argparse.ArgumentParser:
                        help="spatial: the K-th palm placement of the file's search (position and rotation)")
     e.add_argument("--points", type=_non_negative_int, nargs="+", metavar="I", required=True,
                    help="candidate point index per finger")
-    e.add_argument("--out", metavar="DIR", help="write DIR/result.json, grasp.png and worst_case.png (default: nothing written)")
+    e.add_argument("--out", metavar="DIR", help="write DIR/result.json, grasp.png and worst_case.png (default: nothing "
+                   "written); graspopt replaces only its own files in it, and refuses a folder holding others")
+    e.add_argument("--into-existing", action="store_true", help=INTO_EXISTING_HELP)
     e.add_argument("--quiet", action="store_true", help="no summary (errors still go to stderr)")
     e.add_argument("--no-figures", action="store_true", help="with --out: write result.json only")
 
@@ -151,7 +161,8 @@ def make_parser() -> argparse.ArgumentParser:
     d.add_argument("file", metavar="FILE", help="scenario file (TOML, see docs/scenario-format.md)")
     d.add_argument("--examples", type=_non_negative_int, default=3, metavar="K",
                    help="example failures shown per rule (default 3)")
-    d.add_argument("--json", metavar="PATH", help="also write the counts and examples as JSON to PATH")
+    d.add_argument("--json", metavar="PATH", help="also write the counts and examples as JSON to PATH (a new or a "
+                                                  "regular file)")
     d.add_argument("--max-candidates", type=_positive_int, metavar="N", default=MAX_CANDIDATES,
                    help=f"refuse a search space of more than N candidates before any work (default {MAX_CANDIDATES:.0e})")
     v = sub.add_parser("validate", help="load and check a scenario file, nothing solved: exit 0, or 2 naming the field")
@@ -281,97 +292,6 @@ def _default_out(scenario) -> Path:
     return Path("results") / safe
 
 
-def _check_writable(out_dir: Path, option: str = "--out") -> None:
-    """Make the output folder and prove it writable before any work: a solve never ends in a write error."""
-    if out_dir.exists() and not out_dir.is_dir():
-        raise _OptionError(f"{option}: {out_dir} exists and is not a folder")
-    try:
-        out_dir.mkdir(parents=True, exist_ok=True)
-        fd, probe = tempfile.mkstemp(prefix=".graspopt-probe.", dir=out_dir)
-        os.close(fd)
-        os.unlink(probe)
-    except OSError as e:
-        raise _OptionError(f"{option}: cannot write in {out_dir}: {e.strerror or e}") from None
-
-
-class _OutputFolder:
-    """--out written as a whole: the files go to a staging folder beside it, which replaces it at commit();
-    a run that fails or is interrupted before then leaves the previous run's files as they were. A lock
-    file beside the folder (fcntl.flock, released when the process ends) keeps a second solve out.
-    Files in the old folder that graspopt does not write are carried over into the new one."""
-
-    OURS = {"result.json", "grasp.png", "base_map.png", "worst_case.png", "refined.png", "grasp.html"}
-
-    def __init__(self, out_dir: Path):
-        self.final = out_dir
-        if out_dir.exists() and not out_dir.is_dir():
-            raise _OptionError(f"--out: {out_dir} exists and is not a folder")
-        here = Path.cwd().resolve()
-        if out_dir.resolve() == here or out_dir.resolve() in here.parents:
-            raise _OptionError(f"--out: {out_dir} is the current folder or holds it; it is replaced as a whole, "
-                               "so choose a folder of its own")
-        parent = out_dir.parent
-        try:
-            parent.mkdir(parents=True, exist_ok=True)
-            self._lock = open(parent / f".{out_dir.name}.lock", "a")
-        except OSError as e:
-            raise _OptionError(f"--out: cannot write in {out_dir}: {e.strerror or e}") from None
-        try:
-            fcntl.flock(self._lock.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError as e:
-            if e.errno not in (errno.EAGAIN, errno.EACCES, errno.EWOULDBLOCK):
-                raise _OptionError(f"--out: cannot lock {self._lock.name}: {e.strerror or e}") from None
-            self._lock.close()
-            raise _OptionError(f"--out: {out_dir} is being written by another graspopt run (lock {parent}/"
-                               f".{out_dir.name}.lock); wait for it to finish or choose another folder") from None
-        try:
-            self.path = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.new-", dir=parent))
-        except OSError as e:
-            self._lock.close()
-            raise _OptionError(f"--out: cannot write in {out_dir}: {e.strerror or e}") from None
-        os.chmod(self.path, 0o777 & ~_umask())
-
-    def commit(self) -> None:
-        """The staging folder becomes --out (SIGINT held off meanwhile: two renames, never half done)."""
-        held = _hold_sigint()
-        try:
-            old = None
-            if self.final.exists():
-                for entry in self.final.iterdir():  # what is not ours stays
-                    if entry.name not in self.OURS and not entry.name.startswith(".graspopt-probe."):
-                        os.rename(entry, self.path / entry.name)
-                old = Path(tempfile.mkdtemp(prefix=f".{self.final.name}.old-", dir=self.final.parent))
-                os.rename(self.final, old / "out")
-            os.rename(self.path, self.final)
-            if old is not None:
-                shutil.rmtree(old, ignore_errors=True)
-        finally:
-            _release_sigint(held)
-
-    def close(self) -> None:
-        """The staging folder removed if it is still there (not committed), then the lock released."""
-        shutil.rmtree(self.path, ignore_errors=True)
-        self._lock.close()
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
-def _hold_sigint():
-    try:
-        return signal.signal(signal.SIGINT, signal.SIG_IGN)
-    except ValueError:  # not the main thread: nothing to hold
-        return None
-
-
-def _release_sigint(previous) -> None:
-    if previous is not None:
-        signal.signal(signal.SIGINT, previous)
-
-
 class _CtrlC:
     """During a solve, the first Ctrl-C asks the search to stop (the progress callback returns False) so that
     what it found is written; a second one raises KeyboardInterrupt at once."""
@@ -421,16 +341,13 @@ def _cmd_solve(args) -> int:
         opts["time_limit"] = args.time_limit
     _check_size(sc, args, opts.get("subsample", 0))
     out_dir = Path(args.out) if args.out else _default_out(sc)
-    if args.values is not None:
-        _check_writable(Path(args.values).parent, "--values")
-    folder = _OutputFolder(out_dir)
-    try:
-        return _solve_into(args, loaded, opts, folder)
-    finally:
-        folder.close()
+    with OutputFolder(out_dir, into_existing=args.into_existing) as folder:  # every output path checked before any work
+        values = None if args.values is None else output_file(args.values, "--values", scenario=args.file,
+                                                              folder=folder)
+        return _solve_into(args, loaded, opts, folder, values)
 
 
-def _solve_into(args, loaded, opts: dict, folder: "_OutputFolder") -> int:
+def _solve_into(args, loaded, opts: dict, folder: OutputFolder, values: Optional[Path]) -> int:
     sc = loaded.scenario
     bar = _ProgressBar(enabled=not args.quiet, unit=rho_unit(sc))
 
@@ -478,11 +395,11 @@ def _solve_into(args, loaded, opts: dict, folder: "_OutputFolder") -> int:
     # A stopped search has no base map and proves no grasp: result.json alone.
     figures = [] if args.no_figures or stopped or ctrl_c.hit else _draw(
         lambda figs: figs.write_all(loaded, result, folder.path, threads=opts["threads"], refined=refined), sc)
+    if values is not None:  # before the commit: a full disk here leaves --out as it was
+        write_values_csv(values, sc, result)
     folder.commit()
     path = folder.final / "result.json"
     figures = [folder.final / f.name for f in figures]
-    if args.values is not None:
-        write_values_csv(args.values, sc, result)
 
     q = args.quiet
     if stopped:
@@ -595,9 +512,13 @@ def _cmd_evaluate(args) -> int:
             raise _OptionError(f"--points: expected indices below {m} (the object has {m} candidate points), got {k}")
     if len(set(args.points)) != len(args.points):
         raise _OptionError("--points: expected distinct candidate points (one per finger)")
-    if args.out:
-        _check_writable(Path(args.out))
     cand = _evaluated_candidate(sc, args)
+    with (OutputFolder(args.out, into_existing=args.into_existing) if args.out else contextlib.nullcontext()) as folder:
+        return _evaluate_into(args, loaded, cand, folder)
+
+
+def _evaluate_into(args, loaded, cand, folder: Optional[OutputFolder]) -> int:
+    sc = loaded.scenario
     t0 = time.perf_counter()
     ev = _core.evaluate(sc, cand)
     seconds = time.perf_counter() - t0
@@ -613,11 +534,12 @@ def _cmd_evaluate(args) -> int:
     if ref_json is not None:
         _say(q, f"  reference grasp: ρ = {ref_json['rho']:.6f} {rho_unit(sc)}" if ref_json["feasible"]
              else f"  reference grasp: infeasible ({ref_json.get('reason', '')})")
-    if args.out:
-        path = write_json_atomic(Path(args.out) / "result.json", data)
+    if folder is not None:
+        write_json_atomic(folder.path / "result.json", data)
         figures = [] if args.no_figures or not ev.feasible else _draw(
-            lambda figs: figs.write_evaluation(loaded, ev, args.out), sc)
-        _say(q, f"  wrote {path}" + (", " + ", ".join(str(f.name) for f in figures) if figures else ""))
+            lambda figs: figs.write_evaluation(loaded, ev, folder.path), sc)
+        folder.commit()
+        _say(q, f"  wrote {folder.final / 'result.json'}" + (", " + ", ".join(f.name for f in figures) if figures else ""))
     return EXIT_OK if data["status"] == "optimal" else EXIT_INFEASIBLE
 
 
@@ -691,14 +613,15 @@ def _cmd_diagnose(args) -> int:
     loaded = _load(args.file)
     sc = loaded.scenario
     _check_size(sc, args)
+    json_path = None if args.json is None else output_file(args.json, "--json", scenario=args.file)
     d = _core.diagnose(sc, examples=args.examples)
     for line in diagnosis_lines(sc, d):
         print(line)
-    if args.json:
+    if json_path is not None:
         data = dict(d, scenario=str(args.file),
                     examples=[dict(x, base=[float(v) for v in x["base"]]) for x in d["examples"]])
-        path = write_json_atomic(Path(args.json), data)
-        print(f"  wrote {path}")
+        write_json_atomic(json_path, data)
+        print(f"  wrote {args.json}")
     return EXIT_OK if d["candidates"]["none"] > 0 else EXIT_INFEASIBLE
 
 
@@ -721,6 +644,36 @@ class _OptionError(Exception):
     pass
 
 
+class _Terminated(BaseException):
+    """SIGTERM, raised where the run is so that its cleanup runs (--out's staging folder removed). A
+    BaseException, as KeyboardInterrupt is, so that no `except Exception` swallows it."""
+
+
+@contextlib.contextmanager
+def _sigterm_raises():
+    def handler(signum, frame):
+        raise _Terminated
+    try:
+        previous = signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # not the main thread
+        previous = None
+    try:
+        yield
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _run(args) -> int:
+    if args.command == "solve":
+        return _cmd_solve(args)
+    if args.command == "diagnose":
+        return _cmd_diagnose(args)
+    if args.command == "validate":
+        return _cmd_validate(args)
+    return _cmd_evaluate(args)
+
+
 def main(argv: Optional[Sequence[str]] = None) -> int:
     try:
         parser = make_parser()
@@ -729,17 +682,15 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         print("graspopt: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
     try:
-        if args.command == "solve":
-            return _cmd_solve(args)
-        if args.command == "diagnose":
-            return _cmd_diagnose(args)
-        if args.command == "validate":
-            return _cmd_validate(args)
-        return _cmd_evaluate(args)
+        with _sigterm_raises():
+            return _run(args)
+    except _Terminated:
+        print("graspopt: terminated (SIGTERM)", file=sys.stderr)
+        return EXIT_TERMINATED
     except ScenarioError as e:
         print(f"graspopt: error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except _OptionError as e:
+    except (_OptionError, OutputError) as e:
         parser.print_usage(sys.stderr)
         print(f"graspopt: error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -7,14 +7,13 @@ from __future__ import annotations
 import csv
 import json
 import math
-import os
-import tempfile
 from pathlib import Path
 from typing import Any, Optional
 
 import numpy as np
 
 from . import _core
+from .output_files import write_atomic
 
 FORMAT = "graspopt-result/1"
 
@@ -292,7 +291,7 @@ def write_json_atomic(path, data: dict) -> Path:
     def write(f):
         json.dump(data, f, indent=2, allow_nan=False)
         f.write("\n")
-    return _write_atomic(path, write)
+    return write_atomic(path, write)
 
 
 def write_values_csv(path, scenario, result) -> Path:
@@ -314,30 +313,7 @@ def write_values_csv(path, scenario, result) -> Path:
             c = scenario.candidate_at(int(index))
             out.writerow([int(index)] + [repr(float(x)) for x in np.asarray(c.base)[:d]] + [int(p) for p in c.points]
                          + ["" if math.isnan(value) else repr(float(value)), kind])
-    return _write_atomic(path, write)
-
-
-def _write_atomic(path, write) -> Path:
-    """write(file) into a temporary file in path's folder, then os.replace: never half-written."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
-            write(f)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-    return path
+    return write_atomic(path, write)
 
 
 def refined_json(scenario, refined) -> dict:
