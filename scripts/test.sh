@@ -1,32 +1,76 @@
 #!/usr/bin/env bash
-# Every test: the C++ tests under ctest (a normal build, one with
-# AddressSanitizer + UndefinedBehaviorSanitizer, and the threads' test under
-# ThreadSanitizer), then pytest.
+# Every test, in two tiers (README, "Tests").
+#   test.sh [PYTEST ARGS]         the default tier (what CI runs): the C++ tests under ctest (the build that
+#                                 also makes the module, one with AddressSanitizer + UndefinedBehaviorSanitizer,
+#                                 the threads' tests under ThreadSanitizer), then pytest; every sweep and
+#                                 fuzzer with a fixed, derandomized sample.
+#   test.sh --long [PYTEST ARGS]  the long tier: the sweeps' and fuzzers' full budgets (GRASPOPT_LONG=1), in
+#                                 the C++ tests of the module's build and in pytest (`pytest --long`).
+# Each stage's time is printed at the end, also when a stage fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh --test
+
+LONG=0
+PYTEST_ARGS=()
+for arg in "$@"; do
+  case "$arg" in
+    --long) LONG=1 ;;
+    *) PYTEST_ARGS+=("$arg") ;;
+  esac
+done
 JOBS=${JOBS:-$(nproc)}
+export CMAKE_GENERATOR=${CMAKE_GENERATOR:-Ninja}  # setup.sh installs it; its .ninja_log times each compile
 
-echo "== C++ tests (Release) =="
-# setup.sh --test built them with the module, in build/module; this brings
+STAGES=()
+START=$(date +%s)
+stage() {  # stage NAME COMMAND...: run it, and keep its time for the summary (set -e does not reach
+           # into COMMAND when it is a function: chain its steps with &&)
+  local name=$1 t0 status=0
+  shift
+  echo "== $name =="
+  t0=$(date +%s)
+  "$@" || status=$?
+  STAGES+=("$(printf '%6ds  %s' "$(($(date +%s) - t0))" "$name")")
+  return "$status"
+}
+summary() {
+  echo
+  echo "== Time by stage ($([ "$LONG" -eq 1 ] && echo long || echo default) tier) =="
+  for s in "${STAGES[@]}"; do echo "$s"; done
+  printf '%6ds  total\n' "$(($(date +%s) - START))"
+}
+trap summary EXIT
+
+stage "set-up and the build of the module with the C++ tests" bash scripts/setup.sh --test
+# setup.sh --test built the tests with the module, in build/module; this brings
 # them up to date when only cpp/tests changed (which the module's stamp ignores).
-cmake --build build/module -j "$JOBS"
-ctest --test-dir build/module --output-on-failure -j "$JOBS"
+stage "C++ tests: build (Release)" cmake --build build/module -j "$JOBS"
 
-echo "== C++ tests (AddressSanitizer + UndefinedBehaviorSanitizer) =="
-# -O1 -g1 (line tables, enough for the sanitizers' reports) compiles in half
-# the time of RelWithDebInfo's -O2 -g (49 s against 25 s of CPU for lp.cpp).
-SANITIZER_FLAGS=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG")
-cmake -S . -B build/asan -DGRASPOPT_BUILD_TESTS=ON "${SANITIZER_FLAGS[@]}" \
-  -DGRASPOPT_SANITIZE=address,undefined >/dev/null
-cmake --build build/asan -j "$JOBS"
-ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build/asan --output-on-failure -j "$JOBS"
+if [ "$LONG" -eq 1 ]; then
+  export GRASPOPT_LONG=1
+  stage "C++ tests, full budgets (Release)" ctest --test-dir build/module --output-on-failure -j "$JOBS"
+  stage "Python tests, long tier" python3 -m pytest -q --long --durations=20 "${PYTEST_ARGS[@]}"
+  exit 0
+fi
 
-echo "== C++ threads under ThreadSanitizer =="
-cmake -S . -B build/tsan -DGRASPOPT_BUILD_TESTS=ON "${SANITIZER_FLAGS[@]}" \
-  -DGRASPOPT_SANITIZE=thread >/dev/null
-cmake --build build/tsan -j "$JOBS" --target test_parallel
-TSAN_OPTIONS=halt_on_error=1 ctest --test-dir build/tsan --output-on-failure -R '^Parallel\.'
+stage "C++ tests (Release)" ctest --test-dir build/module --output-on-failure -j "$JOBS"
 
-echo "== Python tests =="
-python3 -m pytest -q "$@"
+# The sanitizer builds: the library at -O1 -g1 (line tables, enough for the
+# sanitizers' reports; half the compile time of RelWithDebInfo's -O2 -g), the
+# tests' own sources at -O0 (cpp/tests/CMakeLists.txt).
+sanitized_build() {  # sanitized_build DIR SANITIZERS OPTIMISATION [CMAKE --build ARGS]
+  cmake -S . -B "$1" -DGRASPOPT_BUILD_TESTS=ON -DGRASPOPT_SANITIZE="$2" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$3 -g1 -DNDEBUG" >/dev/null &&
+    cmake --build "$1" -j "$JOBS" "${@:4}"
+}
+
+stage "C++ tests: build (AddressSanitizer + UndefinedBehaviorSanitizer)" sanitized_build build/asan address,undefined -O1
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  stage "C++ tests (AddressSanitizer + UndefinedBehaviorSanitizer)" ctest --test-dir build/asan --output-on-failure -j "$JOBS"
+
+stage "C++ threads: build (ThreadSanitizer)" sanitized_build build/tsan thread -O1 --target test_parallel
+TSAN_OPTIONS=halt_on_error=1 \
+  stage "C++ threads (ThreadSanitizer)" ctest --test-dir build/tsan --output-on-failure -R '^Parallel\.'
+
+# The 20 slowest tests are listed at the end (and kept in build/pytest.log for scripts/test-times.sh).
+stage "Python tests" bash -c 'set -o pipefail; python3 -m pytest -q --durations=20 "$@" 2>&1 | tee build/pytest.log' _ "${PYTEST_ARGS[@]}"

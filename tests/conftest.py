@@ -1,8 +1,44 @@
-"""Fixtures shared by the test files: the paper's two scenarios, built once."""
+"""Fixtures shared by the test files (the paper's two scenarios, built once) and the two tiers.
+
+The default run (`bash scripts/test.sh`, CI) runs every test not marked `long`, each sweep and fuzzer with a
+fixed, derandomized sample. The long tier (`bash scripts/test.sh --long`, or `python3 -m pytest --long`) runs
+the tests marked `long` (the rest of each sweep) and the tests whose budget depends on the tier (marked
+`budget`) with their full budgets; GRASPOPT_LONG=1 tells the budgets, here and in the C++ tests."""
+
+import os
 
 import pytest
 
 from graspopt import paper
+
+LONG = os.environ.get("GRASPOPT_LONG") == "1"
+
+
+def pytest_addoption(parser):
+    parser.addoption("--long", action="store_true",
+                     help="run the long tier: the tests marked long, and the budgeted ones at full budget")
+
+
+def pytest_configure(config):
+    global LONG
+    if config.getoption("--long"):
+        os.environ["GRASPOPT_LONG"] = "1"  # before the test modules read their budgets
+        LONG = True
+
+
+def pytest_collection_modifyitems(config, items):
+    def in_tier(item):
+        marks = {m.name for m in item.iter_markers()}
+        return ("long" in marks or "budget" in marks) if LONG else "long" not in marks
+    kept = [item for item in items if in_tier(item)]
+    if len(kept) != len(items):
+        config.hook.pytest_deselected(items=[item for item in items if not in_tier(item)])
+        items[:] = kept
+
+
+def tier_budget(sample: int, full: int) -> int:
+    """A sweep's size: `sample` in the default run, `full` in the long tier."""
+    return full if LONG else sample
 
 
 @pytest.fixture(scope="session")

@@ -34,11 +34,14 @@ from hypothesis import HealthCheck, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
 import graspopt  # noqa: E402
+from conftest import tier_budget  # noqa: E402
 from graspopt.scenario_file import dump  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 DATA = Path(__file__).resolve().parent / "data"
-LONG = int(os.environ.get("GRASPOPT_FUZZ_EXAMPLES", "0"))
+# The long tier's budget is the README's (its reliability section); GRASPOPT_FUZZ_EXAMPLES sets another.
+LONG = int(os.environ.get("GRASPOPT_FUZZ_EXAMPLES", str(tier_budget(0, 400))))
+pytestmark = pytest.mark.budget
 CLI_TIMEOUT = 120  # seconds per command-line run: well beyond any load
 
 

@@ -25,10 +25,13 @@ from hypothesis import HealthCheck, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
 import graspopt  # noqa: E402
+from conftest import tier_budget  # noqa: E402
 from graspopt import paper  # noqa: E402
 
 DATA = Path(__file__).resolve().parent / "data"
-LONG = int(os.environ.get("GRASPOPT_FUZZ_EXAMPLES", "0"))
+# The long tier's budget is the README's (its reliability section); GRASPOPT_FUZZ_EXAMPLES sets another.
+LONG = int(os.environ.get("GRASPOPT_FUZZ_EXAMPLES", str(tier_budget(0, 1500))))
+pytestmark = pytest.mark.budget
 ALLOWED = (ValueError, TypeError, MemoryError)
 
 

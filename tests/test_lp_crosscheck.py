@@ -1,10 +1,13 @@
 """A sample of bench/lp_crosscheck.py in the test run: 1,050 random LPs
 (150 of each kind, one in 50 of the large size), each with the same status
 as HiGHS and the same objective to 1e-9 relative (the full command runs
-100,000: README, "Reliability")."""
+100,000: README, "Reliability"; the long tier runs those too)."""
 
+import os
 import sys
 from pathlib import Path
+
+import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "bench"))
 
@@ -26,3 +29,17 @@ def test_unbounded_lp_found_by_the_100000_run():
     from lp_crosscheck import one
 
     assert one("unbounded", 0, 6226, 1e-9) == ("unbounded", None)
+
+
+# The README's 100,000-LP run (seed 0) lists one LP that HiGHS at 1e-10 feasibility calls infeasible though it
+# is consistent by construction (at its default 1e-7 it agrees with ours), and HiGHS may end a few unbounded
+# LPs without a verdict: neither is a mismatch of ours.
+HIGHS_OWN = {("redundant", 0, 8353)}
+
+
+@pytest.mark.long
+def test_dense_simplex_matches_highs_on_the_readme_run():
+    seen, bad = crosscheck(100_000, seed=0, rtol=1e-9, jobs=os.cpu_count() or 1)
+    ours = [b for b in bad if b[:3] not in HIGHS_OWN and not b[3].startswith("HiGHS:")]
+    assert ours == []
+    assert sum(sum(c.values()) for c in seen.values()) == 100_000

@@ -228,7 +228,8 @@ PER_CASE = 360
 CHUNKS = 4
 
 
-@pytest.mark.parametrize("chunk", range(CHUNKS))
+# The first chunk of each kind in the default run, the other three in the long tier.
+@pytest.mark.parametrize("chunk", [0] + [pytest.param(c, marks=pytest.mark.long) for c in range(1, CHUNKS)])
 @pytest.mark.parametrize("kind", KINDS)
 def test_random_small(kind, chunk):
     rng = np.random.default_rng(1000 * KINDS.index(kind) + chunk)

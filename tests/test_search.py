@@ -21,6 +21,7 @@ import pytest
 from highs_reference import highs_model
 
 import graspopt as go
+from conftest import tier_budget
 from graspopt import paper
 
 import highspy  # noqa: E402
@@ -129,18 +130,21 @@ def random_scenario(seed):
 
 
 N_RANDOM = 40
+# The default run's sample of the random family (the first seeds); the long tier adds the rest.
+N_SAMPLE = tier_budget(12, N_RANDOM)
+RANDOM_SEEDS = [k if k < 12 else pytest.param(k, marks=pytest.mark.long) for k in range(N_RANDOM)]
 
 
 @pytest.fixture(scope="module")
 def random_results():
     out = {}
-    for k in range(N_RANDOM):
+    for k in range(N_SAMPLE):
         s = random_scenario(k)
         out[k] = (s, go.solve(s, threads=2), go.solve(s, threads=2, exhaustive=True))
     return out
 
 
-@pytest.mark.parametrize("seed", range(N_RANDOM))
+@pytest.mark.parametrize("seed", RANDOM_SEEDS)
 def test_branch_and_bound_equals_exhaustive_random(random_results, seed):
     s, bb, ex = random_results[seed]
     same_answer(bb, ex)
@@ -156,6 +160,7 @@ def test_branch_and_bound_equals_exhaustive_random(random_results, seed):
         assert list(bb.optimum.candidate.points) == list(e.candidate.points)
 
 
+@pytest.mark.budget
 def test_random_scenarios_are_mostly_solvable(random_results):
     results = list(random_results.values())
     optimal = sum(bb.status == "optimal" for _, bb, _ in results)
@@ -168,11 +173,12 @@ def test_random_scenarios_are_mostly_solvable(random_results):
     assert any(bb.stats["enveloping"] > 0 for _, bb, _ in results)
 
 
+@pytest.mark.budget
 @pytest.mark.parametrize("epsilon", [0.0, 1e-3, 0.05])
 def test_branch_and_bound_tie_rule_equals_exhaustive(epsilon):
     # ε decides ties (the lowest index within ε of the best): the branch and
     # bound must pick what the exhaustive search picks, for any ε.
-    for k in range(0, N_RANDOM, 2):
+    for k in range(0, N_SAMPLE, 2):
         s = random_scenario(k)
         bb = go.solve(s, threads=2, epsilon=epsilon)
         ex = go.solve(s, threads=2, exhaustive=True, epsilon=epsilon)
@@ -222,8 +228,9 @@ def test_search_equals_brute_force_through_evaluate(seed):
         assert r.status == "infeasible"
 
 
+@pytest.mark.budget
 def test_threads_change_nothing_random():
-    for k in range(0, N_RANDOM, 4):
+    for k in range(0, N_SAMPLE, 4):
         s = random_scenario(k)
         one, two = go.solve(s, threads=1), go.solve(s, threads=2)
         same_answer(one, two)

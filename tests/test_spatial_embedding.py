@@ -16,8 +16,10 @@ import numpy as np
 import pytest
 
 import graspopt
+from conftest import tier_budget
 
 N_SCENARIOS = 30
+N_SAMPLE = 12  # the default run's sample (the first seeds); the long tier adds the rest
 PI = math.pi
 
 
@@ -93,7 +95,8 @@ def descriptions(seed: int) -> tuple[dict, dict]:
     return planar, spatial
 
 
-@pytest.mark.parametrize("seed", range(N_SCENARIOS))
+@pytest.mark.parametrize("seed", [k if k < N_SAMPLE else pytest.param(k, marks=pytest.mark.long)
+                                  for k in range(N_SCENARIOS)])
 def test_random_planar_scenario_embedded_in_3d_gives_the_planar_answer(seed):
     planar_d, spatial_d = descriptions(seed)
     planar = graspopt.solve(graspopt.build(planar_d))
@@ -109,11 +112,13 @@ def test_random_planar_scenario_embedded_in_3d_gives_the_planar_answer(seed):
         assert list(spatial.optimum.candidate.points) == list(planar.optimum.candidate.points)
 
 
+@pytest.mark.budget
 def test_the_family_is_not_trivial():
     """Enough of the family is feasible, with enveloping grasps among them, for the comparison to mean something."""
+    n = tier_budget(N_SAMPLE, N_SCENARIOS)
     feasible = enveloping = 0
-    for seed in range(N_SCENARIOS):
+    for seed in range(n):
         r = graspopt.solve(graspopt.build(descriptions(seed)[0]))
         feasible += r.status == "optimal"
         enveloping += r.stats["enveloping"] > 0
-    assert feasible >= N_SCENARIOS // 2 and enveloping >= 3, (feasible, enveloping)
+    assert feasible >= n // 2 and enveloping >= 3, (feasible, enveloping)

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 import graspopt
+from conftest import tier_budget
 
 pin = pytest.importorskip("pinocchio")
 
@@ -136,13 +137,14 @@ def test_kinematics_and_dynamics_match_pinocchio(hand):
             assert np.linalg.norm(J - D) <= 1e-8
 
 
+@pytest.mark.budget
 def test_ik_reaches_random_targets(hand):
     fingers, ref = hand
     rng = np.random.default_rng(11)
     point = np.array([0.001, -0.002, 0.003])  # fixed in the tip link
     for f in fingers:
         ik = graspopt.GeneralIk(f)
-        ok, n = 0, 1000
+        ok, n = 0, tier_budget(250, 1000)
         worst = 0.0
         for _ in range(n):
             target = ref.evaluate(f, random_q(f, rng), point)[0]

@@ -6,8 +6,15 @@ include(GoogleTest)
 # One executable per test_*.cpp. Discovery runs just before ctest does
 # (PRE_TEST), not at build time: a sanitized executable is slow to start, and
 # the ThreadSanitizer build makes only test_parallel.
+# The tests' own sources compile without optimisation whatever the build type:
+# the code under test (the library) keeps its flags, and the test files, whose
+# time goes to gtest's and Eigen's templates, build 2-3x faster (test_mechanics:
+# 88 s at -O1 against 40 s at -O0 under ASan). GRASPOPT_TEST_CXX_FLAGS overrides.
+set(GRASPOPT_TEST_CXX_FLAGS "-O0" CACHE STRING "Extra compile flags of the C++ test sources (not the library)")
+separate_arguments(GRASPOPT_TEST_CXX_FLAGS_LIST UNIX_COMMAND "${GRASPOPT_TEST_CXX_FLAGS}")
 function(graspopt_add_test name)
   add_executable(${name} ${name}.cpp)
+  target_compile_options(${name} PRIVATE ${GRASPOPT_TEST_CXX_FLAGS_LIST})
   target_link_libraries(${name} PRIVATE graspopt::graspopt GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST)
 endfunction()

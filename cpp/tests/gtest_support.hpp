@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <cstring>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -21,6 +23,17 @@ namespace lp {
 using graspopt::operator<<;
 }  // namespace lp
 }  // namespace graspopt
+
+namespace graspopt_test {
+// A sweep's size in the default test run and in the long tier
+// (`scripts/test.sh --long` sets GRASPOPT_LONG=1): the default run keeps a
+// fixed sample (the first `sample` trials of the same seeded sequence), the
+// long tier the full budget.
+inline int budget(int sample, int full) {
+  const char* v = std::getenv("GRASPOPT_LONG");
+  return v != nullptr && std::strcmp(v, "1") == 0 ? full : sample;
+}
+}  // namespace graspopt_test
 
 // The statement throws std::invalid_argument whose message names `needle`
 // (the library's argument checks say which field is wrong; EXPECT_THROW

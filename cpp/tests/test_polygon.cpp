@@ -165,7 +165,8 @@ TEST(Polygon, ReachesDeeperAgreesWithSampledDepth) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U(-0.5, 2.5), D(0.0, 0.4);
   int yes = 0, no = 0;
-  for (int k = 0; k < 3000; ++k) {
+  const int trials = graspopt_test::budget(500, 3000);
+  for (int k = 0; k < trials; ++k) {
     const Vector3d a(U(rng), U(rng), 0), b(U(rng), U(rng), 0);
     const double delta = D(rng);
     const int N = 4000;
@@ -181,8 +182,8 @@ TEST(Polygon, ReachesDeeperAgreesWithSampledDepth) {
       ++no;
     }
   }
-  EXPECT_GT(yes, 300);
-  EXPECT_GT(no, 300);
+  EXPECT_GT(yes, trials / 10);
+  EXPECT_GT(no, trials / 10);
 }
 
 // A random convex polygon: n points on an ellipse at sorted random angles.
