@@ -21,11 +21,14 @@ namespace graspopt {
 namespace {
 
 // How long a thread spins for new work (or for a loop's end) before it
-// sleeps: the search's serial steps between loops are often shorter than a
-// sleeping thread takes to wake (up to 2 ms measured on this project's VM,
-// whose halted vCPUs the host must wake), and a sleep costs a system call
-// each way.
-constexpr std::chrono::microseconds kSpin{5000};
+// sleeps, and it yields the core between bursts of pauses. On a shared
+// machine a spinning helper takes the core that its caller or another
+// process needs: with 5 ms of spin, 2 threads beside 2 busy processes were
+// 2.5-9x slower than one, and 8 threads 14-34x, whatever the load
+// (bench/bench_threads.py); with 200 us, at most ~1.05x, and the idle
+// speed-up is the same (a sleeping helper wakes within ~2 ms on this VM, and
+// the caller does not wait for one that has not started: below).
+constexpr std::chrono::microseconds kSpin{200};
 
 template <class Ready>
 bool spin_until(const Ready& ready) {
@@ -36,10 +39,13 @@ bool spin_until(const Ready& ready) {
       GRASPOPT_PAUSE();
     }
     if (std::chrono::steady_clock::now() > end) return ready();
+    std::this_thread::yield();
   }
 }
 
-enum Work : int { kIdle = 0, kLoop = 1, kTask = 2, kStop = 3 };
+// A helper's mailbox: kLoop offers it the current loop, which it claims by
+// turning it into kBusy; the caller takes back an offer not yet claimed.
+enum Work : int { kIdle = 0, kLoop = 1, kTask = 2, kStop = 3, kBusy = 4 };
 
 }  // namespace
 
@@ -103,6 +109,8 @@ struct Workers::Team {
       const int work = h.work.load(std::memory_order_acquire);
       if (work == kStop) return;
       if (work == kLoop) {
+        int offered = kLoop;
+        if (!h.work.compare_exchange_strong(offered, kBusy, std::memory_order_acq_rel)) continue;  // taken back
         run_chunks(k + 1);
         h.work.store(kIdle, std::memory_order_release);
         if (in_loop.fetch_sub(1, std::memory_order_acq_rel) == 1) {
@@ -174,6 +182,14 @@ void Workers::parallel_for(long n, const std::function<void(long, int)>& body, l
   t.in_loop.store(static_cast<int>(free.size()));
   for (Team::Helper* h : free) t.set(*h, kLoop);
   t.run_chunks(0);
+  // Every chunk is handed out now. A helper that has not claimed its offer
+  // yet (asleep, or without a core on a busy machine) is not waited for: the
+  // caller takes the offer back, and waits only for helpers inside a chunk.
+  for (Team::Helper* h : free) {
+    int offered = kLoop;
+    if (h->work.compare_exchange_strong(offered, kIdle, std::memory_order_acq_rel))
+      t.in_loop.fetch_sub(1, std::memory_order_acq_rel);
+  }
   t.wait([&] { return t.in_loop.load(std::memory_order_acquire) == 0; });
   t.looping = false;
   t.body = nullptr;
