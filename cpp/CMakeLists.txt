@@ -34,6 +34,7 @@ set(GRASPOPT_SOURCES
   # spatial problem's foundations").
   src/solid.cpp
   src/spatial_generators.cpp
+  src/input_file.cpp
   src/scenario_file.cpp
   src/grasp_quality.cpp
   src/diagnose.cpp

@@ -2,12 +2,12 @@
 // its node tree is merged into one TriangleMesh with the node transforms
 // applied, so a DAE whose parts are placed by nodes comes out assembled.
 #include "graspopt/mesh.hpp"
+#include "input_file.hpp"
 
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
-#include <fstream>
 #include <stdexcept>
 
 namespace graspopt {
@@ -43,7 +43,11 @@ void add_node(const aiScene& scene, const aiNode& node, const aiMatrix4x4& paren
 
 TriangleMesh load_mesh(const std::string& path, const Eigen::Vector3d& scale) {
   if (!scale.allFinite() || (scale.array() == 0.0).any()) fail(path, "scale must be finite and non-zero");
-  if (!std::ifstream(path)) fail(path, "cannot open the file");
+  try {
+    internal::check_input_file(path, kMaxMeshFileBytes, "a mesh file");
+  } catch (const internal::InputFileError& e) {
+    fail(path, std::string("cannot open the file: ") + e.what());
+  }
   Assimp::Importer importer;
   // Keep assimp's own unit conversion of DAE off: URDF scales are in the file's units.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);

@@ -6,14 +6,11 @@
 #include "graspopt/solid.hpp"
 #include "graspopt/spatial_generators.hpp"
 #include "graspopt/urdf_hand.hpp"
+#include "input_file.hpp"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <charconv>
 #include <climits>
 #include <clocale>
@@ -1279,35 +1276,11 @@ LoadedScenario parse_scenario(std::string_view text, const std::string& source, 
 }
 
 LoadedScenario load_scenario(const std::string& path) {
-  // O_NONBLOCK: opening a FIFO with no writer must not wait; only regular files are read.
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) {
-    const int err = errno;
-    if (err == ENOENT) throw ScenarioError(path, "", "no such file");
-    if (err == EISDIR) throw ScenarioError(path, "", "is a directory, expected a TOML file");
-    throw ScenarioError(path, "", std::string("cannot be read (") + std::strerror(err) + ")");
-  }
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
-  struct stat st {};
-  if (::fstat(fd, &st) != 0) throw ScenarioError(path, "", std::string("cannot be read (") + std::strerror(errno) + ")");
-  if (S_ISDIR(st.st_mode)) throw ScenarioError(path, "", "is a directory, expected a TOML file");
-  if (!S_ISREG(st.st_mode)) throw ScenarioError(path, "", "is not a regular file, expected a TOML file");
-  const std::string too_large = "is larger than " + std::to_string(kMaxScenarioFileBytes >> 20) + " MiB, expected a TOML scenario file";
-  if (static_cast<std::uint64_t>(st.st_size) > kMaxScenarioFileBytes) throw ScenarioError(path, "", too_large);
   std::string text;
-  char buf[65536];
-  for (;;) {  // the size may change while reading: the cap holds for what is read
-    const ssize_t got = ::read(fd, buf, sizeof buf);
-    if (got < 0) {
-      if (errno == EINTR) continue;
-      throw ScenarioError(path, "", std::string("cannot be read (") + std::strerror(errno) + ")");
-    }
-    if (got == 0) break;
-    text.append(buf, static_cast<size_t>(got));
-    if (text.size() > kMaxScenarioFileBytes) throw ScenarioError(path, "", too_large);
+  try {
+    text = internal::read_input_file(path, kMaxScenarioFileBytes, "a TOML file");
+  } catch (const internal::InputFileError& e) {
+    throw ScenarioError(path, "", e.what());
   }
   const std::string bad = utf8_problem(text);
   if (!bad.empty()) throw ScenarioError(path, "", "not UTF-8 text (" + bad + ")");

@@ -1,6 +1,7 @@
 #include "graspopt/urdf_hand.hpp"
 
 #include "graspopt/collision.hpp"
+#include "input_file.hpp"
 
 #include <kdl/chain.hpp>
 #include <kdl/segment.hpp>
@@ -9,9 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 
 namespace graspopt {
@@ -334,11 +333,13 @@ UrdfHandParts convert_all(const urdf::ModelInterfaceSharedPtr& model, const std:
 }
 
 urdf::ModelInterfaceSharedPtr parse_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw UrdfHandError(UrdfHandError::Part::File, -1, "urdf: cannot open file " + in_quotes(path));
-  std::stringstream text;
-  text << in.rdbuf();
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text.str());
+  std::string text;
+  try {
+    text = internal::read_input_file(path, kMaxUrdfFileBytes, "a URDF file");
+  } catch (const internal::InputFileError& e) {
+    throw UrdfHandError(UrdfHandError::Part::File, -1, "urdf: cannot open file " + in_quotes(path) + ": " + e.what());
+  }
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text);
   if (!model)
     throw UrdfHandError(UrdfHandError::Part::File, -1,
                         "urdf: file " + in_quotes(path) + " is not a valid URDF (urdfdom could not parse it; its message is on stderr)");

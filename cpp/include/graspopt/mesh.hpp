@@ -5,10 +5,14 @@
 
 #include <Eigen/Dense>
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
 namespace graspopt {
+
+/// The largest mesh file read (a regular file only: a FIFO or a device is refused before it is read).
+inline constexpr std::size_t kMaxMeshFileBytes = std::size_t{256} << 20;
 
 /// \brief Vertices and counter-clockwise (outward-facing) triangles.
 struct TriangleMesh {

@@ -8,11 +8,15 @@
 #include "graspopt/collision.hpp"
 #include "graspopt/finger.hpp"
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace graspopt {
+
+/// The largest URDF file read (a regular file only: a FIFO or a device is refused before it is read).
+inline constexpr std::size_t kMaxUrdfFileBytes = std::size_t{64} << 20;
 
 /// \brief The fingers of the URDF file at `path`, one per tip link, each from
 /// `palm` to its tip. Finger k is named tips[k]; its hand frame is the palm

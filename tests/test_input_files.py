@@ -1,0 +1,64 @@
+"""Every file a scenario names is read only if it is a regular file of bounded size (issue 24): a FIFO as
+`hand.urdf` or `object.file` blocked the loader forever, and `hand.urdf = "/dev/zero"` read until memory ran
+out. Each is now refused at load time, naming the field and what the path is, within seconds."""
+
+import os
+import time
+from pathlib import Path
+
+import pytest
+
+import graspopt
+from graspopt import ScenarioError
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def urdf_scenario(urdf: str) -> str:
+    """Case I with the planar two-finger URDF hand of tests/data (as the fuzzers build it), naming `urdf`."""
+    text = (REPO / "examples/paper-case1.toml").read_text()
+    start, end = text.index("[hand.base]"), text.index("# A 0.05 x 0.10")
+    hand = (f'[hand]\nurdf = "{urdf}"\npalm = "palm"\n'
+            '[[hand.fingers]]\ntip = "l_tip"\n[[hand.fingers]]\ntip = "r_tip"\n')
+    return text[:start] + hand + "\n" + text[end:]
+
+
+def load_within_seconds(path: Path, match: str):
+    t0 = time.monotonic()
+    with pytest.raises(ScenarioError, match=match):
+        graspopt.load(path)
+    assert time.monotonic() - t0 < 5
+
+
+def test_the_urdf_case_loads(tmp_path):
+    """The scenario of these tests is valid with a real URDF: the refusals below are the file's alone."""
+    (tmp_path / "hand.urdf").write_bytes((REPO / "tests/data/planar_two_finger_hand.urdf").read_bytes())
+    (tmp_path / "s.toml").write_text(urdf_scenario("hand.urdf"))
+    graspopt.load(tmp_path / "s.toml")
+
+
+@pytest.mark.parametrize("kind", ["fifo", "device", "directory"])
+def test_hand_urdf_must_be_a_regular_file(tmp_path, kind):
+    target = tmp_path / "hand.urdf"
+    if kind == "fifo":
+        os.mkfifo(target)
+        expected = "is not a regular file"
+    elif kind == "device":  # a private node with /dev/zero's numbers: reading it never ends
+        try:
+            os.mknod(target, 0o600 | 0o020000, os.makedev(1, 5))
+        except PermissionError:
+            pytest.skip("making a device node needs root")
+        expected = "is not a regular file"
+    else:
+        target.mkdir()
+        expected = "is a directory"
+    (tmp_path / "s.toml").write_text(urdf_scenario("hand.urdf"))
+    load_within_seconds(tmp_path / "s.toml", rf"hand\.urdf.*{expected}, expected a URDF file")
+
+
+def test_object_file_must_be_a_regular_file(tmp_path):
+    text = (REPO / "examples/mug.toml").read_text()
+    assert 'file = "mug.obj"' in text
+    os.mkfifo(tmp_path / "mug.obj")
+    (tmp_path / "mug.toml").write_text(text)
+    load_within_seconds(tmp_path / "mug.toml", r"object\.file.*is not a regular file, expected a mesh file")
