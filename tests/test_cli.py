@@ -174,6 +174,43 @@ def test_bad_options_exit_2(tmp_path, capsys, argv, words):
     assert words in err, err
 
 
+@pytest.mark.parametrize("argv,first", [
+    (["solve", "{f}", "--threads", "two"], "graspopt solve: error: argument --threads: expected a non-negative integer"),
+    (["solve", "{f}", "--seed", "3"], "graspopt solve: error: --seed: only meaningful with --subsample N"),
+    (["evaluate", "{f}", "--base", "0.0", "--points", "1", "2"], "graspopt evaluate: error: --base: expected 2 numbers"),
+    (["solve", "{f}", "--out", "/proc/graspopt-cannot-be-here"], "graspopt solve: error: --out: cannot write in"),
+    (["frobnicate"], "graspopt: error: argument COMMAND: invalid choice: 'frobnicate'"),
+])
+def test_an_option_error_is_one_line_and_a_hint_without_the_usage(tmp_path, capsys, argv, first):
+    """As GNU tools do: the command, the error, and where to read more (the usage is --help's), exit 2."""
+    argv = [a.format(f=small_toml(tmp_path)) for a in argv]
+    try:
+        code = cli.main(argv)
+    except SystemExit as e:  # argparse's own errors
+        code = e.code
+    assert code == 2
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == 2 and lines[0].startswith(first), lines
+    command = first.split(":")[0]
+    assert lines[1] == f"Try '{command} --help' for more information."
+
+
+@pytest.mark.parametrize("command", [["diagnose", "{f}", "--json", "{o}/diagnosis.json"],
+                                     ["solve", "{f}", "--no-figures", "--out", "{o}/out"]])
+def test_a_closed_stdout_ends_quietly_with_the_work_done(tmp_path, command):
+    """`graspopt diagnose FILE | head`: the reader has gone before anything is printed. The run still
+    writes its files, exits with its own status (0 here) and prints nothing about the pipe."""
+    argv = [a.format(f=small_toml(tmp_path), o=tmp_path) for a in command]
+    with subprocess.Popen([sys.executable, "-m", "graspopt", *argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                          text=True) as p:
+        p.stdout.close()  # before the child can write: its first write finds no reader
+        err = p.stderr.read()
+        assert p.wait(timeout=120) == 0, err
+    assert err == ""
+    written = tmp_path / ("diagnosis.json" if command[0] == "diagnose" else "out/result.json")
+    assert json.loads(written.read_text())
+
+
 def test_python_m_graspopt(tmp_path):
     path = small_toml(tmp_path, name="sub", base_x=[0.01], base_y=[-0.065])
     env = dict(os.environ)

@@ -285,6 +285,18 @@ def test_write_all_and_write_evaluation(tmp_path, solved):
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 20_000
 
 
+def test_the_figures_take_load_s_scenario_as_well_as_load_file_s(tmp_path):
+    """A Scenario (graspopt.load's, as graspopt.build and graspopt.paper give) draws the same files as
+    load_file's LoadedScenario; anything else is refused by name."""
+    path = REPO / "examples" / "paper-case1.toml"
+    scenario = graspopt.load(path)
+    result = graspopt.solve(scenario, threads=1, per_base=True)
+    paths = figures.write_all(scenario, result, tmp_path / "solve", threads=1)
+    assert sorted(p.name for p in paths) == ["base_map.png", "grasp.png", "worst_case.png"]
+    with pytest.raises(TypeError, match="Scenario"):
+        figures.write_all(str(path), result, tmp_path / "bad")
+
+
 def test_text_helpers():
     class Planar:
         space = _core.Space.PLANAR

@@ -324,6 +324,18 @@ def test_png_without_a_worst_case_has_one_view(tmp_path):
     _check_png(figures3d.grasp_png(s, tmp_path / "grasp.png"), size)
 
 
+def test_write_all_takes_load_s_scenario_as_well_as_load_file_s(tmp_path):
+    """As figures.write_all: a Scenario (graspopt.load's) draws the files a LoadedScenario (load_file's) does."""
+    from test_spatial_results import small_spatial
+    d = small_spatial(4)
+    d["search"]["bases"] = [[0.01, -0.065, 0.0]]  # the optimum's base alone: a quick solve
+    path = tmp_path / "case1-3d.toml"
+    path.write_text(graspopt.dump(d))
+    scenario = graspopt.load(path)
+    result = graspopt.solve(scenario, threads=1)
+    assert sorted(p.name for p in figures3d.write_all(scenario, result, tmp_path / "o")) == ["grasp.html", "grasp.png"]
+
+
 # ----------------------------------------------------------------------------------------------- the scene
 def test_the_scene_refuses_what_does_not_fit():
     s = two_finger_scene()

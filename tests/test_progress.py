@@ -1,11 +1,22 @@
 """The progress callback of graspopt.solve, stopping a solve from it, and
-Ctrl-C (SIGINT) during a solve: a clean stop, never a crash."""
+Ctrl-C (SIGINT) during a solve: a clean stop, never a crash. The command
+line's bar: the elapsed time, what is left of the phase, and which of the
+bracket's two searches it follows."""
 
+import io
+import math
+import re
 import signal
+import sys
+import time
 
 import pytest
 
 import graspopt
+from graspopt import cli
+from graspopt.progress import ProgressBar
+
+from test_spatial_results import small_spatial
 
 
 @pytest.mark.parametrize("exhaustive", [False, True])
@@ -77,3 +88,66 @@ def test_a_four_argument_callback_hears_every_phase_in_order(case1, exhaustive):
 def test_stopping_in_step_1_interrupts(case1):
     r = graspopt.solve(case1, threads=2, progress=lambda done, total, rho, phase: phase != "step 1")
     assert r.status == "interrupted"
+
+
+# ----------------------------------------------------------------------------------------------- the bar
+class Terminal(io.StringIO):
+    """stderr as a terminal: the bar draws only there."""
+
+    def isatty(self):
+        return True
+
+
+def last_line(term: Terminal) -> str:
+    return term.getvalue().rsplit("\r", 1)[-1].rstrip()
+
+
+def test_the_bar_shows_the_elapsed_time_and_what_is_left():
+    now = [0.0]
+    term = Terminal()
+    bar = ProgressBar(enabled=True, stream=term, unit="N·m", clock=lambda: now[0])
+    bar(0, 100, math.inf, "step 1")
+    assert term.getvalue() == ""  # nothing in the first second
+    now[0] = 2.0
+    bar(40, 100, math.inf, "step 1")  # 40 % in 2 s: ~3 s for the other 60 %
+    line = last_line(term)
+    assert "40%" in line and "step 1" in line and "0:02 elapsed" in line and "~0:03 left" in line, line
+    now[0] = 3.0
+    bar(0, 10, 0.5, "search")  # a new phase: its own estimate; the elapsed time goes on
+    now[0] = 65.0
+    bar(5, 10, 0.5, "search")
+    line = last_line(term)
+    assert "50%" in line and "search" in line and "1:05 elapsed" in line and "~1:02 left" in line, line
+    assert "ρ̂ = 0.5000 N·m" in line
+    bar.close()
+    assert last_line(term) == ""
+
+
+def test_the_bracket_s_second_search_is_labelled_and_both_are_timed(tmp_path, monkeypatch, capsys):
+    """A spatial solve with its bracket runs two searches: the bar names each (the file's pyramid, then the
+    other), and the summary's time is the wall time of both (each search here takes 0.3 s more than the core
+    counts, so the core's own seconds of one search cannot reach it)."""
+    d = small_spatial(4)
+    d["search"]["bases"] = [[0.01, -0.065, 0.0]]  # the optimum's base alone: a quick solve
+    path = tmp_path / "case1-3d.toml"
+    path.write_text(graspopt.dump(d))
+    solve = cli._core.solve
+
+    def slow(*args, **kwargs):
+        result = solve(*args, **kwargs)
+        time.sleep(0.3)
+        return result
+
+    monkeypatch.setattr(cli._core, "solve", slow)
+    monkeypatch.setattr(ProgressBar, "DELAY", 0.0)
+    monkeypatch.setattr(ProgressBar, "INTERVAL", 0.0)
+    term = Terminal()
+    monkeypatch.setattr(sys, "stderr", term)
+    assert cli.main(["solve", str(path), "--out", str(tmp_path / "o"), "--no-figures", "--threads", "1"]) == 0
+    drawn = term.getvalue().split("\r")
+    first = [i for i, line in enumerate(drawn) if line.startswith("1/2 inscribed [")]
+    second = [i for i, line in enumerate(drawn) if line.startswith("2/2 circumscribed [")]
+    assert first and second and max(first) < min(second), drawn
+    stats = next(line for line in capsys.readouterr().out.splitlines() if " candidates, " in line)
+    seconds = float(re.search(r", ([0-9.]+) s for both searches", stats).group(1))
+    assert seconds >= 0.6, stats

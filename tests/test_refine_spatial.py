@@ -266,6 +266,7 @@ def test_cli_refine_spatial_writes_a_3d_block_and_no_refined_figure(tmp_path):
     ref = data["refined"]
     assert ref["refined"] and ref["verified"] and ref["rho"] <= data["rho"]
     assert len(ref["base"]) == 3 and all(len(t) == 3 for t in ref["fingertips"])
+    assert ref["palm"]["position"] == ref["base"] and np.shape(ref["palm"]["rotation"]) == (3, 3)  # as optimum.palm
     assert not (out / "refined.png").exists()
     assert (out / "grasp.png").exists()
 

@@ -1,14 +1,21 @@
 """The k best grasps (``solve(..., top=K)``) and every feasible candidate's
 value or bound (``keep_values=True``), checked against Subproblem 1 of every
-candidate one by one (``evaluate``): the brute force the search must equal."""
+candidate one by one (``evaluate``): the brute force the search must equal.
+Through the command line, a spatial candidate is named by its whole palm pose."""
 
+import csv
+import json
 import math
 
+import jsonschema
 import numpy as np
 import pytest
+from test_cli import SCHEMA, validate
 from test_search import random_scenario
+from test_spatial_results import _rot_z, small_spatial
 
 import graspopt as go
+from graspopt import cli
 
 
 def brute_force(s):
@@ -114,3 +121,61 @@ def test_base_best_equals_the_least_value_on_each_base(seed):
     assert r.optimum_index == plain.optimum_index and r.stats["lp_solves"] == plain.stats["lp_solves"]
     if r.status == "optimal":
         assert np.nanmin(r.base_best) == pytest.approx(r.rho, abs=1e-12)
+
+
+def test_spatial_top_and_values_name_the_whole_palm_pose(tmp_path, capsys):
+    """Spatial Case I on one base with the palm unturned or turned -0.02 rad about z: the 4th and 6th best grasps
+    have the same base and points and differ only in the palm's rotation, so --top's summary lines, result.json's
+    top and the --values CSV must each give the palm's position and rotation (as optimum.palm) to tell them apart."""
+    turn = _rot_z(-0.02)
+    d = small_spatial(4, orientations=[np.eye(3).tolist(), turn.tolist()])
+    d["search"]["bases"] = [[0.01, -0.065, 0.0]]
+    path, out, table = tmp_path / "turned.toml", tmp_path / "o", tmp_path / "values.csv"
+    path.write_text(go.dump(d))
+    s = go.load(path)
+    assert cli.main(["solve", str(path), "--out", str(out), "--top", "6", "--values", str(table), "--no-figures",
+                     "--no-bracket"]) == 0
+    data = json.loads((out / "result.json").read_text())
+    validate(data)
+    schema = json.loads(SCHEMA.read_text())  # top[i].palm is "as optimum.palm": check it against that shape
+    palm = jsonschema.Draft202012Validator(dict(schema["properties"]["optimum"]["oneOf"][1]["properties"]["palm"],
+                                                **{"$defs": schema["$defs"]}))
+    top = data["top"]
+    assert len(top) == 6
+    for t in top:
+        c = s.candidate_at(t["index"])
+        palm.validate(t["palm"])
+        assert t["palm"]["position"] == t["base"] == list(c.base)
+        assert np.array(t["palm"]["rotation"]) == pytest.approx(np.asarray(c.rotation), abs=0)
+    assert top[0]["palm"] == data["optimum"]["palm"]
+    twins = [t for t in top if t["points"] == [8, 28]]
+    assert len(twins) == 2 and twins[0]["base"] == twins[1]["base"]
+    unturned, turned = sorted((np.array(t["palm"]["rotation"]) for t in twins), key=lambda r: r[0, 1])
+    assert unturned == pytest.approx(np.eye(3), abs=0) and turned == pytest.approx(turn, abs=0)
+
+    printed = capsys.readouterr().out
+    lines = {t["rank"]: next(line for line in printed.splitlines() if line.startswith(f"  #{t['rank']}: "))
+             for t in twins}
+    assert len(set(lines.values())) == 2, lines
+    for rank, line in lines.items():
+        assert "base at (0.01, -0.065, 0)" in line
+        is_turned = top[rank - 1]["palm"]["rotation"][0][1] != 0
+        assert ("palm turned 1.146° about (0, 0, -1)" if is_turned else "palm unturned") in line, line
+
+    # evaluate names an infeasible candidate by its palm too
+    assert cli.main(["evaluate", str(path), "--palm", "1", "--points", "0", "1", "--out", str(tmp_path / "e"),
+                     "--quiet"]) == 1
+    infeasible = json.loads((tmp_path / "e" / "result.json").read_text())
+    validate(infeasible)
+    assert np.array(infeasible["candidate"]["palm"]["rotation"]) == pytest.approx(turn, abs=0)
+
+    with table.open() as f:
+        rows = list(csv.DictReader(f))
+    axes = [a + b for a in "xyz" for b in "xyz"]
+    assert list(rows[0])[:4] == ["index", "base_x", "base_y", "base_z"]
+    assert [k for k in rows[0] if k.startswith("rotation_")] == [f"rotation_{a}" for a in axes]
+    for row in rows:
+        c = s.candidate_at(int(row["index"]))
+        assert [float(row[f"base_{a}"]) for a in "xyz"] == list(c.base)
+        assert np.array([float(row[f"rotation_{a}"]) for a in axes]) == pytest.approx(
+            np.asarray(c.rotation).ravel(), abs=0)

@@ -9,7 +9,8 @@
 Exit status: 0 success, 1 no candidate feasible (result.json still written),
 2 a bad scenario file or option, 3 stopped at --time-limit (result.json "stopped"),
 4 an internal failure of the core (a defect, e.g. a vertex LP that failed numerically), 130 interrupted (Ctrl-C; during a solve a "stopped" result.json is written),
-143 terminated (SIGTERM; nothing half-written, no staging folder left).
+143 terminated (SIGTERM; nothing half-written, no staging folder left). A closed stdout (`| head`) drops
+the rest of the text only: the run finishes and exits with its own status, silently.
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ import numpy as np
 
 from . import _core
 from .output_files import OutputError, OutputFolder, output_file
+from .progress import ProgressBar
 from .result_json import (clean, evaluation_dict, point_dim, reference_json, result_dict, rho_unit, split_per_finger,
                           torque_ratios, write_json_atomic, write_values_csv)
 from .result_json import bracket_json, refined_json
@@ -38,9 +40,13 @@ EXIT_TERMINATED = 128 + signal.SIGTERM
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message):  # argparse's own exit status is 2 too; keep its format
-        self.print_usage(sys.stderr)
-        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
+    def error(self, message):  # argparse's exit status (2), without its usage lines: --help has them
+        self.exit(EXIT_BAD_INPUT, _option_error(self.prog, message))
+
+
+def _option_error(command: str, message: str) -> str:
+    """An option error as GNU tools print one: the command, what is wrong, and where to read more."""
+    return f"{command}: error: {message}\nTry '{command} --help' for more information.\n"
 
 
 def _non_negative_int(text: str) -> int:
@@ -170,54 +176,20 @@ def make_parser() -> argparse.ArgumentParser:
     return p
 
 
-# ----------------------------------------------------------------------------------------------- progress
-class _ProgressBar:
-    """A progress bar on stderr, shown only once a solve has run for a second and stderr is a terminal."""
-
-    def __init__(self, enabled: bool, stream=None, unit: str = "N·m"):
-        self.stream = stream or sys.stderr
-        self.unit = unit
-        self.enabled = enabled and hasattr(self.stream, "isatty") and self.stream.isatty()
-        self.start = time.monotonic()
-        self.shown = False
-        self.last = 0.0
-
-    # What `done` counts in each phase of a solve (the core's Progress::phase).
-    UNITS = {"step 1": "step 1: finger tracks and bases worked out",
-             "probe": "probe: feasible candidates bounded",
-             "search": "feasible candidates settled"}
-
-    def __call__(self, done: int, total: int, incumbent: float, phase: str = "search") -> bool:
-        if not self.enabled:
-            return True
-        now = time.monotonic()
-        if now - self.start < 1.0 or now - self.last < 0.1:
-            return True
-        self.last = now
-        frac = done / total if total > 0 else 0.0
-        width = 30
-        fill = int(round(frac * width))
-        inc = f"  ρ̂ = {incumbent:.4f} {self.unit}" if math.isfinite(incumbent) else ""
-        what = self.UNITS.get(phase, phase)
-        self.stream.write(f"\r[{'#' * fill}{'.' * (width - fill)}] {done}/{total} {what}{inc}  ")
-        self.stream.flush()
-        self.shown = True
-        return True
-
-    def close(self):
-        if self.shown:
-            self.stream.write("\r" + " " * 100 + "\r")
-            self.stream.flush()
-
-
 # ----------------------------------------------------------------------------------------------- summary
 def _fmt_vec(v) -> str:
     return "(" + ", ".join(f"{x:.4g}" for x in clean(v)) + ")"
 
 
+def placement(scenario, grasp) -> str:
+    """Where the hand is: "base at (x, y)", or in space "base at (x, y, z), palm turned ..." (one position can
+    carry several palm orientations, so a spatial grasp is named by both). grasp: a Candidate or a refined grasp."""
+    return f"base at {_fmt_vec(np.asarray(grasp.base)[:point_dim(scenario)])}" + _palm_turn(scenario, grasp)
+
+
 def describe_grasp(scenario, ev, indent: str = "  ") -> list[str]:
     d = point_dim(scenario)
-    lines = [f"{indent}base at {_fmt_vec(np.asarray(ev.candidate.base)[:d])}" + _palm_turn(scenario, ev.candidate)]
+    lines = [indent + placement(scenario, ev.candidate)]
     for i, (finger, track) in enumerate(zip(scenario.hand.fingers, ev.fingers)):
         k = ev.candidate.points[i]
         p = np.asarray(scenario.object.candidates[k].point)[:d]
@@ -235,11 +207,11 @@ def describe_grasp(scenario, ev, indent: str = "  ") -> list[str]:
     return lines
 
 
-def _palm_turn(scenario, candidate) -> str:
+def _palm_turn(scenario, grasp) -> str:
     """Spatial: the palm's rotation as an angle about an axis (nothing for the identity, nor in the plane)."""
     if scenario.space != _core.Space.SPATIAL:
         return ""
-    R = np.asarray(candidate.rotation, dtype=float)
+    R = np.asarray(grasp.rotation, dtype=float)
     angle = math.acos(max(-1.0, min(1.0, (np.trace(R) - 1) / 2)))
     if angle < 1e-9:
         return ", palm unturned"
@@ -268,11 +240,14 @@ def _worst_lines(scenario, ev) -> list[str]:
     return lines
 
 
-def _stats_line(st: dict) -> str:
+def _stats_line(st: dict, both_seconds: Optional[float] = None) -> str:
+    """The search's statistics; both_seconds: the wall time of the bracket's two searches, said instead of the
+    one search's own time."""
     rej = ", ".join(f"{k} {v}" for k, v in sorted(st["rejected"].items()))
+    took = f"{st['seconds']:.2f} s" if both_seconds is None else f"{both_seconds:.2f} s for both searches"
     return (f"  {st['candidates']} candidates, {st['feasible']} feasible ({st['enveloping']} enveloping), "
             f"rejected: {rej or 'none'}; {st['lp_solves']} LPs, {st['eliminated']} eliminated by the bound; "
-            f"{st['method']}, {st['threads']} thread{'' if st['threads'] == 1 else 's'}, {st['seconds']:.2f} s")
+            f"{st['method']}, {st['threads']} thread{'' if st['threads'] == 1 else 's'}, {took}")
 
 
 def _say(quiet: bool, text: str = ""):
@@ -349,7 +324,8 @@ def _cmd_solve(args) -> int:
 
 def _solve_into(args, loaded, opts: dict, folder: OutputFolder, values: Optional[Path]) -> int:
     sc = loaded.scenario
-    bar = _ProgressBar(enabled=not args.quiet, unit=rho_unit(sc))
+    bar = ProgressBar(enabled=not args.quiet, unit=rho_unit(sc))
+    bracket = sc.space == _core.Space.SPATIAL and not args.no_bracket
 
     with _CtrlC() as ctrl_c:
         def progress(done, total, incumbent, phase):
@@ -368,11 +344,14 @@ def _solve_into(args, loaded, opts: dict, folder: OutputFolder, values: Optional
                                time_limit=left)
 
         try:
+            if bracket:  # two searches: the bar says which one it follows
+                bar.next_search(f"1/2 {_pyramid_name(sc.cones.approximation)}")
             result = run(sc)
             other = None  # the search with the other pyramid, for the bracket
-            if (sc.space == _core.Space.SPATIAL and not args.no_bracket and not ctrl_c.hit
-                    and result.status in ("optimal", "infeasible")):
+            if bracket and not ctrl_c.hit and result.status in ("optimal", "infeasible"):
+                bar.next_search(f"2/2 {_pyramid_name(_other_pyramid(sc))}")
                 other = run(sc.with_cone_approximation(_other_pyramid(sc)), first=False)
+            searched = time.monotonic() - started  # the wall time of both searches, which the summary gives
         finally:
             bar.close()
     stopped = result.status in ("stopped", "interrupted")
@@ -387,7 +366,7 @@ def _solve_into(args, loaded, opts: dict, folder: OutputFolder, values: Optional
             inscribed, circumscribed = (result, other) if _inscribed(sc) else (other, result)
             data["bracket"] = bracket_json(sc, inscribed, circumscribed)
         else:  # the time limit ran out in the second search: the file's own answer stands, unbracketed
-            bracket_note = f"  bracket: none, the {_other_pyramid(sc).name.lower()} pyramid's search stopped ({other.reason})"
+            bracket_note = f"  bracket: none, the {_pyramid_name(_other_pyramid(sc))} pyramid's search stopped ({other.reason})"
     refined = _refine(sc, result) if args.refine and not stopped and not ctrl_c.hit else None
     if refined is not None:
         data["refined"] = refined_json(sc, refined)
@@ -417,7 +396,7 @@ def _solve_into(args, loaded, opts: dict, folder: OutputFolder, values: Optional
         _say(q, f"{sc.name}: ρ = {result.rho:.6f} {rho_unit(sc)}, optimum: candidate {result.optimum_index}, {kind}")
         _say_grasp(q, sc, ev, data["optimum"]["epsilon_quality"])
         for rank, (index, other) in enumerate(zip(result.top_index[1:], result.top[1:]), start=2):
-            _say(q, f"  #{rank}: ρ = {other.rho:.6f} {rho_unit(sc)}, candidate {index}, base {_fmt_vec(other.candidate.base[:2])},"
+            _say(q, f"  #{rank}: ρ = {other.rho:.6f} {rho_unit(sc)}, candidate {index}, {placement(sc, other.candidate)},"
                     f" points {' '.join(str(p) for p in other.candidate.points)}")
     else:
         _say(q, f"{sc.name}: infeasible: {result.reason or 'no candidate is feasible'}")
@@ -435,7 +414,7 @@ def _solve_into(args, loaded, opts: dict, folder: OutputFolder, values: Optional
             _say(q, f"  reference grasp: ρ = {ref_json['rho']:.6f} {rho_unit(sc)}")
         else:
             _say(q, f"  reference grasp: infeasible ({ref_json.get('reason', '')})")
-    _say(q, _stats_line(data["stats"]))
+    _say(q, _stats_line(data["stats"], searched if other is not None else None))
     _say(q, f"  wrote {path}" + (", " + ", ".join(str(f.name) for f in figures) if figures else ""))
     return EXIT_OK if result.status == "optimal" else EXIT_INFEASIBLE
 
@@ -447,6 +426,10 @@ def _inscribed(sc) -> bool:
 def _other_pyramid(sc):
     """The pyramid the file did not choose: the bracket's other side."""
     return _core.ConeApproximation.CIRCUMSCRIBED if _inscribed(sc) else _core.ConeApproximation.INSCRIBED
+
+
+def _pyramid_name(approximation) -> str:
+    return approximation.name.lower()  # "inscribed", "circumscribed"
 
 
 def bracket_line(sc, b: dict, file) -> str:
@@ -476,7 +459,7 @@ def refined_line(sc, refined) -> str:
     d = point_dim(sc)
     tips = ", ".join(_fmt_vec(c.point[:d]) for c in refined.grasp.contacts)
     return (f"  refined: ρ = {refined.rho:.6f} {unit} (grid {refined.grid_rho:.6f}, −{refined.improvement:.3g}), "
-            f"base {_fmt_vec(refined.grasp.base[:d])}, contacts {tips}; {refined.evaluations} evaluations, "
+            f"{placement(sc, refined.grasp)}, contacts {tips}; {refined.evaluations} evaluations, "
             f"{refined.stop_reason}, verified by step 1 and Subproblem 1")
 
 
@@ -674,7 +657,55 @@ def _run(args) -> int:
     return _cmd_evaluate(args)
 
 
+class _Stdout:
+    """sys.stdout during a run. Once its reader has gone (`graspopt diagnose FILE | head`), the rest of the text
+    is dropped: the run still finishes its work (result.json, --json) and exits with its own status, with no
+    message, where Python would end it with BrokenPipeError."""
+
+    def __init__(self, stream):
+        self.stream = stream
+        self.reader_gone = False
+
+    def write(self, text: str) -> int:
+        if not self.reader_gone:
+            try:
+                return self.stream.write(text)
+            except BrokenPipeError:
+                self._drop()
+        return len(text)
+
+    def flush(self) -> None:
+        if not self.reader_gone:
+            try:
+                self.stream.flush()
+            except BrokenPipeError:
+                self._drop()
+
+    def _drop(self) -> None:
+        self.reader_gone = True
+        try:  # Python flushes the real stdout once more at exit: into /dev/null, not the closed pipe
+            fd = self.stream.fileno()
+        except (AttributeError, OSError, ValueError):
+            return
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, fd)
+        os.close(devnull)
+
+    def __getattr__(self, name):  # isatty, fileno, encoding, …: the real stream's
+        return getattr(self.stream, name)
+
+
 def main(argv: Optional[Sequence[str]] = None) -> int:
+    stdout = _Stdout(sys.stdout)
+    sys.stdout = stdout
+    try:
+        return _main(argv)
+    finally:
+        stdout.flush()  # what is still buffered, while a closed pipe is still caught
+        sys.stdout = stdout.stream
+
+
+def _main(argv: Optional[Sequence[str]]) -> int:
     try:
         parser = make_parser()
         args = parser.parse_args(argv)
@@ -691,8 +722,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         print(f"graspopt: error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except (_OptionError, OutputError) as e:
-        parser.print_usage(sys.stderr)
-        print(f"graspopt: error: {e}", file=sys.stderr)
+        sys.stderr.write(_option_error(f"{parser.prog} {args.command}", str(e)))
         return EXIT_BAD_INPUT
     except ValueError as e:  # the core's own checks (e.g. evaluate's candidate)
         print(f"graspopt: error: {args.file}: {e}", file=sys.stderr)

@@ -11,6 +11,8 @@
 
 ``draw_grasp``, ``draw_worst_case`` and ``draw_base_map`` return the matplotlib
 Figure (tests inspect it); ``write_all`` and ``write_evaluation`` save them.
+Each takes the scenario as ``graspopt.load_file`` or ``graspopt.load`` gives it
+(a Scenario has no drawing hints: no pivot mark).
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ from matplotlib.patches import FancyArrowPatch, Patch, Polygon, Rectangle  # noq
 
 from . import _core  # noqa: E402
 from .result_json import clean as _clean, point_dim, ratio_objective, rho_unit, split_per_finger  # noqa: E402
+from .scenario_file import as_loaded  # noqa: E402
 
 FINGER_COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink"]
 CONTACT_COLOUR = "red"
@@ -276,6 +279,7 @@ def _pose_tiles(ax, loaded, ev):
 
 def draw_grasp(loaded, ev, rho: Optional[float] = None):
     """The grasp at B_r, with its candidate points and labels, and one tile per pose."""
+    loaded = as_loaded(loaded)
     sc = loaded.scenario
     sym = "φ" if rho is None else "ρ"  # one evaluated candidate's value is its φ; ρ is the optimum's
     rho = ev.rho if rho is None else rho
@@ -350,6 +354,7 @@ def base_map_values(scenario, result=None, threads: int = 0, epsilon: float = 1e
 
 
 def draw_base_map(loaded, result, threads: int = 0, values: Optional[np.ndarray] = None):
+    loaded = as_loaded(loaded)
     sc = loaded.scenario
     bases = np.asarray(sc.search.bases)[:, :2]
     vals = base_map_values(sc, result, threads) if values is None else np.asarray(values, dtype=float)
@@ -447,6 +452,7 @@ def torque_bars(ax, finger_names, torques, rho: float, sym: str, where: str, lim
 
 def draw_worst_case(loaded, ev, rho: Optional[float] = None):
     """The torques at the worst case (bars, ±ρ dashed) and the contact forces there with their cones."""
+    loaded = as_loaded(loaded)
     sc = loaded.scenario
     sym = "φ" if rho is None else "ρ"  # one evaluated candidate's value is its φ; ρ is the optimum's
     rho = ev.rho if rho is None else rho
@@ -546,6 +552,7 @@ def draw_worst_case(loaded, ev, rho: Optional[float] = None):
 def draw_refined(loaded, grid_ev, refined):
     """The grid optimum and the refined grasp side by side at B_r, on the same axes limits; the refined
     panel marks where the base and the contacts were on the grid, so the moves (a few mm) can be seen."""
+    loaded = as_loaded(loaded)
     sc = loaded.scenario
     unit = rho_unit(sc)
     fig, axes = plt.subplots(1, 2, figsize=(12.5, 7.0), sharex=True, sharey=True)

@@ -39,6 +39,7 @@ from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
 from . import _core  # noqa: E402
 from .figures import CONTACT_COLOUR, DPI, FINGER_COLOURS, _nice, _num, torque_bars  # noqa: E402
+from .scenario_file import as_loaded  # noqa: E402
 
 Mesh = tuple  # (vertices n×3 float, triangles k×3 int)
 KINDS = ("fingertip", "enveloping")
@@ -621,10 +622,10 @@ def scene_from_evaluation(scenario, ev, name: Optional[str] = None, sides: int =
 
 def write_evaluation(loaded, ev, out_dir, name: Optional[str] = None) -> list:
     """grasp.html and grasp.png of one feasible spatial grasp (figures.write_evaluation's counterpart), the page
-    opening on its worst pose."""
+    opening on its worst pose. loaded: load_file's LoadedScenario or load's Scenario."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    scene = scene_from_evaluation(loaded.scenario, ev, name)
+    scene = scene_from_evaluation(as_loaded(loaded).scenario, ev, name)
     return [grasp_html(scene, out / "grasp.html", start=scene.worst_pose), grasp_png(scene, out / "grasp.png")]
 
 

@@ -140,7 +140,8 @@ def optimum_json(scenario, ev) -> dict:
 
 
 def palm_json(scenario, candidate) -> dict:
-    """Spatial: {"palm": its position and rotation (rows)}; planar: nothing (the base is the whole placement)."""
+    """Spatial: {"palm": its position and rotation (rows)}; planar: nothing (the base is the whole placement).
+    Wherever a spatial candidate is named: one base position can carry several palm orientations."""
     if scenario.space != _core.Space.SPATIAL:
         return {}
     return {"palm": {"position": _vec(candidate.base), "rotation": [_vec(row) for row in np.asarray(candidate.rotation)]}}
@@ -247,7 +248,8 @@ def result_dict(scenario, result, *, source: Optional[str] = None, reference: An
         if optimal and len(result.top) > 1:  # the k best, proved (solve with top=k)
             out["top"] = [{"rank": k + 1, "index": int(i), "rho": float(e.rho),
                            "base": _vec(e.candidate.base, point_dim(scenario)),
-                           "points": [int(p) for p in e.candidate.points], "worst": worst_json(scenario, e)}
+                           "points": [int(p) for p in e.candidate.points], "worst": worst_json(scenario, e),
+                           **palm_json(scenario, e.candidate)}
                           for k, (i, e) in enumerate(zip(result.top_index, result.top))]
     else:
         out["optimum"] = None
@@ -275,7 +277,8 @@ def evaluation_dict(scenario, ev, *, source: Optional[str] = None, seconds: floa
         out["rho"] = None
         out["optimum"] = None
         out["worst"] = None
-        out["candidate"] = {"base": _vec(ev.candidate.base, point_dim(scenario)), "points": [int(p) for p in ev.candidate.points]}
+        out["candidate"] = {"base": _vec(ev.candidate.base, point_dim(scenario)), "points": [int(p) for p in ev.candidate.points],
+                            **palm_json(scenario, ev.candidate)}
     out["reference"] = ref_json
     step1 = ev.rejection == "none"  # infeasible after step 1: a vertex LP has no solution
     rejected = {} if step1 else {ev.rejection: 1}
@@ -297,13 +300,17 @@ def write_json_atomic(path, data: dict) -> Path:
 def write_values_csv(path, scenario, result) -> Path:
     """Every feasible candidate of a solve made with keep_values=True, one row each in index order:
     its index, base, points, and ``value`` with its ``kind``: exact (ρ_C), lower_bound (ρ_C ≥ value, what
-    ruled it out), infeasible (a vertex LP has no solution) or unknown (the search stopped first)."""
+    ruled it out), infeasible (a vertex LP has no solution) or unknown (the search stopped first).
+    Spatial rows give the palm's rotation after its base, row by row (rotation_xx, rotation_xy, ..., rotation_zz)."""
     values = result.values
     if values is None:
         raise ValueError("result has no values: solve with keep_values=True")
     d = point_dim(scenario)
     fingers = len(scenario.hand.fingers)
-    header = ["index"] + ["base_" + "xyz"[k] for k in range(d)] + [f"point_{i + 1}" for i in range(fingers)]
+    spatial = scenario.space == _core.Space.SPATIAL
+    # spatial: the base is only the palm's position, its rotation tells apart grasps on one base
+    rotation = [f"rotation_{r}{c}" for r in "xyz" for c in "xyz"] if spatial else []
+    header = ["index"] + ["base_" + "xyz"[k] for k in range(d)] + rotation + [f"point_{i + 1}" for i in range(fingers)]
     header += ["value", "kind"]
 
     def write(f):
@@ -311,7 +318,8 @@ def write_values_csv(path, scenario, result) -> Path:
         out.writerow(header)
         for index, value, kind in zip(values["index"], values["value"], values["kind"]):
             c = scenario.candidate_at(int(index))
-            out.writerow([int(index)] + [repr(float(x)) for x in np.asarray(c.base)[:d]] + [int(p) for p in c.points]
+            palm = np.asarray(c.base)[:d].tolist() + (np.asarray(c.rotation).ravel().tolist() if spatial else [])
+            out.writerow([int(index)] + [repr(float(x)) for x in palm] + [int(p) for p in c.points]
                          + ["" if math.isnan(value) else repr(float(value)), kind])
     return write_atomic(path, write)
 
@@ -326,6 +334,7 @@ def refined_json(scenario, refined) -> dict:
         "improvement": _num(refined.improvement),
         "refined": bool(refined.refined),
         "base": _vec(refined.grasp.base, d),
+        **palm_json(scenario, refined.grasp),
         "fingertips": [_vec(c.point, d) for c in refined.grasp.contacts],
         "sides": [int(k) for k in refined.grasp.sides],
         "fixed": list(refined.fixed),

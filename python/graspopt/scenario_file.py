@@ -32,7 +32,7 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["ScenarioError", "LoadedScenario", "load", "loads", "load_file", "build", "dump", "FORMAT"]
+__all__ = ["ScenarioError", "LoadedScenario", "load", "loads", "load_file", "as_loaded", "build", "dump", "FORMAT"]
 
 FORMAT = "graspopt-scenario/1"
 
@@ -120,6 +120,17 @@ def load_file(path) -> LoadedScenario:
 def load(path) -> _core.Scenario:
     """The validated Scenario of a TOML scenario file; raises ScenarioError naming the file and field."""
     return load_file(path).scenario
+
+
+def as_loaded(scenario) -> LoadedScenario:
+    """load_file's LoadedScenario as it is, or a Scenario (load's, loads', build's, graspopt.paper's) without the
+    file's drawing hints: what the figures take, so that either loader's result can be drawn."""
+    if isinstance(scenario, LoadedScenario):
+        return scenario
+    if isinstance(scenario, _core.Scenario):
+        return LoadedScenario(scenario, source=scenario.name)
+    raise TypeError(f"expected a Scenario (graspopt.load) or a LoadedScenario (graspopt.load_file), "
+                    f"got {type(scenario).__name__}")
 
 
 def loads(text: str, source: str = "<string>", base_dir=None) -> _core.Scenario:
