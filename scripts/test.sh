@@ -49,7 +49,7 @@ stage "C++ tests: build (Release)" cmake --build build/module -j "$JOBS"
 if [ "$LONG" -eq 1 ]; then
   export GRASPOPT_LONG=1
   stage "C++ tests, full budgets (Release)" ctest --test-dir build/module --output-on-failure -j "$JOBS"
-  stage "Python tests, long tier" python3 -m pytest -q --long --durations=20 "${PYTEST_ARGS[@]}"
+  stage "Python tests, long tier" python3 -m pytest -q -n "$JOBS" --long --durations=20 "${PYTEST_ARGS[@]}"
   exit 0
 fi
 
@@ -72,5 +72,6 @@ stage "C++ threads: build (ThreadSanitizer)" sanitized_build build/tsan thread -
 TSAN_OPTIONS=halt_on_error=1 \
   stage "C++ threads (ThreadSanitizer)" ctest --test-dir build/tsan --output-on-failure -R '^Parallel\.'
 
-# The 20 slowest tests are listed at the end (and kept in build/pytest.log for scripts/test-times.sh).
-stage "Python tests" bash -c 'set -o pipefail; python3 -m pytest -q --durations=20 "$@" 2>&1 | tee build/pytest.log' _ "${PYTEST_ARGS[@]}"
+# On every core (pytest-xdist: one worker process per core, tests handed out as workers free up); the 20
+# slowest tests are listed at the end (and kept in build/pytest.log for scripts/test-times.sh).
+stage "Python tests" bash -c 'set -o pipefail; python3 -m pytest -q -n "$0" --durations=20 "$@" 2>&1 | tee build/pytest.log' "$JOBS" "${PYTEST_ARGS[@]}"

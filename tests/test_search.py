@@ -160,7 +160,7 @@ def test_branch_and_bound_equals_exhaustive_random(random_results, seed):
         assert list(bb.optimum.candidate.points) == list(e.candidate.points)
 
 
-@pytest.mark.budget
+@pytest.mark.long  # a property of the whole family of 40, not of the default run's sample
 def test_random_scenarios_are_mostly_solvable(random_results):
     results = list(random_results.values())
     optimal = sum(bb.status == "optimal" for _, bb, _ in results)
