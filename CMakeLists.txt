@@ -18,7 +18,7 @@ set(GRASPOPT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,un
 option(GRASPOPT_USE_CCACHE "Compile through ccache when it is installed" ON)
 if(GRASPOPT_USE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   find_program(GRASPOPT_CCACHE_PROGRAM ccache)
-  if(GRASPOPT_CCACHE_PROGRAM)
+  if(GRASPOPT_CCACHE_PROGRAM AND EXISTS "${GRASPOPT_CCACHE_PROGRAM}")  # uninstalled since: build without
     set(CMAKE_CXX_COMPILER_LAUNCHER "${GRASPOPT_CCACHE_PROGRAM}")
   endif()
 endif()

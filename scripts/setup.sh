@@ -20,9 +20,9 @@ PYTHON=${PYTHON:-python3}
 DEBIAN_PACKAGES=(g++ libeigen3-dev liborocos-kdl-dev libfcl-dev libnlopt-cxx-dev libtomlplusplus-dev liburdfdom-dev libassimp-dev)
 command -v cmake >/dev/null 2>&1 || DEBIAN_PACKAGES+=(cmake)
 command -v ninja >/dev/null 2>&1 || DEBIAN_PACKAGES+=(ninja-build)
-# The C++ tests' framework, and ccache: the tests' three builds reuse what an
-# earlier run on the same machine compiled (CMakeLists.txt uses it when found).
-TEST_DEBIAN_PACKAGES=(libgtest-dev ccache)
+# The C++ tests' framework. (ccache, when installed, is used by every build:
+# CMakeLists.txt; a first run pays its small overhead, later ones gain.)
+TEST_DEBIAN_PACKAGES=(libgtest-dev)
 [ "$TEST" -eq 1 ] && DEBIAN_PACKAGES+=("${TEST_DEBIAN_PACKAGES[@]}")
 # pip name:module name. The main job: building graspopt and what its command line imports.
 PYTHON_PACKAGES=(numpy:numpy matplotlib:matplotlib plotly:plotly pybind11:pybind11 scikit-build-core:scikit_build_core build:build)

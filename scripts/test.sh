@@ -5,7 +5,8 @@
 #                                 the threads' tests under ThreadSanitizer), then pytest; every sweep and
 #                                 fuzzer with a fixed, derandomized sample.
 #   test.sh --long [PYTEST ARGS]  the long tier: the sweeps' and fuzzers' full budgets (GRASPOPT_LONG=1), in
-#                                 the C++ tests of the module's build and in pytest (`pytest --long`).
+#                                 the C++ tests of the module's build and in pytest (`pytest --long`), and
+#                                 the slowest C++ tests under ASan + UBSan (ASAN_LONG, below).
 # Each stage's time is printed at the end, also when a stage fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,6 +21,11 @@ for arg in "$@"; do
 done
 JOBS=${JOBS:-$(nproc)}
 export CMAKE_GENERATOR=${CMAKE_GENERATOR:-Ninja}  # setup.sh installs it; its .ninja_log times each compile
+
+# The C++ tests that take longest under AddressSanitizer (20-25 s each there, 1-3 s in the Release build,
+# which runs them in the default tier too): under ASan in the long tier only. Their code paths are run
+# under ASan by the default tier's other tests (refinement, the spatial step 1, the tallies).
+ASAN_LONG='^(Refine\.CobylaAgainstSlsqp|Refine\.PaperCasesImproveAndVerify|Step1\.SolveTallyMatchesEvaluateOfEachCandidate|SpatialStep1\.EmbeddedPaperCase[12]GivesThePlanarAnswer)$'
 
 STAGES=()
 START=$(date +%s)
@@ -46,15 +52,6 @@ stage "set-up and the build of the module with the C++ tests" bash scripts/setup
 # them up to date when only cpp/tests changed (which the module's stamp ignores).
 stage "C++ tests: build (Release)" cmake --build build/module -j "$JOBS"
 
-if [ "$LONG" -eq 1 ]; then
-  export GRASPOPT_LONG=1
-  stage "C++ tests, full budgets (Release)" ctest --test-dir build/module --output-on-failure -j "$JOBS"
-  stage "Python tests, long tier" python3 -m pytest -q -n "$JOBS" --long --durations=20 "${PYTEST_ARGS[@]}"
-  exit 0
-fi
-
-stage "C++ tests (Release)" ctest --test-dir build/module --output-on-failure -j "$JOBS"
-
 # The sanitizer builds: the library at -O1 -g1 (line tables, enough for the
 # sanitizers' reports; half the compile time of RelWithDebInfo's -O2 -g), the
 # tests' own sources at -O0 (cpp/tests/CMakeLists.txt).
@@ -64,9 +61,21 @@ sanitized_build() {  # sanitized_build DIR SANITIZERS OPTIMISATION [CMAKE --buil
     cmake --build "$1" -j "$JOBS" "${@:4}"
 }
 
+if [ "$LONG" -eq 1 ]; then
+  export GRASPOPT_LONG=1
+  stage "C++ tests, full budgets (Release)" ctest --test-dir build/module --output-on-failure -j "$JOBS"
+  stage "C++ tests: build (AddressSanitizer + UndefinedBehaviorSanitizer)" sanitized_build build/asan address,undefined -O1
+  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    stage "C++ tests, the slowest under ASan + UBSan" ctest --test-dir build/asan --output-on-failure -j "$JOBS" -R "$ASAN_LONG"
+  stage "Python tests, long tier" python3 -m pytest -q -n "$JOBS" --long --durations=20 "${PYTEST_ARGS[@]}"
+  exit 0
+fi
+
+stage "C++ tests (Release)" ctest --test-dir build/module --output-on-failure -j "$JOBS"
+
 stage "C++ tests: build (AddressSanitizer + UndefinedBehaviorSanitizer)" sanitized_build build/asan address,undefined -O1
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  stage "C++ tests (AddressSanitizer + UndefinedBehaviorSanitizer)" ctest --test-dir build/asan --output-on-failure -j "$JOBS"
+  stage "C++ tests (AddressSanitizer + UndefinedBehaviorSanitizer)" ctest --test-dir build/asan --output-on-failure -j "$JOBS" -E "$ASAN_LONG"
 
 stage "C++ threads: build (ThreadSanitizer)" sanitized_build build/tsan thread -O1 --target test_parallel
 TSAN_OPTIONS=halt_on_error=1 \

@@ -473,3 +473,16 @@ def test_an_internal_failure_of_the_core_is_exit_4_with_a_message(tmp_path, monk
     err = capsys.readouterr().err
     assert "internal error" in err and str(path) in err and "numerical_failure" in err and "Traceback" not in err
     assert not (tmp_path / "o" / "result.json").exists()
+
+
+@pytest.mark.parametrize("argv", [["solve", "{case}", "--top", "2147483648"],
+                                  ["solve", "{case}", "--subsample", "99999999999999999999"],
+                                  ["solve", "{case}", "--subsample", "5", "--seed", "18446744073709551616"],
+                                  ["diagnose", "{case}", "--examples", "4294967296"]])
+def test_integers_beyond_c_int_range_exit_2(tmp_path, argv):
+    """Beyond a C int, an option was a TypeError traceback (exit 1) from the binding (issue 24): now exit 2."""
+    case = str(Path(__file__).resolve().parents[1] / "examples" / "paper-case1.toml")
+    argv = [a.replace("{case}", case) for a in argv] + (["--out", str(tmp_path / "out")] if argv[0] == "solve" else [])
+    r = subprocess.run([sys.executable, "-m", "graspopt", *argv], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2, r.stderr
+    assert "Traceback" not in r.stderr and "2147483647" in r.stderr

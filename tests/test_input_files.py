@@ -62,3 +62,29 @@ def test_object_file_must_be_a_regular_file(tmp_path):
     os.mkfifo(tmp_path / "mug.obj")
     (tmp_path / "mug.toml").write_text(text)
     load_within_seconds(tmp_path / "mug.toml", r"object\.file.*is not a regular file, expected a mesh file")
+
+
+def cube_stl(size: float) -> str:
+    """A closed cube as ASCII STL: 12 facets, each with its own three corners and its face's normal."""
+    h = size / 2
+    corners = [(x, y, z) for x in (-h, h) for y in (-h, h) for z in (-h, h)]
+    quads = [((0, 1, 3, 2), (-1, 0, 0)), ((4, 6, 7, 5), (1, 0, 0)), ((0, 4, 5, 1), (0, -1, 0)),
+             ((2, 3, 7, 6), (0, 1, 0)), ((0, 2, 6, 4), (0, 0, -1)), ((1, 5, 7, 3), (0, 0, 1))]
+    lines = ["solid cube"]
+    for (a, b, c, d), n in quads:
+        for tri in ((a, b, c), (a, c, d)):
+            lines.append(f"facet normal {n[0]} {n[1]} {n[2]}\n outer loop")
+            lines += [f"  vertex {corners[i][0]} {corners[i][1]} {corners[i][2]}" for i in tri]
+            lines.append(" endloop\nendfacet")
+    return "\n".join(lines + ["endsolid cube"]) + "\n"
+
+
+def test_a_closed_stl_mesh_is_joined_and_loads_as_an_object(tmp_path):
+    """Issue 26: a closed STL mesh was refused ("the mesh is not closed") while the same mesh as OBJ loads:
+    its triangles' corners are now joined where they coincide."""
+    (tmp_path / "cube.stl").write_text(cube_stl(0.06))
+    vertices, triangles = graspopt.load_mesh(str(tmp_path / "cube.stl"))
+    assert len(vertices) == 8 and len(triangles) == 12  # 36 corners joined into the cube's 8
+    text = (REPO / "examples/mug.toml").read_text().replace('file = "mug.obj"', 'file = "cube.stl"')
+    (tmp_path / "cube.toml").write_text(text)
+    graspopt.load(tmp_path / "cube.toml")

@@ -323,6 +323,20 @@ def test_hand_collision_queries_by_hand():
     assert hand.finger_object(0, ql, ball, at)[1].colliding
 
 
+def test_collision_queries_refuse_non_finite_joint_angles():
+    """NaN joint angles reached FCL, which aborted the process (SIGABRT, issue 24): now a ValueError."""
+    hand = graspopt.load_hand(str(DATA / "planar_two_finger_hand.urdf"), palm="palm", fingers=["l_tip", "r_tip"])
+    nan = np.array([math.nan, 0.0])
+    ok = np.array([0.0, 0.0])
+    at = np.eye(4)
+    at[:3, 3] = [0.0, 0.05, 0.0]
+    ball = graspopt.Shape.sphere(0.01)
+    for query in (lambda: hand.finger_palm([nan, ok]), lambda: hand.finger_finger([ok, nan]),
+                  lambda: hand.finger_object(0, nan, ball, at), lambda: hand.finger_object(1, np.array([0.0, math.inf]), ball, at)):
+        with pytest.raises(ValueError, match="q is not finite"):
+            query()
+
+
 def test_load_mesh(tmp_path):
     obj = tmp_path / "quad.obj"
     obj.write_text("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n")

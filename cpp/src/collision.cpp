@@ -155,6 +155,9 @@ std::vector<Pose> link_frames(const Finger& finger, const Pose& base, const Eige
   if (q.size() != finger.joints())
     throw std::invalid_argument("finger " + finger.name() + ": q has " + std::to_string(q.size()) + " angles, not " +
                                 std::to_string(finger.joints()));
+  // FCL aborts the process on a NaN transform: every query reaches it through here.
+  if (!q.allFinite()) throw std::invalid_argument("finger " + finger.name() + ": q is not finite");
+  if (!base.matrix().allFinite()) throw std::invalid_argument("base: the pose is not finite");
   std::vector<Pose> frames;
   Pose at = base * finger.mount();
   const KDL::Chain& chain = finger.chain();

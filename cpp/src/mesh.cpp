@@ -51,7 +51,10 @@ TriangleMesh load_mesh(const std::string& path, const Eigen::Vector3d& scale) {
   Assimp::Importer importer;
   // Keep assimp's own unit conversion of DAE off: URDF scales are in the file's units.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+  // Normals dropped before the vertices are joined: STL stores each triangle's own corners with its face's
+  // normal, so a closed STL mesh would stay a soup of separate triangles (the same mesh as OBJ is closed).
+  const aiScene* scene =
+      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_DropNormals | aiProcess_JoinIdenticalVertices);
   if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
     fail(path, std::string("assimp cannot read it: ") + importer.GetErrorString());
   TriangleMesh out;

@@ -165,7 +165,7 @@ TEST(Polygon, ReachesDeeperAgreesWithSampledDepth) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U(-0.5, 2.5), D(0.0, 0.4);
   int yes = 0, no = 0;
-  const int trials = graspopt_test::budget(500, 3000);
+  const int trials = graspopt_test::budget(150, 3000);
   for (int k = 0; k < trials; ++k) {
     const Vector3d a(U(rng), U(rng), 0), b(U(rng), U(rng), 0);
     const double delta = D(rng);

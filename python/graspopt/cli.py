@@ -49,6 +49,9 @@ def _option_error(command: str, message: str) -> str:
     return f"{command}: error: {message}\nTry '{command} --help' for more information.\n"
 
 
+INT_MAX = 2**31 - 1  # the core's counts, seeds and indices are C ints
+
+
 def _non_negative_int(text: str) -> int:
     try:
         v = int(text)
@@ -59,11 +62,24 @@ def _non_negative_int(text: str) -> int:
     return v
 
 
+def _c_int(text: str) -> int:
+    """A count, seed or index the core takes as a C int (beyond it the binding raised a TypeError)."""
+    v = _non_negative_int(text)
+    if v > INT_MAX:
+        raise argparse.ArgumentTypeError(f"expected an integer from 0 to {INT_MAX}, got {text}")
+    return v
+
+
 def _positive_int(text: str) -> int:
     value = _non_negative_int(text)
     if value < 1:
         raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}")
     return value
+
+
+def _top_count(text: str) -> int:
+    _c_int(text)
+    return _positive_int(text)
 
 
 def _finite_float(text: str) -> float:
@@ -127,8 +143,8 @@ def make_parser() -> argparse.ArgumentParser:
     s.add_argument("--into-existing", action="store_true", help=INTO_EXISTING_HELP)
     s.add_argument("--threads", type=_non_negative_int, metavar="N", help="threads (0: every core; default: the file's solver.threads)")
     s.add_argument("--exhaustive", action="store_true", default=None, help="solve every feasible candidate instead of branch and bound")
-    s.add_argument("--subsample", type=_non_negative_int, metavar="N", help="search only N candidates drawn at random")
-    s.add_argument("--seed", type=_non_negative_int, metavar="S", help="seed of the subsample")
+    s.add_argument("--subsample", type=_c_int, metavar="N", help="search only N candidates drawn at random")
+    s.add_argument("--seed", type=_c_int, metavar="S", help="seed of the subsample")
     s.add_argument("--epsilon", type=_finite_float, metavar="E", help="tie tolerance of the bound (default: the file's solver.epsilon, itself 1e-9 by default)")
     s.add_argument("--quiet", action="store_true", help="no progress bar and no summary (errors still go to stderr)")
     s.add_argument("--no-figures", action="store_true", help="write result.json only")
@@ -137,7 +153,7 @@ def make_parser() -> argparse.ArgumentParser:
     s.add_argument("--refine", action="store_true",
                    help="refine the grid optimum continuously (the base or palm position and each contact on its side "
                         "or face) and add result.json's 'refined'")
-    s.add_argument("--top", type=_positive_int, metavar="K", default=1,
+    s.add_argument("--top", type=_top_count, metavar="K", default=1,
                    help="prove the K best grasps, not only the optimum (result.json's 'top'; default 1)")
     s.add_argument("--values", metavar="CSV",
                    help="write every feasible candidate's value ρ_C, or the bound that ruled it out, to this CSV file "
@@ -153,9 +169,9 @@ def make_parser() -> argparse.ArgumentParser:
     where = e.add_mutually_exclusive_group(required=True)
     where.add_argument("--base", type=_finite_float, nargs="+", metavar="X",
                        help="base position: X Y (planar), X Y Z (spatial, the palm unturned)")
-    where.add_argument("--palm", type=_non_negative_int, metavar="K",
+    where.add_argument("--palm", type=_c_int, metavar="K",
                        help="spatial: the K-th palm placement of the file's search (position and rotation)")
-    e.add_argument("--points", type=_non_negative_int, nargs="+", metavar="I", required=True,
+    e.add_argument("--points", type=_c_int, nargs="+", metavar="I", required=True,
                    help="candidate point index per finger")
     e.add_argument("--out", metavar="DIR", help="write DIR/result.json, grasp.png and worst_case.png (default: nothing "
                    "written); graspopt replaces only its own files in it, and refuses a folder holding others")
@@ -165,7 +181,7 @@ def make_parser() -> argparse.ArgumentParser:
 
     d = sub.add_parser("diagnose", help="why candidates fail step 1: counts by rule x finger x pose, with examples")
     d.add_argument("file", metavar="FILE", help="scenario file (TOML, see docs/scenario-format.md)")
-    d.add_argument("--examples", type=_non_negative_int, default=3, metavar="K",
+    d.add_argument("--examples", type=_c_int, default=3, metavar="K",
                    help="example failures shown per rule (default 3)")
     d.add_argument("--json", metavar="PATH", help="also write the counts and examples as JSON to PATH (a new or a "
                                                   "regular file)")
