@@ -85,7 +85,8 @@ if [ "$stale" -eq 1 ]; then
   # lines; everything else goes only to the log.
   set +e
   TESTS=OFF; [ "$MODE" = test ] && TESTS=ON
-  "$PYTHON" -m pip install -v --no-build-isolation --no-deps -Cbuild-dir="$BUILD_DIR" \
+  # As many compiles at once as cores (Ninja's own default, cores + 2, only makes them share the cores).
+  CMAKE_BUILD_PARALLEL_LEVEL=${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)} "$PYTHON" -m pip install -v --no-build-isolation --no-deps -Cbuild-dir="$BUILD_DIR" \
     -Ccmake.define.GRASPOPT_BUILD_TESTS="$TESTS" . 2>&1 | tee "$log" \
     | grep --line-buffered -E '^[[:space:]]*(\*\*\* |\[[0-9]+/[0-9]+\] )' | sed -u 's/^[[:space:]]*/  /'
   status=${PIPESTATUS[0]}

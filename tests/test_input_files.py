@@ -4,6 +4,7 @@ out. Each is now refused at load time, naming the field and what the path is, wi
 
 import os
 import time
+import tomllib
 from pathlib import Path
 
 import pytest
@@ -85,6 +86,8 @@ def test_a_closed_stl_mesh_is_joined_and_loads_as_an_object(tmp_path):
     (tmp_path / "cube.stl").write_text(cube_stl(0.06))
     vertices, triangles = graspopt.load_mesh(str(tmp_path / "cube.stl"))
     assert len(vertices) == 8 and len(triangles) == 12  # 36 corners joined into the cube's 8
-    text = (REPO / "examples/mug.toml").read_text().replace('file = "mug.obj"', 'file = "cube.stl"')
-    (tmp_path / "cube.toml").write_text(text)
-    graspopt.load(tmp_path / "cube.toml")
+    d = tomllib.loads((REPO / "examples/mug.toml").read_text())
+    d["object"] = {"shape": "mesh", "file": str(tmp_path / "cube.stl"), "mass": 0.3, "friction": 0.6,
+                   "candidates": {"spacing": 0.03}}
+    scenario = graspopt.build(d, source="cube.toml")
+    assert len(scenario.object.candidates) > 0
