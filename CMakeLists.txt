@@ -13,8 +13,8 @@ option(GRASPOPT_BUILD_TESTS "Build the C++ tests (ctest)" OFF)
 option(GRASPOPT_BUILD_PYTHON "Build the pybind11 module (set by scikit-build-core)" OFF)
 set(GRASPOPT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 
-# ccache, when installed, keeps what earlier builds on this machine compiled
-# (scripts/setup.sh --test installs it); a machine without it builds as usual.
+# ccache, when installed, keeps what earlier builds in this checkout compiled
+# (the set-up does not install it); a machine without it builds as usual.
 option(GRASPOPT_USE_CCACHE "Compile through ccache when it is installed" ON)
 if(GRASPOPT_USE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   find_program(GRASPOPT_CCACHE_PROGRAM ccache)

@@ -6,6 +6,7 @@ the tests marked `long` (the rest of each sweep) and the tests whose budget depe
 `budget`) with their full budgets; GRASPOPT_LONG=1 tells the budgets, here and in the C++ tests."""
 
 import os
+from pathlib import Path
 
 import pytest
 
@@ -39,6 +40,15 @@ def pytest_collection_modifyitems(config, items):
 def tier_budget(sample: int, full: int) -> int:
     """A sweep's size: `sample` in the default run, `full` in the long tier."""
     return full if LONG else sample
+
+
+def urdf_case1_text(urdf: str = "planar_two_finger_hand.urdf") -> str:
+    """examples/paper-case1.toml with its hand replaced by tests/data's planar two-finger URDF hand, named `urdf`."""
+    text = (Path(__file__).resolve().parents[1] / "examples/paper-case1.toml").read_text()
+    start, end = text.index("[hand.base]"), text.index("# A 0.05 x 0.10")
+    hand = (f'[hand]\nurdf = "{urdf}"\npalm = "palm"\n'
+            '[[hand.fingers]]\ntip = "l_tip"\n[[hand.fingers]]\ntip = "r_tip"\n')
+    return text[:start] + hand + "\n" + text[end:]
 
 
 @pytest.fixture(scope="session")

@@ -34,7 +34,7 @@ from hypothesis import HealthCheck, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
 import graspopt  # noqa: E402
-from conftest import tier_budget  # noqa: E402
+from conftest import tier_budget, urdf_case1_text  # noqa: E402
 from graspopt.scenario_file import dump  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
@@ -50,14 +50,6 @@ def fuzz_settings(default: int, share: int = 1):
     otherwise (share > 1 for a property that starts a process per example)."""
     return settings(max_examples=max(default, LONG // share) if LONG else default, deadline=None,
                     derandomize=not LONG, database=None, suppress_health_check=list(HealthCheck))
-
-
-def _urdf_case() -> str:
-    text = (REPO / "examples/paper-case1.toml").read_text()
-    start, end = text.index("[hand.base]"), text.index("# A 0.05 x 0.10")
-    hand = ('[hand]\nurdf = "planar_two_finger_hand.urdf"\npalm = "palm"\n'
-            '[[hand.fingers]]\ntip = "l_tip"\n[[hand.fingers]]\ntip = "r_tip"\n')
-    return text[:start] + hand + "\n" + text[end:]
 
 
 # A small spatial scenario (docs/scenario-format.md, "Spatial scenarios"): the paper's fingers of links
@@ -161,7 +153,7 @@ def _small_case() -> str:
 TEXTS = {
     "case1": (REPO / "examples/paper-case1.toml").read_text(),
     "case2": (REPO / "examples/paper-case2.toml").read_text(),
-    "urdf": _urdf_case(),
+    "urdf": urdf_case1_text(),
     "spatial": SPATIAL,
 }
 BASES = {name: tomllib.loads(text) for name, text in TEXTS.items()}

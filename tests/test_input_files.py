@@ -10,18 +10,10 @@ from pathlib import Path
 import pytest
 
 import graspopt
+from conftest import urdf_case1_text
 from graspopt import ScenarioError
 
 REPO = Path(__file__).resolve().parents[1]
-
-
-def urdf_scenario(urdf: str) -> str:
-    """Case I with the planar two-finger URDF hand of tests/data (as the fuzzers build it), naming `urdf`."""
-    text = (REPO / "examples/paper-case1.toml").read_text()
-    start, end = text.index("[hand.base]"), text.index("# A 0.05 x 0.10")
-    hand = (f'[hand]\nurdf = "{urdf}"\npalm = "palm"\n'
-            '[[hand.fingers]]\ntip = "l_tip"\n[[hand.fingers]]\ntip = "r_tip"\n')
-    return text[:start] + hand + "\n" + text[end:]
 
 
 def load_within_seconds(path: Path, match: str):
@@ -34,7 +26,7 @@ def load_within_seconds(path: Path, match: str):
 def test_the_urdf_case_loads(tmp_path):
     """The scenario of these tests is valid with a real URDF: the refusals below are the file's alone."""
     (tmp_path / "hand.urdf").write_bytes((REPO / "tests/data/planar_two_finger_hand.urdf").read_bytes())
-    (tmp_path / "s.toml").write_text(urdf_scenario("hand.urdf"))
+    (tmp_path / "s.toml").write_text(urdf_case1_text("hand.urdf"))
     graspopt.load(tmp_path / "s.toml")
 
 
@@ -53,7 +45,7 @@ def test_hand_urdf_must_be_a_regular_file(tmp_path, kind):
     else:
         target.mkdir()
         expected = "is a directory"
-    (tmp_path / "s.toml").write_text(urdf_scenario("hand.urdf"))
+    (tmp_path / "s.toml").write_text(urdf_case1_text("hand.urdf"))
     load_within_seconds(tmp_path / "s.toml", rf"hand\.urdf.*{expected}, expected a URDF file")
 
 

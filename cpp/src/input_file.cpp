@@ -22,8 +22,17 @@ void check_stat(const struct stat& st, std::uint64_t max_bytes, const std::strin
   if (static_cast<std::uint64_t>(st.st_size) > max_bytes) throw InputFileError(too_large(max_bytes, expected));
 }
 
-// The file opened without waiting (O_NONBLOCK: a FIFO with no writer must not block) and checked.
-int open_checked(const std::string& path, std::uint64_t max_bytes, const std::string& expected) {
+// An open file, closed when it goes out of scope.
+struct OpenFile {
+  int fd;
+  explicit OpenFile(int f) : fd(f) {}
+  OpenFile(const OpenFile&) = delete;
+  OpenFile& operator=(const OpenFile&) = delete;
+  ~OpenFile() { ::close(fd); }
+};
+
+// The file opened without waiting (O_NONBLOCK: a FIFO with no writer must not block), then checked.
+int open_fd(const std::string& path, const std::string& expected) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) {
     const int err = errno;
@@ -31,29 +40,24 @@ int open_checked(const std::string& path, std::uint64_t max_bytes, const std::st
     if (err == EISDIR) throw InputFileError("is a directory, expected " + expected);
     throw InputFileError(cannot_read(err));
   }
-  struct stat st {};
-  try {
-    if (::fstat(fd, &st) != 0) throw InputFileError(cannot_read(errno));
-    check_stat(st, max_bytes, expected);
-  } catch (...) {
-    ::close(fd);
-    throw;
-  }
   return fd;
+}
+
+void check_open(const OpenFile& file, std::uint64_t max_bytes, const std::string& expected) {
+  struct stat st {};
+  if (::fstat(file.fd, &st) != 0) throw InputFileError(cannot_read(errno));
+  check_stat(st, max_bytes, expected);
 }
 
 }  // namespace
 
 std::string read_input_file(const std::string& path, std::uint64_t max_bytes, const std::string& expected) {
-  const int fd = open_checked(path, max_bytes, expected);
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
+  const OpenFile file(open_fd(path, expected));
+  check_open(file, max_bytes, expected);
   std::string text;
   char buf[65536];
   for (;;) {  // the size may change while reading: the cap holds for what is read
-    const ssize_t got = ::read(fd, buf, sizeof buf);
+    const ssize_t got = ::read(file.fd, buf, sizeof buf);
     if (got < 0) {
       if (errno == EINTR) continue;
       throw InputFileError(cannot_read(errno));
@@ -66,7 +70,7 @@ std::string read_input_file(const std::string& path, std::uint64_t max_bytes, co
 }
 
 void check_input_file(const std::string& path, std::uint64_t max_bytes, const std::string& expected) {
-  ::close(open_checked(path, max_bytes, expected));
+  check_open(OpenFile(open_fd(path, expected)), max_bytes, expected);
 }
 
 }  // namespace graspopt::internal
