@@ -448,7 +448,7 @@ def test_absurd_thread_counts_are_capped_with_a_note(tmp_path, capsys):
 @pytest.mark.parametrize("edit, field", [
     (lambda d: d["object"].update(weight=5e-324), "object.weight"),
     (lambda d: d["hand"]["fingers"][0]["links"][0].update(length=1e308), "hand.fingers[0].links[0].length"),
-    (lambda d: d["hand"]["fingers"][0]["links"][0].update(com=[1e200, 0.0]), "hand.fingers[0].links[0].com"),
+    (lambda d: d["hand"]["fingers"][0]["links"][0].update(com=[1e200, 0.0]), "hand.fingers[0].links[0].com[0]"),
     (lambda d: d["search"].update(base_x={"min": -0.05, "max": 0.05, "step": 2e-8}), "search"),
 ])
 def test_magnitudes_are_refused_at_load_naming_the_field(edit, field):

@@ -40,7 +40,7 @@ def k_best(values, k, eps):
 
 
 @pytest.mark.parametrize("seed", [0, 3, 7])
-@pytest.mark.parametrize("k", [1, 3, 10])
+@pytest.mark.parametrize("k", [1, 3, 10, 2**31 - 1])  # the last: every feasible candidate, ranked (issue 24)
 def test_top_k_equals_brute_force(seed, k):
     s = random_scenario(seed)
     brute = brute_force(s)

@@ -31,18 +31,20 @@ std::string link_name(int k, const std::string& field) {
 }
 
 void validate_link(Link& link, int k) {
-  check::finite(link.axis, link_name(k, "axis"));
-  check::finite(link.tip, link_name(k, "tip"));
-  check::finite(link.com, link_name(k, "com"));
-  check::finite(link.inertia, link_name(k, "inertia"));
-  check::finite(link.lower, link_name(k, "lower"));
-  check::finite(link.upper, link_name(k, "upper"));
+  check::bounded(link.axis, link_name(k, "axis"));
+  check::bounded(link.tip, link_name(k, "tip"));
+  check::bounded(link.com, link_name(k, "com"));
+  check::bounded(link.inertia, link_name(k, "inertia"));
+  check::bounded(link.lower, link_name(k, "lower"));
+  check::bounded(link.upper, link_name(k, "upper"));
   check::non_negative(link.radius, link_name(k, "radius"));
+  check::bounded(link.radius, link_name(k, "radius"));
   if (link.axis.norm() < 1e-12) throw FieldError(link_name(k, "axis"), "must not be zero");
   link.axis.normalize();
   if (!(link.tip.norm() > 0.0))
     throw FieldError(link_name(k, "tip"), "link length must be positive");
   check::positive(link.mass, link_name(k, "mass"));
+  check::bounded(link.mass, link_name(k, "mass"));
   if (!(link.torque_limit > 0.0))  // +inf (none) passes; NaN does not
     throw FieldError(link_name(k, "torque_limit"), "must be positive (N m), or +inf for none");
   if (link.lower > link.upper) {

@@ -40,19 +40,21 @@ void validate(const Object& object) {
     }
   } else {
     for (size_t i = 0; i < object.vertices.size(); ++i)
-      check::finite(object.vertices[i], "object.vertices[" + std::to_string(i) + "]");
+      check::bounded(object.vertices[i], "object.vertices[" + std::to_string(i) + "]");
     const std::string problem = geometry::simple_polygon_problem(object.vertices);
     if (!problem.empty()) throw FieldError("object.vertices", problem);
   }
   check::positive(object.mass, "object.mass");
-  check::finite(object.inertia, "object.inertia");
+  check::bounded(object.mass, "object.mass");
+  check::bounded(object.inertia, "object.inertia");
   if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(object.inertia).eigenvalues().minCoeff() <= 0.0)
     throw FieldError("object.inertia", "must be symmetric positive definite");
   check::non_negative(object.friction, "object.friction");
+  check::bounded(object.friction, "object.friction");
   for (size_t i = 0; i < object.candidates.size(); ++i) {
     const CandidatePoint& c = object.candidates[i];
     const std::string name = "object.candidates[" + std::to_string(i) + "]";
-    check::finite(c.point, name + ".point");
+    check::bounded(c.point, name + ".point");
     check::finite(c.normal, name + ".normal");
     if (c.normal.norm() < 1e-12) throw FieldError(name + ".normal", "must not be zero");
     if (std::abs(c.normal.norm() - 1.0) > 1e-12)

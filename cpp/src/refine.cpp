@@ -580,6 +580,8 @@ namespace {
 // objective and the constraints are asked at the same x), and the record.
 struct Epigraph {
   const RefineProblem* problem = nullptr;
+  const std::function<bool()>* keep_going = nullptr;
+  bool interrupted = false;  // keep_going said stop: the run ended, and the refinement ends
   double penalty = 1.0;  // the value an infeasible point reports for every vertex
   bool stop_on_infeasible = false;  // end the run at an infeasible point instead (gradient methods)
   bool stopped_infeasible = false;
@@ -593,6 +595,10 @@ struct Epigraph {
 
   const RefineValue& at(const Eigen::VectorXd& theta, bool gradient) {
     if (cached_theta.size() == theta.size() && cached_theta == theta && (cached_gradient || !gradient)) return cached;
+    if (keep_going && *keep_going && !(*keep_going)()) {
+      interrupted = true;
+      throw nlopt::forced_stop();
+    }
     cached = problem->value(theta, gradient);
     cached_theta = theta;
     cached_gradient = gradient;
@@ -696,10 +702,18 @@ RefineResult refine(const Scenario& scenario, const Evaluation& grid, const Refi
     return finish();
   }
   out.grid = out.grasp = problem->grasp_at(problem->start());
+  // A stop asked by the caller: the grid optimum stands, as it is.
+  const auto stop_asked = [&]() { return options.keep_going && !options.keep_going(); };
+  const auto interrupted = [&]() {
+    out.reason = kRefineInterrupted;
+    out.stop_reason = "interrupted";
+    return finish();
+  };
 
   // Parameters the grid grasp cannot move along at all (both neighbours
   // infeasible) are held: a gradient along them does not exist.
   for (int round = 0; round < 8 && problem->parameters() > 0; ++round) {
+    if (stop_asked()) return interrupted();
     const RefineValue v = problem->value(problem->start(), true);
     if (v.feasible || v.pinned.empty()) break;
     for (auto k = v.pinned.rbegin(); k != v.pinned.rend(); ++k) {
@@ -711,10 +725,12 @@ RefineResult refine(const Scenario& scenario, const Evaluation& grid, const Refi
   // fail (a spatial two-contact grasp: a contact leaving the plane the
   // moments need; docs/decisions.md, "Spatial refinement"). These probes are
   // not the optimiser's evaluations.
+  if (stop_asked()) return interrupted();
   const bool start_feasible = problem->parameters() > 0 && problem->value(problem->start(), false).feasible;
   for (int k = problem->parameters() - 1; k >= 0 && start_feasible; --k) {
     bool moves = false;
     for (double sign : {1.0, -1.0}) {
+      if (stop_asked()) return interrupted();
       Eigen::VectorXd theta = problem->start();
       theta[k] += sign * options.difference_step;
       moves = moves || problem->value(theta, false).feasible;
@@ -730,7 +746,9 @@ RefineResult refine(const Scenario& scenario, const Evaluation& grid, const Refi
   const int K = problem->parameters();
   Epigraph e;
   e.problem = problem.get();
+  if (stop_asked()) return interrupted();
   const RefineValue first = e.at(problem->start(), false);
+  e.keep_going = &options.keep_going;  // from here on asked inside the optimiser's runs
   if (!first.feasible) {
     out.reason = "the grid grasp as continuous parameters is infeasible: " + first.reason;
     out.evaluations = e.evaluations;
@@ -788,6 +806,7 @@ RefineResult refine(const Scenario& scenario, const Evaluation& grid, const Refi
       out.stop_reason = std::string("stopped: ") + ex.what();
     }
     out.runs = run + 1;
+    if (e.interrupted) return interrupted();
     const bool improved = e.best_rho < run_start - options.ftol;
     if (e.stopped_infeasible) {
       radius *= improved ? 0.5 : 0.25;

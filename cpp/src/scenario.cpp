@@ -7,8 +7,10 @@
 #include "convex_solid.hpp"
 
 #include <kdl/chain.hpp>
+#include <kdl/segment.hpp>
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 namespace graspopt {
@@ -38,8 +40,38 @@ Eigen::VectorXd objective_torque_limits(const Scenario& s) {
   return limits;
 }
 
+namespace {
+
+// A URDF finger's numbers (its links' masses, inertias and frames) within
+// kMaxMagnitude, named by the URDF's own link; a finger of links checks its
+// links when it is made.
+void check_urdf_magnitudes(const Finger& f, size_t i) {
+  for (const KDL::Segment& segment : f.chain().segments) {
+    const KDL::RigidBodyInertia& inertia = segment.getInertia();
+    const KDL::RotationalInertia rot = inertia.getRotationalInertia();
+    const KDL::Frame origin = segment.getFrameToTip();
+    const double numbers[] = {inertia.getMass(), inertia.getCOG().x(), inertia.getCOG().y(), inertia.getCOG().z(),
+                              rot.data[0], rot.data[1], rot.data[2], rot.data[4], rot.data[5], rot.data[8],
+                              origin.p.x(), origin.p.y(), origin.p.z()};
+    for (double x : numbers)
+      if (!(std::abs(x) <= kMaxMagnitude)) {
+        std::ostringstream msg;
+        msg << "link '" << segment.getName() << "' (finger " << i + 1 << "): a mass, inertia or origin of " << x
+            << ", beyond the largest magnitude graspopt accepts (" << kMaxMagnitude << " in SI units)";
+        throw FieldError("hand.urdf", msg.str());
+      }
+  }
+}
+
+}  // namespace
+
 void validate(const Scenario& s) {
   if (s.hand.fingers.empty()) throw FieldError("hand.fingers", "a hand needs at least one finger");
+  for (size_t i = 0; i < s.hand.fingers.size(); ++i) {
+    if (s.hand.fingers[i].links().empty()) check_urdf_magnitudes(s.hand.fingers[i], i);
+    check::bounded(Eigen::MatrixXd(s.hand.fingers[i].mount().matrix()),
+                   "hand.fingers[" + std::to_string(i) + "].mount");
+  }
   if (s.objective == Objective::MaxTorqueRatio)
     for (size_t i = 0; i < s.hand.fingers.size(); ++i)
       for (int k = 0; k < s.hand.fingers[i].joints(); ++k)
@@ -51,15 +83,15 @@ void validate(const Scenario& s) {
           throw FieldError("hand.fingers[" + std::to_string(i) + "].links[" + std::to_string(k) + "].torque_limit", why);
         }
   for (size_t i = 0; i < s.hand.base_segments.size(); ++i) {
-    check::finite(s.hand.base_segments[i].first, "hand.base_segments[" + std::to_string(i) + "]");
-    check::finite(s.hand.base_segments[i].second, "hand.base_segments[" + std::to_string(i) + "]");
+    check::bounded(s.hand.base_segments[i].first, "hand.base_segments[" + std::to_string(i) + "]");
+    check::bounded(s.hand.base_segments[i].second, "hand.base_segments[" + std::to_string(i) + "]");
   }
   validate(s.object);
   if (s.object.candidates.size() < s.hand.fingers.size())
     throw FieldError("object.candidates", "fewer candidate points than fingers");
   if (s.poses.empty()) throw FieldError("poses", "the workspace needs at least one pose");
-  check::finite(Eigen::MatrixXd(s.reference_pose.matrix()), "reference_pose");
-  for (size_t p = 0; p < s.poses.size(); ++p) check::finite(Eigen::MatrixXd(s.poses[p].matrix()), "poses[" + std::to_string(p) + "]");
+  check::bounded(Eigen::MatrixXd(s.reference_pose.matrix()), "reference_pose");
+  for (size_t p = 0; p < s.poses.size(); ++p) check::bounded(Eigen::MatrixXd(s.poses[p].matrix()), "poses[" + std::to_string(p) + "]");
   const int D = wrench_dim(s.space);
   if (s.sets.accelerations.size() != s.poses.size())
     throw FieldError("sets.accelerations", "expected one vertex list per pose (" +
@@ -74,17 +106,17 @@ void validate(const Scenario& s) {
     for (size_t j = 0; j < s.sets.accelerations[p].size(); ++j) {
       const std::string name = "sets.accelerations" + ip + "[" + std::to_string(j) + "]";
       check::size(s.sets.accelerations[p][j], D, name);
-      check::finite(s.sets.accelerations[p][j], name);
+      check::bounded(s.sets.accelerations[p][j], name);
     }
     for (size_t j = 0; j < s.sets.wrenches[p].size(); ++j) {
       const std::string name = "sets.wrenches" + ip + "[" + std::to_string(j) + "]";
       check::size(s.sets.wrenches[p][j].wrench, D, name + ".wrench");
-      check::finite(s.sets.wrenches[p][j].wrench, name + ".wrench");
-      check::finite(s.sets.wrenches[p][j].gravity, name + ".gravity");
+      check::bounded(s.sets.wrenches[p][j].wrench, name + ".wrench");
+      check::bounded(s.sets.wrenches[p][j].gravity, name + ".gravity");
     }
   }
   if (s.search.bases.empty()) throw FieldError("search.bases", "the base grid has no points");
-  for (size_t b = 0; b < s.search.bases.size(); ++b) check::finite(s.search.bases[b], "search.bases[" + std::to_string(b) + "]");
+  for (size_t b = 0; b < s.search.bases.size(); ++b) check::bounded(s.search.bases[b], "search.bases[" + std::to_string(b) + "]");
   if (!s.search.rotations.empty()) {
     if (s.space == Space::Planar) throw FieldError("search.rotations", "a planar palm does not turn (leave it empty)");
     if (s.search.rotations.size() != s.search.bases.size())
@@ -103,7 +135,9 @@ void validate(const Scenario& s) {
     throw FieldError("search.grid", "nx · ny must equal the number of bases");
   count_candidates(s);  // refuses, at load time, a search space too large to count
   check::non_negative(s.search.enveloping_tolerance, "search.enveloping_tolerance");
+  check::bounded(s.search.enveloping_tolerance, "search.enveloping_tolerance");
   check::non_negative(s.search.touch_tolerance, "search.touch_tolerance");
+  check::bounded(s.search.touch_tolerance, "search.touch_tolerance");
   if (s.space == Space::Planar) {
     // A fingertip contact is a point of a side with the side's inward normal.
     const geometry::ConvexPolygon polygon(s.object.vertices);
@@ -147,15 +181,16 @@ void validate(const Scenario& s) {
       if (!inward) throw FieldError(name + ".normal", "must point into the object");
     }
   }
-  if (s.space == Space::Spatial && s.cones.sides < 3)
-    throw FieldError("cones.sides", "a friction pyramid needs at least 3 sides");
+  if (s.space == Space::Spatial && (s.cones.sides < 3 || s.cones.sides > kMaxConeSides))
+    throw FieldError("cones.sides", "a friction pyramid has 3 to " + std::to_string(kMaxConeSides) + " sides, got " +
+                                        std::to_string(s.cones.sides));
   if (s.reference) {
     if (s.reference->points.size() != s.hand.fingers.size())
       throw FieldError("reference.points", "expected one point per finger");
     for (int p : s.reference->points)
       if (p < 0 || p >= static_cast<int>(s.object.candidates.size()))
         throw FieldError("reference.points", "index out of range");
-    check::finite(s.reference->base, "reference.base");
+    check::bounded(s.reference->base, "reference.base");
     check::finite(s.reference->rotation, "reference.rotation");
   }
 }

@@ -257,6 +257,9 @@ struct Reader {
       fail(path, "expected " + expected + ", got " + describe(v));
     }
     if (!std::isfinite(x)) fail(path, "expected a finite number, got " + shortest_repr(x));
+    if (std::abs(x) > kMaxMagnitude)  // docs/decisions.md, "Magnitudes"
+      fail(path, "expected a number of magnitude at most " + shortest_repr(kMaxMagnitude) + " (SI units), got " +
+                     shortest_repr(x));
     if (sign == Sign::Positive && !(x > 0)) fail(path, "expected a positive number, got " + shortest_repr(x));
     if (sign == Sign::NonNegative && x < 0) fail(path, "expected a non-negative number, got " + shortest_repr(x));
     return x;
@@ -775,6 +778,10 @@ Object read_solid_object(const Reader& r, const Table& t) {
                       : shape == "cylinder" ? mass_properties(cylinder, 1.0)
                                             : r.core(t.at("shape"), [&] { return mass_properties(surface, 1.0); });
   mp = key == "mass" ? with_mass(mp, amount) : with_mass(mp, amount * mp.volume);
+  if (!(mp.mass <= kMaxMagnitude && mp.inertia.cwiseAbs().maxCoeff() <= kMaxMagnitude))
+    r.fail(t.at(key), "expected a mass of at most " + shortest_repr(kMaxMagnitude) + " kg and inertias of at most " +
+                          shortest_repr(kMaxMagnitude) + " kg m², got " + shortest_repr(mp.mass) + " kg and " +
+                          shortest_repr(mp.inertia.cwiseAbs().maxCoeff()) + " kg m²");
   for (Eigen::Vector3d& v : surface.vertices) v -= mp.centroid;
   for (Eigen::Vector3d& v : polyhedron.vertices) v -= mp.centroid;
   for (PolyhedronFace& f : polyhedron.faces) f.offset -= f.normal.dot(mp.centroid);
@@ -854,9 +861,9 @@ Object read_object(const Reader& r, const Table& t) {
     mass = t.number("mass", Sign::Positive);
   } else {
     mass = t.number("weight", Sign::Positive) / g;
-    if (!(mass >= std::numeric_limits<double>::min() && std::isfinite(mass)))  // 5e-324 / g is 0, 1e308 / 1e-9 inf
-      r.fail(t.at("weight"), "expected a weight whose mass weight / g is a positive normal number, got mass " +
-                                 shortest_repr(mass) + " kg");
+    if (!(mass >= std::numeric_limits<double>::min() && mass <= kMaxMagnitude))  // 5e-324 / g is 0, 1e9 / 1e-9 too much
+      r.fail(t.at("weight"), "expected a weight whose mass weight / g is a positive normal number of at most " +
+                                 shortest_repr(kMaxMagnitude) + " kg, got mass " + shortest_repr(mass) + " kg");
   }
   const double friction = t.number("friction", Sign::NonNegative);
   std::optional<Eigen::Matrix3d> inertia;
@@ -938,6 +945,14 @@ Workspace read_workspace(const Reader& r, const Table& t) {
   return w;
 }
 
+// Every pose holds its own copy of a set's vertices: their number over all
+// poses, refused before they are made.
+void check_set_size(const Reader& r, const std::string& path, std::int64_t vertices, size_t poses) {
+  if (static_cast<double>(vertices) * static_cast<double>(poses) > static_cast<double>(kMaxRangeValues))
+    r.fail(path, "expected at most " + std::to_string(kMaxRangeValues) + " vertices over all poses, got " +
+                     std::to_string(vertices) + " vertices x " + std::to_string(poses) + " poses");
+}
+
 std::vector<Eigen::VectorXd> read_vertex_list(const Reader& r, const Node* v, const std::string& path, int D) {
   const toml::array& items = r.array(v, path, "an array of " + std::to_string(D) + "-vectors", 1);
   std::vector<Eigen::VectorXd> out;
@@ -947,7 +962,11 @@ std::vector<Eigen::VectorXd> read_vertex_list(const Reader& r, const Node* v, co
 
 std::vector<std::vector<Eigen::VectorXd>> read_accelerations(const Reader& r, const Table& t, const std::vector<Pose>& poses, int D) {
   const std::string key = t.exactly_one({"vertices", "rotation", "per_pose"});
-  if (key == "vertices") return std::vector<std::vector<Eigen::VectorXd>>(poses.size(), read_vertex_list(r, t.raw("vertices"), t.at("vertices"), D));
+  if (key == "vertices") {
+    const std::vector<Eigen::VectorXd> vertices = read_vertex_list(r, t.raw("vertices"), t.at("vertices"), D);
+    check_set_size(r, t.at("vertices"), static_cast<std::int64_t>(vertices.size()), poses.size());
+    return std::vector<std::vector<Eigen::VectorXd>>(poses.size(), vertices);
+  }
   if (key == "rotation") {
     const auto rt = t.table("rotation", keys(r, {"about", "angular_accelerations"}, {"axis"}));
     const Eigen::Vector3d about = lift(rt->vector("about", r.dim()));
@@ -955,6 +974,7 @@ std::vector<std::vector<Eigen::VectorXd>> read_accelerations(const Reader& r, co
     const std::string at = rt->at("angular_accelerations");
     const toml::array& items = r.array(rt->raw("angular_accelerations", what), at, what, 1);
     std::vector<double> alphas;
+    check_set_size(r, at, static_cast<std::int64_t>(items.size()), poses.size());
     for (size_t i = 0; i < items.size(); ++i) alphas.push_back(r.number(items.get(i), index(at, i)));
     if (r.spatial()) {
       const Eigen::Vector3d axis = rt->vector("axis", 3);
@@ -982,6 +1002,7 @@ std::vector<std::vector<WrenchVertex>> read_wrenches(const Reader& r, const Tabl
     t.forbid("gravity", "'gravity_cap' gives each vertex its gravity");
     const auto ct = t.table("gravity_cap", {"count", "cap_angle", "up", "g"});
     const auto count = ct->integer("count", std::nullopt, 1, kMaxRangeValues);
+    check_set_size(r, ct->at("count"), count, n_poses);
     const double cap = ct->number("cap_angle", Sign::NonNegative);
     if (cap > 3.141592653589793) r.fail(ct->at("cap_angle"), "expected an angle in [0, pi]");
     const Eigen::Vector3d up = ct->has("up") ? Eigen::Vector3d(ct->vector("up", 3)) : Eigen::Vector3d::UnitZ();
@@ -992,11 +1013,13 @@ std::vector<std::vector<WrenchVertex>> read_wrenches(const Reader& r, const Tabl
     const auto ht = t.table("half_circle", {"radius", "count"});
     const double radius = ht->number("radius", Sign::Positive);
     const auto count = ht->integer("count", std::nullopt, 2, kMaxRangeValues);
+    check_set_size(r, ht->at("count"), count, n_poses);
     verts = half_circle_wrenches(radius, static_cast<int>(count), mass, common);
   } else {
     const std::string at = t.at("vertices");
     const toml::array& items = r.array(t.raw("vertices"), at,
                                        "an array of " + std::to_string(D) + "-vectors or of {wrench, gravity} tables", 1);
+    check_set_size(r, at, static_cast<std::int64_t>(items.size()), n_poses);
     for (size_t i = 0; i < items.size(); ++i) {
       const std::string path = index(at, i);
       Eigen::VectorXd w;
@@ -1097,7 +1120,7 @@ void read_solver(const std::optional<Table>& t, SolverOptions& opts, Scenario& s
   opts.exhaustive = t->boolean("exhaustive", false);
   opts.subsample = static_cast<long>(t->integer("subsample", 0, 0, std::numeric_limits<long>::max()));
   opts.seed = static_cast<std::uint64_t>(t->integer("seed", 0, 0));
-  cones.sides = static_cast<int>(t->integer("cone_sides", 8, 3, kIntMax));
+  cones.sides = static_cast<int>(t->integer("cone_sides", 8, 3, kMaxConeSides));
   cones.approximation = t->string("cone_approximation", "inscribed", {"inscribed", "circumscribed"}) == "inscribed"
                             ? ConeApproximation::Inscribed
                             : ConeApproximation::Circumscribed;

@@ -16,8 +16,10 @@
 #include <limits>
 #include <memory>
 #include <numeric>
+#include <queue>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace graspopt {
 
@@ -33,36 +35,49 @@ std::vector<long> subsample(long n, long k, std::uint64_t seed) {
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
     return z ^ (z >> 31);
   };
-  std::vector<long> idx(static_cast<size_t>(n));
-  std::iota(idx.begin(), idx.end(), 0L);
+  // The shuffle's array idx (idx[i] = i at first) held sparsely: only the
+  // entries a swap has moved, so memory follows k, not the whole space's n.
   k = std::min(k, n);
+  std::unordered_map<long, long> moved;
+  moved.reserve(static_cast<size_t>(k));
+  auto idx = [&moved](long i) {
+    const auto it = moved.find(i);
+    return it == moved.end() ? i : it->second;
+  };
+  std::vector<long> out(static_cast<size_t>(k));
   for (long i = 0; i < k; ++i) {
     const long j = i + static_cast<long>(next() % static_cast<std::uint64_t>(n - i));
-    std::swap(idx[i], idx[j]);
+    const long at_i = idx(i);
+    out[static_cast<size_t>(i)] = idx(j);  // swap(idx[i], idx[j]); position i is never read again
+    moved[j] = at_i;
   }
-  idx.resize(static_cast<size_t>(k));
-  std::sort(idx.begin(), idx.end());
-  return idx;
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 // The positions of the k best solved values (NaN: not solved), best first:
-// each time the lowest position within ε of the least value left.
+// each time the lowest position within ε of the least value left. In
+// O(n log n), so that any k is cheap: positions in order of value feed a heap
+// of those within ε of the least value left, lowest position on top (the
+// bound only rises, so a position once within stays within).
 std::vector<size_t> rank_best(const std::vector<double>& rho, size_t k, double epsilon) {
+  std::vector<size_t> by_value;
+  for (size_t i = 0; i < rho.size(); ++i)
+    if (!std::isnan(rho[i])) by_value.push_back(i);
+  std::sort(by_value.begin(), by_value.end(), [&rho](size_t a, size_t b) { return rho[a] < rho[b]; });
   std::vector<char> taken(rho.size(), 0);
+  std::priority_queue<size_t, std::vector<size_t>, std::greater<size_t>> within;
   std::vector<size_t> ranked;
+  size_t least = 0, next = 0;  // in by_value: the least value not taken, the first not yet within
   while (ranked.size() < k) {
-    double best = lp::kInfinity;
-    bool any = false;
-    for (size_t i = 0; i < rho.size(); ++i)
-      if (!taken[i] && !std::isnan(rho[i])) best = std::min(best, rho[i]), any = true;
-    if (!any) break;
-    for (size_t i = 0; i < rho.size(); ++i) {
-      if (!taken[i] && !std::isnan(rho[i]) && rho[i] <= best + epsilon) {
-        taken[i] = 1;
-        ranked.push_back(i);
-        break;
-      }
-    }
+    while (least < by_value.size() && taken[by_value[least]]) ++least;
+    if (least == by_value.size()) break;
+    const double bound = rho[by_value[least]] + epsilon;
+    while (next < by_value.size() && rho[by_value[next]] <= bound) within.push(by_value[next++]);
+    const size_t chosen = within.top();
+    within.pop();
+    taken[chosen] = 1;
+    ranked.push_back(chosen);
   }
   return ranked;
 }

@@ -79,6 +79,26 @@ void finite(const Eigen::Ref<const Eigen::MatrixXd>& value, const std::string& n
   if (!value.allFinite()) throw FieldError(name, "must contain only finite numbers");
 }
 
+namespace {
+std::string magnitude_error(double value) {
+  std::ostringstream msg;
+  msg << "must be at most " << kMaxMagnitude << " in magnitude (SI units), got " << value;
+  return msg.str();
+}
+}  // namespace
+
+void bounded(double value, const std::string& name) {
+  finite(value, name);
+  if (std::abs(value) > kMaxMagnitude) throw FieldError(name, magnitude_error(value));
+}
+
+void bounded(const Eigen::Ref<const Eigen::MatrixXd>& value, const std::string& name) {
+  finite(value, name);
+  Eigen::Index r = 0, c = 0;
+  if (value.size() > 0 && value.cwiseAbs().maxCoeff(&r, &c) > kMaxMagnitude)
+    throw FieldError(name, magnitude_error(value(r, c)));
+}
+
 void positive(double value, const std::string& name) {
   finite(value, name);
   if (!(value > 0.0)) {

@@ -20,6 +20,17 @@ namespace {
 
 const Eigen::Matrix4d kIdentity = Eigen::Matrix4d::Identity();
 
+// `value` as a T, or a TypeError naming the key (pybind11's own cast_error is a RuntimeError).
+template <class T>
+T typed(const py::handle& value, const std::string& at, const char* expected) {
+  try {
+    return value.cast<T>();
+  } catch (const py::cast_error&) {
+    throw py::type_error(at + ": expected " + expected + ", got " +
+                         py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>());
+  }
+}
+
 // {"tip": ..., "contact": {"centre": [...], "radius": r}, "rest": [...]}, or just the tip's name.
 FingerSpec finger_spec(const py::handle& item, size_t i) {
   const std::string at = "fingers[" + std::to_string(i) + "]";
@@ -33,25 +44,25 @@ FingerSpec finger_spec(const py::handle& item, size_t i) {
       throw py::value_error(at + "." + key + ": unknown key (expected tip, contact, rest)");
   }
   if (!d.contains("tip")) throw py::value_error(at + ".tip: missing (the tip link's name)");
-  FingerSpec spec{d["tip"].cast<std::string>(), {}, std::nullopt};
+  FingerSpec spec{typed<std::string>(d["tip"], at + ".tip", "the tip link's name (a str)"), {}, std::nullopt};
   if (d.contains("contact") && !d["contact"].is_none()) {
-    const py::dict c = d["contact"].cast<py::dict>();
+    const auto c = typed<py::dict>(d["contact"], at + ".contact", "a dict {\"centre\": ..., \"radius\": ...}");
     for (const auto& kv : c) {
       const std::string key = py::str(kv.first);
       if (key != "centre" && key != "radius")
         throw py::value_error(at + ".contact." + key + ": unknown key (expected centre, radius)");
     }
-    if (c.contains("centre")) spec.contact.centre = c["centre"].cast<Eigen::Vector3d>();
-    if (c.contains("radius")) spec.contact.radius = c["radius"].cast<double>();
+    if (c.contains("centre")) spec.contact.centre = typed<Eigen::Vector3d>(c["centre"], at + ".contact.centre", "3 numbers");
+    if (c.contains("radius")) spec.contact.radius = typed<double>(c["radius"], at + ".contact.radius", "a number");
   }
-  if (d.contains("rest") && !d["rest"].is_none()) spec.rest = d["rest"].cast<Eigen::VectorXd>();
+  if (d.contains("rest") && !d["rest"].is_none()) spec.rest = typed<Eigen::VectorXd>(d["rest"], at + ".rest", "a list of joint angles");
   return spec;
 }
 
 // An object given as one Shape or a list of them.
 std::vector<Shape> object_shapes(const py::handle& object) {
   if (py::isinstance<Shape>(object)) return {object.cast<Shape>()};
-  return object.cast<std::vector<Shape>>();
+  return typed<std::vector<Shape>>(object, "object", "a Shape or a list of Shapes");
 }
 
 Eigen::MatrixXd rows(const Eigen::Matrix3Xd& points) { return points.transpose(); }

@@ -115,27 +115,55 @@ void wrap_refine(py::module_& m) {
       "Refine a feasible grid grasp (a SearchResult's optimum or an Evaluation) continuously: base within\n"
       "base_box (negative: one grid step), the palm's rotation vector within rotation_box (spatial; 0: held)\n"
       "and each contact along its side (spatial: in its face), contact structure fixed. The\n"
-      "answer's rho is evaluate()'s, never the optimiser's; when not refined the grid grasp stands.";
+      "answer's rho is evaluate()'s, never the optimiser's; when not refined the grid grasp stands.\n"
+      "keep_going: called before each evaluation; False (or Ctrl-C) stops at once, the grid grasp standing.";
+  // The refinement of a SearchResult's optimum or of an Evaluation, without the GIL. Before each evaluation it
+  // asks Python: Ctrl-C (a pending KeyboardInterrupt) or keep_going() false stop it, the grid optimum standing;
+  // the KeyboardInterrupt is raised once it returned.
+  const auto refine_stoppable = [](const Scenario& s, const auto& grid, const std::string& algorithm, double base_box,
+                                   int max_evaluations, double side_margin, double rotation_box,
+                                   const std::optional<py::function>& keep_going) {
+    RefineOptions o = make_options(algorithm, base_box, max_evaluations, side_margin, rotation_box);
+    bool python_error = false;
+    o.keep_going = [&]() {
+      py::gil_scoped_acquire gil;
+      try {
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+        return !keep_going || py::bool_((*keep_going)()).cast<bool>();
+      } catch (py::error_already_set& e) {
+        python_error = true;
+        e.restore();
+        return false;
+      }
+    };
+    RefineResult out;
+    {
+      py::gil_scoped_release release;
+      out = refine(s, grid, o);
+    }
+    if (python_error) throw py::error_already_set();
+    return out;
+  };
   m.def(
       "refine",
-      [](const Scenario& s, const SearchResult& r, const std::string& algorithm, double base_box, int max_evaluations,
-         double side_margin, double rotation_box) {
-        const RefineOptions o = make_options(algorithm, base_box, max_evaluations, side_margin, rotation_box);
-        py::gil_scoped_release release;
-        return refine(s, r, o);
+      [refine_stoppable](const Scenario& s, const SearchResult& r, const std::string& algorithm, double base_box,
+                         int max_evaluations, double side_margin, double rotation_box,
+                         std::optional<py::function> keep_going) {
+        return refine_stoppable(s, r, algorithm, base_box, max_evaluations, side_margin, rotation_box, keep_going);
       },
       py::arg("scenario"), py::arg("result"), py::arg("algorithm") = "slsqp", py::arg("base_box") = -1.0,
-      py::arg("max_evaluations") = 200, py::arg("side_margin") = 1e-3, py::arg("rotation_box") = 0.0, doc);
+      py::arg("max_evaluations") = 200, py::arg("side_margin") = 1e-3, py::arg("rotation_box") = 0.0,
+      py::arg("keep_going") = std::nullopt, doc);
   m.def(
       "refine",
-      [](const Scenario& s, const Evaluation& e, const std::string& algorithm, double base_box, int max_evaluations,
-         double side_margin, double rotation_box) {
-        const RefineOptions o = make_options(algorithm, base_box, max_evaluations, side_margin, rotation_box);
-        py::gil_scoped_release release;
-        return refine(s, e, o);
+      [refine_stoppable](const Scenario& s, const Evaluation& e, const std::string& algorithm, double base_box,
+                         int max_evaluations, double side_margin, double rotation_box,
+                         std::optional<py::function> keep_going) {
+        return refine_stoppable(s, e, algorithm, base_box, max_evaluations, side_margin, rotation_box, keep_going);
       },
       py::arg("scenario"), py::arg("result"), py::arg("algorithm") = "slsqp", py::arg("base_box") = -1.0,
-      py::arg("max_evaluations") = 200, py::arg("side_margin") = 1e-3, py::arg("rotation_box") = 0.0, doc);
+      py::arg("max_evaluations") = 200, py::arg("side_margin") = 1e-3, py::arg("rotation_box") = 0.0,
+      py::arg("keep_going") = std::nullopt, doc);
 }
 
 }  // namespace graspopt_python

@@ -434,7 +434,7 @@ void wrap_search(py::module_& m) {
             if (progress && (with_phase || search_phase)) {
               py::object keep = with_phase ? (*progress)(p.done, p.total, p.incumbent, p.phase)
                                            : (*progress)(p.done, p.total, p.incumbent);
-              if (!keep.is_none() && !keep.cast<bool>()) return false;
+              if (!keep.is_none() && !py::bool_(keep).cast<bool>()) return false;  // any falsy value stops
             }
           } catch (py::error_already_set& e) {
             python_error = true;

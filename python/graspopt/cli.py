@@ -273,7 +273,25 @@ def _say(quiet: bool, text: str = ""):
 
 # ----------------------------------------------------------------------------------------------- commands
 def _load(path: str):
-    return load_file(path)
+    """The scenario, read by the core. The reader is C++ and hears no signal until it returns, and nothing has
+    been written yet: while it reads, Ctrl-C and SIGTERM end graspopt at once (the shell sees 130 and 143)."""
+    with _default_signals(signal.SIGINT, signal.SIGTERM):
+        return load_file(path)
+
+
+@contextlib.contextmanager
+def _default_signals(*signums):
+    previous = {}
+    try:
+        for s in signums:
+            previous[s] = signal.signal(s, signal.SIG_DFL)
+    except ValueError:  # not the main thread: the caller's handlers stay
+        pass
+    try:
+        yield
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
 
 
 def _default_out(scenario) -> Path:
@@ -376,6 +394,9 @@ def _solve_into(args, loaded, opts: dict, folder: OutputFolder, values: Optional
         reason = "interrupted by Ctrl-C (SIGINT) before the optimum was proved"
     ref = reference_json(sc)
     data = result_dict(sc, result, source=str(args.file), reference=ref, options=opts, reason=reason if stopped else None)
+    if bracket and ctrl_c.hit and not stopped:  # the file's pyramid is proved, the bracket is not
+        stopped = True
+        reason = _bracket_interrupted(sc, result, data)
     bracket_note = None
     if other is not None and not ctrl_c.hit:
         if other.status in ("optimal", "infeasible"):
@@ -383,7 +404,10 @@ def _solve_into(args, loaded, opts: dict, folder: OutputFolder, values: Optional
             data["bracket"] = bracket_json(sc, inscribed, circumscribed)
         else:  # the time limit ran out in the second search: the file's own answer stands, unbracketed
             bracket_note = f"  bracket: none, the {_pyramid_name(_other_pyramid(sc))} pyramid's search stopped ({other.reason})"
-    refined = _refine(sc, result) if args.refine and not stopped and not ctrl_c.hit else None
+    refined = None
+    if args.refine and not stopped and not ctrl_c.hit:
+        with _CtrlC() as ctrl_c:  # Ctrl-C stops the refinement within an evaluation: the grid optimum stands
+            refined = _refine(sc, result, keep_going=lambda: not ctrl_c.hit)
     if refined is not None:
         data["refined"] = refined_json(sc, refined)
     write_json_atomic(folder.path / "result.json", data)
@@ -398,13 +422,15 @@ def _solve_into(args, loaded, opts: dict, folder: OutputFolder, values: Optional
 
     q = args.quiet
     if stopped:
-        best = "no grasp solved yet" if result.rho is None else f"best so far ρ = {result.rho:.6f} {rho_unit(sc)}"
-        bound = "none proven yet" if result.lower_bound is None else f"{result.lower_bound:.6f} {rho_unit(sc)}"
+        best = "no grasp solved yet" if data["rho"] is None else f"best so far ρ = {data['rho']:.6f} {rho_unit(sc)}"
+        bound = "none proven yet" if data["lower_bound"] is None else f"{data['lower_bound']:.6f} {rho_unit(sc)}"
         print(f"graspopt: {args.file}: stopped: {reason or result.reason}; {best}, lower bound {bound}; "
               f"wrote {path}", file=sys.stderr)
         return EXIT_INTERRUPTED if ctrl_c.hit else EXIT_STOPPED
     if ctrl_c.hit:  # the search had finished: its result is written, but the run was interrupted
-        print(f"graspopt: {args.file}: interrupted after the search (figures not drawn); wrote {path}", file=sys.stderr)
+        during = ("during the refinement (the proven grid optimum stands" if refined is not None
+                  else "after the search (")
+        print(f"graspopt: {args.file}: interrupted {during}; figures not drawn); wrote {path}", file=sys.stderr)
         return EXIT_INTERRUPTED
     if result.status == "optimal":
         ev = result.optimum
@@ -435,6 +461,18 @@ def _solve_into(args, loaded, opts: dict, folder: OutputFolder, values: Optional
     return EXIT_OK if result.status == "optimal" else EXIT_INFEASIBLE
 
 
+def _bracket_interrupted(sc, result, data: dict) -> str:
+    """result.json of a bracket whose second search Ctrl-C stopped (or kept from starting): "stopped", with what
+    the first search proved, exactly (rho is its lower bound too) and as its side of the bracket."""
+    other = _pyramid_name(_other_pyramid(sc))
+    reason = (f"interrupted by Ctrl-C (SIGINT) during the bracket's second search ({other} pyramid): the "
+              f"{'optimum' if result.status == 'optimal' else 'infeasibility'} under the file's "
+              f"{_pyramid_name(sc.cones.approximation)} pyramid is proved, the bracket is not")
+    data["status"], data["reason"], data["lower_bound"] = "stopped", reason, data["rho"]
+    data["bracket"] = bracket_json(sc, *((result, None) if _inscribed(sc) else (None, result)))
+    return reason
+
+
 def _inscribed(sc) -> bool:
     return sc.cones.approximation == _core.ConeApproximation.INSCRIBED
 
@@ -462,9 +500,9 @@ def bracket_line(sc, b: dict, file) -> str:
             + f"; more sides narrow it (solver.cone_sides in {Path(str(file)).name})")
 
 
-def _refine(sc, result):
+def _refine(sc, result, keep_going=None):
     """The continuous refinement of an optimal result (None otherwise)."""
-    return _core.refine(sc, result) if result.status == "optimal" else None
+    return _core.refine(sc, result, keep_going=keep_going) if result.status == "optimal" else None
 
 
 def refined_line(sc, refined) -> str:

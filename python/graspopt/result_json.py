@@ -149,9 +149,10 @@ def palm_json(scenario, candidate) -> dict:
 
 def bracket_json(scenario, inscribed, circumscribed) -> dict:
     """The bracket ρ_in ≥ ρ_exact ≥ ρ_out of two searches of one spatial scenario, with the inscribed and the
-    circumscribed m-sided pyramid (SearchResult each); the inscribed optimum is the answer safe for the real cone."""
+    circumscribed m-sided pyramid (SearchResult each); the inscribed optimum is the answer safe for the real cone.
+    A side whose search did not finish (None) is null."""
     def rho(r):
-        return _num(r.rho) if r.status == "optimal" else None
+        return _num(r.rho) if r is not None and r.status == "optimal" else None
 
     upper, lower = rho(inscribed), rho(circumscribed)
     width = None if upper is None or lower is None else upper - lower

@@ -25,6 +25,7 @@
 #include "graspopt/scenario.hpp"
 #include "graspopt/search.hpp"
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -60,7 +61,13 @@ struct RefineOptions {
   double xtol = 1e-9;         ///< stop when a step moves every parameter less (m; N m for t)
   double ftol = 1e-12;        ///< stop when t changes less (N m)
   double difference_step = 1e-6;  ///< h of the matrices' central differences (m)
+  /// Asked before every evaluation: false stops the refinement at once, and
+  /// the grid optimum stands (reason kRefineInterrupted). None: never stops.
+  std::function<bool()> keep_going;
 };
+
+/// RefineResult::reason of a refinement that keep_going stopped.
+inline constexpr const char* kRefineInterrupted = "interrupted: the grid optimum stands";
 
 /// \brief A grasp off the grid: a base and one contact point per finger.
 struct ContinuousGrasp {

@@ -65,6 +65,10 @@ struct GraspInstance {
 GraspInstance assemble_grasp(Space space, const std::vector<const FingerState*>& fingers, const Object& object,
                              const Pose& object_pose);
 
+/// The most sides a friction pyramid may have: each side is a column of every
+/// vertex LP per finger, and 1024 sides already approximate the cone to 5e-6.
+inline constexpr int kMaxConeSides = 1024;
+
 /// \brief How spatial friction cones are linearised (planar cones are exact).
 struct ConeModel {
   int sides = 8;

@@ -49,11 +49,19 @@ Pose planar_rotation_about(const Eigen::Vector3d& point, double theta);
 /// The skew matrix [a×] with [a×] b = a × b.
 Eigen::Matrix3d skew(const Eigen::Vector3d& a);
 
+/// The largest magnitude a physical input may have, in SI units (m, kg, N, s):
+/// far beyond any grasp, and far enough below double's range that the
+/// products the vertex LPs form cannot overflow (docs/decisions.md, "Magnitudes").
+inline constexpr double kMaxMagnitude = 1e9;
+
 namespace check {
 // Each throws std::invalid_argument with a message that names the argument.
 void finite(double value, const std::string& name);
 // Ref: any dense matrix or vector is checked where it is, without a copy.
 void finite(const Eigen::Ref<const Eigen::MatrixXd>& value, const std::string& name);
+/// Finite and at most kMaxMagnitude in magnitude: a physical input.
+void bounded(double value, const std::string& name);
+void bounded(const Eigen::Ref<const Eigen::MatrixXd>& value, const std::string& name);
 void positive(double value, const std::string& name);
 void non_negative(double value, const std::string& name);
 /// A count of at least `minimum`.

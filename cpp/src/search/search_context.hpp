@@ -41,7 +41,7 @@ class SearchProgress {
   /// `deadline`: options.time_limit after `start` (none without a limit).
   SearchProgress(const SearchOptions& options, Clock::time_point start = Clock::now())
       : callback_(options.progress), top_(static_cast<size_t>(options.top)) {
-    best_.reserve(top_ + 1);
+    best_.reserve(std::min<size_t>(top_, 1024) + 1);  // --top may exceed every candidate: grow as values come
     // Beyond 10^9 s (30 years) a limit is none: the sum would overflow the clock.
     if (options.time_limit > 0.0 && options.time_limit <= 1e9)
       deadline_ = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_limit));
