@@ -265,3 +265,25 @@ def test_ctrl_c_ends_a_slow_load_at_once(tmp_path):
     proc.send_signal(signal.SIGINT)
     proc.wait(timeout=30)
     assert time.monotonic() - t0 < 1.0 and proc.returncode == -signal.SIGINT
+
+
+# ------------------------------------------------------------------ the Python API's argument types
+
+@pytest.mark.parametrize("finger, key", [
+    ({"tip": 3}, r"fingers\[0\]\.tip: expected the tip link's name \(a str\), got int"),
+    ({"tip": "l_tip", "contact": 5}, r"fingers\[0\]\.contact: expected a dict"),
+    ({"tip": "l_tip", "contact": {"centre": "x"}}, r"fingers\[0\]\.contact\.centre: expected 3 numbers, got str"),
+    ({"tip": "l_tip", "contact": {"radius": [1]}}, r"fingers\[0\]\.contact\.radius: expected a number, got list"),
+    ({"tip": "l_tip", "rest": {"a": 1}}, r"fingers\[0\]\.rest: expected a list of joint angles, got dict"),
+])
+def test_wrong_types_in_a_finger_spec_are_type_errors_naming_the_key(finger, key):
+    """They were RuntimeError("Unable to cast Python instance ...") from pybind11, naming nothing."""
+    urdf = str(REPO / "tests/data/planar_two_finger_hand.urdf")
+    with pytest.raises(TypeError, match=key):
+        graspopt._core.load_hand(urdf, palm="palm", fingers=[finger])
+
+
+def test_a_progress_callback_may_return_any_truth_value(case1):
+    """Its answer is read as Python reads a truth value (it was cast to bool: a RuntimeError for, e.g., a str)."""
+    assert graspopt.solve(case1, threads=1, progress=lambda *a: "go on").status == "optimal"
+    assert graspopt.solve(case1, threads=1, progress=lambda *a: 0).status == "interrupted"

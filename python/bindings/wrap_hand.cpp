@@ -11,6 +11,7 @@
 #include <pybind11/stl.h>
 
 #include <chrono>
+#include <type_traits>
 
 namespace py = pybind11;
 using namespace graspopt;
@@ -24,6 +25,9 @@ const Eigen::Matrix4d kIdentity = Eigen::Matrix4d::Identity();
 template <class T>
 T typed(const py::handle& value, const std::string& at, const char* expected) {
   try {
+    if constexpr (std::is_same_v<T, py::dict>) {  // a cast to dict would call dict(value): no conversions here
+      if (!py::isinstance<py::dict>(value)) throw py::cast_error();
+    }
     return value.cast<T>();
   } catch (const py::cast_error&) {
     throw py::type_error(at + ": expected " + expected + ", got " +
