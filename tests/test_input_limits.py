@@ -287,3 +287,19 @@ def test_a_progress_callback_may_return_any_truth_value(case1):
     """Its answer is read as Python reads a truth value (it was cast to bool: a RuntimeError for, e.g., a str)."""
     assert graspopt.solve(case1, threads=1, progress=lambda *a: "go on").status == "optimal"
     assert graspopt.solve(case1, threads=1, progress=lambda *a: 0).status == "interrupted"
+
+
+def test_a_workspace_whose_step_1_could_not_fit_in_memory_is_refused_before_any_work(tmp_path, capsys):
+    """10^6 poses with one vertex in each set load (2·10^6 vertices); step 1 would keep each of Case I's 35,280
+    finger tracks at every pose, 8 TB were all feasible: refused at once with the figures (exit 2)."""
+    text = CASE1.replace("angles = [-0.2, -0.1, 0.0, 0.1, 0.2]", "angles = { min = -0.2, max = 0.2, step = 0.0000004 }")
+    text = text.replace("angular_accelerations = [0.5, -0.5]", "angular_accelerations = [0.5]")
+    text = text.replace("[required.wrenches.half_circle]\nradius = 4.0\ncount = 33",
+                        "[required.wrenches]\nvertices = [[0.0, 4.0, 0.0]]")
+    path = tmp_path / "poses.toml"
+    path.write_text(text)
+    assert len(graspopt.load(path).poses) == 1_000_001
+    assert cli.main(["solve", str(path), "--out", str(tmp_path / "out"), "--quiet", "--no-figures"]) == 2
+    err = capsys.readouterr().err
+    assert "workspace: step 1 may keep 3.53e+04 finger tracks" in err and "1000001 poses" in err
+    assert not (tmp_path / "out").exists()

@@ -4,6 +4,7 @@
 #include "graspopt/search.hpp"
 
 #include "graspopt/diagnose.hpp"
+#include "graspopt/errors.hpp"
 #include "graspopt/parallel.hpp"
 #include "search/branch_and_bound.hpp"
 #include "search/exhaustive.hpp"
@@ -20,6 +21,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
+
+#include <unistd.h>
 
 namespace graspopt {
 
@@ -270,6 +273,26 @@ Evaluation evaluate(const Scenario& s, const Candidate& candidate, Workers& work
   return e;
 }
 
+// Step 1 keeps each feasible finger track at every pose. Refused before any work: a space whose tracks, were
+// every one feasible, would not fit in this machine's memory (10^6 poses of Case I: 9 TB; the paper's cases
+// need at most 0.1 GB). docs/decisions.md, "Magnitudes, counts and Ctrl-C".
+namespace {
+void check_step1_memory(const Scenario& s) {
+  const double slots = static_cast<double>(s.search.bases.size()) * static_cast<double>(s.hand.fingers.size()) *
+                       static_cast<double>(s.object.candidates.size());
+  const double bytes = slots * (sizeof(FingerTrack) + static_cast<double>(s.poses.size()) * sizeof(FingerPose));
+  const double machine = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  if (machine > 0.0 && bytes > machine) {
+    std::ostringstream msg;
+    msg.precision(3);
+    msg << "step 1 may keep " << slots << " finger tracks (bases x fingers x points) at " << s.poses.size()
+        << " poses each: " << bytes / 1e9 << " GB were every track feasible, more than this machine's "
+        << machine / 1e9 << " GB; use fewer poses, bases or candidate points";
+    throw FieldError("workspace", msg.str());
+  }
+}
+}  // namespace
+
 SearchResult solve(const Scenario& s, const SearchOptions& options) {
   using detail::Clock;
   const auto t0 = Clock::now();
@@ -290,6 +313,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
 
   // S_C, or a subsample of it (every candidate when `list` is empty).
   const long total = count_candidates(s);
+  check_step1_memory(s);
   std::vector<long> list;
   if (options.subsample > 0 && options.subsample < total) list = subsample(total, options.subsample, options.seed);
   out.stats.candidates = list.empty() ? total : static_cast<long>(list.size());
