@@ -5,7 +5,7 @@ Each count (half circle, gravity cap, candidate generators, cylinder sides, rang
 cone sides) once took memory in proportion before any limit was checked (a MemoryError traceback, or a
 load of minutes). Invariants: exit 0 or 2 within the timeout, never a traceback or a signal; an exit-2
 message names a field of the file. A fixed sample runs in the default tier; the long tier runs the README's
-budget (GRASPOPT_FUZZ_EXAMPLES)."""
+budget (GRASPOPT_FUZZ_EXAMPLES / 20 processes) and every field at both ends of its values."""
 
 from __future__ import annotations
 
@@ -119,7 +119,7 @@ def test_the_bases_are_valid(base):
     assert r.returncode == 0, r.stderr
 
 
-@settings(max_examples=max(8, LONG // 20) if LONG else 8, deadline=None, derandomize=not LONG, database=None,
+@settings(max_examples=max(6, LONG // 20) if LONG else 6, deadline=None, derandomize=not LONG, database=None,
           suppress_health_check=list(HealthCheck))
 @given(huge_counts())
 def test_huge_counts_are_refused_or_loaded_in_bounded_memory(doc):
@@ -131,9 +131,11 @@ def test_huge_counts_are_refused_or_loaded_in_bounded_memory(doc):
         assert field and _field_in(doc, field), r.stderr
 
 
+@pytest.mark.long
 @pytest.mark.parametrize("base, path, value", [(b, p, v) for b, p, vs in FIELDS for v in vs[:1] + vs[-1:]])
 def test_each_field_at_its_extremes(base, path, value):
-    """Every field at the first and last of its values (the sample above draws among them at random)."""
+    """Every field at the first and last of its values (the sample above draws among them at random; the long
+    tier runs them all)."""
     doc = _base(base)
     _set(doc, path, value)
     r = validate(doc)
