@@ -131,12 +131,24 @@ def optimum_json(scenario, ev) -> dict:
         "points": [int(p) for p in ev.candidate.points],
         "fingertips": fingertips,
         "joint_angles": angles,
+        "joint_names": joint_names(scenario),
+        "joint_kinds": [["revolute"] * f.joints for f in scenario.hand.fingers],
+        "configurations": [[_vec(track.poses[p].q) for track in ev.fingers] for p in range(len(scenario.poses))],
         "contacts": contacts,
         "enveloping": bool(ev.enveloping),
         "enveloped_vertices": envelops,
         "epsilon_quality": epsilon_quality(scenario, ev),
         **palm_json(scenario, ev.candidate),
     }
+
+
+def joint_names(scenario) -> list:
+    """Per finger, its joints' names in the order of its joint angles: a URDF hand's own joint names; a hand of
+    links has none, so "<finger name> joint <k>", k from 1 at the base (docs/decisions.md)."""
+    if scenario.hand.urdf is not None:
+        return [list(f.joint_names) for f in scenario.hand.fingers]
+    return [[f"{f.name or f'finger {i + 1}'} joint {k + 1}" for k in range(f.joints)]
+            for i, f in enumerate(scenario.hand.fingers)]
 
 
 def palm_json(scenario, candidate) -> dict:
