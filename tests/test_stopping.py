@@ -177,3 +177,19 @@ def test_sigint_at_moments_of_the_import():
         # −SIGINT: the signal came as the finished command's interpreter shut down (Python restores the
         # default handler then), which a shell shows as 130 too; a quiet machine validates in under 0.2 s.
         assert p.returncode in (0, 130, -signal.SIGINT), (delay, p.returncode, stderr)
+
+
+def test_a_stop_in_step_1_ends_it_there(case2):
+    """A stop asked at step 1's first report (Ctrl-C, or a time limit) ends step 1 there: no slice after it runs
+    (it ran to its end before, 90 % of a spatial solve), no candidate is solved and no bound is claimed."""
+    phases = []
+
+    def stop_at_once(done, total, incumbent, phase):
+        phases.append((phase, done))
+        return False
+    r = graspopt.solve(case2, threads=1, progress=stop_at_once)
+    assert r.status == "interrupted" and "during step 1" in r.reason
+    assert r.optimum_index == -1 and r.lower_bound is None
+    assert [p for p, _ in phases] == ["step 1"]  # the callback heard one report: nothing ran after the stop
+    timed = graspopt.solve(case2, threads=1, time_limit=1e-6)
+    assert timed.status == "stopped" and timed.reason.startswith("the time limit (1e-06 s) was reached during step 1")

@@ -291,6 +291,14 @@ void check_step1_memory(const Scenario& s) {
     throw FieldError("workspace", msg.str());
   }
 }
+// Why a search stopped: the time limit (as the user wrote it, 1e-09 or 2.5, not std::to_string's six
+// decimals) or the caller, and `when`.
+std::string stop_reason(const detail::SearchProgress& progress, const SearchOptions& options, const std::string& when) {
+  if (!progress.timed_out()) return "stopped " + when;
+  std::ostringstream limit;
+  limit << options.time_limit;
+  return "the time limit (" + limit.str() + " s) was reached " + when;
+}
 }  // namespace
 
 SearchResult solve(const Scenario& s, const SearchOptions& options) {
@@ -322,6 +330,13 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   const std::unique_ptr<const Step1> step1 = make_step1(s);
   detail::SearchProgress progress(options, t0);
   detail::Step1Table table(s, *step1, list.empty() ? nullptr : &list, workers, progress);
+  if (progress.interrupted() && !table.complete()) {  // stopped in step 1: nothing solved, nothing bounded
+    out.status = progress.timed_out() ? SearchStatus::Stopped : SearchStatus::Interrupted;
+    out.reason = stop_reason(progress, options, "during step 1, before any candidate was solved");
+    out.stats.step1_seconds = out.stats.seconds = detail::since(t0);
+    table.release(workers);
+    return out;
+  }
   detail::FeasibleSet feasible = detail::gather_feasible(table, workers);
   // (kept for the per-base searches when they are asked for, else moved)
   detail::LpBlockCache blocks = options.per_base
@@ -355,10 +370,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   if (progress.interrupted()) {
     // What is known so far: the best candidate solved (if any) and the bound.
     out.status = progress.timed_out() ? SearchStatus::Stopped : SearchStatus::Interrupted;
-    std::ostringstream limit;  // as the user wrote it (1e-09, 2.5), not std::to_string's six decimals
-    limit << options.time_limit;
-    out.reason = progress.timed_out() ? "the time limit (" + limit.str() + " s) was reached before the optimum was proved"
-                                      : "stopped before the optimum was proved";
+    out.reason = stop_reason(progress, options, "before the optimum was proved");
     out.lower_bound = least_bound(found);
   } else if (chosen < 0) {
     out.status = SearchStatus::Infeasible;

@@ -59,8 +59,9 @@ class SearchProgress {
     return !interrupted_;
   }
   /// workers.parallel_for(n, body, chunk), told as `phase` (items done of
-  /// `offset + n` in `total`) in slices when there is a callback; one loop
-  /// when there is none. Items are independent, so slicing changes no result.
+  /// `offset + n` in `total`) in slices when there is a callback or a time
+  /// limit; one loop when there is none. Items are independent, so slicing
+  /// changes no result; once stopped, the slices left are not run.
   template <class Body>
   void parallel_for(Workers& workers, long n, const Body& body, long chunk, const char* phase, long offset,
                     long total) {
@@ -70,10 +71,10 @@ class SearchProgress {
     }
     constexpr long kSlices = 64;
     const long slice = std::max(n / kSlices + 1, chunk * workers.threads());
-    for (long begin = 0; begin < n; begin += slice) {
+    for (long begin = 0; begin < n && !interrupted_; begin += slice) {  // a stop skips the slices left
       const long end = std::min(n, begin + slice);
       workers.parallel_for(end - begin, [&](long i, int thread) { body(begin + i, thread); }, chunk);
-      report_phase(phase, offset + end, total);  // a stop asked now takes effect after step 1
+      report_phase(phase, offset + end, total);
     }
   }
   /// Between steps of the search: the time limit, and the callback (so

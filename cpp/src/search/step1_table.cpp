@@ -98,6 +98,7 @@ Step1Table::Step1Table(const Scenario& s, const Step1& step1, const std::vector<
     base_ok_[b] = step1_.base_clear(s_.search.palm(static_cast<size_t>(b))) ? 1 : 0;
   }, 8);
   work_out_tracks(needed, workers, progress);
+  if (progress.interrupted()) return;  // stopped in step 1: no verdicts, not complete (solve reports the stop)
 
   // Verdicts per part, gathered in order: the same for any thread count.
   std::vector<Verdicts> parts;
@@ -109,6 +110,7 @@ Step1Table::Step1Table(const Scenario& s, const Step1& step1, const std::vector<
     feasible_.insert(feasible_.end(), part.feasible.begin(), part.feasible.end());
     for (size_t r = 0; r < kRejectionKinds; ++r) rejected_[r] += part.rejected[r];
   }
+  complete_ = !progress.interrupted();  // a stop in the verdicts' slices left some out
   // The mechanics (FingerStates) come later, per pose, for the tracks and
   // poses the search needs (Step1::add_lp_blocks_at).
 }

@@ -24,6 +24,8 @@ class Step1Table {
              SearchProgress& progress);
 
   const Step1& step1() const { return step1_; }
+  /// Every candidate has its verdict (false: a stop during step 1 ended it early).
+  bool complete() const { return complete_; }
   /// [thread][finger]: the finger solvers of each thread (KDL solvers keep
   /// scratch memory, and KDL joints cache their last pose).
   FingerWorkspace& workspace(int thread, int finger) { return ws_[static_cast<size_t>(thread)][finger]; }
@@ -68,6 +70,7 @@ class Step1Table {
   std::vector<signed char> base_ok_;  // per base: -1 unknown, 0 no, 1 yes
   std::vector<long> feasible_;
   std::array<long, kRejectionKinds> rejected_{};
+  bool complete_ = false;
   int fingers_ = 0, points_ = 0;
   long per_base_ = 0;
 };
