@@ -104,4 +104,5 @@ def test_the_bracket_of_the_aligned_four_sided_pyramid_is_closed(planar_result):
     assert b["inscribed"] == pytest.approx(planar_result["rho"], rel=1e-9, abs=0)
     assert b["circumscribed"] == pytest.approx(planar_result["rho"], rel=1e-9, abs=0)
     assert b["width"] == pytest.approx(0.0, abs=1e-12)
+    assert b["inscribed"] >= b["circumscribed"]  # never inverted by round-off (issue 26): written equal then
     assert b["circumscribed_optimum"]["points"] == planar_result["optimum"]["points"]

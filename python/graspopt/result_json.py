@@ -169,7 +169,9 @@ def bracket_json(scenario, inscribed, circumscribed) -> dict:
     upper, lower = rho(inscribed), rho(circumscribed)
     width = None if upper is None or lower is None else upper - lower
     if width is not None and abs(width) <= 1e-12 * max(1.0, abs(upper)):
-        width = 0.0  # the two models agree (e.g. forces in a plane of an aligned pyramid): round-off is no width
+        # the two models agree (e.g. forces in a plane of an aligned pyramid): round-off is no width, and the
+        # two sides are written equal, never inverted by an ulp
+        width, lower = 0.0, upper
     out = {"sides": int(scenario.cones.sides), "inscribed": upper, "circumscribed": lower, "width": width,
            "circumscribed_optimum": optimum_json(scenario, circumscribed.optimum) if lower is not None else None}
     return out
