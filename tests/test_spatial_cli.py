@@ -67,10 +67,17 @@ def _module_tmp(tmp_path_factory):
     _tmp["dir"] = tmp_path_factory.mktemp("spatial_cli")
 
 
-def test_spatial_case1_file_solves_to_the_planar_answer(planar_result):
+@pytest.fixture(scope="module")
+def spatial_result():
+    """The spatial Case I solved by the command line, bracket and all (each test that reads it asks for it:
+    under pytest-xdist the tests of a module may run in different processes)."""
     path = _tmp["dir"] / "case1-3d.toml"
     path.write_text(graspopt.dump(spatial_case1()))
-    data = json.loads(_solve(path, "spatial").read_text())
+    return json.loads(_solve(path, "spatial").read_text())
+
+
+def test_spatial_case1_file_solves_to_the_planar_answer(planar_result, spatial_result):
+    data = spatial_result
     validate(data)
     assert data["status"] == "optimal"
     assert data["rho"] == pytest.approx(planar_result["rho"], rel=1e-9, abs=0)
@@ -93,13 +100,12 @@ def test_a_deeper_box_changes_nothing(planar_result):
     assert data["rho"] == pytest.approx(planar_result["rho"], rel=1e-9, abs=0)
 
 
-def test_the_bracket_of_the_aligned_four_sided_pyramid_is_closed(planar_result):
+def test_the_bracket_of_the_aligned_four_sided_pyramid_is_closed(planar_result, spatial_result):
     """The aligned 4-sided pyramids bound a contact's in-plane tangential force t by μ n either way (inscribed:
     |t| + |t_z| ≤ μ n; circumscribed: |t| ≤ μ n and |t_z| ≤ μ n), and an out-of-plane force t_z costs no torque
     of these z-axis joints but balances nothing the in-plane sets ask: so both searches give the planar ρ, and
     the command line's bracket (both pyramids solved) has width 0."""
-    data = json.loads((_tmp["dir"] / "spatial" / "result.json").read_text())
-    b = data["bracket"]
+    b = spatial_result["bracket"]
     assert b["sides"] == 4
     assert b["inscribed"] == pytest.approx(planar_result["rho"], rel=1e-9, abs=0)
     assert b["circumscribed"] == pytest.approx(planar_result["rho"], rel=1e-9, abs=0)
