@@ -117,3 +117,24 @@ def test_example_robot_data_is_appended_to_the_package_path(monkeypatch):
     assert (Path(dirs[1]) / "allegro_hand_description/urdf/allegro_right_hand.urdf").is_file()
     scenario_file._package_path()
     assert os.environ["GRASPOPT_PACKAGE_PATH"].split(":") == dirs  # not twice
+
+
+@pytest.mark.parametrize("layout", ["share/{pkg}", "share/example-robot-data/robots/{pkg}"])
+@pytest.mark.parametrize("variable", ["AMENT_PREFIX_PATH", "CMAKE_PREFIX_PATH"])
+def test_the_core_alone_finds_a_package_in_an_install_prefix(tmp_path, env, layout, variable):
+    """The C++ reader (no Python appending anything) finds PKG in a prefix's share/PKG (ROS 2) or
+    share/example-robot-data/robots/PKG (example-robot-data's layout, a pip wheel's cmeel.prefix among them)."""
+    env.delenv("AMENT_PREFIX_PATH", raising=False)
+    env.delenv("CMAKE_PREFIX_PATH", raising=False)
+    prefix = tmp_path / "prefix"
+    where = prefix / layout.format(pkg="twofinger")
+    where.parent.mkdir(parents=True)
+    package(where.parent)
+    (tmp_path / "s.toml").write_text(PKG_TEXT)
+    with pytest.raises(graspopt.ScenarioError, match="share/example-robot-data/robots/twofinger"):
+        graspopt._core._load_scenario_file(str(tmp_path / "s.toml"))  # not found yet: the message says where it looked
+    env.setenv(variable, f"/nonexistent:{prefix}")
+    loaded = graspopt._core._load_scenario_file(str(tmp_path / "s.toml"))
+    reference = graspopt.loads(case1_with_hand(str(URDF)))
+    for a, b in zip(fingers_of(loaded["scenario"]), fingers_of(reference)):
+        assert np.allclose(a, b, atol=0)

@@ -560,7 +560,11 @@ void read_base_segments(const Reader& r, const Table& t, Hand& hand) {
 
 // package://PKG/rest (docs/scenario-format.md, "URDF hands"): the first
 // directory of GRASPOPT_PACKAGE_PATH, then of ROS_PACKAGE_PATH, that is named
-// PKG or holds a folder PKG; the file inside it is then the loader's to find.
+// PKG or holds a folder PKG; else, in each install prefix (AMENT_PREFIX_PATH,
+// CMAKE_PREFIX_PATH, then /opt/openrobots, /usr/local, /usr), share/PKG (the
+// ROS 2 layout) or share/example-robot-data/robots/PKG (example-robot-data's,
+// whether from robotpkg, conda or a pip wheel's cmeel.prefix). The file
+// inside it is then the loader's to find.
 std::string package_file(const Reader& r, const std::string& at, const std::string& name) {
   namespace fs = std::filesystem;
   const std::string rest = name.substr(std::string("package://").size());
@@ -569,20 +573,32 @@ std::string package_file(const Reader& r, const std::string& at, const std::stri
     r.fail(at, "expected package://PACKAGE/path/to/file.urdf, got " + str_repr(name));
   const std::string pkg = rest.substr(0, slash), inside = rest.substr(slash + 1);
   std::string searched;
-  for (const char* var : {"GRASPOPT_PACKAGE_PATH", "ROS_PACKAGE_PATH"}) {
+  // Each directory of a ':'-separated variable, trailing slashes dropped (".../PKG/" is named PKG too).
+  const auto directories = [&searched](const char* var) {
     const char* value = std::getenv(var);
-    std::string dirs = value ? value : "";
-    searched += std::string(searched.empty() ? "" : "; ") + var + (value ? " = " + str_repr(dirs) : " unset");
-    std::stringstream list(dirs);
+    searched += std::string(searched.empty() ? "" : "; ") + var + (value ? " = " + str_repr(value) : " unset");
+    std::vector<fs::path> out;
+    std::stringstream list(value ? value : "");
     for (std::string dir; std::getline(list, dir, ':');) {
-      if (dir.empty()) continue;
-      while (dir.size() > 1 && dir.back() == '/') dir.pop_back();  // ".../PKG/" is named PKG too
-      std::error_code ec;
-      const fs::path d(dir);
+      while (dir.size() > 1 && dir.back() == '/') dir.pop_back();
+      if (!dir.empty()) out.emplace_back(dir);
+    }
+    return out;
+  };
+  std::error_code ec;
+  for (const char* var : {"GRASPOPT_PACKAGE_PATH", "ROS_PACKAGE_PATH"})
+    for (const fs::path& d : directories(var)) {
       if (d.filename() == pkg && fs::is_directory(d, ec)) return (d / inside).string();
       if (fs::is_directory(d / pkg, ec)) return (d / pkg / inside).string();
     }
-  }
+  std::vector<fs::path> prefixes = directories("AMENT_PREFIX_PATH");
+  for (const fs::path& d : directories("CMAKE_PREFIX_PATH")) prefixes.push_back(d);
+  for (const char* d : {"/opt/openrobots", "/usr/local", "/usr"}) prefixes.emplace_back(d);
+  searched += "; share/" + pkg + " and share/example-robot-data/robots/" + pkg +
+              " in those prefixes and /opt/openrobots, /usr/local, /usr";
+  for (const fs::path& prefix : prefixes)
+    for (const fs::path& d : {prefix / "share" / pkg, prefix / "share/example-robot-data/robots" / pkg})
+      if (fs::is_directory(d, ec)) return (d / inside).string();
   r.fail(at, "package " + str_repr(pkg) + " not found (searched " + searched +
                  "): install example-robot-data (pip install example-robot-data; graspopt's Python loader then finds "
                  "its robots) or set GRASPOPT_PACKAGE_PATH to a directory that is named " + str_repr(pkg) +
