@@ -65,3 +65,38 @@ def test_a_urdf_hand_names_its_joints_as_its_urdf_does():
     names = joint_names(s)
     assert names[0] == ["joint_0.0", "joint_1.0", "joint_2.0", "joint_3.0"]
     assert [len(n) for n in names] == [f.joints for f in s.hand.fingers]
+
+
+def _obj_centroid(path: Path) -> np.ndarray:
+    """The centre of mass of a closed triangle mesh of uniform density, from its OBJ text (signed tetrahedra
+    from the origin): independent of the core's mass properties."""
+    vertices, faces = [], []
+    for line in path.read_text().splitlines():
+        parts = line.split()
+        if parts and parts[0] == "v":
+            vertices.append([float(x) for x in parts[1:4]])
+        elif parts and parts[0] == "f":
+            faces.append([int(p.split("/")[0]) - 1 for p in parts[1:]])
+    v = np.array(vertices)
+    volume, moment = 0.0, np.zeros(3)
+    for f in faces:
+        for k in range(1, len(f) - 1):  # a polygon as a fan of triangles
+            a, b, c = v[f[0]], v[f[k]], v[f[k + 1]]
+            dv = np.dot(a, np.cross(b, c)) / 6.0
+            volume += dv
+            moment += dv * (a + b + c) / 4.0
+    return moment / volume
+
+
+def test_result_json_says_where_the_object_frame_is(tmp_path):
+    """The mug (a mesh) is moved to its centre of mass: result.json's object_frame.offset is that centre in the
+    OBJ file's frame (computed here from the file); a box stays where it is (no object_frame)."""
+    from graspopt import cli
+    mug = REPO / "examples/mug.toml"
+    out = tmp_path / "mug"
+    assert cli.main(["solve", str(mug), "--out", str(out), "--quiet", "--no-figures", "--no-bracket"]) == 0
+    data = __import__("json").loads((out / "result.json").read_text())
+    validate(data)
+    assert np.allclose(data["object_frame"]["offset"], _obj_centroid(REPO / "examples/mug.obj"), atol=1e-6)
+    assert np.allclose(data["object_frame"]["offset"], [0.0062, 0.0, 0.0414], atol=1e-4)  # the file's comment
+    assert graspopt.load_file(str(REPO / "examples/paper-case1.toml")).object_offset.tolist() == [0.0, 0.0, 0.0]

@@ -742,7 +742,8 @@ constexpr double kDefaultG = 9.8;
 // A spatial object (docs/scenario-format.md, "Spatial scenarios"): a box,
 // cylinder, convex polyhedron or closed mesh, its mass given or from a
 // density, its candidates listed or generated on its surface.
-Object read_solid_object(const Reader& r, const Table& t) {
+// `frame_offset`: where Σ_O's origin (the centre of mass) lies in the frame the file gives the shape in.
+Object read_solid_object(const Reader& r, const Table& t, Eigen::Vector3d& frame_offset) {
   namespace fs = std::filesystem;
   const std::string shape = r.string(t.raw("shape", "\"box\", \"cylinder\", \"polyhedron\" or \"mesh\""), t.at("shape"),
                                      {"box", "cylinder", "polyhedron", "mesh"});
@@ -798,6 +799,7 @@ Object read_solid_object(const Reader& r, const Table& t) {
     r.fail(t.at(key), "expected a mass of at most " + shortest_repr(kMaxMagnitude) + " kg and inertias of at most " +
                           shortest_repr(kMaxMagnitude) + " kg m², got " + shortest_repr(mp.mass) + " kg and " +
                           shortest_repr(mp.inertia.cwiseAbs().maxCoeff()) + " kg m²");
+  frame_offset = mp.centroid;
   for (Eigen::Vector3d& v : surface.vertices) v -= mp.centroid;
   for (Eigen::Vector3d& v : polyhedron.vertices) v -= mp.centroid;
   for (PolyhedronFace& f : polyhedron.faces) f.offset -= f.normal.dot(mp.centroid);
@@ -849,8 +851,9 @@ Object read_solid_object(const Reader& r, const Table& t) {
   });
 }
 
-Object read_object(const Reader& r, const Table& t) {
-  if (r.spatial()) return read_solid_object(r, t);
+Object read_object(const Reader& r, const Table& t, Eigen::Vector3d& frame_offset) {
+  frame_offset.setZero();  // a polygon is taken where it is
+  if (r.spatial()) return read_solid_object(r, t, frame_offset);
   std::string inferred = "rectangle";
   if (!t.has("shape") && t.exactly_one({"width", "vertices"}) == "vertices") inferred = "polygon";
   const std::string shape = t.string("shape", inferred, {"rectangle", "polygon"});
@@ -1200,7 +1203,8 @@ LoadedScenario build_scenario(const toml::table& description, const std::string&
   s.hand = read_hand(r, *top.table("hand", {"fingers", "base", "base_segments", "urdf", "palm"}));
   s.object = read_object(r, *top.table("object", keys(r, {"shape", "width", "height", "vertices", "mass", "weight", "g",
                                                            "friction", "inertia", "candidates"},
-                                                        {"size", "radius", "sides", "file", "scale", "density"})));
+                                                        {"size", "radius", "sides", "file", "scale", "density"})),
+                         out.object_offset);
   if (s.object.candidates.size() < s.hand.fingers.size())
     r.fail("object.candidates", "expected at least one candidate point per finger (" + std::to_string(s.hand.fingers.size()) +
                                     "), got " + std::to_string(s.object.candidates.size()));

@@ -122,6 +122,7 @@ py::dict to_python(graspopt::LoadedScenario&& l, py::object description) {
   d["solver"] = solver;
   d["pivot"] = l.pivot ? py::cast(Eigen::Vector2d(l.pivot->head<2>())) : py::none();
   d["translation_grid"] = l.translation_grid;
+  d["object_offset"] = l.object_offset;
   d["source"] = l.source;
   d["description"] = description.is_none() ? to_python(l.description) : description;
   return d;

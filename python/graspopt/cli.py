@@ -32,7 +32,7 @@ from .output_files import OutputError, OutputFolder, output_file
 from .progress import ProgressBar
 from .result_json import (clean, evaluation_dict, point_dim, reference_json, result_dict, rho_unit, split_per_finger,
                           torque_ratios, write_json_atomic, write_values_csv)
-from .result_json import bracket_json, refined_json
+from .result_json import bracket_json, object_frame_json, refined_json
 from .scenario_file import ScenarioError, load_file
 
 EXIT_OK, EXIT_INFEASIBLE, EXIT_BAD_INPUT, EXIT_STOPPED, EXIT_INTERNAL, EXIT_INTERRUPTED = 0, 1, 2, 3, 4, 130
@@ -394,6 +394,7 @@ def _solve_into(args, loaded, opts: dict, folder: OutputFolder, values: Optional
         reason = "interrupted by Ctrl-C (SIGINT) before the optimum was proved"
     ref = reference_json(sc)
     data = result_dict(sc, result, source=str(args.file), reference=ref, options=opts, reason=reason if stopped else None)
+    data["object_frame"] = object_frame_json(loaded)
     if bracket and ctrl_c.hit and not stopped:  # the file's pyramid is proved, the bracket is not
         stopped = True
         reason = _bracket_interrupted(sc, result, data)
@@ -530,10 +531,15 @@ def _say_grasp(quiet: bool, sc, ev, epsilon: Optional[float]) -> None:
 
 
 def _cmd_validate(args) -> int:
-    sc = _load(args.file).scenario
+    loaded = _load(args.file)
+    sc = loaded.scenario
     n, bases = sc.candidate_count, len(sc.search.bases)
     print(f"{args.file}: valid: {n:,} candidates ({bases:,} bases x {n // bases:,} point tuples), "
           f"{len(sc.hand.fingers)} fingers, {len(sc.object.candidates)} candidate points, {len(sc.poses)} poses")
+    frame = object_frame_json(loaded)
+    if frame is not None:
+        print(f"  object frame Σ_O (the frame of every position in the file's other tables and in the results): the "
+              f"object's centre of mass, at {_fmt_vec(frame['offset'])} in the frame its shape is given in")
     return EXIT_OK
 
 

@@ -142,6 +142,13 @@ def optimum_json(scenario, ev) -> dict:
     }
 
 
+def object_frame_json(loaded) -> Optional[dict]:
+    """result.json's `object_frame`: where Σ_O (every output's frame) lies in the frame the file gives the object
+    in, when they differ (a solid moved to its centre of mass); None when they coincide."""
+    offset = np.asarray(getattr(loaded, "object_offset", np.zeros(3)), dtype=float)
+    return None if not offset.any() else {"offset": _vec(offset), "rotation": [_vec(r) for r in np.eye(3)]}
+
+
 def joint_names(scenario) -> list:
     """Per finger, its joints' names in the order of its joint angles: a URDF hand's own joint names; a hand of
     links has none, so "<finger name> joint <k>", k from 1 at the base (docs/decisions.md)."""

@@ -59,6 +59,9 @@ class LoadedScenario:
     source: str = "<description>"
     pivot: Optional[np.ndarray] = None  # the workspace's centre of rotation, when generated so
     translation_grid: bool = False      # the workspace is a translation grid
+    # where the object frame Σ_O (every output's) has its origin in the frame the file gives the object in
+    # (a solid is moved to its centre of mass); zero when they coincide
+    object_offset: np.ndarray = field(default_factory=lambda: np.zeros(3))
 
 
 # ----------------------------------------------------------------------------------------------- package://
@@ -94,7 +97,8 @@ def _package_path():
 
 def _loaded(d: dict) -> LoadedScenario:
     return LoadedScenario(d["scenario"], d["solver"], d["description"], d["source"],
-                          None if d["pivot"] is None else np.asarray(d["pivot"], dtype=float), d["translation_grid"])
+                          None if d["pivot"] is None else np.asarray(d["pivot"], dtype=float), d["translation_grid"],
+                          np.asarray(d["object_offset"], dtype=float))
 
 
 # ----------------------------------------------------------------------------------------------- entry points

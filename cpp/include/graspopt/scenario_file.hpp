@@ -40,6 +40,10 @@ struct LoadedScenario {
   SolverOptions solver;
   std::optional<Eigen::Vector3d> pivot;  ///< the workspace's centre of rotation, when generated so (drawing hint)
   bool translation_grid = false;         ///< the workspace is a translation grid (drawing hint)
+  /// Where the object frame Σ_O (every output's frame) has its origin in the
+  /// frame the file gives the object in: a solid is moved to its centre of
+  /// mass (zero for a polygon, a box and a cylinder).
+  Eigen::Vector3d object_offset = Eigen::Vector3d::Zero();
   std::string source;                    ///< the file name (or the name given) used in messages
   toml::table description;               ///< the file's TOML table, as read
 };
