@@ -33,6 +33,7 @@ from .progress import ProgressBar
 from .result_json import (clean, evaluation_dict, point_dim, reference_json, result_dict, rho_unit, split_per_finger,
                           torque_ratios, write_json_atomic, write_values_csv)
 from .result_json import bracket_json, object_frame_json, refined_json
+from .scale_check import scale_warnings
 from .scenario_file import ScenarioError, load_file
 
 EXIT_OK, EXIT_INFEASIBLE, EXIT_BAD_INPUT, EXIT_STOPPED, EXIT_INTERNAL, EXIT_INTERRUPTED = 0, 1, 2, 3, 4, 130
@@ -276,7 +277,10 @@ def _load(path: str):
     """The scenario, read by the core. The reader is C++ and hears no signal until it returns, and nothing has
     been written yet: while it reads, Ctrl-C and SIGTERM end graspopt at once (the shell sees 130 and 143)."""
     with _default_signals(signal.SIGINT, signal.SIGTERM):
-        return load_file(path)
+        loaded = load_file(path)
+    for warning in scale_warnings(loaded.scenario):  # a valid file, but a figure that looks like a unit slip
+        print(f"graspopt: warning: {path}: {warning}", file=sys.stderr)
+    return loaded
 
 
 @contextlib.contextmanager
