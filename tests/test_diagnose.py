@@ -108,3 +108,14 @@ def test_cli_diagnose_of_a_feasible_file():
     assert p.returncode == 0, p.stderr
     assert re.search(r"feasible\s+\d+", p.stdout)
     assert "examples:" not in p.stdout
+
+
+def test_unreachable_says_how_far_beyond_the_reach(case1):
+    """Case I's first base (-0.05, -0.155) and point 0 (x = -0.025, y = -0.05 + 0.1/40 = -0.0475): finger 1's
+    first joint is at (-0.065, -0.155) (half the 0.03 spacing to the left), so the point is
+    sqrt(0.04² + 0.1075²) = 0.11470 m away, 0.01470 m beyond its two 0.05 m links (a hand derivation)."""
+    d = go.diagnose(case1, examples=1)
+    example = [e for e in d["examples"] if e["rule"] == "unreachable"][0]
+    assert example["finger"] == 0 and list(example["points"]) == [0] and example["pose"] == -1
+    assert np.allclose(example["base"][:2], [-0.05, -0.155])
+    assert example["detail"] == "the point is 0.1147 m from the finger's first joint, 0.0147 m beyond its links' reach of 0.1 m"

@@ -26,6 +26,30 @@ std::string joint_limits_detail(const Scenario& s, int finger_index, const Pose&
   return out.str();
 }
 
+std::string unreachable_detail(const Scenario& s, int finger_index, const Pose& base, int point, int pose) {
+  const Finger& finger = s.hand.fingers[finger_index];
+  const Pose& at = pose < 0 ? s.reference_pose : s.poses[pose];
+  FingerWorkspace ws(finger);
+  const std::vector<Eigen::Vector3d> points = link_points(finger, ws, base, Eigen::VectorXd::Zero(finger.joints()));
+  double reach = 0.0;  // the links end to end: their lengths do not depend on q
+  for (size_t k = 1; k < points.size(); ++k) reach += (points[k] - points[k - 1]).norm();
+  const double distance = (at * s.object.candidates[point].point - points.front()).norm();
+  std::ostringstream out;
+  out.precision(4);
+  out << "the point is " << distance << " m from the finger's first joint, ";
+  if (distance > reach)
+    out << (distance - reach) << " m beyond its links' reach of " << reach << " m";
+  else
+    out << "within its links' reach of " << reach << " m, but no configuration puts the fingertip there";
+  return out.str();
+}
+
+std::string rejection_detail(const Scenario& s, Rejection rule, int finger, const Pose& base, int point, int pose) {
+  if (rule == Rejection::JointLimits) return joint_limits_detail(s, finger, base, point, pose);
+  if (rule == Rejection::Unreachable) return unreachable_detail(s, finger, base, point, pose);
+  return "";
+}
+
 Step1Diagnosis diagnose_step1(const Scenario& s, int examples, bool count_candidates) {
   validate(s);
   const std::unique_ptr<const Step1> step1 = make_step1(s);
@@ -41,8 +65,7 @@ Step1Diagnosis diagnose_step1(const Scenario& s, int examples, bool count_candid
     int& n = kept[static_cast<size_t>(e.rule)];
     if (n >= examples) return;
     ++n;
-    if (e.rule == Rejection::JointLimits && e.finger >= 0)
-      e.detail = joint_limits_detail(s, e.finger, palm_pose(e.base, e.rotation), e.points[0], e.pose);
+    if (e.finger >= 0) e.detail = rejection_detail(s, e.rule, e.finger, palm_pose(e.base, e.rotation), e.points[0], e.pose);
     d.examples.push_back(std::move(e));
   };
 

@@ -48,5 +48,11 @@ Step1Diagnosis diagnose_step1(const Scenario& scenario, int examples = 3, bool c
 /// fingertip on `point` from `base` at `pose` (−1: B_r), and by how much, in
 /// words ("" when the general inverse kinematics finds no such solution).
 std::string joint_limits_detail(const Scenario& scenario, int finger, const Pose& palm, int point, int pose);
+/// \brief How far `point` (at `pose`, −1: B_r) is from the finger's first
+/// joint against its links' reach end to end, in words.
+std::string unreachable_detail(const Scenario& scenario, int finger, const Pose& palm, int point, int pose);
+/// \brief The detail of a finger's rejection by `rule`: joint_limits_detail
+/// or unreachable_detail ("" for the other rules).
+std::string rejection_detail(const Scenario& scenario, Rejection rule, int finger, const Pose& palm, int point, int pose);
 
 }  // namespace graspopt
