@@ -4,7 +4,8 @@
 # results/paper-case2/, results/allegro-box/, results/mug/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+. scripts/python-env.sh  # PYTHON (the one setup.sh installs into), its bin folder first on PATH
 bash scripts/setup.sh  # what the solves and their figures need; no test-only packages
 for case in paper-case1 paper-case2 allegro-box mug; do
-  python3 -m graspopt solve "examples/$case.toml" --out "results/$case" "$@"
+  "$PYTHON" -m graspopt solve "examples/$case.toml" --out "results/$case" "$@"
 done

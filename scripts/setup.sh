@@ -5,6 +5,8 @@
 #                    and example-robot-data (the Allegro hand of examples/allegro-box.toml).
 #   setup.sh --test  the same, and the test-only packages (scripts/test.sh).
 # graspopt itself: `pip install .`, skipped when the sources are unchanged.
+# The Python it installs into: scripts/python-env.sh ($PYTHON, an active virtual environment, the checkout's
+# .venv, a new .venv when python3 is externally managed as Debian's is, else python3).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -16,7 +18,7 @@ for arg in "$@"; do
   esac
 done
 
-PYTHON=${PYTHON:-python3}
+. scripts/python-env.sh  # PYTHON, and its bin folder first on PATH
 DEBIAN_PACKAGES=(g++ libeigen3-dev liborocos-kdl-dev libfcl-dev libnlopt-cxx-dev libtomlplusplus-dev liburdfdom-dev libassimp-dev)
 command -v cmake >/dev/null 2>&1 || DEBIAN_PACKAGES+=(cmake)
 command -v ninja >/dev/null 2>&1 || DEBIAN_PACKAGES+=(ninja-build)
@@ -30,16 +32,7 @@ PYTHON_PACKAGES=(numpy:numpy matplotlib:matplotlib plotly:plotly pybind11:pybind
 TEST_PACKAGES=(pytest:pytest pytest-xdist:xdist highspy:highspy pin:pinocchio jsonschema:jsonschema hypothesis:hypothesis)
 [ "$TEST" -eq 1 ] && PYTHON_PACKAGES+=("${TEST_PACKAGES[@]}")
 
-missing=()
-for p in "${DEBIAN_PACKAGES[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "setup: installing Debian packages: ${missing[*]}"
-  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}" >/dev/null
-fi
+install_debian_packages "${DEBIAN_PACKAGES[@]}"  # scripts/python-env.sh
 
 # One interpreter looks every module up without importing it (importing
 # matplotlib or pinocchio alone takes a second).
@@ -62,20 +55,35 @@ fi
 # Rebuild the Python package only when a source file changed since the last
 # install. The build folder is build/module; with --test the same build makes
 # the C++ tests too (ctest --test-dir build/module), so the core is compiled
-# once for the module and the tests. The stamp says which: a build with the
-# tests serves the main job as well.
+# once for the module and the tests. The stamp says which (a build with the
+# tests serves the main job as well), and into which interpreter (its sys.prefix):
+# graspopt installed into pyenv's site-packages is not in a venv, and the other way
+# round. A stamp written before it named the interpreter ("hash mode") is taken as
+# the current one's; graspopt._core must import all the same.
 stamp=build/.installed-sources
 BUILD_DIR=build/module
 MODE=main; [ "$TEST" -eq 1 ] && MODE=test
 sources_hash=$(find CMakeLists.txt pyproject.toml cmake cpp python -type f \( -name '*.cpp' -o -name '*.hpp' \
   -o -name '*.py' -o -name '*.txt' -o -name '*.in' -o -name '*.cmake' -o -name '*.toml' -o -name '*.pyi' \) \
   -not -path 'cpp/tests/*' -print0 | sort -z | xargs -0 sha1sum | sha1sum | cut -d' ' -f1)
-read -r stamp_hash stamp_mode <"$stamp" 2>/dev/null || true
+# One interpreter start: its sys.prefix, then whether graspopt._core imports (1) or not (0).
+facts=$("$PYTHON" -c '
+import sys
+print(sys.prefix, flush=True)
+try:
+    import graspopt._core
+    print(1)
+except Exception:
+    print(0)' 2>/dev/null) || true
+prefix=${facts%%$'\n'*} core_imports=${facts##*$'\n'}
+stamp_hash="" stamp_mode="" stamp_prefix=""
+[ -f "$stamp" ] && { read -r stamp_hash stamp_mode stamp_prefix <"$stamp" || true; }
 stale=0
-[ "${stamp_hash:-}" != "$sources_hash" ] && stale=1
-[ "$MODE" = test ] && [ "${stamp_mode:-}" != test ] && stale=1
+[ "$stamp_hash" != "$sources_hash" ] && stale=1
+[ -n "$stamp_prefix" ] && [ "$stamp_prefix" != "$prefix" ] && stale=1
+[ "$MODE" = test ] && [ "$stamp_mode" != test ] && stale=1
 [ "$MODE" = test ] && [ ! -f "$BUILD_DIR/CMakeCache.txt" ] && stale=1
-"$PYTHON" -c "import graspopt._core" >/dev/null 2>&1 || stale=1
+[ "$core_imports" = 1 ] || stale=1
 if [ "$stale" -eq 1 ]; then
   echo "setup: building and installing graspopt: the C++ core and its Python module (pip install .)."
   echo "       A first build compiles ~20 C++ files, a few minutes; later ones only what changed."
@@ -86,8 +94,9 @@ if [ "$stale" -eq 1 ]; then
   set +e
   TESTS=OFF; [ "$MODE" = test ] && TESTS=ON
   # As many compiles at once as cores (Ninja's own default, cores + 2, only makes them share the cores).
-  CMAKE_BUILD_PARALLEL_LEVEL=${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)} "$PYTHON" -m pip install -v --no-build-isolation --no-deps -Cbuild-dir="$BUILD_DIR" \
-    -Ccmake.define.GRASPOPT_BUILD_TESTS="$TESTS" . 2>&1 | tee "$log" \
+  # --config-settings, not -C: the pip of a venv made by Debian 12's Python is 23.0, older than -C.
+  CMAKE_BUILD_PARALLEL_LEVEL=${CMAKE_BUILD_PARALLEL_LEVEL:-$(nproc)} "$PYTHON" -m pip install -v --no-build-isolation --no-deps \
+    --config-settings=build-dir="$BUILD_DIR" --config-settings=cmake.define.GRASPOPT_BUILD_TESTS="$TESTS" . 2>&1 | tee "$log" \
     | grep --line-buffered -E '^[[:space:]]*(\*\*\* |\[[0-9]+/[0-9]+\] )' | sed -u 's/^[[:space:]]*/  /'
   status=${PIPESTATUS[0]}
   set -e
@@ -96,6 +105,6 @@ if [ "$stale" -eq 1 ]; then
     tail -n 40 "$log" >&2
     exit "$status"
   fi
-  echo "$sources_hash $MODE" > "$stamp"
+  echo "$sources_hash $MODE $prefix" > "$stamp"
   echo "setup: graspopt installed (full log: $log)"
 fi

@@ -10,6 +10,7 @@
 # Each stage's time is printed at the end, also when a stage fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+. scripts/python-env.sh  # PYTHON (the one setup.sh installs into), its bin folder first on PATH
 
 LONG=0
 PYTEST_ARGS=()
@@ -67,7 +68,7 @@ if [ "$LONG" -eq 1 ]; then
   stage "C++ tests: build (AddressSanitizer + UndefinedBehaviorSanitizer)" sanitized_build build/asan address,undefined -O1
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
     stage "C++ tests, the slowest under ASan + UBSan" ctest --test-dir build/asan --output-on-failure -j "$JOBS" -R "$ASAN_LONG"
-  stage "Python tests, long tier" python3 -m pytest -q -n "$JOBS" --long --durations=20 "${PYTEST_ARGS[@]}"
+  stage "Python tests, long tier" "$PYTHON" -m pytest -q -n "$JOBS" --long --durations=20 "${PYTEST_ARGS[@]}"
   exit 0
 fi
 
@@ -83,4 +84,4 @@ TSAN_OPTIONS=halt_on_error=1 \
 
 # On every core (pytest-xdist: one worker process per core, tests handed out as workers free up); the 20
 # slowest tests are listed at the end (and kept in build/pytest.log for scripts/test-times.sh).
-stage "Python tests" bash -c 'set -o pipefail; python3 -m pytest -q -n "$0" --durations=20 "$@" 2>&1 | tee build/pytest.log' "$JOBS" "${PYTEST_ARGS[@]}"
+stage "Python tests" bash -c 'set -o pipefail; "$PYTHON" -m pytest -q -n "$0" --durations=20 "$@" 2>&1 | tee build/pytest.log' "$JOBS" "${PYTEST_ARGS[@]}"
