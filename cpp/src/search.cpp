@@ -268,7 +268,22 @@ Evaluation evaluate(const Scenario& s, const Candidate& candidate, Workers& work
     return e;
   }
   e.feasible = true;
+  canonical_worst(s, e);
   return e;
+}
+
+void canonical_worst(const Scenario& s, Evaluation& e) {
+  if (!e.feasible) return;
+  std::vector<const FingerTrack*> f;
+  for (const FingerTrack& t : e.fingers) f.push_back(&t);
+  Subproblem1Workspace ws;
+  ws.begin(s, f);
+  VertexLp& lp = ws.at(e.result.worst.pose);
+  VertexResult at = solve_at(s, lp, e.result.worst, lp::kInfinity, VertexOutput::Full);
+  if (at.status != VertexStatus::Optimal) return;
+  lp.canonicalize(at);
+  at.phi = e.result.rho;  // the same vertex: its value, bit for bit, is the sweep's
+  e.result.at_worst = std::move(at);
 }
 
 // Step 1 keeps each feasible finger track at every pose. Refused before any work: a space whose tracks, were
@@ -383,6 +398,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     const auto done_already = found.evaluations.find(chosen);
     out.optimum = done_already != found.evaluations.end() ? std::move(done_already->second)
                                                           : evaluate(s, candidate_at(s, chosen), workers);
+    if (done_already != found.evaluations.end()) canonical_worst(s, out.optimum);
     out.rho = out.optimum.result.rho;
     for (size_t k = 0; k < ranked.size(); ++k) {
       const long index = feasible.candidates[ranked[k]].index;
@@ -394,6 +410,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
       const auto done = found.evaluations.find(index);
       out.top.push_back(done != found.evaluations.end() ? std::move(done->second)
                                                         : evaluate(s, candidate_at(s, index), workers));
+      if (done != found.evaluations.end()) canonical_worst(s, out.top.back());
     }
     if (out.status == SearchStatus::Optimal) out.lower_bound = out.rho;
   }

@@ -1,5 +1,8 @@
 #include "graspopt/subproblem2.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include <stdexcept>
 
 namespace graspopt {
@@ -341,6 +344,45 @@ void VertexLp::complete(VertexResult& r) const {
   if (!last_optimal_ || r.status != VertexStatus::Optimal)
     throw std::logic_error("VertexLp::complete: the last solve was not optimal");
   form_output(r);
+}
+
+void VertexLp::canonicalize(VertexResult& r) {
+  if (!last_optimal_ || r.status != VertexStatus::Optimal)
+    throw std::logic_error("VertexLp::canonicalize: the last solve was not optimal");
+  // The LP's variables x (free q̈, λ, φ) and one s_k ≥ |τ_k| / τ_max,k per joint: min Σ s_k with φ held at its
+  // optimum (and a round-off's room). Row k of A_ub is τ_k − τ_max,k φ ≤ 0 with τ_k = A_ub(k, :φ) x − b_ub(k).
+  const lp::Problem& p = problem_;
+  const int n = static_cast<int>(p.c.size()), phi = n - 1, J = joints_;
+  lp::Problem q;
+  q.c.setZero(n + J);
+  q.c.tail(J).setOnes();
+  q.A_eq.setZero(p.A_eq.rows(), n + J);
+  q.A_eq.leftCols(n) = p.A_eq;
+  q.b_eq = p.b_eq;
+  q.A_ub.setZero(4 * J, n + J);
+  q.A_ub.topLeftCorner(2 * J, n) = p.A_ub;
+  q.b_ub.setZero(4 * J);
+  q.b_ub.head(2 * J) = p.b_ub;
+  for (int sign = 0; sign < 2; ++sign)  // ±τ_k / τ_max,k − s_k ≤ 0
+    for (int k = 0; k < J; ++k) {
+      const int from = sign * J + k, row = 2 * J + from;
+      const double limit = -p.A_ub(from, phi);  // τ_max,k (1 without limits)
+      q.A_ub.row(row).head(phi) = p.A_ub.row(from).head(phi) / limit;
+      q.A_ub(row, n + k) = -1.0;
+      q.b_ub(row) = p.b_ub(from) / limit;
+    }
+  q.lower.setZero(n + J);
+  q.lower.head(n) = p.lower;
+  q.upper.setConstant(n + J, lp::kInfinity);
+  q.upper.head(n) = p.upper;
+  q.upper(phi) = r.phi + 1e-9 * std::max(1.0, std::abs(r.phi));
+  lp::Workspace scratch;
+  lp::Solution s = lp::solve(q, scratch, lp::Options{});
+  if (s.status != lp::Status::Optimal) return;
+  const Eigen::VectorXd simplex = x_;  // last_solution() stays the solve's own (refine.hpp reads it)
+  x_ = s.x.head(n);
+  form_output(r);
+  x_ = simplex;
 }
 
 void VertexLp::form_output(VertexResult& r) const {

@@ -139,6 +139,11 @@ struct SearchResult {
 /// \brief The candidate with the given index in the search space's order.
 Candidate candidate_at(const Scenario& scenario, long index);
 
+/// \brief Its worst vertex's τ, f and q̈ made the canonical ones (VertexLp::canonicalize): of the
+/// vertex LP's optimal solutions, least Σ|τ_k| (weighted by the torque limits under the ratio objective).
+/// evaluate() and solve()'s reported grasps are canonical already.
+void canonical_worst(const Scenario& scenario, Evaluation& evaluation);
+
 /// \brief Step 1 and Subproblem 1 of one candidate (any base position).
 /// \param[in] threads sweep the poses in parallel on this many threads (0: every core); same result.
 Evaluation evaluate(const Scenario& scenario, const Candidate& candidate, int threads = 1);

@@ -176,6 +176,13 @@ class VertexLp {
   /// VertexOutput::Full forms, formed later (a sweep solves value-only and
   /// forms them only where φ is a new maximum).
   void complete(VertexResult& r) const;
+  /// \brief Of the last solve's optimal solutions (φ = r.phi), the one whose
+  /// torques are least in Σ_k |τ_k| / τ_max,k (Σ |τ_k| without limits): a
+  /// second LP, so that the torques reported are the same whichever optimal
+  /// vertex a solver lands on (docs/decisions.md, "Canonical torques"). r's
+  /// τ, f and q̈ become that solution's; r is left as it was if the second LP
+  /// does not end optimal. The last solve must have been Optimal.
+  void canonicalize(VertexResult& r);
   bool prepared() const { return prepared_; }
   const lp::Problem& problem() const { return problem_; }
 
