@@ -375,7 +375,7 @@ void VertexLp::canonicalize(VertexResult& r) {
   q.lower.head(n) = p.lower;
   q.upper.setConstant(n + J, lp::kInfinity);
   q.upper.head(n) = p.upper;
-  q.upper(phi) = r.phi + 1e-9 * std::max(1.0, std::abs(r.phi));
+  q.upper(phi) = r.phi + 1e-12 * std::max(1e-3, std::abs(r.phi));  // round-off's room, below what the tie rule sees
   lp::Workspace scratch;
   lp::Solution s = lp::solve(q, scratch, lp::Options{});
   if (s.status != lp::Status::Optimal) return;
