@@ -68,13 +68,13 @@ void wrap_mechanics(py::module_& m) {
              return Finger(std::move(links), to_pose(mount), std::move(name));
            }),
            py::arg("links"), py::arg("mount") = Eigen::Matrix4d::Identity(), py::arg("name") = "")
-      .def_property_readonly("joints", &Finger::joints)
-      .def_property_readonly("links", &Finger::links)
-      .def_property_readonly("mount", [](const Finger& f) { return from_pose(f.mount()); })
-      .def_property_readonly("name", &Finger::name)
-      .def_property_readonly("planar", &Finger::planar)
-      .def_property_readonly("lower_limits", &Finger::lower_limits)
-      .def_property_readonly("upper_limits", &Finger::upper_limits)
+      .def_property_readonly("joints", &Finger::joints, "the number of joints")
+      .def_property_readonly("links", &Finger::links, "its Links (a hand of links; empty for a URDF finger)")
+      .def_property_readonly("mount", [](const Finger& f) { return from_pose(f.mount()); }, "its first joint's frame in the palm frame (4x4)")
+      .def_property_readonly("name", &Finger::name, "its name (a URDF finger: its tip link's)")
+      .def_property_readonly("planar", &Finger::planar, "True when every joint axis is along the palm's z and every link in its plane z = 0")
+      .def_property_readonly("lower_limits", &Finger::lower_limits, "each joint's lower limit (rad)")
+      .def_property_readonly("upper_limits", &Finger::upper_limits, "each joint's upper limit (rad)")
       .def("within_limits", &Finger::within_limits, py::arg("q"), py::arg("tolerance") = kJointLimitTolerance)
       .def(
           "link_points",
@@ -168,11 +168,11 @@ void wrap_mechanics(py::module_& m) {
                                for (size_t i = 0; i < o.vertices.size(); ++i)
                                  v.row(static_cast<Eigen::Index>(i)) = o.vertices[i];
                                return v;
-                             })
-      .def_readonly("mass", &Object::mass)
-      .def_readonly("inertia", &Object::inertia)
-      .def_readonly("friction", &Object::friction)
-      .def_readonly("candidates", &Object::candidates)
+                             }, "planar: the polygon's vertices (hand frame at B_r); spatial: none")
+      .def_readonly("mass", &Object::mass, "kg")
+      .def_readonly("inertia", &Object::inertia, "about its centre of mass (kg m², 3x3)")
+      .def_readonly("friction", &Object::friction, "μ at every contact")
+      .def_readonly("candidates", &Object::candidates, "the candidate contact points, each with its inward unit normal")
       .def_property_readonly(
           "surface",
           [](const Object& o) { return o.surface.triangles.empty() ? py::object(py::none()) : py::object(from_mesh(o.surface)); },
@@ -217,26 +217,26 @@ void wrap_mechanics(py::module_& m) {
            }),
            py::arg("finger"), py::arg("link"), py::arg("point"), py::arg("normal"), py::arg("friction"),
            py::arg("kind") = ContactKind::Fingertip)
-      .def_readwrite("finger", &Contact::finger)
-      .def_readwrite("link", &Contact::link)
+      .def_readwrite("finger", &Contact::finger, "the finger it belongs to (0-based)")
+      .def_readwrite("link", &Contact::link, "the link that touches (0 = the link at the base)")
       // Checked as the constructor checks them: a NaN set afterwards would reach the LP.
       .def_property(
           "point", [](const Contact& c) { return c.point; },
-          [](Contact& c, const Eigen::VectorXd& p) { c.point = lift_point(p, "point"); })
+          [](Contact& c, const Eigen::VectorXd& p) { c.point = lift_point(p, "point"); }, "where it touches (hand frame, m)")
       .def_property(
           "normal", [](const Contact& c) { return c.normal; },
           [](Contact& c, const Eigen::VectorXd& n) {
             const Eigen::Vector3d v = lift_point(n, "normal");
             if (v.norm() < 1e-12) throw std::invalid_argument("normal: must not be zero");
             c.normal = v.normalized();
-          })
+          }, "unit normal into the object")
       .def_property(
           "friction", [](const Contact& c) { return c.friction; },
           [](Contact& c, double mu) {
             check::non_negative(mu, "friction");
             c.friction = mu;
-          })
-      .def_readwrite("kind", &Contact::kind);
+          }, "μ at this contact")
+      .def_readwrite("kind", &Contact::kind, "\"fingertip\" or \"enveloping\"", "\"fingertip\" or \"enveloping\"");
   m.def(
       "grasp_matrix",
       [](Space s, const std::vector<Contact>& contacts, const Eigen::VectorXd& origin) {

@@ -134,8 +134,8 @@ void wrap_search(py::module_& m) {
              return Candidate{lift_point(base, "base"), std::move(points), rotation};
            }),
            py::arg("base"), py::arg("points"), py::arg("rotation") = Eigen::Matrix3d::Identity())
-      .def_readonly("base", &Candidate::base)
-      .def_readonly("points", &Candidate::points)
+      .def_readonly("base", &Candidate::base, "the base (palm) position, hand frame (m)")
+      .def_readonly("points", &Candidate::points, "per finger, the index of its candidate contact point")
       .def_readonly("rotation", &Candidate::rotation, "The palm's orientation (spatial; the identity in the plane).")
       .def_property_readonly("palm", [](const Candidate& c) { return from_pose(c.palm()); },
                              "The palm pose (4×4): base turned by rotation.")
@@ -172,25 +172,25 @@ void wrap_search(py::module_& m) {
            py::arg("name"), py::arg("space"), py::arg("hand"), py::arg("object"), py::arg("poses"), py::arg("sets"),
            py::arg("search"), py::arg("cones") = ConeModel{}, py::arg("reference_pose") = Eigen::Matrix4d::Identity(),
            py::arg("reference") = std::nullopt, py::arg("objective") = Objective::MaxTorque)
-      .def_readonly("name", &Scenario::name)
-      .def_readonly("space", &Scenario::space)
-      .def_readonly("hand", &Scenario::hand)
-      .def_readonly("object", &Scenario::object)
+      .def_readonly("name", &Scenario::name, "the scenario's name")
+      .def_readonly("space", &Scenario::space, "Space.PLANAR or Space.SPATIAL")
+      .def_readonly("hand", &Scenario::hand, "the hand: fingers, base segments, URDF model")
+      .def_readonly("object", &Scenario::object, "the object: shape, mass, inertia, friction, candidate points")
       .def_property_readonly("poses",
                              [](const Scenario& s) {
                                std::vector<Eigen::Matrix4d> out;
                                for (const auto& p : s.poses) out.push_back(p.matrix());
                                return out;
-                             })
-      .def_property_readonly("reference_pose", [](const Scenario& s) { return from_pose(s.reference_pose); })
-      .def_readonly("sets", &Scenario::sets)
-      .def_readonly("search", &Scenario::search)
-      .def_readonly("cones", &Scenario::cones)
-      .def_readonly("objective", &Scenario::objective)
+                             }, "S_B: the object's poses (4x4, hand frame)")
+      .def_property_readonly("reference_pose", [](const Scenario& s) { return from_pose(s.reference_pose); }, "B_r: the pose at which contacts are chosen (4x4)")
+      .def_readonly("sets", &Scenario::sets, "RAS and REFS: the required accelerations and wrenches, per pose")
+      .def_readonly("search", &Scenario::search, "S_C: base positions (and palm rotations) to search")
+      .def_readonly("cones", &Scenario::cones, "how spatial friction cones are linearised (sides, approximation)")
+      .def_readonly("objective", &Scenario::objective, "Objective.MAX_TORQUE or Objective.MAX_TORQUE_RATIO")
       .def_property_readonly("torque_limits", &objective_torque_limits,
                              "τ_max per joint (fingers in order) when the objective is MAX_TORQUE_RATIO; empty otherwise")
-      .def_readonly("reference", &Scenario::reference)
-      .def_property_readonly("candidate_count", &count_candidates)
+      .def_readonly("reference", &Scenario::reference, "a reference grasp to compare with, or None")
+      .def_property_readonly("candidate_count", &count_candidates, "the number of candidates in S_C (bases x ordered tuples of distinct points)")
       .def("candidate_at", &candidate_at, py::arg("index"), "The candidate with this index in the fixed order.")
       .def(
           "with_cone_approximation",
@@ -204,38 +204,38 @@ void wrap_search(py::module_& m) {
           py::arg("approximation"), "A copy with every friction cone replaced by the other m-sided pyramid (spatial).");
 
   py::class_<FingerPose>(m, "FingerPose", "One finger at one pose: joints, link points, contacts, mechanics.")
-      .def_property_readonly("q", [](const FingerPose& f) { return Eigen::VectorXd(f.q); })
+      .def_property_readonly("q", [](const FingerPose& f) { return Eigen::VectorXd(f.q); }, "joint angles (rad)")
       .def_property_readonly("points", [](const FingerPose& f) { return Eigen::MatrixXd(f.points.transpose()); },
                              "One row per point: the joint origins, then the fingertip.")
       .def_property_readonly("enveloping",
                              [](const FingerPose& f) {
                                return std::vector<int>(f.enveloping.data(), f.enveloping.data() + f.enveloping.size());
-                             })
+                             }, "per link, the object vertex it envelops, or -1")
       .def_property_readonly("contacts",
-                             [](const FingerPose& f) { return f.state ? f.state->contacts : std::vector<Contact>{}; })
+                             [](const FingerPose& f) { return f.state ? f.state->contacts : std::vector<Contact>{}; }, "its contacts: the fingertip first, then enveloping ones")
       .def_property_readonly(
           "state", [](const FingerPose& f) { return f.state.get(); }, py::return_value_policy::reference_internal,
           "Its mechanics (None where they were not worked out).");
   py::class_<FingerTrack>(m, "FingerTrack", "One finger at B_r and at every pose.")
-      .def_property_readonly("rejection", [](const FingerTrack& t) { return std::string(to_string(t.rejection)); })
-      .def_readonly("failed_pose", &FingerTrack::failed_pose)
-      .def_readonly("reference", &FingerTrack::reference)
-      .def_readonly("poses", &FingerTrack::poses)
-      .def_property_readonly("feasible", &FingerTrack::feasible)
-      .def_property_readonly("enveloping", &FingerTrack::enveloping);
+      .def_property_readonly("rejection", [](const FingerTrack& t) { return std::string(to_string(t.rejection)); }, "step 1's rule that rejected it (\"none\" when feasible)")
+      .def_readonly("failed_pose", &FingerTrack::failed_pose, "the pose where it first failed (-1: at B_r)")
+      .def_readonly("reference", &FingerTrack::reference, "the finger at B_r (a FingerPose)")
+      .def_readonly("poses", &FingerTrack::poses, "the finger at every pose of S_B (FingerPose each; empty when rejected)")
+      .def_property_readonly("feasible", &FingerTrack::feasible, "True when it passed step 1 at B_r and every pose")
+      .def_property_readonly("enveloping", &FingerTrack::enveloping, "True when a link envelops the object");
 
   py::class_<Evaluation>(m, "Evaluation", "Step 1 and Subproblem 1 of one candidate.")
-      .def_readonly("candidate", &Evaluation::candidate)
-      .def_readonly("feasible", &Evaluation::feasible)
-      .def_readonly("reason", &Evaluation::reason)
-      .def_property_readonly("rejection", [](const Evaluation& e) { return std::string(to_string(e.rejection)); })
-      .def_property_readonly("rho", [](const Evaluation& e) { return e.feasible ? py::object(py::float_(e.result.rho)) : py::none(); })
+      .def_readonly("candidate", &Evaluation::candidate, "the candidate evaluated")
+      .def_readonly("feasible", &Evaluation::feasible, "True when step 1 passes and every vertex LP has a solution")
+      .def_readonly("reason", &Evaluation::reason, "why not feasible (\"\" when feasible)", "why not feasible (\"\" when feasible)")
+      .def_property_readonly("rejection", [](const Evaluation& e) { return std::string(to_string(e.rejection)); }, "step 1's rule that rejected it (\"none\" when it passed)", "step 1's rule that rejected it (\"none\" when it passed)")
+      .def_property_readonly("rho", [](const Evaluation& e) { return e.feasible ? py::object(py::float_(e.result.rho)) : py::none(); }, "ρ_C, the largest joint torque it needs over every vertex (None when infeasible)")
       .def_property_readonly("worst", [](const Evaluation& e) {
         return py::make_tuple(e.result.worst.pose, e.result.worst.acceleration, e.result.worst.wrench);
-      })
-      .def_property_readonly("torques", [](const Evaluation& e) { return e.result.at_worst.tau; })
-      .def_property_readonly("forces", [](const Evaluation& e) { return e.result.at_worst.force; })
-      .def_property_readonly("lp_solves", [](const Evaluation& e) { return e.result.lp_solves; })
+      }, "(pose, acceleration vertex, wrench vertex) attaining ρ_C")
+      .def_property_readonly("torques", [](const Evaluation& e) { return e.result.at_worst.tau; }, "τ at the worst vertex, every joint in finger order (canonical: least Σ|τ|)")
+      .def_property_readonly("forces", [](const Evaluation& e) { return e.result.at_worst.force; }, "contact forces at the worst vertex, every contact in finger order")
+      .def_property_readonly("lp_solves", [](const Evaluation& e) { return e.result.lp_solves; }, "vertex LPs solved")
       .def_readonly("values", &Evaluation::values, "φ of every [pose][RAS vertex][REFS vertex], flattened (NaN: infeasible).")
       .def(
           "values_by_pose",
@@ -265,15 +265,15 @@ void wrap_search(py::module_& m) {
           py::arg("scenario"),
           "The values as a (poses, RAS vertices, REFS vertices) array, or a list of one 2-D array per pose when the "
           "counts differ between poses; None when nothing was swept.")
-      .def_readonly("fingers", &Evaluation::fingers)
-      .def_property_readonly("enveloping", &Evaluation::enveloping);
+      .def_readonly("fingers", &Evaluation::fingers, "per finger, its FingerTrack (at B_r and every pose)")
+      .def_property_readonly("enveloping", &Evaluation::enveloping, "True when some link envelops the object");
 
   py::class_<SearchResult>(m, "SearchResult", "The answer to eq. (13).")
       .def_property_readonly("status", [](const SearchResult& r) { return std::string(to_string(r.status)); },
                              "\"optimal\", \"infeasible\", \"stopped\" (the time limit) or \"interrupted\" "
                              "(the progress callback or Ctrl-C).")
-      .def_readonly("reason", &SearchResult::reason)
-      .def_property_readonly("rho", &optional_rho)  // stopped or interrupted: the best found so far
+      .def_readonly("reason", &SearchResult::reason, "why not optimal (\"\" when optimal)", "why not optimal (\"\" when optimal)")
+      .def_property_readonly("rho", &optional_rho, "ρ of the optimum (None when none was solved)")  // stopped or interrupted: the best found so far
       .def_property_readonly(
           "lower_bound",
           [](const SearchResult& r) {
@@ -281,10 +281,10 @@ void wrap_search(py::module_& m) {
           },
           "A proven lower bound on the optimum rho (rho itself when optimal; None when stopped before every "
           "candidate had one, or infeasible).")
-      .def_readonly("optimum_index", &SearchResult::optimum_index)
-      .def_readonly("optimum", &SearchResult::optimum)
+      .def_readonly("optimum_index", &SearchResult::optimum_index, "the optimum's candidate index (-1: none)")
+      .def_readonly("optimum", &SearchResult::optimum, "the optimum's Evaluation (None when none)")
       .def_readonly("top", &SearchResult::top, "The `top` best candidates, best first, each evaluated.")
-      .def_readonly("top_index", &SearchResult::top_index)
+      .def_readonly("top_index", &SearchResult::top_index, "the k best candidates' indices, best first (top=k)")
       .def_property_readonly(
           "base_best",
           [](const SearchResult& r) -> py::object {
@@ -315,7 +315,7 @@ void wrap_search(py::module_& m) {
           },
           "With keep_values=True: every feasible candidate (dict of index, value, kind: \"exact\" "
           "(value is rho_C), \"lower_bound\" (rho_C >= value), \"infeasible\", \"unknown\"); else None.")
-      .def_property_readonly("stats", [](const SearchResult& r) { return stats_dict(r.stats); });
+      .def_property_readonly("stats", [](const SearchResult& r) { return stats_dict(r.stats); }, "counts and times (dict): candidates, feasible, rejected, LPs, seconds");
 
   m.def(
       "diagnose",
@@ -360,13 +360,13 @@ void wrap_search(py::module_& m) {
                             "upper = ρ_in ≥ ρ_exact ≥ lower = ρ_out.")
       .def_readonly("inscribed", &BracketResult::inscribed, "The search with inscribed pyramids (safe for the real cone).")
       .def_readonly("circumscribed", &BracketResult::circumscribed, "The search with circumscribed pyramids.")
-      .def_property_readonly("upper", [](const BracketResult& b) { return optional_rho(b.inscribed); })
-      .def_property_readonly("lower", [](const BracketResult& b) { return optional_rho(b.circumscribed); })
+      .def_property_readonly("upper", [](const BracketResult& b) { return optional_rho(b.inscribed); }, "ρ under the inscribed pyramid (≥ ρ_exact)")
+      .def_property_readonly("lower", [](const BracketResult& b) { return optional_rho(b.circumscribed); }, "ρ under the circumscribed pyramid (≤ ρ_exact)")
       .def_property_readonly("width", [](const BracketResult& b) {
         const py::object up = optional_rho(b.inscribed), low = optional_rho(b.circumscribed);
         return up.is_none() || low.is_none() ? py::object(py::none())
                                               : py::object(py::float_(b.upper() - b.lower()));
-      });
+      }, "upper − lower");
   m.def(
       "solve_bracket",
       [](const Scenario& s, const py::object& threads, bool exhaustive, double epsilon, double time_limit) {
