@@ -427,8 +427,10 @@ def torque_bars(ax, finger_names, torques, rho: float, sym: str, where: str, lim
     if grouped:
         labels = [f"{j + 1}" for ts in torques for j in range(len(ts))]
     for k, v in enumerate(vals):
-        ax.annotate(f"{v:+.3f}", (k, v), xytext=(0, 3 if v >= 0 else -3), textcoords="offset points", ha="center",
-                    va="bottom" if v >= 0 else "top", fontsize=6 if grouped else 8)
+        label = f"{v:+.3f}"
+        ax.annotate("0" if label in ("+0.000", "-0.000") else label, (k, v), xytext=(0, 3 if v >= 0 else -3), textcoords="offset points", ha="center",
+                    va="bottom" if v >= 0 else "top", fontsize=6 if grouped else 8,
+                    rotation=90 if grouped else 0)  # many bars: upright labels of neighbours overlapped
     ax.axhline(rho, color="red", ls="--", lw=1, label=f"±{sym} = ±{rho:.4f} {'' if ratio else 'N·m'}".rstrip())
     ax.axhline(-rho, color="red", ls="--", lw=1)
     ax.axhline(0, color="black", lw=0.6)
@@ -444,7 +446,7 @@ def torque_bars(ax, finger_names, torques, rho: float, sym: str, where: str, lim
             start += len(ts)
         ax.set_xlabel("joint, per finger", fontsize=8, labelpad=22)
     ax.set_ylabel("joint torque over its limit, τ_k / τ_max,k" if ratio else "joint torque τ [N·m]")
-    ax.set_ylim(-1.15 * rho, 1.15 * rho)
+    ax.set_ylim(-(1.35 if grouped else 1.15) * rho, (1.35 if grouped else 1.15) * rho)  # room for the labels
     ax.legend(fontsize=8, loc=legend_loc)
     ax.set_title(f"joint torques at the worst case ({where})", fontsize=10)
     ax.grid(True, axis="y", lw=0.3)

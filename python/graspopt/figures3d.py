@@ -401,6 +401,12 @@ def grasp_figure(scene: SpatialScene, start: int = 0):
     return fig
 
 
+# The paper's names, in one line for a reader who has not read it.
+GLOSSARY = ("B_r: the reference pose, where the contacts are chosen;  pose k: the k-th pose of the workspace S_B "
+            "the grasp must hold through;  worst case: the pose, required acceleration (RAS) and force (REFS) "
+            "needing the largest torque ρ")
+
+
 def _title(scene: SpatialScene, k: int) -> str:
     parts = [f"{scene.name}: the grasp at {scene.pose_name(k)}"]
     if scene.rho is not None:
@@ -409,7 +415,7 @@ def _title(scene: SpatialScene, k: int) -> str:
         parts.append("the worst case: contact forces (N) and friction pyramids")
     note = f"hand: {scene.hand_note}; " if scene.hand_note else ""
     return (", ".join(parts) + f"<br><sup>{note}lengths in m; drag to turn; the slider below: B_r, then each pose "
-            "of S_B</sup>")
+            f"of S_B<br>{GLOSSARY}</sup>")
 
 
 def grasp_html(scene: SpatialScene, path, start: int = 0) -> Path:
@@ -421,6 +427,9 @@ def grasp_html(scene: SpatialScene, path, start: int = 0) -> Path:
 
 # ----------------------------------------------------------------------------------------------- grasp.png
 LIGHT = np.array([-0.4, -0.5, 0.77])  # from the viewer's upper left
+
+
+OBJECT_COLOUR = (0.85, 0.62, 0.3)  # a warm tan: distinct from every finger's colour and from the grey palm
 
 
 def _faces(mesh: Mesh, colour, alpha=1.0, shade=True):
@@ -441,12 +450,11 @@ def _collection(ax, faces, colours, **kw):
 
 
 def _draw_pose(ax, scene: SpatialScene, k: int, lo, hi):
-    # Drawn in this order (computed_zorder off): the translucent object, the
-    # hand as one collection (so its parts hide each other correctly), then
-    # pyramids, forces and contacts over everything, seen through the object.
+    # Drawn in this order (computed_zorder off): the hand as one collection
+    # (so its parts hide each other correctly), the translucent object over
+    # it (so that it is seen where it is in front, and the hand through it),
+    # then pyramids, forces and contacts over everything.
     ax.computed_zorder = False
-    _collection(ax, *_faces((scene.placed_object(k), scene.object_triangles), (0.75, 0.75, 0.75), 0.25, shade=False),
-                edgecolors=(0, 0, 0, 0.12), linewidths=0.3)
     faces, colours = [], []
     for i, meshes in enumerate(scene.fingers[k]):
         for m in meshes:
@@ -458,6 +466,8 @@ def _draw_pose(ax, scene: SpatialScene, k: int, lo, hi):
         faces += f
         colours += c
     _collection(ax, faces, colours, linewidths=0)
+    _collection(ax, *_faces((scene.placed_object(k), scene.object_triangles), OBJECT_COLOUR, 0.3, shade=True),
+                edgecolors=(0.35, 0.25, 0.1, 0.5), linewidths=0.4)
     if k == scene.worst_pose and scene.forces:
         s = force_scale(scene)
         for c, f in zip(scene.contacts[k], scene.forces):
@@ -497,7 +507,7 @@ def draw_grasp(scene: SpatialScene):
         ax = fig.add_subplot(gs[-1])
         torque_bars(ax, [scene.finger_name(i) for i in range(len(scene.torques))], scene.torques, scene.rho, "ρ",
                     scene.pose_name(scene.worst_pose), legend_loc="best")  # clear of the bars' value labels
-    handles = [Patch(facecolor=(0.8, 0.8, 0.8, 0.5), edgecolor="0.5", label="object")]
+    handles = [Patch(facecolor=mcolors.to_rgba(OBJECT_COLOUR, 0.45), edgecolor=(0.35, 0.25, 0.1), label="object")]
     handles += [Patch(facecolor=finger_colour(i), label=scene.finger_name(i)) for i in range(scene.finger_count)]
     if any(scene.palm):
         handles.append(Patch(facecolor="dimgrey", label="palm"))
@@ -517,7 +527,8 @@ def draw_grasp(scene: SpatialScene):
     head = f"{scene.name}: the grasp" + (f", ρ = {scene.rho:.4g} N·m" if scene.rho is not None else "")
     note = f"; hand: {scene.hand_note}" if scene.hand_note else ""
     fig.suptitle(head + f" (lengths in m{note})", fontsize=11)
-    fig.subplots_adjust(left=0.02, right=0.98, top=0.9, bottom=0.16)
+    fig.text(0.5, 0.925, GLOSSARY, ha="center", va="top", fontsize=8, color="0.3")
+    fig.subplots_adjust(left=0.02, right=0.98, top=0.86, bottom=0.16)
     return fig
 
 
