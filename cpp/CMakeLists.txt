@@ -71,19 +71,29 @@ if(GRASPOPT_SANITIZE)
   target_link_options(graspopt PUBLIC -fsanitize=${GRASPOPT_SANITIZE})
 endif()
 
+# In a wheel (scikit-build-core) the library, its headers and its CMake package go under the Python package
+# (graspopt/lib, graspopt/include), not into site-packages' root; `python -m graspopt --cmakedir` names the
+# CMake folder, as pybind11's does. Elsewhere the usual GNU layout of the prefix.
+if(SKBUILD)
+  set(GRASPOPT_INSTALL_LIBDIR graspopt/lib)
+  set(GRASPOPT_INSTALL_INCLUDEDIR graspopt/include)
+else()
+  set(GRASPOPT_INSTALL_LIBDIR ${CMAKE_INSTALL_LIBDIR})
+  set(GRASPOPT_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR})
+endif()
 install(TARGETS graspopt EXPORT graspoptTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY include/graspopt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(EXPORT graspoptTargets NAMESPACE graspopt:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/graspopt)
+  ARCHIVE DESTINATION ${GRASPOPT_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${GRASPOPT_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${GRASPOPT_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/graspopt DESTINATION ${GRASPOPT_INSTALL_INCLUDEDIR})
+install(EXPORT graspoptTargets NAMESPACE graspopt:: DESTINATION ${GRASPOPT_INSTALL_LIBDIR}/cmake/graspopt)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/graspoptConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/graspoptConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/graspopt)
+  INSTALL_DESTINATION ${GRASPOPT_INSTALL_LIBDIR}/cmake/graspopt)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/graspoptConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/graspoptConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/graspoptConfigVersion.cmake
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/graspopt)
+  DESTINATION ${GRASPOPT_INSTALL_LIBDIR}/cmake/graspopt)
 
 if(GRASPOPT_BUILD_TESTS)
   add_subdirectory(tests)

@@ -63,6 +63,23 @@ def _non_negative_int(text: str) -> int:
     return v
 
 
+def cmake_dir() -> Path:
+    """The installed C++ library's CMake package: graspopt/lib/cmake/graspopt inside this Python package."""
+    return Path(__file__).resolve().parent / "lib" / "cmake" / "graspopt"
+
+
+class _PrintAndExit(argparse.Action):
+    """Like argparse's version action: print `text()` and exit 0."""
+
+    def __init__(self, option_strings, dest, text, **kwargs):
+        super().__init__(option_strings, dest, **kwargs)
+        self.text = text
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(self.text())
+        parser.exit(EXIT_OK)
+
+
 def _c_int(text: str) -> int:
     """A count, seed or index the core takes as a C int (beyond it the binding raised a TypeError)."""
     v = _non_negative_int(text)
@@ -134,6 +151,8 @@ def make_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="graspopt", description="Optimal grasps under required acceleration and equilibrium-force "
                                              "sets (Watanabe & Yoshikawa 2003).")
     p.add_argument("--version", action="version", version=f"graspopt {_core.__version__}")
+    p.add_argument("--cmakedir", action=_PrintAndExit, nargs=0, text=lambda: str(cmake_dir()),
+                   help="print the folder of graspopt's CMake package (find_package(graspopt) with -Dgraspopt_DIR=...)")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
 
