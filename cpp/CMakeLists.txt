@@ -41,6 +41,7 @@ set(GRASPOPT_SOURCES
   # Hands from URDF and the general inverse kinematics (docs/decisions.md,
   # "Hands from URDF, and inverse kinematics").
   src/urdf_hand.cpp
+  src/urdf_checks.cpp
   src/general_ik.cpp
   # Meshes (assimp), collision geometry and queries (FCL), the hand as one
   # thing (docs/decisions.md, "Collision geometry").
@@ -59,7 +60,7 @@ target_link_libraries(graspopt PUBLIC Eigen3::Eigen ${orocos_kdl_LIBRARIES} fcl 
 # toml++ header-only (its headers only; scenario_file.hpp includes them): the
 # Debian target would link its shared library instead.
 target_include_directories(graspopt PUBLIC $<BUILD_INTERFACE:${TOMLPLUSPLUS_INCLUDE_DIRS}>)
-target_link_libraries(graspopt PRIVATE urdfdom::urdfdom_model)  # urdf_hand.cpp only; no urdfdom in the headers
+target_link_libraries(graspopt PRIVATE urdfdom::urdfdom_model)  # urdf_hand.cpp, urdf_checks.cpp (with its TinyXML); no urdfdom in the headers
 target_link_libraries(graspopt PRIVATE assimp::assimp)  # mesh.cpp only; no assimp in the headers
 target_compile_features(graspopt PUBLIC cxx_std_17)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

@@ -2,6 +2,7 @@
 
 #include "graspopt/collision.hpp"
 #include "input_file.hpp"
+#include "urdf_checks.hpp"
 
 #include <kdl/chain.hpp>
 #include <kdl/segment.hpp>
@@ -102,6 +103,16 @@ const char* type_name(int type) {
 
 bool moving(const urdf::Joint& j) { return j.type != urdf::Joint::FIXED; }
 
+// The link that child joint k of `link` leads to: urdfdom fills child_joints and child_links in
+// step (one lookup per joint, where a search of child_links made a palm of n fixed links O(n²)).
+const urdf::Link* child_of(const urdf::Link& link, size_t k) {
+  const std::string& name = link.child_joints[k]->child_link_name;
+  if (k < link.child_links.size() && link.child_links[k]->name == name) return link.child_links[k].get();
+  for (const auto& c : link.child_links)
+    if (c->name == name) return c.get();
+  return nullptr;
+}
+
 // Refuses what a graspopt finger cannot represent.
 void check_joint(const urdf::Joint& j) {
   const std::string where = "joint " + in_quotes(j.name) + " (" + in_quotes(j.parent_link_name) + " -> " +
@@ -189,14 +200,14 @@ void fold(const urdf::Link& link, const Pose& pose, const GeometryReading& readi
 // `skip`, the path's next joint), added into `body` (frame of `link`).
 void add_fixed_subtree(const urdf::Link& link, const Pose& pose, const urdf::Joint* skip, const std::string& finger_link,
                        const GeometryReading& reading, Part& part) {
-  for (const auto& j : link.child_joints) {
+  for (size_t k = 0; k < link.child_joints.size(); ++k) {
+    const auto& j = link.child_joints[k];
     if (j.get() == skip) continue;
     check_joint(*j);
     if (moving(*j))
       fail("joint " + in_quotes(j->name) + " moves link " + in_quotes(j->child_link_name) + ", which hangs off finger link " +
            in_quotes(finger_link) + " but is not on the palm-to-tip path: the finger would drop its mass");
-    for (const auto& c : link.child_links) {
-      if (c->name != j->child_link_name) continue;
+    if (const urdf::Link* c = child_of(link, k)) {
       const Pose at = pose * to_pose(j->parent_to_joint_origin_transform);
       fold(*c, at, reading, part);
       add_fixed_subtree(*c, at, nullptr, finger_link, reading, part);
@@ -298,11 +309,11 @@ Finger convert(const urdf::ModelInterface& model, const std::string& palm, const
 void add_palm_shapes(const urdf::Link& link, const Pose& pose, const GeometryReading& reading,
                      std::vector<Shape>& shapes) {
   for (const Shape& s : link_shapes(link, reading)) shapes.push_back(s.placed(pose * s.pose()));
-  for (const auto& j : link.child_joints) {
+  for (size_t k = 0; k < link.child_joints.size(); ++k) {
+    const auto& j = link.child_joints[k];
     if (moving(*j)) continue;
-    for (const auto& c : link.child_links)
-      if (c->name == j->child_link_name)
-        add_palm_shapes(*c, pose * to_pose(j->parent_to_joint_origin_transform), reading, shapes);
+    if (const urdf::Link* c = child_of(link, k))
+      add_palm_shapes(*c, pose * to_pose(j->parent_to_joint_origin_transform), reading, shapes);
   }
 }
 
@@ -332,6 +343,30 @@ UrdfHandParts convert_all(const urdf::ModelInterfaceSharedPtr& model, const std:
   return parts;
 }
 
+// urdfdom's model of `text`, after graspopt's own checks of the text (urdf_checks.hpp) and
+// before the links' shapes are trusted; `what` names the text in messages ("file 'x'").
+urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& text, const std::string& what) {
+  auto refuse = [&what](const std::string& problem) {
+    return UrdfHandError(UrdfHandError::Part::File, -1, "urdf: " + what + ", " + problem);
+  };
+  internal::UrdfLinkCounts counts;
+  try {
+    counts = internal::check_urdf_text(text);
+  } catch (const internal::UrdfTextError& e) {
+    throw refuse(e.what());
+  }
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text);
+  if (!model)
+    throw UrdfHandError(UrdfHandError::Part::File, -1,
+                        "urdf: " + what + " is not a valid URDF (urdfdom could not parse it; its message is on stderr)");
+  try {
+    internal::check_urdf_model(counts, *model);
+  } catch (const internal::UrdfTextError& e) {
+    throw refuse(e.what());
+  }
+  return model;
+}
+
 urdf::ModelInterfaceSharedPtr parse_file(const std::string& path) {
   std::string text;
   try {
@@ -339,20 +374,10 @@ urdf::ModelInterfaceSharedPtr parse_file(const std::string& path) {
   } catch (const internal::InputFileError& e) {
     throw UrdfHandError(UrdfHandError::Part::File, -1, "urdf: cannot open file " + in_quotes(path) + ": " + e.what());
   }
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text);
-  if (!model)
-    throw UrdfHandError(UrdfHandError::Part::File, -1,
-                        "urdf: file " + in_quotes(path) + " is not a valid URDF (urdfdom could not parse it; its message is on stderr)");
-  return model;
+  return parse_urdf(text, "file " + in_quotes(path));
 }
 
-urdf::ModelInterfaceSharedPtr parse_text(const std::string& xml) {
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
-  if (!model)
-    throw UrdfHandError(UrdfHandError::Part::File, -1,
-                        "urdf: the text is not a valid URDF (urdfdom could not parse it; its message is on stderr)");
-  return model;
-}
+urdf::ModelInterfaceSharedPtr parse_text(const std::string& xml) { return parse_urdf(xml, "the URDF text"); }
 
 }  // namespace
 

@@ -48,6 +48,10 @@ target_compile_definitions(test_scenario_file PRIVATE GRASPOPT_EXAMPLES_DIR="${P
 # URDF hands and the general IK.
 graspopt_add_test(test_urdf)
 target_compile_definitions(test_urdf PRIVATE GRASPOPT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+# The URDF text checks of issue 24 against TinyXML itself (urdfdom's parser), internal (cpp/src).
+graspopt_add_test(test_urdf_limits)
+target_include_directories(test_urdf_limits PRIVATE ${PROJECT_SOURCE_DIR}/cpp/src)
+target_link_libraries(test_urdf_limits PRIVATE urdfdom::urdfdom_model)
 graspopt_add_test(test_solid)
 graspopt_add_test(test_spatial_lp)
 graspopt_add_test(test_spatial_step1)

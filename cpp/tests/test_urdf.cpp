@@ -363,3 +363,28 @@ TEST(UrdfErrors, MissingFileAndMalformedText) {
   }
   EXPECT_MESSAGE(error_of("<robot name=\"r\"><link name=\"a\"></robot>"), "not a valid URDF", "urdf");
 }
+// Issue 24: what urdfdom dropped without a word, and trees that are not trees (docs/decisions.md,
+// "URDF limits (issue 24)"); tests/test_urdf_limits.py has every attribute.
+TEST(UrdfErrors, NonFiniteNumbersAreNamed) {
+  const std::string nan_mass =
+      "<link name=\"l1\"><inertial><mass value=\"nan\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" "
+      "iyz=\"0\" izz=\"1\"/></inertial></link>";
+  EXPECT_MESSAGE(error_of(robot(nan_mass + link("l2") + joint("j1", "revolute", "palm", "l1") +
+                                joint("j2", "revolute", "l1", "l2"))),
+                 "link 'l1' <inertial>", "<mass value=\"nan\">: expected a finite number");
+  std::string j2 = joint("j2", "revolute", "l1", "l2");
+  j2.replace(j2.find("0 0 1"), 5, "0 0 inf");
+  EXPECT_MESSAGE(error_of(robot(link("l1") + link("l2") + joint("j1", "revolute", "palm", "l1") + j2)), "joint 'j2'",
+                 "<axis xyz=\"0 0 inf\">");
+}
+TEST(UrdfErrors, SelfLoopsTwoParentsAndCycles) {
+  const std::string base = link("l1") + link("l2") + joint("j1", "revolute", "palm", "l1") + joint("j2", "revolute", "l1", "l2");
+  EXPECT_MESSAGE(error_of(robot(base + joint("self", "fixed", "l2", "l2"))), "joint 'self'",
+                 "link 'l2' is both its parent and its child");
+  EXPECT_MESSAGE(error_of(robot(base + joint("twice", "fixed", "palm", "l2"))), "joint 'twice'",
+                 "already the child of joint 'j2'");
+  EXPECT_MESSAGE(error_of(robot(base + link("b1") + link("b2") + joint("jb1", "fixed", "b2", "b1") +
+                                joint("jb2", "fixed", "b1", "b2")),
+                          "palm", "b1"),
+                 "joints 'jb1', 'jb2' form a cycle", "link 'b1' is its own ancestor");
+}

@@ -17,6 +17,16 @@ namespace graspopt {
 
 /// The largest URDF file read (a regular file only: a FIFO or a device is refused before it is read).
 inline constexpr std::size_t kMaxUrdfFileBytes = std::size_t{64} << 20;
+/// What a URDF's text may hold, checked in one pass before urdfdom (and its TinyXML, which
+/// recurses per element) reads it; docs/decisions.md, "URDF limits (issue 24)".
+/// Elements open at once: robot/link/collision/geometry/box is 5.
+inline constexpr int kMaxUrdfDepth = 64;
+/// XML nodes (elements, attributes, texts, comments): TinyXML keeps each (about 220 bytes).
+inline constexpr std::size_t kMaxUrdfNodes = 1'000'000;
+/// Attributes of one element (TinyXML compares each with every earlier one).
+inline constexpr int kMaxUrdfAttributes = 256;
+/// Joints from the root link down to any link.
+inline constexpr int kMaxUrdfChainJoints = 1000;
 
 /// \brief The fingers of the URDF file at `path`, one per tip link, each from
 /// `palm` to its tip. Finger k is named tips[k]; its hand frame is the palm
@@ -29,7 +39,11 @@ inline constexpr std::size_t kMaxUrdfFileBytes = std::size_t{64} << 20;
 ///   is not there, a tip not below the palm, and each unsupported construct
 ///   (prismatic, floating, planar joints, mimic joints, a moving link without
 ///   <inertial>, a moving joint hanging off a finger's path), naming the joint
-///   or link and what is wrong.
+///   or link and what is wrong; and, for any link or joint of the file, for
+///   text beyond the limits above, a number graspopt uses that is not finite
+///   (or a negative mass or size), a joint from a link to itself, a link with
+///   two parents and joints forming a cycle, naming the line, link or joint
+///   and attribute.
 std::vector<Finger> load_urdf_fingers(const std::string& path, const std::string& palm,
                                       const std::vector<std::string>& tips);
 
