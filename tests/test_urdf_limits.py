@@ -260,6 +260,53 @@ def test_hand_urdf_dev_zero_is_refused(tmp_path):
     assert time.monotonic() - t0 < 5
 
 
+# ------------------------------------------------------------------------------------------ descriptions
+def test_a_deeply_nested_description_is_refused_naming_the_field():
+    """build() of a dict nested 30,000 deep crashed (SIGSEGV): the C++ conversion recursed per level."""
+    r = run_child("""
+        import graspopt
+        d = cur = {}
+        for _ in range(30000):
+            cur["x"] = {}
+            cur = cur["x"]
+        try:
+            graspopt.scenario_file.build(d)
+        except graspopt.ScenarioError as e:
+            print(e.field.count("x"), e.detail)
+        """)
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert r.stdout.strip() == "200 tables and lists nested deeper than 200"
+
+
+def test_a_description_that_holds_itself_is_refused_naming_the_field():
+    """d["x"] = d crashed build() the same way."""
+    r = run_child("""
+        import graspopt
+        d = {}
+        d["x"] = d
+        l = []
+        l.append(l)
+        for description in (d, {"hand": {"base_segments": l}}):
+            try:
+                graspopt.scenario_file.build(description)
+            except graspopt.ScenarioError as e:
+                print(e)
+        """)
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert r.stdout.splitlines() == [
+        "<description>: x: the description holds itself here (a table or list inside itself)",
+        "<description>: hand.base_segments[0]: the description holds itself here (a table or list inside itself)"]
+
+
+def test_a_list_shared_by_two_fields_is_not_a_cycle():
+    """The same list object under two keys is a plain description (only a container inside itself is refused)."""
+    import tomllib
+    d = tomllib.loads((REPO / "examples/paper-case1.toml").read_text())
+    fingers = d["hand"]["fingers"]
+    fingers[1]["links"] = fingers[0]["links"]
+    graspopt.build(d)
+
+
 # ------------------------------------------------------------------------------------------ collision queries
 def test_collision_queries_refuse_infinite_joint_angles(tmp_path):
     """NaN joint angles aborted the process in FCL (fixed); ±inf are refused the same way, by every query."""

@@ -25,38 +25,71 @@ using graspopt::ScenarioError;
 
 std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 
+/// The walk through a description: its name in messages, and the dicts and
+/// lists open on the way to the current value. The C++ conversion recurses per
+/// level, so a dict nested 30,000 deep, or one that holds itself
+/// (d["x"] = d), overflowed the stack (SIGSEGV, issue 24): both are refused
+/// before the next level is entered, naming the field.
+struct Walk {
+  const std::string& source;
+  std::vector<PyObject*> open;
+};
+
+/// One open dict or list of the walk, for as long as it is converted.
+class Level {
+ public:
+  Level(py::handle container, const std::string& path, Walk& walk) : walk_(walk) {
+    if (std::find(walk.open.begin(), walk.open.end(), container.ptr()) != walk.open.end())
+      throw ScenarioError(walk.source, path, "the description holds itself here (a table or list inside itself)");
+    if (walk.open.size() >= static_cast<size_t>(graspopt::kMaxDescriptionDepth))
+      throw ScenarioError(walk.source, path,
+                          "tables and lists nested deeper than " + std::to_string(graspopt::kMaxDescriptionDepth));
+    walk.open.push_back(container.ptr());
+  }
+  ~Level() { walk_.open.pop_back(); }
+  Level(const Level&) = delete;
+  Level& operator=(const Level&) = delete;
+
+ private:
+  Walk& walk_;
+};
+
 /// A description value as a TOML value, handed to `put`; numpy arrays and
 /// scalars count as the lists and numbers they hold.
 template <class Put>
-void convert(py::handle v, const std::string& path, const std::string& source, Put&& put);
+void convert(py::handle v, const std::string& path, Walk& walk, Put&& put);
 
-toml::table to_table(py::handle d, const std::string& path, const std::string& source) {
+toml::table to_table(py::handle d, const std::string& path, Walk& walk) {
+  const Level level(d, path, walk);
   toml::table t;
   uint32_t order = 0;
   for (auto item : py::reinterpret_borrow<py::dict>(d)) {
     if (!PyUnicode_Check(item.first.ptr()))
-      throw ScenarioError(source, path, "expected a table with string keys, got the key " + py::repr(item.first).cast<std::string>());
+      throw ScenarioError(walk.source, path,
+                          "expected a table with string keys, got the key " + py::repr(item.first).cast<std::string>());
     const std::string k = item.first.cast<std::string>();
     // the dict's order stands in for a file's: unknown keys are reported first-listed first
     toml::source_region where;
     where.begin = where.end = toml::source_position{++order, 1};
     const toml::key key(k, where);
-    convert(item.second, join(path, k), source, [&](auto&& x) { t.insert_or_assign(key, std::move(x)); });
+    convert(item.second, join(path, k), walk, [&](auto&& x) { t.insert_or_assign(key, std::move(x)); });
   }
   return t;
 }
 
-toml::array to_array(py::handle seq, const std::string& path, const std::string& source) {
+toml::array to_array(py::handle seq, const std::string& path, Walk& walk) {
+  const Level level(seq, path, walk);
   toml::array a;
   size_t i = 0;
   for (auto x : py::reinterpret_borrow<py::iterable>(seq)) {
-    convert(x, path + "[" + std::to_string(i++) + "]", source, [&](auto&& y) { a.push_back(std::move(y)); });
+    convert(x, path + "[" + std::to_string(i++) + "]", walk, [&](auto&& y) { a.push_back(std::move(y)); });
   }
   return a;
 }
 
 template <class Put>
-void convert(py::handle v, const std::string& path, const std::string& source, Put&& put) {
+void convert(py::handle v, const std::string& path, Walk& walk, Put&& put) {
+  const std::string& source = walk.source;
   PyObject* o = v.ptr();
   if (PyBool_Check(o)) {
     put(o == Py_True);
@@ -70,11 +103,11 @@ void convert(py::handle v, const std::string& path, const std::string& source, P
   } else if (PyUnicode_Check(o)) {
     put(v.cast<std::string>());
   } else if (PyDict_Check(o)) {
-    put(to_table(v, path, source));
+    put(to_table(v, path, walk));
   } else if (PyList_Check(o) || PyTuple_Check(o)) {
-    put(to_array(v, path, source));
+    put(to_array(v, path, walk));
   } else if (py::isinstance<py::array>(v) || py::isinstance(v, py::module_::import("numpy").attr("generic"))) {
-    convert(v.attr("tolist")(), path, source, std::forward<Put>(put));
+    convert(v.attr("tolist")(), path, walk, std::forward<Put>(put));
   } else if (v.is_none()) {
     throw ScenarioError(source, path, "expected a value, got None");
   } else {
@@ -173,7 +206,8 @@ void wrap_scenario_file(py::module_& m) {
         if (!PyDict_Check(description.ptr()))
           throw ScenarioError(source, "", "expected a table (a description dict), got " +
                                               py::str(description.get_type().attr("__name__")).cast<std::string>());
-        const toml::table table = to_table(description, "", source);
+        Walk walk{source, {}};
+        const toml::table table = to_table(description, "", walk);
         return to_python(graspopt::build_scenario(table, source, default_name, base_dir), description);
       },
       py::arg("description"), py::arg("source") = "<description>", py::arg("default_name") = "scenario",

@@ -23,6 +23,10 @@ inline constexpr const char* kScenarioFormat = "graspopt-scenario/1";
 inline constexpr std::size_t kMaxScenarioFileBytes = std::size_t{64} << 20;
 /// Deepest nesting of parentheses and signs in a number written as an expression.
 inline constexpr int kMaxExpressionDepth = 200;
+/// Deepest nesting of tables and lists in a description dict (graspopt.build): the bindings
+/// convert it level by level, so deeper ones (and a dict that holds itself) are refused first.
+/// A scenario nests about five (the point hand.base_segments[0][1] is in the fifth); the bound is kMaxExpressionDepth's.
+inline constexpr int kMaxDescriptionDepth = kMaxExpressionDepth;
 
 /// \brief The file's `[solver]` table (defaults when absent). The cone options
 /// go into Scenario::cones.
