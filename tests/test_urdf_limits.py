@@ -307,6 +307,25 @@ def test_a_list_shared_by_two_fields_is_not_a_cycle():
     graspopt.build(d)
 
 
+# ------------------------------------------------------------------------------------------ inverse kinematics
+@pytest.mark.parametrize("big", [1e155, 1e300])
+def test_ik_never_answers_ok_with_nan_angles(big):
+    """A point in the tip link 1e155 m out made every squared distance overflow: "ok" with NaN angles."""
+    finger = graspopt.urdf_fingers_from_string(hand(), "palm", ["a_tip"])[0]
+    far = np.array([big, 0.0, 0.0])
+    for point, target in ((far, far), (far, np.zeros(3)), (np.zeros(3), far), (np.zeros(3), np.array([big, big, 0]))):
+        for r in (graspopt.inverse_kinematics(finger, np.eye(4), point, target),
+                  graspopt.GeneralIk(finger).solve(np.eye(4), point, target)):
+            assert r.status == graspopt.IkStatus.UNREACHABLE, r
+            assert not r and np.all(np.isfinite(r.q))
+            assert "inf m" not in r.reason  # distances are measured without overflow
+    # A finite target that overflows on its way into the finger's frame is unreachable, not a ValueError.
+    base = np.eye(4)
+    base[:3, 3] = [-1.7e308, 0.0, 0.0]
+    r = graspopt.inverse_kinematics(finger, base, np.zeros(3), np.array([1.7e308, 0.0, 0.0]))
+    assert r.status == graspopt.IkStatus.UNREACHABLE, r
+
+
 # ------------------------------------------------------------------------------------------ collision queries
 def test_collision_queries_refuse_infinite_joint_angles(tmp_path):
     """NaN joint angles aborted the process in FCL (fixed); ±inf are refused the same way, by every query."""

@@ -25,6 +25,10 @@ constexpr double kPlaneTolerance = 1e-9;
 // A start that ends with ‖Jᵀ r̂‖ below this (m, the rate the error can still
 // fall) has settled at a stationary point of the error: a local minimum.
 constexpr double kStationary = 1e-7;
+// The solver squares distances (½‖p(q) − target‖²): beyond this (m) they would overflow a
+// double, and a point or target this far is refused as unreachable (issue 24: a point at
+// 1e155 m came back "ok" with NaN angles).
+constexpr double kMaxDistance = 1e150;
 
 Eigen::Vector3d from_kdl(const KDL::Vector& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
 
@@ -285,9 +289,17 @@ struct GeneralIk::Impl {
       result.reason = why.str();
       return result;
     }
-    const double reach = reach_links + point.norm();
-    const double distance = dims == 2 ? target.head<2>().norm() : target.norm();
-    if (distance > reach + options.tolerance) {
+    const double offset = point.stableNorm();  // stableNorm: 1e155 m is 1e155 m, not inf
+    if (!(offset <= kMaxDistance)) {
+      result.status = IkStatus::Unreachable;
+      why << "the point is " << offset << " m from the tip link's origin, beyond the " << kMaxDistance
+          << " m within which the solver's squared distances stay finite";
+      result.reason = why.str();
+      return result;
+    }
+    const double reach = reach_links + offset;
+    const double distance = dims == 2 ? target.head<2>().stableNorm() : target.stableNorm();
+    if (!(distance <= reach + options.tolerance)) {
       result.status = IkStatus::Unreachable;
       result.error = distance - reach;
       why << "target is " << distance << " m from the first joint, beyond the finger's reach of " << reach << " m";
@@ -305,7 +317,7 @@ struct GeneralIk::Impl {
       x = x.cwiseMax(lower).cwiseMin(upper);  // exactly within: the solvers keep to the bounds up to rounding
       const double err = e.error(x);
       best_error = std::min(best_error, err);
-      if (err > options.tolerance) return;
+      if (!(err <= options.tolerance) || !x.allFinite()) return;  // NaN is never on target
       if (redundant && options.solver == IkSolver::Slsqp) nearest_to_rest(e, x, rest);
       // The redundancy rule (and, for a non-redundant finger, the choice
       // among its branches): nearest q_rest; the earlier start on a tie.
@@ -334,7 +346,7 @@ struct GeneralIk::Impl {
       Eigen::VectorXd x = starts[i];
       descend(e, x, free_lo, free_hi);
       free_error = std::min(free_error, e.error(x));
-      if (e.error(x) <= options.tolerance)
+      if (e.error(x) <= options.tolerance && x.allFinite())
         outside.push_back(x);
       else
         all_stationary = all_stationary && stationary(e, x);
@@ -394,7 +406,15 @@ GeneralIkResult GeneralIk::solve_local(const Eigen::Vector3d& point, const Eigen
 GeneralIkResult GeneralIk::solve(const Pose& base, const Eigen::Vector3d& point, const Eigen::Vector3d& target,
                                  const std::optional<Eigen::VectorXd>& q_rest) const {
   check::finite(target, "target");
-  return impl_->solve(point, finger_frame(base) * target, q_rest);
+  const Eigen::Vector3d local = finger_frame(base) * target;
+  if (!local.allFinite()) {  // a finite target can overflow when moved into the finger's frame
+    GeneralIkResult result;
+    result.status = IkStatus::Unreachable;
+    result.error = kInf;
+    result.reason = "target is beyond the range of a double in the finger's frame";
+    return result;
+  }
+  return impl_->solve(point, local, q_rest);
 }
 
 GeneralIkResult inverse_kinematics(const Finger& finger, const Pose& base, const Eigen::Vector3d& point,

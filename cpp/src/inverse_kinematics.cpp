@@ -69,6 +69,7 @@ IkStatus PlanarTwoLinkIk::solve(const Pose& base, const Eigen::Vector3d& target,
 
 IkStatus PlanarTwoLinkIk::solve_in_frame(const Eigen::Vector3d& p, Eigen::Vector2d (&out)[2], int& count) const {
   count = 0;
+  if (!p.allFinite()) return IkStatus::Unreachable;  // a finite target overflowed into the finger's frame
   if (std::abs(p.z()) > kPlaneTolerance) return IkStatus::Unreachable;  // off the finger's plane
 
   // Tip = l1 e(u) + l2 e(u + c), u = q1 + β1, c = q2 + β2 - β1.

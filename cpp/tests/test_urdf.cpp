@@ -14,6 +14,7 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <utility>
 
 using namespace graspopt;
 using Eigen::Matrix3d;
@@ -267,6 +268,28 @@ TEST(GeneralIk, MatchesClosedFormTwoLink) {
   }
   std::printf("closed form vs general IK: status equal %d/%d, q equal %d/%d\n", statuses, total, same, compared);
   EXPECT_GE(compared, 1000);
+}
+
+TEST(GeneralIk, NeverOkWithNonFiniteAngles) {
+  // A point in the tip link at 1e155 m made every squared distance overflow: "ok" with NaN angles.
+  const std::string xml =
+      "<robot name='r'><link name='palm'/>"
+      "<link name='l1'><inertial><mass value='0.1'/><inertia ixx='1e-5' ixy='0' ixz='0' iyy='1e-5' iyz='0' izz='1e-5'/></inertial></link>"
+      "<link name='l2'><inertial><mass value='0.1'/><inertia ixx='1e-5' ixy='0' ixz='0' iyy='1e-5' iyz='0' izz='1e-5'/></inertial></link>"
+      "<joint name='j1' type='revolute'><parent link='palm'/><child link='l1'/><axis xyz='0 0 1'/>"
+      "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint>"
+      "<joint name='j2' type='revolute'><parent link='l1'/><child link='l2'/><origin xyz='0.05 0 0'/><axis xyz='0 1 0'/>"
+      "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint></robot>";
+  const Finger f = urdf_fingers_from_string(xml, "palm", {"l2"}).front();
+  for (const double big : {1e155, 1e300}) {
+    const Eigen::Vector3d far(big, 0.0, 0.0);
+    for (const auto& [point, target] : {std::pair{far, far}, std::pair{far, Eigen::Vector3d::Zero().eval()},
+                                        std::pair{Eigen::Vector3d::Zero().eval(), far}}) {
+      const GeneralIkResult r = inverse_kinematics(f, Pose::Identity(), point, target);
+      EXPECT_EQ(r.status, IkStatus::Unreachable) << r.reason;
+      EXPECT_TRUE(r.q.allFinite());
+    }
+  }
 }
 
 // ---- what the URDF reader refuses --------------------------------------
