@@ -14,6 +14,7 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <utility>
 
 using namespace graspopt;
 using Eigen::Matrix3d;
@@ -269,6 +270,28 @@ TEST(GeneralIk, MatchesClosedFormTwoLink) {
   EXPECT_GE(compared, 1000);
 }
 
+TEST(GeneralIk, NeverOkWithNonFiniteAngles) {
+  // A point in the tip link at 1e155 m made every squared distance overflow: "ok" with NaN angles.
+  const std::string xml =
+      "<robot name='r'><link name='palm'/>"
+      "<link name='l1'><inertial><mass value='0.1'/><inertia ixx='1e-5' ixy='0' ixz='0' iyy='1e-5' iyz='0' izz='1e-5'/></inertial></link>"
+      "<link name='l2'><inertial><mass value='0.1'/><inertia ixx='1e-5' ixy='0' ixz='0' iyy='1e-5' iyz='0' izz='1e-5'/></inertial></link>"
+      "<joint name='j1' type='revolute'><parent link='palm'/><child link='l1'/><axis xyz='0 0 1'/>"
+      "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint>"
+      "<joint name='j2' type='revolute'><parent link='l1'/><child link='l2'/><origin xyz='0.05 0 0'/><axis xyz='0 1 0'/>"
+      "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint></robot>";
+  const Finger f = urdf_fingers_from_string(xml, "palm", {"l2"}).front();
+  for (const double big : {1e155, 1e300}) {
+    const Eigen::Vector3d far(big, 0.0, 0.0);
+    for (const auto& [point, target] : {std::pair{far, far}, std::pair{far, Eigen::Vector3d::Zero().eval()},
+                                        std::pair{Eigen::Vector3d::Zero().eval(), far}}) {
+      const GeneralIkResult r = inverse_kinematics(f, Pose::Identity(), point, target);
+      EXPECT_EQ(r.status, IkStatus::Unreachable) << r.reason;
+      EXPECT_TRUE(r.q.allFinite());
+    }
+  }
+}
+
 // ---- what the URDF reader refuses --------------------------------------
 
 namespace {
@@ -362,4 +385,29 @@ TEST(UrdfErrors, MissingFileAndMalformedText) {
     EXPECT_MESSAGE(std::string(e.what()), "cannot open", "/nonexistent/hand.urdf");
   }
   EXPECT_MESSAGE(error_of("<robot name=\"r\"><link name=\"a\"></robot>"), "not a valid URDF", "urdf");
+}
+// Issue 24: what urdfdom dropped without a word, and trees that are not trees (docs/decisions.md,
+// "URDF limits (issue 24)"); tests/test_urdf_limits.py has every attribute.
+TEST(UrdfErrors, NonFiniteNumbersAreNamed) {
+  const std::string nan_mass =
+      "<link name=\"l1\"><inertial><mass value=\"nan\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" "
+      "iyz=\"0\" izz=\"1\"/></inertial></link>";
+  EXPECT_MESSAGE(error_of(robot(nan_mass + link("l2") + joint("j1", "revolute", "palm", "l1") +
+                                joint("j2", "revolute", "l1", "l2"))),
+                 "link 'l1' <inertial>", "<mass value=\"nan\">: expected a finite number");
+  std::string j2 = joint("j2", "revolute", "l1", "l2");
+  j2.replace(j2.find("0 0 1"), 5, "0 0 inf");
+  EXPECT_MESSAGE(error_of(robot(link("l1") + link("l2") + joint("j1", "revolute", "palm", "l1") + j2)), "joint 'j2'",
+                 "<axis xyz=\"0 0 inf\">");
+}
+TEST(UrdfErrors, SelfLoopsTwoParentsAndCycles) {
+  const std::string base = link("l1") + link("l2") + joint("j1", "revolute", "palm", "l1") + joint("j2", "revolute", "l1", "l2");
+  EXPECT_MESSAGE(error_of(robot(base + joint("self", "fixed", "l2", "l2"))), "joint 'self'",
+                 "link 'l2' is both its parent and its child");
+  EXPECT_MESSAGE(error_of(robot(base + joint("twice", "fixed", "palm", "l2"))), "joint 'twice'",
+                 "already the child of joint 'j2'");
+  EXPECT_MESSAGE(error_of(robot(base + link("b1") + link("b2") + joint("jb1", "fixed", "b2", "b1") +
+                                joint("jb2", "fixed", "b1", "b2")),
+                          "palm", "b1"),
+                 "joints 'jb1', 'jb2' form a cycle", "link 'b1' is its own ancestor");
 }
