@@ -2,8 +2,11 @@
 loads through package:// (example-robot-data); its candidate count is the
 one the file's own numbers give (palm placements x ordered tuples of
 distinct points, counted here from the TOML, not by the core); and a reduced
-copy of it (2 x 2 points per face, two palms) solved by branch and bound
-equals an exhaustive solve of the same copy (optimum, ρ, every count).
+copy of it (one palm: the nearer position, tilted, where the full example's
+optimum is) solved by branch and bound equals an exhaustive solve of the same
+copy (optimum, ρ, every count), and its ρ is the full example's.
+(Before issue 25 the copy had 2 x 2 points per face and two palms; with the
+whole finger checked that copy has no feasible candidate.)
 The full example's speed is bench/bench_spatial.py's, not asserted here."""
 
 from __future__ import annotations
@@ -63,10 +66,10 @@ def test_the_example_loads_with_the_count_its_numbers_give():
 def test_a_reduced_copy_branch_and_bound_equals_exhaustive():
     d = copy.deepcopy(description())
     d["name"] = "allegro-box-reduced"
-    d["object"]["candidates"] = {"per_side": 2}
-    d["search"]["bases"] = d["search"]["bases"][1:]  # two palms: the nearer position, unturned and tilted
+    d["search"]["bases"] = d["search"]["bases"][1:]  # one palm: the nearer position, tilted
+    d["search"]["orientations"] = d["search"]["orientations"][1:]
     s = graspopt.build(d)
-    assert s.candidate_count == expected_count(d) == 2 * math.perm(24, 4)
+    assert s.candidate_count == expected_count(d) == math.perm(54, 4)
     bnb = graspopt.solve(s, threads=1)
     full = graspopt.solve(s, threads=1, exhaustive=True)
     assert full.stats["method"] == "exhaustive" and bnb.stats["method"] == "branch-and-bound"
@@ -77,3 +80,6 @@ def test_a_reduced_copy_branch_and_bound_equals_exhaustive():
     assert bnb.optimum_index == full.optimum_index
     assert bnb.rho == pytest.approx(full.rho, rel=1e-12, abs=0)
     assert bnb.stats["lp_solves"] < full.stats["lp_solves"]
+    from test_contact_shape import RHO  # the full example's optimum (issue 25), on this palm
+
+    assert bnb.rho == pytest.approx(RHO, rel=1e-12, abs=0)

@@ -244,7 +244,7 @@ def test_a_urdf_hand_is_drawn_with_its_own_collision_shapes():
     from test_allegro_box import EXAMPLE
 
     sc = graspopt.load_file(str(EXAMPLE)).scenario
-    ev = graspopt.evaluate(sc, sc.candidate_at(18663805))  # the example's optimum (README)
+    ev = graspopt.evaluate(sc, sc.candidate_at(28224466))  # the example's optimum (README; issue 25)
     assert ev.feasible
     scene = figures3d.scene_from_evaluation(sc, ev)
     assert "collision shapes" in scene.hand_note

@@ -14,6 +14,7 @@
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/distance.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -46,20 +47,26 @@ std::string numbers(std::initializer_list<double> values, const char* between) {
 }  // namespace
 
 Shape::Shape(Kind kind, std::shared_ptr<const fcl::CollisionGeometry<double>> geometry, const Pose& pose,
-             std::string description)
-    : kind_(kind), geometry_(std::move(geometry)), pose_(pose), description_(std::move(description)) {}
+             std::string description, Eigen::Vector3d local_centre, double bound_radius)
+    : kind_(kind),
+      geometry_(std::move(geometry)),
+      pose_(pose),
+      description_(std::move(description)),
+      local_centre_(local_centre),
+      bound_radius_(bound_radius) {}
 
 Shape Shape::box(const Eigen::Vector3d& sides, const Pose& pose) {
   for (int i = 0; i < 3; ++i) require_size(sides[i], "box", "each side");
   require_pose(pose, "box");
   return Shape(Kind::Box, std::make_shared<fcl::Boxd>(sides), pose,
-               "box " + numbers({sides.x(), sides.y(), sides.z()}, " x "));
+               "box " + numbers({sides.x(), sides.y(), sides.z()}, " x "), Eigen::Vector3d::Zero(), 0.5 * sides.norm());
 }
 
 Shape Shape::sphere(double radius, const Pose& pose) {
   require_size(radius, "sphere", "radius");
   require_pose(pose, "sphere");
-  return Shape(Kind::Sphere, std::make_shared<fcl::Sphered>(radius), pose, "sphere r " + numbers({radius}, ""));
+  return Shape(Kind::Sphere, std::make_shared<fcl::Sphered>(radius), pose, "sphere r " + numbers({radius}, ""),
+               Eigen::Vector3d::Zero(), radius);
 }
 
 Shape Shape::cylinder(double radius, double length, const Pose& pose) {
@@ -67,7 +74,8 @@ Shape Shape::cylinder(double radius, double length, const Pose& pose) {
   require_size(length, "cylinder", "length");
   require_pose(pose, "cylinder");
   return Shape(Kind::Cylinder, std::make_shared<fcl::Cylinderd>(radius, length), pose,
-               "cylinder r " + numbers({radius}, "") + " length " + numbers({length}, ""));
+               "cylinder r " + numbers({radius}, "") + " length " + numbers({length}, ""), Eigen::Vector3d::Zero(),
+               std::hypot(radius, 0.5 * length));
 }
 
 Shape Shape::capsule(double radius, double length, const Pose& pose) {
@@ -76,7 +84,8 @@ Shape Shape::capsule(double radius, double length, const Pose& pose) {
     throw std::invalid_argument("capsule: length must be finite and non-negative");
   require_pose(pose, "capsule");
   return Shape(Kind::Capsule, std::make_shared<fcl::Capsuled>(radius, length), pose,
-               "capsule r " + numbers({radius}, "") + " length " + numbers({length}, ""));
+               "capsule r " + numbers({radius}, "") + " length " + numbers({length}, ""), Eigen::Vector3d::Zero(),
+               radius + 0.5 * length);
 }
 
 Shape Shape::mesh(const TriangleMesh& mesh, const Pose& pose) {
@@ -98,8 +107,13 @@ Shape Shape::mesh(const TriangleMesh& mesh, const Pose& pose) {
   model->addSubModel(mesh.vertices, triangles);
   model->endModel();
   model->computeLocalAABB();
-  return Shape(Kind::Mesh, model, pose,
-               "mesh of " + std::to_string(mesh.triangles.size()) + " triangles");
+  Eigen::Vector3d lo = mesh.vertices.front(), hi = lo;
+  for (const auto& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  const Eigen::Vector3d centre = 0.5 * (lo + hi);
+  double radius = 0.0;
+  for (const auto& v : mesh.vertices) radius = std::max(radius, (v - centre).norm());
+  return Shape(Kind::Mesh, model, pose, "mesh of " + std::to_string(mesh.triangles.size()) + " triangles", centre,
+               radius * (1.0 + 1e-12));
 }
 
 Shape Shape::fcl(std::shared_ptr<const fcl::CollisionGeometry<double>> geometry, const Pose& pose) {
@@ -113,6 +127,106 @@ Shape Shape::placed(const Pose& pose) const {
   Shape s = *this;
   s.pose_ = pose;
   return s;
+}
+
+Shape Shape::with_source(ShapeSource source) const {
+  Shape s = *this;
+  s.source_ = std::move(source);
+  return s;
+}
+
+namespace {
+
+// Does the ray p + t d (t > 0) cross triangle (a, b, c)? (Möller–Trumbore.)
+bool ray_crosses(const Eigen::Vector3d& p, const Eigen::Vector3d& d, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                 const Eigen::Vector3d& c) {
+  const Eigen::Vector3d e1 = b - a, e2 = c - a, h = d.cross(e2);
+  const double det = e1.dot(h);
+  if (std::abs(det) < 1e-300) return false;
+  const Eigen::Vector3d s = p - a;
+  const double u = s.dot(h) / det;
+  if (u < 0.0 || u > 1.0) return false;
+  const Eigen::Vector3d qv = s.cross(e1);
+  const double v = d.dot(qv) / det;
+  if (v < 0.0 || u + v > 1.0) return false;
+  return e2.dot(qv) / det > 0.0;
+}
+
+// The distance from p to triangle (a, b, c) (Ericson, Real-Time Collision Detection, 5.1.5).
+double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                               const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return ap.norm();
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0.0 && d4 <= d3) return bp.norm();
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return (p - (a + d1 / (d1 - d3) * ab)).norm();
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0.0 && d5 <= d6) return cp.norm();
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return (p - (a + d2 / (d2 - d6) * ac)).norm();
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
+    return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
+  const double denom = 1.0 / (va + vb + vc);
+  return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
+}
+
+}  // namespace
+
+double signed_distance(const Shape& shape, const Eigen::Vector3d& point) {
+  if (!point.allFinite()) throw std::invalid_argument("signed_distance: the point is not finite");
+  const Eigen::Vector3d p = shape.pose().inverse() * point;  // in the solid's own frame
+  const fcl::CollisionGeometry<double>& g = *shape.geometry();
+  switch (shape.kind()) {
+    case Shape::Kind::Box: {
+      const Eigen::Vector3d h = 0.5 * static_cast<const fcl::Boxd&>(g).side;
+      const Eigen::Vector3d q = p.cwiseAbs() - h;
+      return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+    }
+    case Shape::Kind::Sphere: return p.norm() - static_cast<const fcl::Sphered&>(g).radius;
+    case Shape::Kind::Cylinder: {
+      const auto& c = static_cast<const fcl::Cylinderd&>(g);
+      const Eigen::Vector2d q(std::hypot(p.x(), p.y()) - c.radius, std::abs(p.z()) - 0.5 * c.lz);
+      return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+    }
+    case Shape::Kind::Capsule: {
+      const auto& c = static_cast<const fcl::Capsuled&>(g);
+      const double z = std::clamp(p.z(), -0.5 * c.lz, 0.5 * c.lz);
+      return (p - Eigen::Vector3d(0.0, 0.0, z)).norm() - c.radius;
+    }
+    case Shape::Kind::Mesh: {
+      const auto& m = static_cast<const fcl::BVHModel<fcl::OBBRSSd>&>(g);
+      double d = kInf;
+      int crossings = 0;
+      const Eigen::Vector3d ray = Eigen::Vector3d(0.5773, 0.6137, 0.5389).normalized();  // no axis, no diagonal
+      for (int t = 0; t < m.num_tris; ++t) {
+        const fcl::Triangle& tri = m.tri_indices[t];
+        const Eigen::Vector3d &a = m.vertices[tri[0]], &b = m.vertices[tri[1]], &c = m.vertices[tri[2]];
+        d = std::min(d, point_triangle_distance(p, a, b, c));
+        crossings += ray_crosses(p, ray, a, b, c) ? 1 : 0;
+      }
+      return crossings % 2 == 1 ? -d : d;
+    }
+    case Shape::Kind::Fcl: break;
+  }
+  const Shape probe = Shape::sphere(1e-12, Pose(Eigen::Translation3d(point)));
+  const Clearance c = shape_clearance(shape, Pose::Identity(), probe, Pose::Identity());
+  return c.colliding ? 0.0 : c.distance + 1e-12;
+}
+
+void DisabledPairs::add(const std::string& link1, const std::string& link2) {
+  auto key = link1 < link2 ? std::make_pair(link1, link2) : std::make_pair(link2, link1);
+  const auto at = std::lower_bound(pairs_.begin(), pairs_.end(), key);
+  if (at == pairs_.end() || *at != key) pairs_.insert(at, std::move(key));
+}
+
+bool DisabledPairs::contains(const std::string& link1, const std::string& link2) const {
+  const auto key = link1 < link2 ? std::make_pair(link1, link2) : std::make_pair(link2, link1);
+  return std::binary_search(pairs_.begin(), pairs_.end(), key);
 }
 
 Clearance shape_clearance(const Shape& a, const Pose& frame_a, const Shape& b, const Pose& frame_b) {
@@ -138,17 +252,50 @@ Clearance shape_clearance(const Shape& a, const Pose& frame_a, const Shape& b, c
   return c;
 }
 
-Clearance shapes_clearance(const std::vector<Shape>& a, const Pose& frame_a, const std::vector<Shape>& b,
-                           const Pose& frame_b) {
+namespace {
+
+bool pair_disabled(const DisabledPairs* disabled, const Shape& a, const Shape& b) {
+  return disabled && !disabled->empty() && disabled->contains(a.source().link, b.source().link);
+}
+
+// shapes_clearance leaving out the pairs `disabled` holds, and a's shape `skip_a` (≥ 0).
+Clearance shapes_clearance_except(const std::vector<Shape>& a, const Pose& frame_a, const std::vector<Shape>& b,
+                                  const Pose& frame_b, const DisabledPairs* disabled, int skip_a = -1) {
   Clearance best;
   best.distance = kInf;
-  for (const Shape& sa : a)
+  for (size_t ia = 0; ia < a.size(); ++ia) {
+    if (static_cast<int>(ia) == skip_a) continue;
+    const Shape& sa = a[ia];
     for (const Shape& sb : b) {
+      if (pair_disabled(disabled, sa, sb)) continue;
       const Clearance c = shape_clearance(sa, frame_a, sb, frame_b);
       if (c.distance < best.distance || (c.colliding && !best.colliding)) best = c;
       if (best.colliding) return best;  // nothing is nearer than an overlap
     }
+  }
   return best;
+}
+
+}  // namespace
+
+Clearance shapes_clearance(const std::vector<Shape>& a, const Pose& frame_a, const std::vector<Shape>& b,
+                           const Pose& frame_b) {
+  return shapes_clearance_except(a, frame_a, b, frame_b, nullptr);
+}
+
+bool shapes_apart(const std::vector<Shape>& a, const Pose& frame_a, const std::vector<Shape>& b, const Pose& frame_b,
+                  double touch, const DisabledPairs* disabled) {
+  for (const Shape& sa : a) {
+    const Eigen::Vector3d ca = frame_a * sa.bound_centre();
+    for (const Shape& sb : b) {
+      // The spheres more than `touch` apart: so are the solids inside them.
+      if ((ca - frame_b * sb.bound_centre()).norm() - sa.bound_radius() - sb.bound_radius() > touch) continue;
+      if (pair_disabled(disabled, sa, sb)) continue;
+      const Clearance c = shape_clearance(sa, frame_a, sb, frame_b);
+      if (c.colliding || c.distance <= touch) return false;
+    }
+  }
+  return true;
 }
 
 std::vector<Pose> link_frames(const Finger& finger, const Pose& base, const Eigen::VectorXd& q) {
@@ -229,7 +376,9 @@ Clearance finger_finger_clearance(const std::vector<Finger>& fingers, const Hand
     for (size_t k = 0; k < frames[i].size(); ++k)
       for (size_t j = i; j < fingers.size(); ++j)
         for (size_t m = (j == i ? k + 2 : 0); m < frames[j].size(); ++m) {  // same finger: not adjacent
-          keep_nearer(best, shapes_clearance(geometry.links[i][k], frames[i][k], geometry.links[j][m], frames[j][m]),
+          keep_nearer(best,
+                      shapes_clearance_except(geometry.links[i][k], frames[i][k], geometry.links[j][m], frames[j][m],
+                                              &geometry.disabled),
                       link_label(fingers, geometry, i, k), link_label(fingers, geometry, j, m));
           if (best.colliding) return best;
         }
@@ -243,7 +392,8 @@ Clearance finger_palm_clearance(const std::vector<Finger>& fingers, const HandGe
   for (size_t i = 0; i < fingers.size(); ++i) {
     const std::vector<Pose> frames = link_frames(fingers[i], base, q[i]);
     for (size_t k = 1; k + 1 < frames.size(); ++k) {  // the first link sits on the palm
-      keep_nearer(best, shapes_clearance(geometry.palm, base, geometry.links[i][k], frames[k]), "palm",
+      keep_nearer(best, shapes_clearance_except(geometry.palm, base, geometry.links[i][k], frames[k], &geometry.disabled),
+                  "palm",
                   link_label(fingers, geometry, i, k));
       if (best.colliding) return best;
     }
@@ -253,16 +403,22 @@ Clearance finger_palm_clearance(const std::vector<Finger>& fingers, const HandGe
 
 std::vector<Clearance> finger_object_clearances(const std::vector<Finger>& fingers, const HandGeometry& geometry,
                                                 int finger, const Eigen::VectorXd& q, const Pose& base,
-                                                const std::vector<Shape>& object, const Pose& object_pose) {
+                                                const std::vector<Shape>& object, const Pose& object_pose,
+                                                int skip_tip_shape) {
   check_fits(fingers, geometry, nullptr);
   if (finger < 0 || finger >= static_cast<int>(fingers.size()))
     throw std::invalid_argument("finger index " + std::to_string(finger) + " is not among the " +
                                 std::to_string(fingers.size()) + " fingers");
+  const std::vector<std::vector<Shape>>& links = geometry.links[finger];
+  if (skip_tip_shape >= static_cast<int>(links.back().size()))
+    throw std::invalid_argument("skip_tip_shape " + std::to_string(skip_tip_shape) + ": the last link has " +
+                                std::to_string(links.back().size()) + " shapes");
   const std::vector<Pose> frames = link_frames(fingers[finger], base, q);
   std::vector<Clearance> out;
   for (size_t k = 0; k + 1 < frames.size(); ++k) {
+    const int skip = k + 2 == frames.size() ? skip_tip_shape : -1;  // the last link's
     Clearance c = nothing_yet();
-    keep_nearer(c, shapes_clearance(geometry.links[finger][k], frames[k], object, object_pose),
+    keep_nearer(c, shapes_clearance_except(links[k], frames[k], object, object_pose, nullptr, skip),
                 link_label(fingers, geometry, finger, k), "object");
     out.push_back(c);
   }

@@ -589,6 +589,9 @@ std::string package_file(const Reader& r, const std::string& at, const std::stri
                  " or holds it");
 }
 
+const char* const kPlanarIgnoresShapes =
+    "the planar step 1 does not use a URDF hand's collision shapes (it would be ignored): only for space = \"spatial\"";
+
 // `[hand] urdf = ..., palm = ...` with `[[hand.fingers]] tip, contact, rest`
 // (docs/scenario-format.md, "URDF hands"). The planar search runs such a hand
 // only when every finger is planar and touches with its tip link's origin.
@@ -601,15 +604,36 @@ Hand read_urdf_hand(const Reader& r, const Table& t, const std::vector<Table>& f
   fs::path urdf(package ? package_file(r, t.at("urdf"), name) : name);
   if (!package && urdf.is_relative() && !r.base_dir.empty()) urdf = fs::path(r.base_dir) / urdf;
   const std::string palm = r.string(t.raw("palm", "the palm link's name"), t.at("palm"));
+  std::string srdf;  // optional: the pairs the finger-finger and finger-palm checks skip
+  if (t.has("srdf")) {
+    if (!r.spatial()) r.fail(t.at("srdf"), kPlanarIgnoresShapes);
+    const std::string sname = r.string(t.get("srdf"), t.at("srdf"));
+    if (sname.empty()) r.fail(t.at("srdf"), "expected the SRDF file's name, got an empty string");
+    const bool spackage = sname.rfind("package://", 0) == 0;
+    fs::path sp(spackage ? package_file(r, t.at("srdf"), sname) : sname);
+    if (!spackage && sp.is_relative() && !r.base_dir.empty()) sp = fs::path(r.base_dir) / sp;
+    srdf = sp.string();
+  }
   std::vector<FingerSpec> specs;
   for (const Table& ft : fingers_t) {
     for (const std::string& key : kLinkHandFingerKeys)
       ft.forbid(key, "conflicts with 'hand.urdf': a URDF hand's finger is named by its 'tip' link");
     FingerSpec spec;
     spec.tip = r.string(ft.raw("tip", "the tip link's name"), ft.at("tip"));
-    if (const auto contact = ft.table("contact", {"centre", "radius"}, false)) {
+    if (const auto contact = ft.table("contact", {"centre", "radius", "shape"}, false)) {
       if (contact->has("centre")) spec.contact.centre = contact->vector("centre", 3);
       spec.contact.radius = contact->number("radius", 0.0, Sign::NonNegative);
+      if (contact->has("shape")) {  // the tip link's <collision> index, or a <collision> name
+        if (!r.spatial()) r.fail(contact->at("shape"), kPlanarIgnoresShapes);
+        const Node* v = contact->get("shape");
+        if (v->is_string())
+          spec.contact.shape = contact->string("shape", "");
+        else if (v->is_integer())
+          spec.contact.shape = static_cast<int>(contact->integer("shape", std::nullopt, 0, 1 << 20));
+        else
+          r.fail(contact->at("shape"), "expected the tip link's <collision> index (an integer >= 0, URDF order) or a "
+                                       "<collision> element's name (a string), got " + describe(v));
+      }
     }
     if (ft.has("rest")) {
       const toml::array& a = r.array(ft.get("rest"), ft.at("rest"), "an array of joint angles (rad), one per joint");
@@ -620,7 +644,9 @@ Hand read_urdf_hand(const Reader& r, const Table& t, const std::vector<Table>& f
   // The URDF loader's errors name the file, the palm or a finger: each becomes the field that asked for it.
   const auto model = r.core("hand", [&]() -> std::shared_ptr<const HandModel> {
     try {
-      return std::make_shared<const HandModel>(load_hand(urdf.string(), palm, specs));
+      return std::make_shared<const HandModel>(load_hand(urdf.string(), palm, specs, {}, srdf));
+    } catch (const SrdfError& e) {
+      r.fail(t.at("srdf"), e.what());
     } catch (const UrdfHandError& e) {
       if (e.part() == UrdfHandError::Part::Palm) r.fail(t.at("palm"), e.what());
       if (e.part() == UrdfHandError::Part::Finger) r.fail(fingers_t.at(e.finger()).at("tip"), e.what());
@@ -652,6 +678,7 @@ Hand read_hand(const Reader& r, const Table& t) {
   const std::vector<Table> fingers_t = t.tables("fingers", "an array of finger tables ([[hand.fingers]])", kFingerKeys);
   if (t.has("urdf")) return read_urdf_hand(r, t, fingers_t);
   t.forbid("palm", "only for a URDF hand ('hand.urdf')");
+  t.forbid("srdf", "only for a URDF hand ('hand.urdf')");
   for (const Table& ft : fingers_t)
     for (const std::string& key : kUrdfFingerKeys) ft.forbid(key, "only for a URDF hand ('hand.urdf')");
   const auto base = t.table("base", {"spacing"}, false);
@@ -1181,7 +1208,7 @@ LoadedScenario build_scenario(const toml::table& description, const std::string&
   s.space = top.string("space", "planar", {"planar", "spatial"}) == "spatial" ? Space::Spatial : Space::Planar;
   r.space = s.space;
   const int D = wrench_dim(s.space), d = point_dim(s.space);
-  s.hand = read_hand(r, *top.table("hand", {"fingers", "base", "base_segments", "urdf", "palm"}));
+  s.hand = read_hand(r, *top.table("hand", {"fingers", "base", "base_segments", "urdf", "palm", "srdf"}));
   s.object = read_object(r, *top.table("object", keys(r, {"shape", "width", "height", "vertices", "mass", "weight", "g",
                                                            "friction", "inertia", "candidates"},
                                                         {"size", "radius", "sides", "file", "scale", "density"})));

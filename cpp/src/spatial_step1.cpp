@@ -16,6 +16,7 @@
 #include "graspopt/general_ik.hpp"
 #include "graspopt/hand_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -77,6 +78,12 @@ class SpatialStep1 final : public Step1 {
       planar_.push_back(!urdf && f.planar() ? std::optional<PlanarFingerIk>(std::in_place, f) : std::nullopt);
       rest_.push_back(urdf ? urdf->specs()[i].rest : std::nullopt);
     }
+    if (urdf) {  // per link, one sphere about all its shapes: the finger pairs' first test
+      for (const auto& finger_links : urdf->geometry().links) {
+        link_bounds_.emplace_back();
+        for (const auto& shapes : finger_links) link_bounds_.back().push_back(bound_of(shapes));
+      }
+    }
   }
 
   bool base_clear(const Pose& palm) const override {
@@ -118,7 +125,7 @@ class SpatialStep1 final : public Step1 {
   }
 
   bool fingers_clear(const std::vector<const FingerTrack*>& fingers) const override {
-    return detail::tracks_clear(s_, fingers);
+    return detail::tracks_clear(s_, fingers) && (!s_.hand.urdf || urdf_fingers_clear(fingers));
   }
 
   void add_mechanics(FingerWorkspace& ws, FingerTrack& track) const override {
@@ -136,6 +143,66 @@ class SpatialStep1 final : public Step1 {
   }
 
  private:
+  // A sphere holding a set of shapes (in their carrier's frame); radius −inf: no shapes.
+  struct Bound {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    double radius = -std::numeric_limits<double>::infinity();
+  };
+  static Bound bound_of(const std::vector<Shape>& shapes) {
+    Bound b;
+    if (shapes.empty()) return b;
+    for (const Shape& sh : shapes) b.centre += sh.bound_centre();
+    b.centre /= static_cast<double>(shapes.size());
+    b.radius = 0.0;
+    for (const Shape& sh : shapes) b.radius = std::max(b.radius, (sh.bound_centre() - b.centre).norm() + sh.bound_radius());
+    return b;
+  }
+
+  // A URDF finger's collision shapes against the palm's and against its own
+  // links two or more joints apart (adjacent links share a joint, the first
+  // link sits on the palm); an SRDF's disabled pairs left out.
+  bool urdf_finger_self_clear(int finger_index, const std::vector<Pose>& frames, const Pose& palm) const {
+    const HandGeometry& g = s_.hand.urdf->geometry();
+    const auto& links = g.links[finger_index];
+    const double touch = s_.search.touch_tolerance;
+    const int n = static_cast<int>(links.size());
+    for (int k = 1; k < n; ++k)
+      if (!shapes_apart(g.palm, palm, links[k], frames[k], touch, &g.disabled)) return false;
+    for (int k = 0; k < n; ++k)
+      for (int m = k + 2; m < n; ++m)
+        if (!shapes_apart(links[k], frames[k], links[m], frames[m], touch, &g.disabled)) return false;
+    return true;
+  }
+
+  // Every pair of different URDF fingers, link by link, at B_r and every pose
+  // (after the segment test, so only for candidates that pass all else).
+  bool urdf_fingers_clear(const std::vector<const FingerTrack*>& fingers) const {
+    const HandModel& hand = *s_.hand.urdf;
+    const HandGeometry& g = hand.geometry();
+    const double touch = s_.search.touch_tolerance;
+    const size_t n = fingers.size();
+    std::vector<std::vector<Pose>> frames(n);
+    for (int pose = -1; pose < static_cast<int>(poses_.size()); ++pose) {
+      for (size_t i = 0; i < n; ++i) {
+        const FingerTrack& t = *fingers[i];
+        const FingerPose& fp = pose < 0 ? t.reference : t.poses[static_cast<size_t>(pose)];
+        frames[i] = link_frames(s_.hand.fingers[t.finger], t.palm(), Eigen::VectorXd(fp.q));
+      }
+      for (size_t i = 0; i < n; ++i)
+        for (size_t j = i + 1; j < n; ++j) {
+          const int fi = fingers[i]->finger, fj = fingers[j]->finger;
+          const auto &li = g.links[fi], &lj = g.links[fj];
+          for (size_t k = 0; k < li.size(); ++k)
+            for (size_t m = 0; m < lj.size(); ++m) {
+              const Bound &bi = link_bounds_[fi][k], &bj = link_bounds_[fj][m];
+              if ((frames[i][k] * bi.centre - frames[j][m] * bj.centre).norm() - bi.radius - bj.radius > touch) continue;
+              if (!shapes_apart(li[k], frames[i][k], lj[m], frames[j][m], touch, &g.disabled)) return false;
+            }
+        }
+    }
+    return true;
+  }
+
   // The planar closed form, for a target in the finger's plane.
   Rejection planar_ik(int finger, const Pose& palm, const Eigen::Vector3d& target, FingerPose& out) const {
     const PlanarFingerIk& ik = *planar_[finger];
@@ -194,13 +261,18 @@ class SpatialStep1 final : public Step1 {
     const Rejection r = mesh_ ? mesh_links(obj, target, out) : convex_links(obj.solid, target, out);
     if (r != Rejection::None) return r;
 
-    // A URDF finger's links are solids too (FCL): each but the tip link
-    // (which touches by construction) and an enveloping one must stay clear.
+    // A URDF finger's links are solids too (FCL): every shape of every link,
+    // the tip link's included, must stay clear of the object but the
+    // contact's own shape (HandModel::contact_shape) and an enveloping link's
+    // (docs/decisions.md, "The contact's shape, and the whole finger checked");
+    // then clear of the palm and of its own links.
     if (s_.hand.urdf) {
+      const Eigen::VectorXd q(out.q);
       const std::vector<Clearance> c =
-          s_.hand.urdf->finger_object(finger_index, Eigen::VectorXd(out.q), object_shapes_, obj.pose, palm);
-      for (int k = 0; k + 1 < links; ++k)
+          s_.hand.urdf->finger_object_except_contact(finger_index, q, object_shapes_, obj.pose, palm);
+      for (int k = 0; k < links; ++k)
         if (out.enveloping[k] < 0 && (c[k].colliding || c[k].distance <= touch)) return Rejection::LinkObject;
+      if (!urdf_finger_self_clear(finger_index, link_frames(finger, palm, q), palm)) return Rejection::FingerPalm;
     }
     return Rejection::None;
   }
@@ -313,6 +385,7 @@ class SpatialStep1 final : public Step1 {
   std::vector<GeneralIk> general_;     // per finger
   std::vector<std::optional<PlanarFingerIk>> planar_;
   std::vector<std::optional<Eigen::VectorXd>> rest_;
+  std::vector<std::vector<Bound>> link_bounds_;  // URDF hands: [finger][link], in the link's frame
 };
 
 }  // namespace

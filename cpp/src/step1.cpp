@@ -16,6 +16,7 @@ const char* to_string(Rejection r) {
     case Rejection::JointLimits: return "joint_limits";
     case Rejection::LinkObject: return "link_object";
     case Rejection::ContactChange: return "contact_change";
+    case Rejection::FingerPalm: return "finger_palm";
     case Rejection::FingerFinger: return "finger_finger";
   }
   return "?";

@@ -144,8 +144,11 @@ std::filesystem::path mesh_path(const std::string& filename, const GeometryReadi
 std::vector<Shape> link_shapes(const urdf::Link& link, const GeometryReading& reading) {
   std::vector<Shape> shapes;
   if (!reading.wanted) return shapes;
+  int index = -1;  // the <collision> element's place among the link's (ShapeSource)
   for (const auto& c : link.collision_array) {
+    ++index;
     if (!c || !c->geometry) continue;
+    const size_t before = shapes.size();
     const Pose at = to_pose(c->origin);
     const std::string where = "link " + in_quotes(link.name) + " <collision>: ";
     try {
@@ -175,6 +178,7 @@ std::vector<Shape> link_shapes(const urdf::Link& link, const GeometryReading& re
       if (message.rfind("urdf: ", 0) == 0) throw;
       fail(where + message);
     }
+    if (shapes.size() > before) shapes.back() = shapes.back().with_source(ShapeSource{link.name, index, c->name});
   }
   return shapes;
 }

@@ -3,6 +3,7 @@
 // separate 1-D minimisation), box–box, a mesh cube against a sphere, and the
 // URDF hands of tests/data with distances worked out by hand.
 #include "graspopt/collision.hpp"
+#include "graspopt/errors.hpp"
 #include "graspopt/hand_model.hpp"
 #include "graspopt/mesh.hpp"
 #include "graspopt/urdf_hand.hpp"
@@ -366,4 +367,135 @@ TEST(HandModel, SphereTipIkPutsTheCentreOffTheSurface) {
                std::invalid_argument);
   EXPECT_THROW(load_hand(kData + "/three_finger_hand.urdf", "palm", {FingerSpec{"a_tip", {}, VectorXd::Zero(2)}}),
                std::invalid_argument);
+}
+
+// ------------------------------------------------------------------ issue 25: the contact's shape, the whole finger
+
+// signed_distance against closed forms: a box's, a sphere's, a cylinder's, a
+// capsule's, and a cube mesh's (parity and distance to the surface), inside and out.
+TEST(Collision, SignedDistanceMatchesClosedForms) {
+  const Vector3d h(0.02, 0.01, 0.03);
+  const Pose pose = random_pose(0.05);
+  const Shape box = Shape::box(2 * h, pose), ball = Shape::sphere(0.02, pose);
+  const Shape cyl = Shape::cylinder(0.01, 0.04, pose), cap = Shape::capsule(0.01, 0.04, pose);
+  const Shape cube = Shape::mesh(cube_mesh(0.04), pose);
+  for (int trial = 0; trial < 300; ++trial) {
+    const Vector3d local(uniform(-0.05, 0.05), uniform(-0.05, 0.05), uniform(-0.05, 0.05));
+    const Vector3d p = pose * local;
+    const Vector3d q = local.cwiseAbs() - h;
+    const double box_sd = q.maxCoeff() > 0 ? point_box(local, h) : q.maxCoeff();
+    EXPECT_NEAR(signed_distance(box, p), box_sd, 1e-12) << trial;
+    EXPECT_NEAR(signed_distance(ball, p), local.norm() - 0.02, 1e-12) << trial;
+    const double radial = std::hypot(local.x(), local.y()) - 0.01, axial = std::abs(local.z()) - 0.02;
+    const double cyl_sd = std::max(radial, axial) > 0 ? Eigen::Vector2d(std::max(radial, 0.0), std::max(axial, 0.0)).norm()
+                                                      : std::max(radial, axial);
+    EXPECT_NEAR(signed_distance(cyl, p), cyl_sd, 1e-12) << trial;
+    EXPECT_NEAR(signed_distance(cap, p), point_segment(local, Vector3d(0, 0, -0.02), Vector3d(0, 0, 0.02)) - 0.01, 1e-12);
+    const Vector3d c = local.cwiseAbs() - Vector3d::Constant(0.02);
+    const double cube_sd = c.maxCoeff() > 0 ? point_box(local, Vector3d::Constant(0.02)) : c.maxCoeff();
+    EXPECT_NEAR(signed_distance(cube, p), cube_sd, 1e-12) << trial;
+  }
+}
+
+// shapes_apart: the same verdict as shapes_clearance's distance, with the
+// bounding spheres' shortcut; a disabled pair of source links is not asked.
+TEST(Collision, ShapesApartAgreesWithTheClearance) {
+  const std::vector<Shape> a{Shape::box(Vector3d(0.02, 0.01, 0.03), random_pose(0.01)), Shape::sphere(0.01, at(Vector3d(0.03, 0, 0)))};
+  const std::vector<Shape> b{Shape::capsule(0.005, 0.03, random_pose(0.01)), Shape::cylinder(0.01, 0.02, at(Vector3d(0, 0.02, 0)))};
+  int apart = 0, near = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Pose fa = random_pose(0.03), fb = random_pose(0.03);
+    const Clearance c = shapes_clearance(a, fa, b, fb);
+    const bool expected = !c.colliding && c.distance > 1e-9;
+    EXPECT_EQ(shapes_apart(a, fa, b, fb, 1e-9), expected) << trial;
+    (expected ? apart : near)++;
+    for (const Shape& s : a) EXPECT_LE((fa * s.bound_centre() - fa * s.pose().translation()).norm(), 1e-15);
+  }
+  EXPECT_GT(apart, 20);
+  EXPECT_GT(near, 20);
+  // A cube mesh's bounding sphere: about its vertices' box.
+  const Shape cube = Shape::mesh(cube_mesh(0.04), at(Vector3d(1, 2, 3)));
+  EXPECT_NEAR(cube.bound_radius(), std::sqrt(3.0) * 0.02, 1e-12);
+  EXPECT_LT((cube.bound_centre() - Vector3d(1, 2, 3)).norm(), 1e-15);
+  // Overlapping shapes from links "x" and "y": apart only when the pair is disabled.
+  const std::vector<Shape> x{Shape::sphere(0.01).with_source({"x", 0, ""})}, y{Shape::sphere(0.01).with_source({"y", 0, ""})};
+  DisabledPairs off;
+  EXPECT_FALSE(shapes_apart(x, Pose::Identity(), y, Pose::Identity(), 1e-9, &off));
+  off.add("y", "x");
+  EXPECT_TRUE(off.contains("x", "y"));
+  EXPECT_TRUE(shapes_apart(x, Pose::Identity(), y, Pose::Identity(), 1e-9, &off));
+}
+
+// Each URDF shape knows its link and <collision> index; the contact's shape by
+// default is the tip link's own shape the centre lies deepest in.
+TEST(HandModel, ContactShapeOfTheThreeFingerHand) {
+  const std::string urdf = kData + "/three_finger_hand.urdf";
+  const UrdfHandParts parts = load_urdf_hand_parts(urdf, "palm", {"a_tip", "b3_link", "c3_link"});
+  const auto& last = parts.geometry.links[0].back();
+  ASSERT_EQ(last.size(), 2u);
+  EXPECT_EQ(last[0].source().link, "a3_link");
+  EXPECT_EQ(last[0].source().index, 0);
+  EXPECT_EQ(last[1].source().link, "a_tip");
+  EXPECT_EQ(parts.geometry.palm[0].source().link, "palm");
+  // a_tip's sphere (r 0.008) holds the centre at the tip's origin: it, not a3_link's sphere.
+  FingerSpec a{"a_tip", {Vector3d::Zero(), 0.008, std::nullopt}, std::nullopt};
+  FingerSpec b{"b3_link", {}, std::nullopt}, c{"c3_link", {}, std::nullopt};
+  HandModel hand = load_hand(urdf, "palm", {a, b, c});
+  EXPECT_EQ(hand.contact_shape(0), 1);
+  // Named by index: a_tip's <collision> 0 is the same; a3_link's sphere is not a_tip's element.
+  a.contact.shape = 0;
+  EXPECT_EQ(load_hand(urdf, "palm", {a, b, c}).contact_shape(0), 1);
+  a.contact.shape = 1;
+  try {
+    load_hand(urdf, "palm", {a, b, c});
+    ADD_FAILURE() << "expected a FieldError";
+  } catch (const FieldError& e) {
+    EXPECT_EQ(e.field(), "fingers[0].contact.shape");
+    EXPECT_NE(std::string(e.detail()).find("has no <collision> element 1 (it has 1,"), std::string::npos) << e.detail();
+  }
+  // The contact's shape left out of the last link: +inf when it is the link's only other... here
+  // a3_link's sphere stays, so the last link's clearance is that sphere's.
+  a.contact.shape.reset();
+  hand = load_hand(urdf, "palm", {a, b, c});
+  const std::vector<Shape> ball{Shape::sphere(0.01)};
+  const Pose object = at(Vector3d(0.17, 0.0, 0.01));
+  const auto every = hand.finger_object(0, VectorXd::Zero(3), ball, object);
+  const auto except = hand.finger_object_except_contact(0, VectorXd::Zero(3), ball, object);
+  EXPECT_NEAR(every[2].distance, 0.17 - 0.14 - 0.008 - 0.01, 1e-9);          // a_tip's sphere nearest
+  EXPECT_NEAR(except[2].distance, 0.17 - (0.11 + 0.015) - 0.007 - 0.01, 1e-9);  // a3_link's
+  EXPECT_NEAR(except[0].distance, every[0].distance, 0.0);
+}
+
+TEST(Srdf, DisabledPairsAreRead) {
+  const std::string xml = R"(<?xml version="1.0"?>
+<robot name="hand">
+  <group name="fingers"><chain base_link="palm" tip_link="a_tip"/></group>
+  <disable_collisions link1="palm" link2="a1_link" reason="Adjacent"/>
+  <disable_collisions reason='Never' link2 = 'b2_link' link1='a2_link' />
+  <!-- <disable_collisions link1="palm" link2="c3_link" reason="commented out"/> -->
+  <disable_collisions_extra link1="palm" link2="b3_link"/>
+  <disable_collisions link1="a&amp;b" link2="c&#x41;"></disable_collisions>
+</robot>)";
+  const DisabledPairs pairs = srdf_disabled_pairs_from_string(xml);
+  EXPECT_EQ(pairs.size(), 3u);
+  EXPECT_TRUE(pairs.contains("a1_link", "palm"));
+  EXPECT_TRUE(pairs.contains("b2_link", "a2_link"));
+  EXPECT_TRUE(pairs.contains("a&b", "cA"));
+  EXPECT_FALSE(pairs.contains("palm", "c3_link"));
+  EXPECT_FALSE(pairs.contains("palm", "b3_link"));
+  EXPECT_THROW(srdf_disabled_pairs_from_string("<disable_collisions link1=\"palm\"/>"), SrdfError);
+  EXPECT_THROW(srdf_disabled_pairs_from_string("<disable_collisions link1=palm link2=\"x\"/>"), SrdfError);
+  EXPECT_THROW(read_srdf_disabled_pairs(scratch("none.srdf").string()), SrdfError);
+
+  // On the planar hand: the palm against link 1 of finger l (0.004 apart), then disabled.
+  const std::string urdf = kData + "/planar_two_finger_hand.urdf";
+  const auto srdf = scratch("planar.srdf");
+  write(srdf, "<robot><disable_collisions link1=\"palm\" link2=\"l2_link\"/>"
+              "<disable_collisions link1=\"palm\" link2=\"r2_link\"/></robot>");
+  const std::vector<FingerSpec> tips{{"l_tip", {}, std::nullopt}, {"r_tip", {}, std::nullopt}};
+  const std::vector<VectorXd> q{VectorXd::Zero(2), Eigen::Vector2d(kPi, 0)};
+  EXPECT_NEAR(load_hand(urdf, "palm", tips).finger_palm(q).distance, 0.004, kGjk);
+  const HandModel quiet = load_hand(urdf, "palm", tips, {}, srdf.string());
+  EXPECT_EQ(quiet.geometry().disabled.size(), 2u);
+  EXPECT_TRUE(std::isinf(quiet.finger_palm(q).distance));
 }

@@ -53,11 +53,24 @@ FingerSpec finger_spec(const py::handle& item, size_t i) {
     const auto c = typed<py::dict>(d["contact"], at + ".contact", "a dict {\"centre\": ..., \"radius\": ...}");
     for (const auto& kv : c) {
       const std::string key = py::str(kv.first);
-      if (key != "centre" && key != "radius")
-        throw py::value_error(at + ".contact." + key + ": unknown key (expected centre, radius)");
+      if (key != "centre" && key != "radius" && key != "shape")
+        throw py::value_error(at + ".contact." + key + ": unknown key (expected centre, radius, shape)");
     }
     if (c.contains("centre")) spec.contact.centre = typed<Eigen::Vector3d>(c["centre"], at + ".contact.centre", "3 numbers");
     if (c.contains("radius")) spec.contact.radius = typed<double>(c["radius"], at + ".contact.radius", "a number");
+    if (c.contains("shape") && !c["shape"].is_none()) {  // the tip link's <collision> index, or a <collision> name
+      const py::handle v = c["shape"];
+      if (py::isinstance<py::str>(v))
+        spec.contact.shape = v.cast<std::string>();
+      else if (py::isinstance<py::int_>(v) && !py::isinstance<py::bool_>(v)) {
+        const long k = v.cast<long>();
+        if (k < 0 || k > (1L << 20)) throw py::value_error(at + ".contact.shape: expected an index >= 0, got " + std::to_string(k));
+        spec.contact.shape = static_cast<int>(k);
+      } else {
+        throw py::type_error(at + ".contact.shape: expected the tip link's <collision> index (an int) or a <collision> "
+                             "name (a str), got " + py::str(py::type::handle_of(v).attr("__name__")).cast<std::string>());
+      }
+    }
   }
   if (d.contains("rest") && !d["rest"].is_none()) spec.rest = typed<Eigen::VectorXd>(d["rest"], at + ".rest", "a list of joint angles");
   return spec;
@@ -127,6 +140,14 @@ void wrap_hand(py::module_& m) {
           py::arg("vertices"), py::arg("triangles"), py::arg("pose") = kIdentity, "A triangle surface.")
       .def_property_readonly("kind", &Shape::kind)
       .def_property_readonly("pose", [](const Shape& s) { return from_pose(s.pose()); })
+      .def_property_readonly("link", [](const Shape& s) { return s.source().link; },
+                             "The URDF link it was read from ('' when not from a URDF).")
+      .def_property_readonly("collision_index", [](const Shape& s) { return s.source().index; },
+                             "Its <collision> element's index among its URDF link's (0-based), or -1.")
+      .def_property_readonly("collision_name", [](const Shape& s) { return s.source().name; },
+                             "Its <collision> element's name attribute ('' when none).")
+      .def("signed_distance", [](const Shape& s, const Eigen::Vector3d& p) { return signed_distance(s, p); },
+           py::arg("point"), "From a point in the carrier's frame: < 0 inside (minus the depth), > 0 outside.")
       .def("__repr__", [](const Shape& s) { return "Shape(" + s.description() + ")"; });
 
   py::class_<Clearance>(m, "Clearance", "How far apart two things are (m); 0 and colliding when they overlap.")
@@ -160,11 +181,24 @@ void wrap_hand(py::module_& m) {
           py::dict c;
           c["centre"] = s.contact.centre;
           c["radius"] = s.contact.radius;
+          if (s.contact.shape) {
+            if (const int* k = std::get_if<int>(&*s.contact.shape))
+              c["shape"] = *k;
+            else
+              c["shape"] = std::get<std::string>(*s.contact.shape);
+          }
           out.append(c);
         }
         return out;
       })
       .def("__len__", &HandModel::size)
+      .def_property_readonly("disabled_pairs", [](const HandModel& h) { return h.geometry().disabled.size(); },
+                             "How many link pairs the SRDF disabled (0 without one).")
+      .def("pair_disabled",
+           [](const HandModel& h, const std::string& a, const std::string& b) { return h.geometry().disabled.contains(a, b); },
+           py::arg("link1"), py::arg("link2"), "Did the SRDF disable this pair of URDF links?")
+      .def("contact_shape", &HandModel::contact_shape, py::arg("finger"),
+           "The contact's shape: an index into link_shapes(finger)[-1] (the last link's), or -1 when it has none.")
       .def_property_readonly("palm_shapes", [](const HandModel& h) { return h.geometry().palm; },
                              "The palm's collision shapes, in the palm frame.")
       .def(
@@ -262,6 +296,15 @@ void wrap_hand(py::module_& m) {
           py::arg("finger"), py::arg("q"), py::arg("object"), py::arg("object_pose") = kIdentity,
           py::arg("base") = kIdentity, "Per link of the finger: its clearance from the object (a Shape or a list).")
       .def(
+          "finger_object_except_contact",
+          [](const HandModel& h, int i, const Eigen::VectorXd& q, const py::object& object,
+             const Eigen::Matrix4d& object_pose, const Eigen::Matrix4d& base) {
+            return h.finger_object_except_contact(i, q, object_shapes(object), to_pose(object_pose), to_pose(base));
+          },
+          py::arg("finger"), py::arg("q"), py::arg("object"), py::arg("object_pose") = kIdentity,
+          py::arg("base") = kIdentity,
+          "As finger_object, the contact's shape (contact_shape) left out of the last link's: step 1's rule.")
+      .def(
           "palm_object",
           [](const HandModel& h, const py::object& object, const Eigen::Matrix4d& object_pose,
              const Eigen::Matrix4d& base) {
@@ -277,13 +320,14 @@ void wrap_hand(py::module_& m) {
 
   m.def(
       "load_hand",
-      [](const std::string& urdf, const std::string& palm, const py::sequence& fingers) {
+      [](const std::string& urdf, const std::string& palm, const py::sequence& fingers, const std::optional<std::string>& srdf) {
         std::vector<FingerSpec> specs;
         for (size_t i = 0; i < fingers.size(); ++i) specs.push_back(finger_spec(fingers[i], i));
-        return load_hand(urdf, palm, specs);
+        return load_hand(urdf, palm, specs, {}, srdf.value_or(""));
       },
-      py::arg("urdf"), py::kw_only(), py::arg("palm"), py::arg("fingers"),
-      "A URDF hand: fingers=[{\"tip\": link, \"contact\": {\"centre\": [x, y, z], \"radius\": r}, \"rest\": [...]}, ...].");
+      py::arg("urdf"), py::kw_only(), py::arg("palm"), py::arg("fingers"), py::arg("srdf") = py::none(),
+      "A URDF hand: fingers=[{\"tip\": link, \"contact\": {\"centre\": [x, y, z], \"radius\": r, \"shape\": k or name}, "
+      "\"rest\": [...]}, ...].");
 
   // For bench/bench_hands.py: one finger's FCL check against an object
   // (per link), timed inside C++ (no Python per call).

@@ -11,8 +11,10 @@
 #include "graspopt/mesh.hpp"
 #include "graspopt/types.hpp"
 
+#include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fcl {
@@ -21,6 +23,16 @@ class CollisionGeometry;
 }
 
 namespace graspopt {
+
+/// \brief Where a shape read from a URDF comes from: its URDF link, the
+/// index of its <collision> element among that link's (0-based, file
+/// order) and the element's `name` attribute (empty when it has none).
+/// A shape made otherwise has link "" and index −1.
+struct ShapeSource {
+  std::string link;
+  int index = -1;
+  std::string name;
+};
 
 /// \brief One solid and its pose in its carrier's frame. Its FCL geometry is
 /// built once (a mesh's bounding-volume tree too) and shared by copies.
@@ -47,15 +59,34 @@ class Shape {
   const std::shared_ptr<const fcl::CollisionGeometry<double>>& geometry() const { return geometry_; }
   /// E.g. "box 0.04 x 0.01 x 0.01", for messages and reports.
   const std::string& description() const { return description_; }
+  /// Where it was read from (URDF shapes), else link "" and index −1.
+  const ShapeSource& source() const { return source_; }
+  /// The same shape, its source recorded.
+  Shape with_source(ShapeSource source) const;
+  /// A sphere holding the whole solid, in the carrier's frame (radius +inf
+  /// for an FCL geometry of unknown extent): a cheap test before FCL.
+  Eigen::Vector3d bound_centre() const { return pose_ * local_centre_; }
+  double bound_radius() const { return bound_radius_; }
 
  private:
   Shape(Kind kind, std::shared_ptr<const fcl::CollisionGeometry<double>> geometry, const Pose& pose,
-        std::string description);
+        std::string description, Eigen::Vector3d local_centre = Eigen::Vector3d::Zero(),
+        double bound_radius = std::numeric_limits<double>::infinity());
   Kind kind_;
   std::shared_ptr<const fcl::CollisionGeometry<double>> geometry_;
   Pose pose_;
   std::string description_;
+  ShapeSource source_;
+  Eigen::Vector3d local_centre_;  // the bounding sphere's centre in the shape's own frame
+  double bound_radius_;
 };
+
+/// \brief The signed distance from `point` (in the carrier's frame) to the
+/// solid: < 0 inside (minus the depth), 0 on its surface, > 0 outside.
+/// Exact for box, sphere, cylinder and capsule; a mesh's magnitude is FCL's
+/// distance to its surface, its sign by ray parity (a closed mesh); an FCL
+/// geometry gives 0 when FCL finds the point in it, else FCL's distance.
+double signed_distance(const Shape& shape, const Eigen::Vector3d& point);
 
 /// \brief How far apart two things are. FCL's GJK converges to 1e-6 m: a
 /// distance is good to ±1e-6 m; FCL's closed forms (sphere with sphere, box,
@@ -74,6 +105,26 @@ Clearance shape_clearance(const Shape& a, const Pose& frame_a, const Shape& b, c
 Clearance shapes_clearance(const std::vector<Shape>& a, const Pose& frame_a, const std::vector<Shape>& b,
                            const Pose& frame_b);
 
+/// \brief Pairs of URDF links whose shapes are never checked against each
+/// other (an SRDF's <disable_collisions link1= link2=/>), by link name.
+class DisabledPairs {
+ public:
+  void add(const std::string& link1, const std::string& link2);
+  bool contains(const std::string& link1, const std::string& link2) const;
+  bool empty() const { return pairs_.empty(); }
+  size_t size() const { return pairs_.size(); }
+
+ private:
+  std::vector<std::pair<std::string, std::string>> pairs_;  // sorted, each (smaller, larger)
+};
+
+/// \brief Is every shape of `a` (at frame_a) more than `touch` from every
+/// shape of `b` (at frame_b), and overlapping none? Bounding spheres first:
+/// FCL sees only the pairs whose spheres come within `touch`. Pairs whose
+/// sources' links `disabled` holds are left out.
+bool shapes_apart(const std::vector<Shape>& a, const Pose& frame_a, const std::vector<Shape>& b, const Pose& frame_b,
+                  double touch, const DisabledPairs* disabled = nullptr);
+
 /// \brief A hand's collision shapes: the palm's in the palm (hand) frame, and
 /// per finger, per joint k, link k's in link k's frame (the frame of the URDF
 /// link moved by joint k; links fixed to it folded in).
@@ -81,6 +132,8 @@ struct HandGeometry {
   std::vector<Shape> palm;
   std::vector<std::vector<std::vector<Shape>>> links;  ///< [finger][link] → shapes
   std::vector<std::vector<std::string>> link_names;    ///< [finger][link] → the URDF link moved by joint k
+  /// Link pairs the finger–finger and finger–palm checks leave out (an SRDF's; empty: none).
+  DisabledPairs disabled;
 };
 
 /// \brief The frame of each link k of `finger` (joint k's rotation applied)
@@ -94,17 +147,22 @@ std::vector<Pose> link_frames(const Finger& finger, const Pose& base, const Eige
 /// finger–finger: every link pair of two different fingers, and links k, m of
 /// one finger with |k − m| ≥ 2 (adjacent links share a joint and touch by
 /// construction); finger–palm: the palm against every link but each finger's
-/// first (which sits on the palm). Links without shapes are skipped.
+/// first (which sits on the palm). Links without shapes are skipped, and so
+/// are shape pairs whose URDF links `geometry.disabled` holds.
 /// \throws std::invalid_argument when q or the geometry does not fit the fingers.
 Clearance finger_finger_clearance(const std::vector<Finger>& fingers, const HandGeometry& geometry,
                                   const std::vector<Eigen::VectorXd>& q, const Pose& base = Pose::Identity());
 Clearance finger_palm_clearance(const std::vector<Finger>& fingers, const HandGeometry& geometry,
                                 const std::vector<Eigen::VectorXd>& q, const Pose& base = Pose::Identity());
 /// Per link of finger `finger`: its clearance from the object (shapes in the
-/// object frame, placed at `object_pose` in the world).
+/// object frame, placed at `object_pose` in the world). `skip_tip_shape` ≥ 0
+/// leaves that shape of the last link out (its contact's shape,
+/// HandModel::contact_shape): the last link's clearance is then its other
+/// shapes' (+inf when it has no other).
 std::vector<Clearance> finger_object_clearances(const std::vector<Finger>& fingers, const HandGeometry& geometry,
                                                 int finger, const Eigen::VectorXd& q, const Pose& base,
-                                                const std::vector<Shape>& object, const Pose& object_pose);
+                                                const std::vector<Shape>& object, const Pose& object_pose,
+                                                int skip_tip_shape = -1);
 Clearance palm_object_clearance(const HandGeometry& geometry, const Pose& base, const std::vector<Shape>& object,
                                 const Pose& object_pose);
 

@@ -11,16 +11,27 @@
 #include "graspopt/general_ik.hpp"
 #include "graspopt/urdf_hand.hpp"
 
+#include <cstddef>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace graspopt {
 
-/// \brief Where a finger touches: a sphere fixed in its tip link (radius 0: a point).
+/// \brief Where a finger touches: a sphere fixed in its tip link (radius 0: a
+/// point), and the collision shape that carries it (docs/decisions.md, "The
+/// contact's shape, and the whole finger checked (issue 25)").
 struct TipContact {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< in the tip link's frame (m)
   double radius = 0.0;                               ///< m, ≥ 0
+  /// The contact's shape: an int K is the tip link's K-th <collision> element
+  /// (0-based, URDF order), a string the `name` attribute of a <collision> of
+  /// the tip link or of a link rigidly fixed to it (one only). Unset: the tip
+  /// link's shape the centre lies deepest in, else the one nearest it
+  /// (HandModel::contact_shape).
+  std::optional<std::variant<int, std::string>> shape;
 };
 
 /// \brief One finger of load_hand: its tip link, contact and rest posture.
@@ -43,6 +54,11 @@ class HandModel {
   const std::vector<Finger>& fingers() const { return fingers_; }
   const std::vector<FingerSpec>& specs() const { return specs_; }
   const HandGeometry& geometry() const { return geometry_; }
+  /// The contact's shape of finger i: an index into geometry().links[i].back()
+  /// (the last link's shapes, the tip link's and those fixed with it), or −1
+  /// when that link has no shapes. The only shape of the finger allowed to
+  /// touch the object (besides an enveloping link's).
+  int contact_shape(int i) const;
   int size() const { return static_cast<int>(fingers_.size()); }
   const Finger& finger(int i) const;
 
@@ -78,6 +94,9 @@ class HandModel {
   Clearance finger_palm(const std::vector<Eigen::VectorXd>& q, const Pose& base = Pose::Identity()) const;
   std::vector<Clearance> finger_object(int i, const Eigen::VectorXd& q, const std::vector<Shape>& object,
                                        const Pose& object_pose, const Pose& base = Pose::Identity()) const;
+  /// The same with the contact's shape left out of the last link's (step 1's rule).
+  std::vector<Clearance> finger_object_except_contact(int i, const Eigen::VectorXd& q, const std::vector<Shape>& object,
+                                                      const Pose& object_pose, const Pose& base = Pose::Identity()) const;
   Clearance palm_object(const std::vector<Shape>& object, const Pose& object_pose,
                         const Pose& base = Pose::Identity()) const;
 
@@ -87,12 +106,35 @@ class HandModel {
   std::vector<Finger> fingers_;
   HandGeometry geometry_;
   std::vector<GeneralIk> ik_;
+  std::vector<int> contact_shapes_;
 };
 
-/// \brief Reads the URDF at `path` (load_urdf_hand_parts) and makes the hand.
+/// \brief Reads the URDF at `path` (load_urdf_hand_parts) and makes the hand;
+/// `srdf` (optional, "" none) names an SRDF file whose disabled pairs
+/// (read_srdf_disabled_pairs) the finger–finger and finger–palm checks skip.
 /// \throws UrdfHandError (a std::invalid_argument) saying whether the file,
-///   the palm or finger k is to blame; std::invalid_argument for a bad spec.
+///   the palm or finger k is to blame; std::invalid_argument for a bad spec;
+///   SrdfError for an SRDF that cannot be read.
 HandModel load_hand(const std::string& path, const std::string& palm, const std::vector<FingerSpec>& fingers,
-                    const IkOptions& ik_options = {});
+                    const IkOptions& ik_options = {}, const std::string& srdf = "");
+
+/// \brief What read_srdf_disabled_pairs throws (a std::invalid_argument).
+class SrdfError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// The largest SRDF file read (a regular file only).
+inline constexpr std::size_t kMaxSrdfFileBytes = std::size_t{16} << 20;
+
+/// \brief The link pairs of an SRDF (MoveIt's semantic description) whose
+/// collisions are disabled: every `<disable_collisions link1="a" link2="b"
+/// .../>` element (any `reason`), outside XML comments. Nothing else of the
+/// SRDF is read (groups, end effectors, virtual joints are ignored).
+/// \throws SrdfError naming the file for one that cannot be read, and for a
+///   <disable_collisions> without both links.
+DisabledPairs read_srdf_disabled_pairs(const std::string& path);
+/// The same from SRDF text.
+DisabledPairs srdf_disabled_pairs_from_string(const std::string& xml);
 
 }  // namespace graspopt

@@ -28,6 +28,7 @@ enum class Rejection {
   JointLimits,    ///< reachable only outside the joint limits
   LinkObject,     ///< a link crosses or touches the object other than as allowed
   ContactChange,  ///< a finger's contacts differ from those at B_r
+  FingerPalm,     ///< a URDF finger's collision shapes touch the palm's, or its own links' two or more joints apart
   FingerFinger,   ///< two fingers touch (keep last: kRejectionKinds counts up to it)
 };
 constexpr size_t kRejectionKinds = static_cast<size_t>(Rejection::FingerFinger) + 1;
