@@ -13,3 +13,6 @@ get_target_property(TOMLPLUSPLUS_INCLUDE_DIRS tomlplusplus::tomlplusplus INTERFA
 find_package(urdfdom REQUIRED)      # target urdfdom::urdfdom_model
 # Mesh files (mesh.cpp): Debian's libassimp-dev, kept out of the public headers.
 find_package(assimp REQUIRED)       # target assimp::assimp
+# Convex hulls (solid.cpp): Debian's libqhull-dev, the reentrant C library qhull_r, kept out of the
+# public headers. Its CMake config (QhullConfig.cmake) names the target.
+find_package(Qhull REQUIRED)        # target Qhull::qhull_r

@@ -61,6 +61,7 @@ target_link_libraries(graspopt PUBLIC Eigen3::Eigen ${orocos_kdl_LIBRARIES} fcl 
 target_include_directories(graspopt PUBLIC $<BUILD_INTERFACE:${TOMLPLUSPLUS_INCLUDE_DIRS}>)
 target_link_libraries(graspopt PRIVATE urdfdom::urdfdom_model)  # urdf_hand.cpp only; no urdfdom in the headers
 target_link_libraries(graspopt PRIVATE assimp::assimp)  # mesh.cpp only; no assimp in the headers
+target_link_libraries(graspopt PRIVATE Qhull::qhull_r)  # solid.cpp only (convex_hull); no Qhull in the headers
 target_compile_features(graspopt PUBLIC cxx_std_17)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(graspopt PRIVATE -Wall -Wextra -Wpedantic)

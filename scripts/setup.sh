@@ -17,7 +17,7 @@ for arg in "$@"; do
 done
 
 PYTHON=${PYTHON:-python3}
-DEBIAN_PACKAGES=(g++ libeigen3-dev liborocos-kdl-dev libfcl-dev libnlopt-cxx-dev libtomlplusplus-dev liburdfdom-dev libassimp-dev)
+DEBIAN_PACKAGES=(g++ libeigen3-dev liborocos-kdl-dev libfcl-dev libnlopt-cxx-dev libtomlplusplus-dev liburdfdom-dev libassimp-dev libqhull-dev)
 command -v cmake >/dev/null 2>&1 || DEBIAN_PACKAGES+=(cmake)
 command -v ninja >/dev/null 2>&1 || DEBIAN_PACKAGES+=(ninja-build)
 # The C++ tests' framework. (ccache, when installed, is used by every build:

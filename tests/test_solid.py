@@ -117,3 +117,23 @@ def test_spatial_generators_by_hand():
     pose[:3, 3] = [0.1, 0.0, 0.0]
     acc = graspopt.axis_rotation_accelerations([pose], np.array([0, 0, 1.0]), np.zeros(3), [3.0, -3.0])
     assert np.allclose(acc[0][0], [0, 0.3, 0, 0, 0, 3.0]) and np.allclose(acc[0][1], [0, -0.3, 0, 0, 0, -3.0])
+
+
+def _sphere_points(n: int, radius: float, seed: int) -> np.ndarray:
+    p = np.random.default_rng(seed).normal(size=(n, 3))
+    return radius * p / np.linalg.norm(p, axis=1)[:, None]
+
+
+def test_a_polyhedron_object_of_2000_vertices_loads():
+    """Issue 24: the scenario reader's polyhedron hull (object.vertices) was O(n⁴): 400 vertices took 10 s,
+    2,000 hours. With Qhull (cpp/src/solid.cpp) they load at once; the C++ tests check hulls of 20,000."""
+    import tomllib
+    from pathlib import Path
+
+    d = tomllib.loads((Path(__file__).resolve().parents[1] / "examples" / "mug.toml").read_text())
+    d["object"] = {"shape": "polyhedron", "vertices": _sphere_points(2000, 0.04, 5).tolist(), "mass": 0.3,
+                   "friction": 0.6, "candidates": {"spacing": 0.01}}
+    scenario = graspopt.build(d, source="sphere.toml")
+    V, T = scenario.object.surface
+    assert len(V) == 2000 and len(T) == 2 * 2000 - 4  # every vertex on the hull, all faces triangles
+    assert len(scenario.object.candidates) > 0

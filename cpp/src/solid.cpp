@@ -3,10 +3,18 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <utility>
+
+// Qhull, reentrant (Debian's libqhull-dev): the hull of many points (convex_hull). Last: its macros.
+#include <libqhull_r/libqhull_r.h>
+#include <libqhull_r/geom_r.h>  // qh_getarea
 
 namespace graspopt {
 
@@ -33,25 +41,28 @@ double extent_of(const std::vector<Eigen::Vector3d>& points) {
   return e;
 }
 
-// Andrew's monotone chain in 2-D, counter-clockwise, collinear points dropped.
+// Andrew's monotone chain in 2-D, counter-clockwise; a point within tol of the chord of its neighbours on the
+// hull (on an edge) is dropped.
 std::vector<int> hull_2d(const std::vector<Eigen::Vector2d>& pts, const std::vector<int>& ids, double tol) {
   std::vector<int> order(pts.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
   std::sort(order.begin(), order.end(), [&](int a, int b) {
     return pts[a].x() < pts[b].x() || (pts[a].x() == pts[b].x() && pts[a].y() < pts[b].y());
   });
-  auto cross = [&](int o, int a, int b) {
-    return (pts[a] - pts[o]).x() * (pts[b] - pts[o]).y() - (pts[a] - pts[o]).y() * (pts[b] - pts[o]).x();
+  // a drops out between o and b: a right turn, or a within tol of the chord o b
+  auto drops = [&](int o, int a, int b) {
+    const Eigen::Vector2d u = pts[a] - pts[o], v = pts[b] - pts[o];
+    return u.x() * v.y() - u.y() * v.x() <= tol * v.norm();
   };
   std::vector<int> h(2 * order.size());
   size_t k = 0;
   for (int i : order) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], i) <= tol) --k;
+    while (k >= 2 && drops(h[k - 2], h[k - 1], i)) --k;
     h[k++] = i;
   }
   for (size_t t = order.size() - 1, lower = k + 1; t-- > 0;) {
     const int i = order[t];
-    while (k >= lower && cross(h[k - 2], h[k - 1], i) <= tol) --k;
+    while (k >= lower && drops(h[k - 2], h[k - 1], i)) --k;
     h[k++] = i;
   }
   h.resize(k - 1);
@@ -123,6 +134,109 @@ MassProperties scaled(double volume, const Eigen::Vector3d& centroid, const Eige
 
 // ------------------------------------------------------------------ hull
 
+namespace {
+
+// A cell of a uniform grid over space, hashed.
+struct Cell {
+  std::int64_t x, y, z;
+  bool operator==(const Cell& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+struct CellHash {
+  size_t operator()(const Cell& c) const {
+    std::uint64_t h = static_cast<std::uint64_t>(c.x) * 0x9E3779B97F4A7C15ull;
+    h ^= static_cast<std::uint64_t>(c.y) * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
+    h ^= static_cast<std::uint64_t>(c.z) * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
+    return static_cast<size_t>(h);
+  }
+};
+
+// Qhull's hull, read into plain arrays (indices of the points given to it).
+struct QhullFacets {
+  std::vector<Eigen::Vector3d> normal;      // outward unit
+  std::vector<std::vector<int>> vertices;   // point indices; the facet's plane passes near the first
+  std::vector<std::vector<int>> coplanar;   // the other points kept with the facet (Qc: coplanar, Qi: inside)
+  std::vector<std::vector<int>> neighbours;  // facet indices
+  std::vector<double> area;
+};
+
+// Runs qhull_r on the points with `options`; false (and Qhull's message in `error`) where Qhull fails.
+bool run_qhull(const std::vector<Eigen::Vector3d>& pts, const char* options, QhullFacets& out, std::string& error) {
+  // Qhull works about the points' bounding-box centre: its rounding is relative to their spread.
+  Eigen::Vector3d lo = pts.front(), hi = pts.front();
+  for (const auto& p : pts) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const Eigen::Vector3d centre = (lo + hi) / 2.0;
+  std::vector<coordT> coords;
+  coords.reserve(3 * pts.size());
+  for (const auto& p : pts)
+    for (int k = 0; k < 3; ++k) coords.push_back(p(k) - centre(k));
+  char* buffer = nullptr;
+  size_t buffer_size = 0;
+  FILE* messages = open_memstream(&buffer, &buffer_size);  // Qhull's errors and warnings: for our message only
+  qhT qh_qh;
+  qhT* qh = &qh_qh;
+  qh_zero(qh, messages);
+  std::string command = std::string("qhull ") + options;
+  const int code = qh_new_qhull(qh, 3, static_cast<int>(pts.size()), coords.data(), False, command.data(), nullptr,
+                                messages ? messages : stderr);
+  if (code == 0) {
+    std::unordered_map<const facetT*, int> index;
+    facetT* facet;
+    FORALLfacets index.emplace(facet, static_cast<int>(index.size()));
+    const size_t nf = index.size();
+    out.normal.assign(nf, Eigen::Vector3d::Zero());
+    out.vertices.assign(nf, {});
+    out.coplanar.assign(nf, {});
+    out.neighbours.assign(nf, {});
+    out.area.assign(nf, 0.0);
+    qh_getarea(qh, qh->facet_list);
+    FORALLfacets {
+      const int f = index.at(facet);
+      out.normal[f] = Eigen::Vector3d(facet->normal[0], facet->normal[1], facet->normal[2]);
+      out.area[f] = facet->isarea ? facet->f.area : 0.0;
+      vertexT *vertex, **vertexp;
+      FOREACHvertex_(facet->vertices) out.vertices[f].push_back(qh_pointid(qh, vertex->point));
+      if (facet->coplanarset) {
+        pointT *point, **pointp;
+        FOREACHpoint_(facet->coplanarset) out.coplanar[f].push_back(qh_pointid(qh, point));
+      }
+      facetT *neighbor, **neighborp;
+      FOREACHneighbor_(facet) {
+        const auto it = index.find(neighbor);
+        if (it != index.end()) out.neighbours[f].push_back(it->second);
+      }
+    }
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int curlong = 0, totlong = 0;
+  qh_memfreeshort(qh, &curlong, &totlong);
+  if (messages) {
+    std::fclose(messages);
+    if (code != 0) error = std::string(buffer, buffer_size);
+    std::free(buffer);
+  }
+  return code == 0;
+}
+
+// Whether the faces make a closed surface: each edge traversed once each way, Euler's V − E + F = 2.
+bool closed_surface(const ConvexPolyhedron& p) {
+  std::vector<std::pair<int, int>> edges;
+  for (const PolyhedronFace& f : p.faces) {
+    if (f.vertices.size() < 3) return false;
+    for (size_t k = 0; k < f.vertices.size(); ++k) edges.emplace_back(f.vertices[k], f.vertices[(k + 1) % f.vertices.size()]);
+  }
+  std::sort(edges.begin(), edges.end());
+  if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) return false;
+  for (const auto& [a, b] : edges)
+    if (!std::binary_search(edges.begin(), edges.end(), std::make_pair(b, a))) return false;
+  return static_cast<long>(p.vertices.size()) - static_cast<long>(edges.size() / 2) + static_cast<long>(p.faces.size()) == 2;
+}
+
+}  // namespace
+
+// Qhull (qhull_r with its default merging of facets coplanar within rounding, C-0) finds the hull; Qc and Qi
+// keep every other point with a facet, so that the points within the tolerance of each face are at hand. Its
+// facets are then joined into the faces of that tolerance (docs/decisions.md, "Convex hulls and candidate
+// counts (issue 24)").
 ConvexPolyhedron convex_hull(const std::vector<Eigen::Vector3d>& input) {
   if (input.size() < 4)
     throw std::invalid_argument("convex polyhedron: needs at least 4 vertices, got " + index_text(static_cast<int>(input.size())));
@@ -130,15 +244,30 @@ ConvexPolyhedron convex_hull(const std::vector<Eigen::Vector3d>& input) {
   const double extent = extent_of(input);
   if (extent == 0.0) throw std::invalid_argument("convex polyhedron: all vertices coincide");
   const double tol = 1e-9 * extent;
-  // Drop points within tol of an earlier one: one hull vertex each.
+  // Drop points within tol of an earlier kept one: one hull vertex each. A grid of cells 2 tol wide holds the
+  // kept points: those within tol of a point are in the 27 cells around its own.
   std::vector<Eigen::Vector3d> pts;
   std::vector<int> source;  // input index of each kept point
-  for (size_t i = 0; i < input.size(); ++i) {
-    bool repeated = false;
-    for (const auto& p : pts) repeated = repeated || (p - input[i]).norm() <= tol;
-    if (!repeated) {
-      pts.push_back(input[i]);
-      source.push_back(static_cast<int>(i));
+  {
+    std::unordered_map<Cell, std::vector<int>, CellHash> grid;
+    const double cell = 2.0 * tol;
+    for (size_t i = 0; i < input.size(); ++i) {
+      const Eigen::Vector3d q = (input[i] - input.front()) / cell;
+      const Cell c{static_cast<std::int64_t>(std::floor(q.x())), static_cast<std::int64_t>(std::floor(q.y())),
+                   static_cast<std::int64_t>(std::floor(q.z()))};
+      bool repeated = false;
+      for (std::int64_t dx = -1; dx <= 1 && !repeated; ++dx)
+        for (std::int64_t dy = -1; dy <= 1 && !repeated; ++dy)
+          for (std::int64_t dz = -1; dz <= 1 && !repeated; ++dz) {
+            const auto it = grid.find(Cell{c.x + dx, c.y + dy, c.z + dz});
+            if (it == grid.end()) continue;
+            for (int k : it->second) repeated = repeated || (pts[k] - input[i]).norm() <= tol;
+          }
+      if (!repeated) {
+        grid[c].push_back(static_cast<int>(pts.size()));
+        pts.push_back(input[i]);
+        source.push_back(static_cast<int>(i));
+      }
     }
   }
   const int n = static_cast<int>(pts.size());
@@ -158,62 +287,218 @@ ConvexPolyhedron convex_hull(const std::vector<Eigen::Vector3d>& input) {
     best = std::max(best, std::abs(plane.dot(pts[i] - pts[a])));
   if (best <= tol) throw std::invalid_argument("convex polyhedron: all vertices are coplanar (no volume)");
 
-  // Every supporting plane through three points, once.
-  struct Plane {
-    Eigen::Vector3d normal;
-    double offset;
+  QhullFacets qf;
+  std::string error;
+  // Joggled input (QJ) only where the merging run fails: its facets are triangles, joined below all the same.
+  if (!run_qhull(pts, "Qc Qi", qf, error) && !run_qhull(pts, "QJ Qc Qi", qf, error))
+    throw std::invalid_argument("convex polyhedron: Qhull cannot make the hull: " + error);
+  const int nf = static_cast<int>(qf.normal.size());
+  // Every plane is a unit normal and a point it passes through: distances as differences, which keep their
+  // precision far from the origin.
+  auto distance = [&](const Eigen::Vector3d& normal, int through, int p) { return normal.dot(pts[p] - pts[through]); };
+  auto within = [&](int facet, const Eigen::Vector3d& normal, int through) {
+    for (int v : qf.vertices[facet])
+      if (!(std::abs(distance(normal, through, v)) <= tol)) return false;
+    return true;
   };
-  std::vector<Plane> planes;
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j)
-      for (int k = j + 1; k < n; ++k) {
-        Eigen::Vector3d nrm = (pts[j] - pts[i]).cross(pts[k] - pts[i]);
-        if (nrm.norm() <= tol * extent) continue;
-        nrm.normalize();
-        double above = 0.0, below = 0.0;
-        for (const auto& p : pts) {
-          const double s = nrm.dot(p - pts[i]);
-          above = std::max(above, s);
-          below = std::min(below, s);
-        }
-        if (above > tol && below < -tol) continue;  // points on both sides: not a face
-        if (above > tol) nrm = -nrm;
-        const double offset = nrm.dot(pts[i]);
-        bool known = false;
-        for (const Plane& q : planes) known = known || (q.normal.dot(nrm) > 1.0 - 1e-12 && std::abs(q.offset - offset) <= tol);
-        if (!known) planes.push_back({nrm, offset});
-      }
 
-  // Each plane's points, ordered counter-clockwise about its outward normal.
+  // Facets into faces: from each facet not yet taken (the largest first: their planes are the surest), the
+  // neighbours whose vertices all lie within tol of its plane, and theirs, and so on.
+  std::vector<int> order(nf);
+  for (int f = 0; f < nf; ++f) order[f] = f;
+  std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return qf.area[x] > qf.area[y]; });
+  std::vector<int> group(nf, -1);
+  std::vector<std::vector<int>> members;
+  for (int seed : order) {
+    if (group[seed] >= 0) continue;
+    const int g = static_cast<int>(members.size());
+    members.push_back({seed});
+    group[seed] = g;
+    for (size_t next = 0; next < members[g].size(); ++next)
+      for (int k : qf.neighbours[members[g][next]])
+        if (group[k] < 0 && qf.normal[k].dot(qf.normal[seed]) > 0.0 && within(k, qf.normal[seed], qf.vertices[seed][0])) {
+          group[k] = g;
+          members[g].push_back(k);
+        }
+  }
+
+  // Each face as the tolerance defines it: the plane through the first three of its points (the first triple by
+  // index) that are not within tol of a line, leave every point on one side within tol and all its facets'
+  // vertices within tol; its points, those within tol of that plane.
+  struct Face {
+    std::array<int, 3> key;  // the three points the plane passes through; key[0] < 0: none found
+    Eigen::Vector3d normal;
+    std::vector<int> points;  // within tol of the plane, ascending
+  };
+  std::vector<int> stamp(n, -1);
+  int stamp_id = 0;
+  std::vector<int> near;  // the points that may lie within tol of a face: its facets' and their neighbours'
+  auto make_face = [&](const std::vector<int>& facets) {
+    near.clear();
+    ++stamp_id;
+    auto take = [&](int f) {
+      for (const auto* list : {&qf.vertices[f], &qf.coplanar[f]})
+        for (int p : *list)
+          if (stamp[p] != stamp_id) stamp[p] = stamp_id, near.push_back(p);
+    };
+    for (int f : facets) {
+      take(f);
+      for (int k : qf.neighbours[f]) take(k);
+    }
+    auto on_plane = [&](const Eigen::Vector3d& normal, int through) {
+      std::vector<int> on;
+      for (int p : near)
+        if (std::abs(distance(normal, through, p)) <= tol) on.push_back(p);
+      std::sort(on.begin(), on.end());
+      return on;
+    };
+    const int seed = facets.front();
+    Face face{{-1, -1, -1}, qf.normal[seed], on_plane(qf.normal[seed], qf.vertices[seed][0])};
+    for (int round = 0; round < 4; ++round) {  // the plane through the face's first points, until it stays
+      const std::vector<int>& s = face.points;
+      bool found = false;
+      int tries = 0;  // a bound for faces no triple fits (then left to the checks below)
+      for (size_t i = 0; i + 2 < s.size() && !found && tries < 100000; ++i)
+        for (size_t j = i + 1; j + 1 < s.size() && !found && tries < 100000; ++j)
+          for (size_t k = j + 1; k < s.size() && !found && tries < 100000; ++k, ++tries) {
+            Eigen::Vector3d nrm = (pts[s[j]] - pts[s[i]]).cross(pts[s[k]] - pts[s[i]]);
+            if (nrm.norm() <= tol * (pts[s[j]] - pts[s[i]]).norm()) continue;  // s[k] within tol of the line s[i] s[j]
+            nrm.normalize();
+            bool all = true;  // the plane of all its facets' vertices
+            for (int f : facets)
+              for (int v : qf.vertices[f]) all = all && std::abs(distance(nrm, s[i], v)) <= tol;
+            if (!all) continue;
+            double above = 0.0, below = 0.0;
+            for (int p : near) {
+              const double d = distance(nrm, s[i], p);
+              above = std::max(above, d);
+              below = std::min(below, d);
+            }
+            if (above > tol && below < -tol) continue;  // points on both sides: not this face's plane
+            if (above > tol) nrm = -nrm;
+            face.key = {s[i], s[j], s[k]};
+            face.normal = nrm;
+            found = true;
+          }
+      if (!found) {
+        face.key = {-1, -1, -1};
+        break;
+      }
+      std::vector<int> on = on_plane(face.normal, face.key[0]);
+      if (on == face.points) break;
+      face.points = std::move(on);
+    }
+    return face;
+  };
+  std::vector<Face> faces;
+  for (const auto& m : members) faces.push_back(make_face(m));
+  // A face split over groups (a seed facet's plane off the face's by more than tol, among points that stand out
+  // of it by less): a neighbouring group within tol of a face's plane joins it, until none does.
+  for (int round = 0; round < 8; ++round) {
+    bool any = false;
+    // A facet off its face's plane by more than tol (its group's seed plane let it in) leaves for a face of its own.
+    const size_t groups = members.size();
+    for (size_t g = 0; g < groups; ++g) {
+      if (members[g].size() < 2) continue;
+      std::vector<int> stay;
+      for (int f : members[g])
+        if (faces[g].key[0] >= 0 && within(f, faces[g].normal, faces[g].key[0])) {
+          stay.push_back(f);
+        } else {
+          group[f] = static_cast<int>(members.size());
+          members.push_back({f});
+          faces.push_back(Face{{-1, -1, -1}, qf.normal[f], {}});
+          any = true;
+        }
+      members[g] = std::move(stay);
+    }
+    std::vector<bool> absorbed(members.size(), false);
+    for (size_t g = 0; g < members.size(); ++g) {
+      if (absorbed[g] || members[g].empty() || faces[g].key[0] < 0) continue;
+      for (size_t next = 0; next < members[g].size(); ++next)
+        for (int k : qf.neighbours[members[g][next]]) {
+          const int h = group[k];
+          if (h == static_cast<int>(g) || absorbed[h] || qf.normal[k].dot(faces[g].normal) <= 0.0) continue;
+          bool flat = true;
+          for (int f : members[h]) flat = flat && within(f, faces[g].normal, faces[g].key[0]);
+          if (!flat) continue;
+          absorbed[h] = true;
+          any = true;
+          for (int f : members[h]) group[f] = static_cast<int>(g);
+          members[g].insert(members[g].end(), members[h].begin(), members[h].end());
+          members[h].clear();
+        }
+    }
+    if (!any) break;
+    std::vector<std::vector<int>> kept;
+    for (auto& m : members)
+      if (!m.empty()) kept.push_back(std::move(m));
+    members = std::move(kept);
+    faces.clear();
+    for (size_t g = 0; g < members.size(); ++g) {
+      for (int f : members[g]) group[f] = static_cast<int>(g);
+      faces.push_back(make_face(members[g]));
+    }
+  }
+  faces.erase(std::remove_if(faces.begin(), faces.end(), [](const Face& f) { return f.key[0] < 0; }), faces.end());
+  // Faces ordered by the points their planes pass through; a plane reached from two groups, once.
+  std::stable_sort(faces.begin(), faces.end(), [](const Face& x, const Face& y) { return x.key < y.key; });
+  faces.erase(std::unique(faces.begin(), faces.end(), [](const Face& x, const Face& y) { return x.key == y.key; }),
+              faces.end());
+
+  // Each face's points, ordered counter-clockwise about its outward normal.
   std::vector<std::vector<int>> polygons;
-  for (const Plane& q : planes) {
+  for (const Face& q : faces) {
     const Eigen::Vector3d u = q.normal.unitOrthogonal(), w = q.normal.cross(u);
     std::vector<Eigen::Vector2d> flat;
-    std::vector<int> ids;
-    for (int i = 0; i < n; ++i)
-      if (std::abs(q.normal.dot(pts[i]) - q.offset) <= tol) {
-        flat.emplace_back(u.dot(pts[i]), w.dot(pts[i]));
-        ids.push_back(i);
-      }
-    polygons.push_back(hull_2d(flat, ids, tol * extent));
+    for (int i : q.points) flat.emplace_back(u.dot(pts[i]), w.dot(pts[i]));
+    polygons.push_back(hull_2d(flat, q.points, tol));
   }
   // Hull vertices in input order.
   std::vector<int> used(n, -1);
   for (const auto& poly : polygons)
     for (int i : poly) used[i] = 0;
+  // A vertex within tol of another face's edge (where a sliver between them is no face within tol) joins that
+  // edge too, so that the faces meet edge to edge.
+  for (size_t f = 0; f < faces.size(); ++f) {
+    std::vector<int> extra;
+    for (int p : faces[f].points)
+      if (used[p] == 0 && std::find(polygons[f].begin(), polygons[f].end(), p) == polygons[f].end()) extra.push_back(p);
+    if (extra.empty()) continue;
+    std::vector<int> joined;
+    const std::vector<int>& poly = polygons[f];
+    for (size_t k = 0; k < poly.size(); ++k) {
+      const Eigen::Vector3d a = pts[poly[k]], b = pts[poly[(k + 1) % poly.size()]];
+      const Eigen::Vector3d along = (b - a).normalized();
+      std::vector<std::pair<double, int>> on_edge;
+      for (int p : extra) {
+        const double t = along.dot(pts[p] - a);
+        if (t > tol && t < (b - a).norm() - tol && (pts[p] - a - t * along).norm() <= tol) on_edge.emplace_back(t, p);
+      }
+      std::sort(on_edge.begin(), on_edge.end());
+      joined.push_back(poly[k]);
+      for (const auto& [t, p] : on_edge) joined.push_back(p);
+    }
+    polygons[f] = std::move(joined);
+  }
   ConvexPolyhedron out;
   for (int i = 0; i < n; ++i)
     if (used[i] == 0) {
       used[i] = static_cast<int>(out.vertices.size());
       out.vertices.push_back(input[source[i]]);
     }
-  for (size_t f = 0; f < planes.size(); ++f) {
+  for (size_t f = 0; f < faces.size(); ++f) {
     PolyhedronFace face;
     for (int i : polygons[f]) face.vertices.push_back(used[i]);
-    face.normal = planes[f].normal;
-    face.offset = planes[f].offset;
+    face.normal = faces[f].normal;
+    face.offset = faces[f].normal.dot(pts[faces[f].key[0]]);
     out.faces.push_back(std::move(face));
   }
+  // Points that stand out of a plane by little more than tol (a very flat solid, a vertex barely off a face)
+  // leave faces that the tolerance cannot resolve into a closed surface: refused, not returned open.
+  if (!closed_surface(out))
+    throw std::invalid_argument("convex polyhedron: its faces cannot be resolved within 1e-9 of the vertices' extent "
+                                "(some vertices lie barely off a face's plane, or the solid is nearly flat)");
   return out;
 }
 

@@ -10,6 +10,8 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -245,6 +247,238 @@ TEST(SolidHull, DegenerateInputIsRefused) {
   expect_invalid([] { convex_hull({{0, 0, 0}, {1, 1, 1}, {2, 2, 2}, {3, 3, 3}}); }, "collinear");
   expect_invalid([] { convex_hull({{1, 1, 1}, {1, 1, 1}, {1, 1, 1}, {1, 1, 1}}); }, "coincide");
   expect_invalid([] { convex_hull({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, NAN}}); }, "vertices[3]");
+}
+
+// The hull against a brute force written here: every plane through three of the points that leaves all the
+// points on one side (within the tolerance) is a face plane, each face once; a hull vertex is a point on three
+// face planes or more. Plain doubles: the tests compile without optimisation.
+struct ReferencePlane {
+  std::array<double, 3> n;
+  double d;
+  double area;  // twice the area of the triangle through three points it was found by
+};
+
+std::vector<ReferencePlane> brute_force_face_planes(const std::vector<Vector3d>& pts, double tol) {
+  const size_t n = pts.size();
+  std::vector<double> flat;
+  for (const Vector3d& x : pts) flat.insert(flat.end(), {x.x(), x.y(), x.z()});
+  const double* p = flat.data();  // point m at p[3m]: raw pointers (std::array's [] is a call at -O0)
+  double extent = 0.0;
+  for (size_t i = 0; i < n; ++i) extent = std::max(extent, (pts[i] - pts[0]).norm());
+  std::vector<ReferencePlane> planes;
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j) {
+      const double u0 = p[3 * j] - p[3 * i], u1 = p[3 * j + 1] - p[3 * i + 1], u2 = p[3 * j + 2] - p[3 * i + 2];
+      for (size_t k = j + 1; k < n; ++k) {
+        const double v0 = p[3 * k] - p[3 * i], v1 = p[3 * k + 1] - p[3 * i + 1], v2 = p[3 * k + 2] - p[3 * i + 2];
+        const double c0 = u1 * v2 - u2 * v1, c1 = u2 * v0 - u0 * v2, c2 = u0 * v1 - u1 * v0;
+        const double len = std::sqrt(c0 * c0 + c1 * c1 + c2 * c2);
+        if (len <= 1e-6 * extent * extent) continue;  // (nearly) collinear: no plane of its own
+        const double d = c0 * p[3 * i] + c1 * p[3 * i + 1] + c2 * p[3 * i + 2], margin = tol * len;
+        bool above = false, below = false;
+        for (size_t m = 0; m < n && !(above && below); ++m) {
+          const double s = c0 * p[3 * m] + c1 * p[3 * m + 1] + c2 * p[3 * m + 2] - d;
+          above = above || s > margin;
+          below = below || s < -margin;
+        }
+        if (above && below) continue;
+        const double sign = above ? -1.0 : 1.0;
+        ReferencePlane q{{sign * c0 / len, sign * c1 / len, sign * c2 / len}, sign * d / len, len};
+        // The same face as a known plane when its three points lie within tol of that plane; the face's plane
+        // is then the one through its largest triangle (the best determined where points stand out by < tol).
+        auto near = [&](const ReferencePlane& r, size_t m) {
+          return std::abs(r.n[0] * p[3 * m] + r.n[1] * p[3 * m + 1] + r.n[2] * p[3 * m + 2] - r.d) <= tol;
+        };
+        bool known = false;
+        for (ReferencePlane& r : planes)
+          if (near(r, i) && near(r, j) && near(r, k)) {
+            known = true;
+            if (q.area > r.area) r = q;
+            break;
+          }
+        if (!known) planes.push_back(q);
+      }
+    }
+  return planes;
+}
+
+// The hull of `pts` is the brute force's: the same face planes, each once, and as vertices exactly the points
+// (the first of repeats, in input order) on three planes or more; each face lists those of its plane,
+// counter-clockwise about its outward unit normal, its offset the normal · each of them.
+void expect_hull_matches_brute_force(const std::vector<Vector3d>& pts, const std::string& what) {
+  SCOPED_TRACE(what + ", " + std::to_string(pts.size()) + " points");
+  double extent = 0.0;
+  for (const auto& q : pts) extent = std::max(extent, (q - pts.front()).norm());
+  const double tol = 1e-9 * extent;
+  const ConvexPolyhedron hull = convex_hull(pts);
+  const std::vector<ReferencePlane> planes = brute_force_face_planes(pts, tol);
+  auto on = [&](const Vector3d& x, const ReferencePlane& q) {
+    return std::abs(q.n[0] * x.x() + q.n[1] * x.y() + q.n[2] * x.z() - q.d) <= tol;
+  };
+  std::vector<Vector3d> vertices;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    bool repeat = false;
+    for (size_t j = 0; j < i; ++j) repeat = repeat || (pts[j] - pts[i]).norm() <= tol;
+    if (repeat) continue;
+    int through = 0;  // distinct face planes through the point: 1 inside a face, 2 on an edge, 3 or more a corner
+    for (const ReferencePlane& q : planes) through += on(pts[i], q);
+    if (through >= 3) vertices.push_back(pts[i]);
+  }
+  ASSERT_EQ(hull.vertices.size(), vertices.size());
+  for (size_t i = 0; i < vertices.size(); ++i) EXPECT_EQ(hull.vertices[i], vertices[i]) << "vertex " << i;
+  ASSERT_EQ(hull.faces.size(), planes.size());
+  std::vector<bool> matched(planes.size(), false);
+  for (size_t f = 0; f < hull.faces.size(); ++f) {
+    const PolyhedronFace& face = hull.faces[f];
+    size_t r = 0;  // the reference plane of this face
+    while (r < planes.size() && !(Vector3d(planes[r].n[0], planes[r].n[1], planes[r].n[2]).dot(face.normal) > 1 - 1e-9 &&
+                                  std::abs(planes[r].d - face.offset) <= 10 * tol))
+      ++r;
+    ASSERT_LT(r, planes.size()) << "face " << f << " is no face plane of the brute force";
+    EXPECT_FALSE(matched[r]) << "face " << f << ": its plane twice";
+    matched[r] = true;
+    EXPECT_NEAR(face.normal.norm(), 1.0, 1e-15);
+    std::vector<int> expected;
+    for (size_t v = 0; v < vertices.size(); ++v)
+      if (on(vertices[v], planes[r])) expected.push_back(static_cast<int>(v));
+    std::vector<int> listed = face.vertices;
+    std::sort(listed.begin(), listed.end());
+    EXPECT_EQ(listed, expected) << "face " << f;
+    const size_t m = face.vertices.size();
+    for (size_t k = 0; k < m; ++k) {
+      const Vector3d a = hull.vertices[face.vertices[k]], b = hull.vertices[face.vertices[(k + 1) % m]],
+                     c = hull.vertices[face.vertices[(k + 2) % m]];
+      EXPECT_GT((b - a).cross(c - b).dot(face.normal), 0.0) << "face " << f << " turns clockwise at " << k;
+      EXPECT_NEAR(face.normal.dot(a), face.offset, tol);
+    }
+  }
+}
+
+TEST(SolidHull, RandomPointSetsMatchABruteForce) {
+  std::mt19937 gen(24);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto on_sphere = [&] { return Vector3d(normal(gen), normal(gen), normal(gen)).normalized(); };
+  const Matrix3d turn = Eigen::AngleAxisd(0.7, Vector3d(1, -2, 0.5).normalized()).toRotationMatrix();
+  for (int trial = 0; trial < 24; ++trial) {
+    // The last round the largest sets (the prism's 150 points on its two caps: the brute force's slowest).
+    const int n = trial >= 20 ? (trial % 4 == 3 ? 150 : 300) : 5 + static_cast<int>(gen() % 80);
+    std::vector<Vector3d> pts;
+    std::string what;
+    switch (trial % 4) {
+      case 0:
+        what = "on a sphere";
+        for (int i = 0; i < n; ++i) pts.push_back(0.05 * on_sphere() + Vector3d(0.1, -0.2, 0.3));
+        break;
+      case 1:
+        what = "in a ball";
+        while (static_cast<int>(pts.size()) < n) {
+          const Vector3d x(u(gen), u(gen), u(gen));
+          if (x.norm() <= 1.0) pts.push_back(x);
+        }
+        break;
+      case 2: {
+        // A turned cube: its corners, and points on its faces, on its edges, inside, and repeated ones.
+        what = "a cube with points on its faces and edges";
+        for (int i = 0; i < 8; ++i) pts.push_back(turn * Vector3d(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1));
+        while (static_cast<int>(pts.size()) < n + 8) {
+          Vector3d x(u(gen), u(gen), u(gen));
+          const int axis = static_cast<int>(gen() % 3), kind = static_cast<int>(gen() % 4);
+          if (kind <= 1) x(axis) = gen() % 2 ? 1.0 : -1.0;                                     // a face
+          if (kind == 1) x((axis + 1) % 3) = gen() % 2 ? 1.0 : -1.0;                           // an edge
+          if (kind == 3) {  // a repeat of an earlier point, exact or within the tolerance
+            const Vector3d earlier = pts[gen() % pts.size()];
+            pts.push_back(gen() % 2 ? earlier : Vector3d(earlier + 1e-11 * Vector3d(u(gen), u(gen), u(gen))));
+          } else {
+            pts.push_back(turn * x);
+          }
+        }
+        std::shuffle(pts.begin(), pts.end(), gen);
+        break;
+      }
+      default: {
+        // Many coplanar points: a prism on a random convex polygon, points on its caps and sides.
+        what = "a prism with many coplanar points";
+        const int sides = 3 + static_cast<int>(gen() % 9);
+        std::vector<double> angles;
+        for (int k = 0; k < sides; ++k) angles.push_back(2 * kPi * (k + 0.8 * (u(gen) + 1) / 2) / sides);
+        for (double z : {-0.5, 0.5})
+          for (double a : angles) pts.emplace_back(std::cos(a), std::sin(a), z);
+        const size_t corners = pts.size();
+        while (pts.size() < static_cast<size_t>(n) + corners) {
+          const int k = static_cast<int>(gen() % sides);
+          Vector3d x;
+          if (gen() % 3 == 0) {  // on an edge of the polygon: on a side of the prism
+            x = pts[k] + (u(gen) + 1) / 2 * (pts[(k + 1) % sides] - pts[k]);
+          } else {  // inside the polygon: a convex combination of three corners
+            const double wa = u(gen) + 1, wb = u(gen) + 1, wc = u(gen) + 1;
+            x = (wa * pts[k] + wb * pts[gen() % sides] + wc * pts[gen() % sides]) / (wa + wb + wc);
+          }
+          const int level = static_cast<int>(gen() % 3);  // the top cap, the bottom cap, or between
+          x.z() = level == 0 ? 0.5 : level == 1 ? -0.5 : u(gen) / 2;
+          pts.push_back(x);
+        }
+        std::shuffle(pts.begin(), pts.end(), gen);
+        for (auto& x : pts) x = turn * x + Vector3d(3.0, -1.0, 2.0);
+      }
+    }
+    expect_hull_matches_brute_force(pts, what);
+  }
+}
+
+// The largest signed distance of any point above any face's plane: every pair, 20,000 × 40,000 in the test
+// below, so compiled optimised (GCC) even where the tests are not.
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((optimize("O2")))
+#endif
+double highest_above_a_face(const std::vector<Vector3d>& pts, const ConvexPolyhedron& hull) {
+  std::vector<double> p, n, o;
+  for (const Vector3d& x : pts) p.insert(p.end(), {x.x(), x.y(), x.z()});
+  for (const PolyhedronFace& f : hull.faces) n.insert(n.end(), {f.normal.x(), f.normal.y(), f.normal.z()}), o.push_back(f.offset);
+  const double *P = p.data(), *N = n.data(), *O = o.data();
+  const size_t faces = o.size(), points = pts.size();  // no calls in the loop: they would stay unoptimised
+  double worst = -1e300;
+  for (size_t f = 0; f < faces; ++f)
+    for (size_t i = 0; i < points; ++i) {
+      const double above = N[3 * f] * P[3 * i] + N[3 * f + 1] * P[3 * i + 1] + N[3 * f + 2] * P[3 * i + 2] - O[f];
+      if (above > worst) worst = above;
+    }
+  return worst;
+}
+
+TEST(SolidHull, TwentyThousandPointsOnASphereGiveAValidHull) {
+  // Issue 24: before Qhull (every triple of points, then every point: O(n⁴)) 400 points took 10 s and 1,000
+  // did not finish in a minute. A closed surface: each edge traversed once each way, V − E + F = 2; every
+  // point inside every face's plane within the tolerance; each face counter-clockwise about its unit normal.
+  std::mt19937 gen(5);
+  std::normal_distribution<double> normal;
+  std::vector<Vector3d> pts;
+  for (int i = 0; i < 20000; ++i) pts.push_back(0.04 * Vector3d(normal(gen), normal(gen), normal(gen)).normalized());
+  double extent = 0.0;
+  for (const auto& q : pts) extent = std::max(extent, (q - pts.front()).norm());
+  const double tol = 1e-9 * extent;
+  const ConvexPolyhedron hull = convex_hull(pts);
+  ASSERT_EQ(hull.vertices.size(), pts.size());  // on a sphere every point is a vertex, in input order
+  for (size_t i = 0; i < pts.size(); ++i) ASSERT_EQ(hull.vertices[i], pts[i]);
+  std::vector<std::pair<int, int>> edges;
+  for (const PolyhedronFace& f : hull.faces) {
+    ASSERT_GE(f.vertices.size(), 3u);
+    ASSERT_NEAR(f.normal.norm(), 1.0, 1e-15);
+    const size_t m = f.vertices.size();
+    for (size_t k = 0; k < m; ++k) {
+      edges.emplace_back(f.vertices[k], f.vertices[(k + 1) % m]);
+      const Vector3d a = pts[f.vertices[k]], b = pts[f.vertices[(k + 1) % m]], c = pts[f.vertices[(k + 2) % m]];
+      ASSERT_GT((b - a).cross(c - b).dot(f.normal), 0.0);
+      ASSERT_NEAR(f.normal.dot(a), f.offset, tol);
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  EXPECT_EQ(std::adjacent_find(edges.begin(), edges.end()), edges.end()) << "an edge traversed twice one way";
+  for (const auto& [a, b] : edges) ASSERT_TRUE(std::binary_search(edges.begin(), edges.end(), std::make_pair(b, a)));
+  EXPECT_EQ(static_cast<long>(pts.size()) - static_cast<long>(edges.size() / 2) + static_cast<long>(hull.faces.size()), 2);
+  EXPECT_LE(highest_above_a_face(pts, hull), tol);
+  const MassProperties m = mass_properties(hull, 1.0);  // its surface a closed, outward mesh
+  EXPECT_NEAR(m.volume, 4.0 / 3.0 * kPi * std::pow(0.04, 3), 0.001 * m.volume);
 }
 
 // --------------------------------------------------------------- candidates

@@ -42,11 +42,18 @@ struct ConvexPolyhedron {
 };
 
 /// \brief The convex hull of `points` (at least 4 not coplanar; duplicates
-/// and interior points are dropped). Points within 1e-9 × the points' extent
-/// of a face's plane count as on it. Meant for the tens of vertices a
-/// described polyhedron has (O(n⁴)).
+/// and interior points are dropped). With tol = 1e-9 × the points' extent
+/// (the largest distance from the first): a point within tol of an earlier
+/// one is that one; points within tol of a face's plane count as on it, and
+/// within tol of a face's edge as on the edge (no vertex). Vertices are
+/// input points in input order; each face is a maximal coplanar polygon,
+/// its plane through the first three of its points (by index) that fit it,
+/// faces ordered by those three. Qhull (qhull_r) finds the hull: O(n log n)
+/// in practice (20,000 points in well under a second).
 /// \throws std::invalid_argument naming what is wrong (too few points, a
-///   non-finite one, all coincident, collinear or coplanar).
+///   non-finite one, all coincident, collinear or coplanar, or faces the
+///   tolerance cannot resolve into a closed surface: vertices barely off a
+///   face's plane, a nearly flat solid).
 ConvexPolyhedron convex_hull(const std::vector<Eigen::Vector3d>& points);
 
 /// \brief A box as a convex polyhedron (8 vertices, 6 faces in the order
