@@ -50,6 +50,13 @@ class MeshSolid {
   bool meets_only_at(const Eigen::Vector3d& joint, const Eigen::Vector3d& contact, double touch) const;
   /// Does `direction` from a point of ridge r point into the solid (below both its triangles' planes)?
   bool enters_at_ridge(int r, const Eigen::Vector3d& direction) const;
+  /// The triangles (indices into the mesh's) whose bounding volumes come within `margin` of p: a superset of
+  /// those within `margin` of it (a scenario's check that its candidate points lie on the surface).
+  std::vector<int> triangles_near(const Eigen::Vector3d& p, double margin) const {
+    std::vector<int> out;
+    near(p, p, margin, out);
+    return out;
+  }
 
  private:
   struct Triangle {

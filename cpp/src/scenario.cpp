@@ -5,10 +5,12 @@
 #include "graspopt/geometry.hpp"
 
 #include "convex_solid.hpp"
+#include "mesh_solid.hpp"
 
 #include <kdl/chain.hpp>
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 namespace graspopt {
@@ -131,12 +133,29 @@ void validate(const Scenario& s) {
   if (s.space == Space::Spatial) {
     // A fingertip contact is a point of the surface (within the touching
     // distance) with a normal into the object there.
+    // The triangles near each point come from the mesh's bounding-volume tree (every triangle was tried for
+    // every point: 82,000 triangles and as many points took a minute, issue 24); all of them where the tree
+    // cannot be built (a surface that is no closed mesh, refused elsewhere) or the tolerance spans the mesh.
     const TriangleMesh& m = s.object.surface;
+    std::optional<geometry::MeshSolid> tree;
+    Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
+    if (!m.vertices.empty()) lo = hi = m.vertices.front();
+    for (const auto& v : m.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+    if (s.search.touch_tolerance < (hi - lo).norm()) {
+      try {
+        tree.emplace(m);
+      } catch (const std::invalid_argument&) {
+      }
+    }
+    std::vector<int> every(m.triangles.size());
+    for (size_t t = 0; t < every.size(); ++t) every[t] = static_cast<int>(t);
     for (size_t i = 0; i < s.object.candidates.size(); ++i) {
       const CandidatePoint& c = s.object.candidates[i];
       const std::string name = "object.candidates[" + std::to_string(i) + "]";
       bool on_surface = false, inward = false;
-      for (const Eigen::Vector3i& f : m.triangles) {
+      const std::vector<int> near = tree ? tree->triangles_near(c.point, s.search.touch_tolerance) : std::vector<int>();
+      for (int t : tree ? near : every) {
+        const Eigen::Vector3i& f = m.triangles[t];
         const Eigen::Vector3d &a = m.vertices[f[0]], &b = m.vertices[f[1]], &d = m.vertices[f[2]];
         if ((geometry::nearest_on_triangle(c.point, a, b, d) - c.point).norm() > s.search.touch_tolerance) continue;
         on_surface = true;

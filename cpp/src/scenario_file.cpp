@@ -793,23 +793,25 @@ Object read_solid_object(const Reader& r, const Table& t) {
       for (const std::string& k : keys) g.forbid(k, "not a generator of shape " + str_repr(shape));
     };
     constexpr std::int64_t kMaxPer = 10000;
+    // Each generator counts its points before it makes any and refuses more than kMaxCandidatePoints with a
+    // FieldError naming its parameter: through r.core, object.candidates.spacing and so on.
     if (shape == "box") {
       not_for({"spacing", "around", "along", "cap_spacing"});
-      o.candidates = box_face_candidates(box, static_cast<int>(g.integer("per_side", std::nullopt, 1, kMaxPer)));
+      const auto per_side = static_cast<int>(g.integer("per_side", std::nullopt, 1, kMaxPer));
+      o.candidates = r.core(path, [&] { return box_face_candidates(box, per_side); });
     } else if (shape == "cylinder") {
       not_for({"per_side", "spacing"});
-      o.candidates = cylinder_candidates(cylinder, static_cast<int>(g.integer("around", std::nullopt, 1, kMaxPer)),
-                                         static_cast<int>(g.integer("along", std::nullopt, 1, kMaxPer)),
-                                         g.number("cap_spacing", 0.0, Sign::NonNegative));
+      const auto around = static_cast<int>(g.integer("around", std::nullopt, 1, kMaxPer));
+      const auto along = static_cast<int>(g.integer("along", std::nullopt, 1, kMaxPer));
+      const double cap_spacing = g.number("cap_spacing", 0.0, Sign::NonNegative);
+      o.candidates = r.core(path, [&] { return cylinder_candidates(cylinder, around, along, cap_spacing); });
     } else {
       not_for({"per_side", "around", "along", "cap_spacing"});
       const double spacing = g.number("spacing", Sign::Positive);
-      o.candidates = shape == "polyhedron" ? face_lattice_candidates(polyhedron, spacing)
-                                           : mesh_surface_candidates(surface, spacing);
+      o.candidates = r.core(path, [&] {
+        return shape == "polyhedron" ? face_lattice_candidates(polyhedron, spacing) : mesh_surface_candidates(surface, spacing);
+      });
     }
-    if (o.candidates.size() > static_cast<size_t>(kMaxRangeValues))
-      r.fail(path, "expected at most " + std::to_string(kMaxRangeValues) + " candidate points, got " +
-                       std::to_string(o.candidates.size()));
   } else {
     const toml::array& items = r.array(raw, path, what, 1);
     for (size_t i = 0; i < items.size(); ++i) {

@@ -1,5 +1,8 @@
 #include "graspopt/solid.hpp"
 
+#include "graspopt/errors.hpp"
+#include "graspopt/generators.hpp"  // shortest_repr
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -95,8 +98,8 @@ std::vector<CandidatePoint> lattice_in_polygon(const std::vector<Eigen::Vector2d
     hi = hi.cwiseMax(p);
   }
   const Eigen::Vector2d centre = (lo + hi) / 2.0;
-  const int na = static_cast<int>(std::floor((hi.x() - lo.x()) / spacing)) + 1;
-  const int nb = static_cast<int>(std::floor((hi.y() - lo.y()) / spacing)) + 1;
+  const int na = static_cast<int>(std::floor((hi.x() - lo.x()) / spacing)) + 1;  // face_lattice_candidate_count
+  const int nb = static_cast<int>(std::floor((hi.y() - lo.y()) / spacing)) + 1;  // bounds na · nb
   const double margin = spacing / 2.0 - 1e-12 * spacing;
   std::vector<CandidatePoint> out;
   for (int i = 0; i < na; ++i)
@@ -117,6 +120,39 @@ std::vector<CandidatePoint> lattice_in_polygon(const std::vector<Eigen::Vector2d
     out.push_back({frame.point(mean.x(), mean.y()), -frame.normal});
   }
   return out;
+}
+
+// A count as text: exact while a double holds it, else three digits ("1.23e+17").
+std::string count_text(double count) {
+  if (!std::isfinite(count)) return "more than 1e308";
+  if (count < 1e15) return std::to_string(static_cast<long long>(count));
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", count);
+  return buffer;
+}
+
+// Refuses, before any point is made, a generator whose count exceeds kMaxCandidatePoints.
+void check_count(double count, const std::string& field, const std::string& what) {
+  if (count > static_cast<double>(kMaxCandidatePoints))
+    throw FieldError(field, "expected at most " + std::to_string(kMaxCandidatePoints) + " candidate points, " + what +
+                                " would need " + count_text(count));
+}
+
+// A face's polygon in its frame's coordinates, and its lattice's rows and columns (as face_lattice_candidates
+// walks them), as doubles: a tiny spacing's counts overflow an int.
+std::vector<Eigen::Vector2d> face_polygon(const ConvexPolyhedron& poly, const PolyhedronFace& face, const FaceFrame& frame) {
+  std::vector<Eigen::Vector2d> polygon;
+  for (int i : face.vertices) polygon.push_back(frame.coordinates(poly.vertices[i]));
+  return polygon;
+}
+
+double lattice_size(const std::vector<Eigen::Vector2d>& polygon, double spacing) {
+  Eigen::Vector2d lo = polygon[0], hi = polygon[0];
+  for (const auto& p : polygon) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  return (std::floor((hi.x() - lo.x()) / spacing) + 1) * (std::floor((hi.y() - lo.y()) / spacing) + 1);
 }
 
 MassProperties scaled(double volume, const Eigen::Vector3d& centroid, const Eigen::Matrix3d& unit_inertia,
@@ -677,9 +713,39 @@ MassProperties with_mass(const MassProperties& properties, double mass) {
 
 // ------------------------------------------------------ candidate contacts
 
+double box_face_candidate_count(int per_side) { return 6.0 * per_side * per_side; }
+
+double face_lattice_candidate_count(const ConvexPolyhedron& polyhedron, double spacing) {
+  double count = 0.0;
+  for (const PolyhedronFace& face : polyhedron.faces) {
+    const FaceFrame frame = face_frame(polyhedron, face);
+    count += lattice_size(face_polygon(polyhedron, face, frame), spacing);
+  }
+  return count;
+}
+
+double cylinder_candidate_count(const Cylinder& cylinder, int around, int along, double cap_spacing) {
+  const double side = static_cast<double>(around) * along;
+  if (cap_spacing == 0.0) return side;
+  const double reach = std::floor(cylinder.radius / cap_spacing);
+  return side + 2.0 * (2.0 * reach + 1) * (2.0 * reach + 1);
+}
+
+double mesh_surface_candidate_count(const TriangleMesh& mesh, double spacing) {
+  double count = 0.0;
+  for (const Eigen::Vector3i& tri : mesh.triangles) {
+    const Eigen::Vector3d &p0 = mesh.vertices[tri(0)], &p1 = mesh.vertices[tri(1)], &p2 = mesh.vertices[tri(2)];
+    const double longest = std::max({(p1 - p0).norm(), (p2 - p0).norm(), (p2 - p1).norm()});
+    const double k = std::max(1.0, std::ceil(longest / spacing - 1e-12));  // as mesh_surface_candidates
+    count += k * (k + 1) / 2;
+  }
+  return count;
+}
+
 std::vector<CandidatePoint> box_face_candidates(const Box& box, int per_side) {
   require_positive_vector(box.half_extents, "box.half_extents");
   check::at_least(per_side, 1, "per_side");
+  check_count(box_face_candidate_count(per_side), "per_side", "per_side " + std::to_string(per_side));
   const Eigen::Vector3d h = box.half_extents;
   auto part = [&](int axis, int i) { return -h(axis) + (i + 0.5) * 2.0 * h(axis) / per_side; };
   std::vector<CandidatePoint> out;
@@ -701,12 +767,12 @@ std::vector<CandidatePoint> box_face_candidates(const Box& box, int per_side) {
 
 std::vector<CandidatePoint> face_lattice_candidates(const ConvexPolyhedron& polyhedron, double spacing) {
   check::positive(spacing, "spacing");
+  check_count(face_lattice_candidate_count(polyhedron, spacing), "spacing",
+              "spacing " + shortest_repr(spacing) + " (the lattice over the faces' bounding rectangles)");
   std::vector<CandidatePoint> out;
   for (const PolyhedronFace& face : polyhedron.faces) {
     const FaceFrame frame = face_frame(polyhedron, face);
-    std::vector<Eigen::Vector2d> polygon;
-    for (int i : face.vertices) polygon.push_back(frame.coordinates(polyhedron.vertices[i]));
-    const auto points = lattice_in_polygon(polygon, frame, spacing);
+    const auto points = lattice_in_polygon(face_polygon(polyhedron, face, frame), frame, spacing);
     out.insert(out.end(), points.begin(), points.end());
   }
   return out;
@@ -717,6 +783,10 @@ std::vector<CandidatePoint> cylinder_candidates(const Cylinder& cylinder, int ar
   check::at_least(around, 1, "around");
   check::at_least(along, 1, "along");
   check::non_negative(cap_spacing, "cap_spacing");
+  const double side = static_cast<double>(around) * along;
+  check_count(side, "around", "around x along = " + std::to_string(around) + " x " + std::to_string(along));
+  check_count(cylinder_candidate_count(cylinder, around, along, cap_spacing), "cap_spacing",
+              "cap_spacing " + shortest_repr(cap_spacing) + " (the side's " + count_text(side) + " and the caps' squares)");
   const double r = cylinder.radius, h = cylinder.height;
   std::vector<CandidatePoint> out;
   for (int k = 0; k < around; ++k) {
@@ -739,7 +809,10 @@ std::vector<CandidatePoint> cylinder_candidates(const Cylinder& cylinder, int ar
 std::vector<CandidatePoint> mesh_surface_candidates(const TriangleMesh& mesh, double spacing) {
   check::positive(spacing, "spacing");
   check_closed_mesh(mesh);
+  const double count = mesh_surface_candidate_count(mesh, spacing);
+  check_count(count, "spacing", "spacing " + shortest_repr(spacing) + " over " + std::to_string(mesh.triangles.size()) + " triangles");
   std::vector<CandidatePoint> out;
+  out.reserve(static_cast<size_t>(count));
   for (const Eigen::Vector3i& tri : mesh.triangles) {
     const Eigen::Vector3d &p0 = mesh.vertices[tri(0)], &p1 = mesh.vertices[tri(1)], &p2 = mesh.vertices[tri(2)];
     const Eigen::Vector3d e1 = p1 - p0, e2 = p2 - p0;

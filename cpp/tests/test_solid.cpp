@@ -4,6 +4,7 @@
 // parallel-axis theorem and hand derivations written here.
 #include "gtest_support.hpp"
 
+#include "graspopt/errors.hpp"
 #include "graspopt/generators.hpp"
 #include "graspopt/solid.hpp"
 #include "graspopt/spatial_generators.hpp"
@@ -616,6 +617,43 @@ TEST(SolidCandidates, MeshSamplerCountsOnSurfaceInwardAndCovering) {
     for (const auto& p : c) nearest = std::min(nearest, (p.point - x).norm());
     EXPECT_LE(nearest, spacing);
   }
+}
+
+TEST(SolidCandidates, CountedBeforeMadeAndRefusedBeyondTheLimit) {
+  // Issue 24: each generator counts its points from its parameters (exactly for the box and the mesh, the
+  // lattice it walks for the polyhedron and the caps) and refuses more than kMaxCandidatePoints before making one.
+  const Vector3d h(0.02, 0.01, 0.015);
+  const TriangleMesh mesh = box_mesh(-h, h);
+  const ConvexPolyhedron poly = box_polyhedron(Box{h});
+  const Cylinder cyl{0.02, 0.06};
+  EXPECT_EQ(box_face_candidate_count(7), static_cast<double>(box_face_candidates(Box{h}, 7).size()));
+  for (double spacing : {0.007, 0.002, 0.5})
+    EXPECT_EQ(mesh_surface_candidate_count(mesh, spacing), static_cast<double>(mesh_surface_candidates(mesh, spacing).size()));
+  for (double spacing : {0.006, 0.001})
+    EXPECT_GE(face_lattice_candidate_count(poly, spacing), static_cast<double>(face_lattice_candidates(poly, spacing).size()));
+  for (double cap : {0.0, 0.008, 0.001})
+    EXPECT_GE(cylinder_candidate_count(cyl, 8, 3, cap), static_cast<double>(cylinder_candidates(cyl, 8, 3, cap).size()));
+  auto expect_refused = [](auto&& make, const std::string& field, const std::string& fragment) {
+    try {
+      make();
+      ADD_FAILURE() << "expected a FieldError on " << field;
+    } catch (const FieldError& e) {
+      EXPECT_EQ(e.field(), field);
+      EXPECT_NE(e.detail().find("expected at most 10000000 candidate points, " + fragment), std::string::npos) << e.what();
+    }
+  };
+  // 12 triangles, 4 each of longest edge (a face's diagonal) √0.002, √0.0025, √0.0013: Σ k²/2 with k = ℓ / 1e-9
+  // is 2 (0.002 + 0.0025 + 0.0013) 1e18 = 1.16e16 points.
+  expect_refused([&] { mesh_surface_candidates(mesh, 1e-9); }, "spacing", "spacing 1e-09 over 12 triangles would need 1.16e+16");
+  // 1e-21: k ≈ 5e19 overflows an int (it gave one point per triangle); the smallest double: the ratio is +inf.
+  expect_refused([&] { mesh_surface_candidates(mesh, 1e-21); }, "spacing", "spacing 1e-21 over 12 triangles would need 1.16e+40");
+  expect_refused([&] { mesh_surface_candidates(mesh, 5e-324); }, "spacing",
+                 "spacing 5e-324 over 12 triangles would need more than 1e308");
+  expect_refused([&] { face_lattice_candidates(poly, 1e-9); }, "spacing", "spacing 1e-09 (the lattice");
+  expect_refused([&] { cylinder_candidates(cyl, 8, 3, 1e-9); }, "cap_spacing", "cap_spacing 1e-09 (the side's 24 and");
+  expect_refused([&] { cylinder_candidates(cyl, 5000, 5000, 0.0); }, "around", "around x along = 5000 x 5000 would need 25000000");
+  expect_refused([&] { box_face_candidates(Box{h}, 1300); }, "per_side", "per_side 1300 would need 10140000");
+  EXPECT_EQ(box_face_candidates(Box{h}, 1290).size(), 9984600u);  // just under the limit: made
 }
 
 TEST(SolidSurfaces, MeshesOfShapesAreClosedAndBoundTheShape) {

@@ -103,6 +103,24 @@ MassProperties mass_properties(const ConvexPolyhedron& polyhedron, double densit
 MassProperties with_mass(const MassProperties& properties, double mass);
 
 // ------------------------------------------------------ candidate contacts
+/// \brief The most candidate points any generator below makes: 10,000,000
+/// (as many as a scenario's generated ranges, kMaxRangeValues; 480 MB of
+/// points and normals). Each generator counts its points from its
+/// parameters before it makes one (the counts below) and, beyond this,
+/// throws FieldError naming the parameter ("per_side", "around",
+/// "cap_spacing", "spacing") and the count it would need.
+inline constexpr long kMaxCandidatePoints = 10'000'000;
+
+/// \brief How many points the generators below make, counted without making
+/// them, as doubles (a tiny spacing's count exceeds every integer type; +inf
+/// where even the double overflows). Exact for the box and the mesh; for the
+/// polyhedron and the cylinder's caps the lattice points examined (each
+/// face's bounding rectangle, each cap's square), an upper bound.
+double box_face_candidate_count(int per_side);
+double face_lattice_candidate_count(const ConvexPolyhedron& polyhedron, double spacing);
+double cylinder_candidate_count(const Cylinder& cylinder, int around, int along, double cap_spacing);
+double mesh_surface_candidate_count(const TriangleMesh& mesh, double spacing);
+
 /// \brief `per_side` × `per_side` points on each face (faces +x, −x, +y, −y,
 /// +z, −z), at the midpoints of equal parts of the face's two edge
 /// directions (so strictly inside the face, as the planar side candidates):
