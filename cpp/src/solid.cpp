@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -286,7 +287,7 @@ ConvexPolyhedron convex_hull(const std::vector<Eigen::Vector3d>& input) {
   std::vector<int> source;  // input index of each kept point
   {
     std::unordered_map<Cell, std::vector<int>, CellHash> grid;
-    const double cell = 2.0 * tol;
+    const double cell = std::max(2.0 * tol, std::numeric_limits<double>::min());  // never a division by 0
     for (size_t i = 0; i < input.size(); ++i) {
       const Eigen::Vector3d q = (input[i] - input.front()) / cell;
       const Cell c{static_cast<std::int64_t>(std::floor(q.x())), static_cast<std::int64_t>(std::floor(q.y())),
