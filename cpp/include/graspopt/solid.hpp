@@ -42,11 +42,18 @@ struct ConvexPolyhedron {
 };
 
 /// \brief The convex hull of `points` (at least 4 not coplanar; duplicates
-/// and interior points are dropped). Points within 1e-9 × the points' extent
-/// of a face's plane count as on it. Meant for the tens of vertices a
-/// described polyhedron has (O(n⁴)).
+/// and interior points are dropped). With tol = 1e-9 × the points' extent
+/// (the largest distance from the first): a point within tol of an earlier
+/// one is that one; points within tol of a face's plane count as on it, and
+/// within tol of a face's edge as on the edge (no vertex). Vertices are
+/// input points in input order; each face is a maximal coplanar polygon,
+/// its plane through the first three of its points (by index) that fit it,
+/// faces ordered by those three. Qhull (qhull_r) finds the hull: O(n log n)
+/// in practice (20,000 points in well under a second).
 /// \throws std::invalid_argument naming what is wrong (too few points, a
-///   non-finite one, all coincident, collinear or coplanar).
+///   non-finite one, all coincident, collinear or coplanar, or faces the
+///   tolerance cannot resolve into a closed surface: vertices barely off a
+///   face's plane, a nearly flat solid).
 ConvexPolyhedron convex_hull(const std::vector<Eigen::Vector3d>& points);
 
 /// \brief A box as a convex polyhedron (8 vertices, 6 faces in the order
@@ -96,6 +103,24 @@ MassProperties mass_properties(const ConvexPolyhedron& polyhedron, double densit
 MassProperties with_mass(const MassProperties& properties, double mass);
 
 // ------------------------------------------------------ candidate contacts
+/// \brief The most candidate points any generator below makes: 10,000,000
+/// (as many as a scenario's generated ranges, kMaxRangeValues; 480 MB of
+/// points and normals). Each generator counts its points from its
+/// parameters before it makes one (the counts below) and, beyond this,
+/// throws FieldError naming the parameter ("per_side", "around",
+/// "cap_spacing", "spacing") and the count it would need.
+inline constexpr long kMaxCandidatePoints = 10'000'000;
+
+/// \brief How many points the generators below make, counted without making
+/// them, as doubles (a tiny spacing's count exceeds every integer type; +inf
+/// where even the double overflows). Exact for the box and the mesh; for the
+/// polyhedron and the cylinder's caps the lattice points examined (each
+/// face's bounding rectangle, each cap's square), an upper bound.
+double box_face_candidate_count(int per_side);
+double face_lattice_candidate_count(const ConvexPolyhedron& polyhedron, double spacing);
+double cylinder_candidate_count(const Cylinder& cylinder, int around, int along, double cap_spacing);
+double mesh_surface_candidate_count(const TriangleMesh& mesh, double spacing);
+
 /// \brief `per_side` × `per_side` points on each face (faces +x, −x, +y, −y,
 /// +z, −z), at the midpoints of equal parts of the face's two edge
 /// directions (so strictly inside the face, as the planar side candidates):
