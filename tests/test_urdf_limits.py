@@ -64,7 +64,8 @@ def run_child(code: str, timeout: float = 120):
     def cap():
         import resource
         resource.setrlimit(resource.RLIMIT_AS, (4 << 30, 4 << 30))
-    env = dict(os.environ, PYTHONPATH=str(REPO / "python") + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    here = str(Path(graspopt.__file__).resolve().parents[1])  # the graspopt this test imported, installed or not
+    env = dict(os.environ, PYTHONPATH=here + os.pathsep + os.environ.get("PYTHONPATH", ""))
     return subprocess.run([sys.executable, "-c", textwrap.dedent(code)], capture_output=True, text=True, timeout=timeout,
                           env=env, preexec_fn=cap)
 
