@@ -52,9 +52,19 @@ set(GRASPOPT_SOURCES
 
 add_library(graspopt ${GRASPOPT_SOURCES})
 add_library(graspopt::graspopt ALIAS graspopt)
+# In a wheel (scikit-build-core) the library, its headers and its CMake package go under the Python package
+# (graspopt/lib, graspopt/include), not into site-packages' root; `python -m graspopt --cmakedir` names the
+# CMake folder, as pybind11's does. Elsewhere the usual GNU layout of the prefix.
+if(SKBUILD)
+  set(GRASPOPT_INSTALL_LIBDIR graspopt/lib)
+  set(GRASPOPT_INSTALL_INCLUDEDIR graspopt/include)
+else()
+  set(GRASPOPT_INSTALL_LIBDIR ${CMAKE_INSTALL_LIBDIR})
+  set(GRASPOPT_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR})
+endif()
 target_include_directories(graspopt PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  $<INSTALL_INTERFACE:${GRASPOPT_INSTALL_INCLUDEDIR}>
   ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(graspopt PUBLIC Eigen3::Eigen ${orocos_kdl_LIBRARIES} fcl ${NLOPT_LIBRARIES})
 # toml++ header-only (its headers only; scenario_file.hpp includes them): the
@@ -73,16 +83,6 @@ if(GRASPOPT_SANITIZE)
   target_link_options(graspopt PUBLIC -fsanitize=${GRASPOPT_SANITIZE})
 endif()
 
-# In a wheel (scikit-build-core) the library, its headers and its CMake package go under the Python package
-# (graspopt/lib, graspopt/include), not into site-packages' root; `python -m graspopt --cmakedir` names the
-# CMake folder, as pybind11's does. Elsewhere the usual GNU layout of the prefix.
-if(SKBUILD)
-  set(GRASPOPT_INSTALL_LIBDIR graspopt/lib)
-  set(GRASPOPT_INSTALL_INCLUDEDIR graspopt/include)
-else()
-  set(GRASPOPT_INSTALL_LIBDIR ${CMAKE_INSTALL_LIBDIR})
-  set(GRASPOPT_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR})
-endif()
 install(TARGETS graspopt EXPORT graspoptTargets
   ARCHIVE DESTINATION ${GRASPOPT_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${GRASPOPT_INSTALL_LIBDIR}

@@ -28,6 +28,8 @@ def test_cmakedir_is_inside_the_package():
     assert (d / "graspoptConfig.cmake").is_file() and (d / "graspoptTargets.cmake").is_file()
     assert (package / "include/graspopt/search.hpp").is_file()
     assert any((package / "lib").glob("libgraspopt.*"))
+    # the imported target's headers are the package's own, not a folder of site-packages' root
+    assert "${_IMPORT_PREFIX}/graspopt/include" in (d / "graspoptTargets.cmake").read_text()
 
 
 def _configure(tmp_path) -> Path:

@@ -2,6 +2,8 @@
 // "Collision geometry (issue 14)").
 #include "graspopt/collision.hpp"
 
+#include "convex_solid.hpp"
+
 #include <kdl/chain.hpp>
 #include <kdl/segment.hpp>
 
@@ -140,16 +142,8 @@ namespace {
 // Does the ray p + t d (t > 0) cross triangle (a, b, c)? (Möller–Trumbore.)
 bool ray_crosses(const Eigen::Vector3d& p, const Eigen::Vector3d& d, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                  const Eigen::Vector3d& c) {
-  const Eigen::Vector3d e1 = b - a, e2 = c - a, h = d.cross(e2);
-  const double det = e1.dot(h);
-  if (std::abs(det) < 1e-300) return false;
-  const Eigen::Vector3d s = p - a;
-  const double u = s.dot(h) / det;
-  if (u < 0.0 || u > 1.0) return false;
-  const Eigen::Vector3d qv = s.cross(e1);
-  const double v = d.dot(qv) / det;
-  if (v < 0.0 || u + v > 1.0) return false;
-  return e2.dot(qv) / det > 0.0;
+  double t = 0.0;
+  return geometry::line_meets_triangle(p, d, a, b, c, t) && t > 0.0;
 }
 
 // The distance from p to triangle (a, b, c) (Ericson, Real-Time Collision Detection, 5.1.5).

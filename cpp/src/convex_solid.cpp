@@ -38,6 +38,21 @@ Clip3 clip(const ConvexSolid& s, const Eigen::Vector3d& a, const Eigen::Vector3d
 }  // namespace
 
 // Ericson, Real-Time Collision Detection, 5.1.5.
+bool line_meets_triangle(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& a,
+                         const Eigen::Vector3d& b, const Eigen::Vector3d& c, double& t) {
+  const Eigen::Vector3d e1 = b - a, e2 = c - a, h = d.cross(e2);
+  const double det = e1.dot(h);
+  if (det == 0.0) return false;
+  const Eigen::Vector3d s = o - a;
+  const double u = s.dot(h) / det;
+  if (u < 0.0 || u > 1.0) return false;
+  const Eigen::Vector3d q = s.cross(e1);
+  const double v = d.dot(q) / det;
+  if (v < 0.0 || u + v > 1.0) return false;
+  t = e2.dot(q) / det;
+  return true;
+}
+
 Eigen::Vector3d nearest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                     const Eigen::Vector3d& c) {
   const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;

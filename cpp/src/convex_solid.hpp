@@ -42,6 +42,11 @@ double segment_solid_distance(const ConvexSolid& solid, const Eigen::Vector3d& a
 /// from the boundary of a point of the segment inside it (0 outside).
 double segment_solid_depth(const ConvexSolid& solid, const Eigen::Vector3d& a, const Eigen::Vector3d& b);
 
+/// \brief Möller–Trumbore: does the line o + t d meet triangle (a, b, c)?
+/// Then t is where; a line in the triangle's plane meets it nowhere.
+bool line_meets_triangle(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& a,
+                         const Eigen::Vector3d& b, const Eigen::Vector3d& c, double& t);
+
 /// The point of triangle (a, b, c) nearest p.
 Eigen::Vector3d nearest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                     const Eigen::Vector3d& c);

@@ -58,17 +58,7 @@ Interval meet(Interval a, const Interval& b) {
 // is found through the edges).
 bool crossing(const Eigen::Vector3d& a, const Eigen::Vector3d& d, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
               const Eigen::Vector3d& p2, double& t) {
-  const Eigen::Vector3d e1 = p1 - p0, e2 = p2 - p0, h = d.cross(e2);
-  const double det = e1.dot(h);
-  if (det == 0.0) return false;
-  const Eigen::Vector3d s = a - p0;
-  const double u = s.dot(h) / det;
-  if (u < 0.0 || u > 1.0) return false;
-  const Eigen::Vector3d q = s.cross(e1);
-  const double v = d.dot(q) / det;
-  if (v < 0.0 || u + v > 1.0) return false;
-  t = e2.dot(q) / det;
-  return t >= 0.0 && t <= 1.0;
+  return line_meets_triangle(a, d, p0, p1, p2, t) && t >= 0.0 && t <= 1.0;
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <sstream>
 #include <map>
 #include <string>
 #include <vector>
@@ -115,7 +116,13 @@ TEST(Step1, FarBaseIsUnreachable) {
   EXPECT_FALSE(e.feasible);
   EXPECT_EQ(e.rejection, Rejection::Unreachable);
   // The first finger (in check_candidate's order) fails already at B_r.
-  EXPECT_EQ(e.reason, "step 1: unreachable (finger 1 on point 0, at the reference pose B_r)");
+  // ... and says how far out of reach, by the test's own geometry (placed_point, first_joint, reach).
+  const double distance = (placed_point(s, s.reference_pose, 0) - first_joint(s, 0, base)).norm();
+  std::ostringstream detail;
+  detail.precision(4);
+  detail << ": the point is " << distance << " m from the finger's first joint, " << distance - reach(s, 0)
+         << " m beyond its links' reach of " << reach(s, 0) << " m";
+  EXPECT_EQ(e.reason, "step 1: unreachable (finger 1 on point 0, at the reference pose B_r)" + detail.str());
   EXPECT_TRUE(std::isinf(e.result.rho)) << "a grasp step 1 rejects has no ρ";
   EXPECT_TRUE(std::isinf(e.rho()));
 }
