@@ -298,9 +298,10 @@ def test_finger_against_finger_with_the_urdf_shapes(tmp_path):
 
 # ------------------------------------------------------------------------------------------------ Allegro
 # The example's optimum after issue 25 (README, docs): its candidate index and ρ (inscribed); before
-# issue 25 it was candidate 18663805 at 0.070122 N·m, two distal phalanx boxes inside the box.
+# issue 25 it was candidate 18663805 at 0.070122 N·m, two distal phalanx boxes inside the box; the
+# same candidate gave 0.131119 N·m until the fingers followed the object from B_r (issue 26).
 OPTIMUM = 28224466
-RHO = 0.13111872426247265
+RHO = 0.1278412347126564
 OLD_OPTIMUM = 18663805
 BOX_SIZE = np.array([0.06, 0.12, 0.03])
 TOUCH = 1e-9
@@ -443,3 +444,46 @@ def test_the_old_allegro_optimum_is_rejected_its_distal_boxes_inside_the_box(all
     inside = {name: dist for name, dist in d.items() if dist < -1e-9}
     assert set(inside) == {"link_3.0_0", "link_11.0_0"}
     assert all(-0.0047 < dist < -0.0046 for dist in inside.values())
+
+
+def test_the_allegro_fingers_follow_the_object_from_their_configuration_at_b_r(allegro):
+    """One configuration at B_r and at the poses (issue 26; docs/decisions.md, "One configuration at B_r and
+    at the poses"): a redundant finger takes, at each pose of S_B, the configuration nearest its own at B_r
+    that puts the point fixed in its tip link on the moved candidate point. So at the pose equal to B_r it is
+    B_r's configuration exactly, and at every pose q_p − q_Br is orthogonal to the null space of that point's
+    Jacobian (the first-order condition of min ‖q − q_Br‖ on the target), with the Jacobian and the point's
+    place from Pinocchio's model of the URDF, not ours."""
+    urdf, sc = allegro
+    ev = graspopt.evaluate(sc, sc.candidate_at(OPTIMUM))
+    hand = sc.hand.urdf
+    P = np.asarray(ev.candidate.palm)
+    ph = PinocchioHand(urdf)
+    pin, m, d = ph.pin, ph.model, ph.data
+    identity = [k for k, X in enumerate(sc.poses) if np.allclose(np.asarray(X), np.eye(4), atol=0.0)]
+    assert identity == [2]  # x = 0, z = 0 (examples/allegro-box.toml, x outer)
+    q_br = [np.asarray(t.reference.q) for t in ev.fingers]
+    for i, t in enumerate(ev.fingers):
+        assert np.array_equal(np.asarray(t.poses[2].q), q_br[i])
+    worst = 0.0
+    for i, t in enumerate(ev.fingers):
+        names = hand.fingers[i].joint_names
+        cols = [m.joints[m.getJointId(n)].idx_v for n in names]
+        frame = m.getFrameId(hand.tips[i])
+        ph.place(hand, q_br)
+        W = ph.world_from_ours(P)  # our frame in Pinocchio's world
+        contact = W @ np.append(np.asarray(t.reference.points)[-1], 1.0)
+        local = d.oMf[frame].actInv(contact[:3])  # the contact point, fixed in the tip link
+        lo, hi = hand.fingers[i].lower_limits, hand.fingers[i].upper_limits
+        for k, fp in enumerate(t.poses):
+            q = np.asarray(fp.q)
+            qq = [np.asarray(x.poses[k].q) for x in ev.fingers]
+            ph.place(hand, qq)
+            pin.computeJointJacobians(m, d)
+            J6 = pin.getFrameJacobian(m, d, frame, pin.ReferenceFrame.LOCAL)[:, cols]
+            J = J6[:3] - pin.skew(local) @ J6[3:]  # v_point = v + ω × p, in the tip frame
+            assert np.linalg.matrix_rank(J, 1e-6) == 3
+            free = (q > np.asarray(lo) + 1e-9) & (q < np.asarray(hi) - 1e-9)
+            if free.all():
+                N = np.eye(len(q)) - np.linalg.pinv(J) @ J
+                worst = max(worst, np.linalg.norm(N @ (q - q_br[i])))
+    assert worst < 1e-5, worst

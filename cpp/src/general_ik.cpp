@@ -308,6 +308,14 @@ struct GeneralIk::Impl {
     }
 
     Eval e(finger.chain(), point, target, dims);
+    // A rest posture on the target is the rule's answer itself (distance 0): a pose's IK seeded by
+    // the finger's configuration at B_r gives B_r's own where the target is B_r's.
+    if (q_rest && finger.within_limits(rest, 0.0) && e.error(rest) <= options.tolerance) {
+      result.status = IkStatus::Ok;
+      result.q = rest;
+      result.error = e.error(rest);
+      return result;
+    }
     const bool redundant = n > dims;
     const auto lo = as_vector(lower), hi = as_vector(upper);
     double best_error = kInf;

@@ -119,7 +119,7 @@ class SpatialStep1 final : public Step1 {
     if (t.feasible()) t.rejection = finger_at_pose(reference_, finger, palm, point, ws, t.reference);
     if (!t.feasible()) return;
     detail::track_poses(poses_.size(), t, [&](size_t i, FingerPose& fp) {
-      const Rejection r = pose_ik(poses_[i], finger, palm, point, tip_point, fp);
+      const Rejection r = pose_ik(poses_[i], finger, palm, point, tip_point, t.reference.q, fp);
       return r == Rejection::None ? finger_at_pose(poses_[i], finger, palm, point, ws, fp) : r;
     });
   }
@@ -215,8 +215,8 @@ class SpatialStep1 final : public Step1 {
   }
 
   Rejection general_ik(int finger, const Pose& palm, const Eigen::Vector3d& tip_point, const Eigen::Vector3d& target,
-                       FingerPose& out) const {
-    const GeneralIkResult r = general_[finger].solve(palm, tip_point, target, rest_[finger]);
+                       FingerPose& out, const std::optional<Eigen::VectorXd>& rest) const {
+    const GeneralIkResult r = general_[finger].solve(palm, tip_point, target, rest);
     if (r.status == IkStatus::Ok) out.q = r.q;
     return rejection_of(r.status);
   }
@@ -235,15 +235,18 @@ class SpatialStep1 final : public Step1 {
       tip_point = s_.hand.urdf->tip_frame(finger, r.q, palm).inverse() * target;
       return Rejection::None;
     }
-    return general_ik(finger, palm, tip_point, target, out);
+    return general_ik(finger, palm, tip_point, target, out, rest_[finger]);
   }
 
-  // At a pose of S_B: the link-fixed point carried to the moved candidate point.
+  // At a pose of S_B: the link-fixed point carried to the moved candidate point,
+  // the finger's configuration nearest its configuration at B_r (it follows the
+  // object from there; at a pose equal to B_r it is B_r's own: docs/decisions.md,
+  // "One configuration at B_r and at the poses").
   Rejection pose_ik(const PlacedSolid& obj, int finger, const Pose& palm, int point, const Eigen::Vector3d& tip_point,
-                    FingerPose& out) const {
+                    const Eigen::VectorXd& reference_q, FingerPose& out) const {
     const Eigen::Vector3d target = obj.pose * s_.object.candidates[point].point;
     if (planar_[finger]) return planar_ik(finger, palm, target, out);
-    return general_ik(finger, palm, tip_point, target, out);
+    return general_ik(finger, palm, tip_point, target, out, reference_q);
   }
 
   // One finger at one pose with its angles in out.q; Rejection::None and

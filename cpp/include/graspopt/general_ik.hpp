@@ -33,7 +33,7 @@ struct GeneralIkResult {
   IkStatus status = IkStatus::NoConvergence;
   Eigen::VectorXd q;     ///< within limits (Ok only)
   double error = 0.0;    ///< ‖p(q) − target‖ of the answer (Ok), or the least any start reached (m)
-  int start = -1;        ///< the start the answer came from (Ok only)
+  int start = -1;        ///< the start the answer came from (Ok only; -1: the rest posture, already on the target)
   /// OutsideLimits: of the solutions found without limits (each joint wrapped
   /// by 2π nearest its limits' middle), the one least outside them: its
   /// angles, the joint furthest outside, and by how much (rad, > 0).
