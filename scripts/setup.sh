@@ -29,7 +29,7 @@ TEST_DEBIAN_PACKAGES=(libgtest-dev)
 # pip name:module name. The main job: building graspopt and what its command line imports.
 PYTHON_PACKAGES=(numpy:numpy matplotlib:matplotlib plotly:plotly pybind11:pybind11 scikit-build-core:scikit_build_core build:build)
 # The tests only: pytest and the independent references the tests check against.
-TEST_PACKAGES=(pytest:pytest pytest-xdist:xdist highspy:highspy pin:pinocchio jsonschema:jsonschema hypothesis:hypothesis)
+TEST_PACKAGES=(pytest:pytest pytest-xdist:xdist highspy:highspy pin:pinocchio jsonschema:jsonschema hypothesis:hypothesis pybind11-stubgen:pybind11_stubgen)
 [ "$TEST" -eq 1 ] && PYTHON_PACKAGES+=("${TEST_PACKAGES[@]}")
 
 install_debian_packages "${DEBIAN_PACKAGES[@]}"  # scripts/python-env.sh

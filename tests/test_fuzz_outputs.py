@@ -152,6 +152,11 @@ def test_signals_at_random_moments_leave_whole_results_or_the_old_ones(signum, d
         time.sleep(delay * 4.0)
         p.send_signal(signum)
         _, err = p.communicate(timeout=120)
+        if "Fatal Python error: init_import_site" in err:
+            # The signal came while the interpreter itself started (its site module, before any code of
+            # graspopt's, or any Python program's, could run): nothing of ours ran, so nothing is touched.
+            assert staging(out) == [] and (tree(out) == old if with_previous else not out.exists())
+            return
         assert "Traceback" not in err, err[-3000:]
         assert p.returncode in (0, 130, 143, -signum), (p.returncode, err[-2000:])
         assert staging(out) == []

@@ -183,6 +183,32 @@ std::vector<WrenchVertex> half_circle_wrenches(double radius, int count, double 
   return out;
 }
 
+std::vector<std::vector<WrenchVertex>> with_palm_accelerations(const std::vector<std::vector<WrenchVertex>>& wrenches,
+                                                               const std::vector<Eigen::Vector3d>& accelerations,
+                                                               double mass, int wrench_dim) {
+  if (accelerations.empty()) return wrenches;
+  check::positive(mass, "mass");
+  if (wrench_dim != 3 && wrench_dim != 6) throw FieldError("wrench_dim", "must be 3 (planar) or 6 (spatial)");
+  const int forces = wrench_dim == 3 ? 2 : 3;  // the wrench's force part
+  for (size_t h = 0; h < accelerations.size(); ++h) {
+    const std::string field = "accelerations[" + std::to_string(h) + "]";
+    check::bounded(accelerations[h], field);
+    if (forces == 2 && accelerations[h].z() != 0.0) throw FieldError(field, "a planar palm acceleration has no z");
+  }
+  std::vector<std::vector<WrenchVertex>> out(wrenches.size());
+  for (size_t p = 0; p < wrenches.size(); ++p) {
+    out[p].reserve(wrenches[p].size() * accelerations.size());
+    for (const WrenchVertex& v : wrenches[p])
+      for (const Eigen::Vector3d& a : accelerations) {
+        WrenchVertex moved = v;
+        moved.wrench.head(forces) += mass * a.head(forces);
+        moved.gravity -= a;
+        out[p].push_back(std::move(moved));
+      }
+  }
+  return out;
+}
+
 SpacedBase spaced_base(int fingers, double spacing) {
   check::positive(spacing, "spacing");
   require_count(fingers, 2, "fingers");

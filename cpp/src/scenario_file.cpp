@@ -1085,6 +1085,19 @@ std::vector<std::vector<WrenchVertex>> read_wrenches(const Reader& r, const Tabl
   return std::vector<std::vector<WrenchVertex>>(n_poses, verts);
 }
 
+// `[required.palm_accelerations] vertices = [[ax, ay(, az)], ...]`: the arm's accelerations of the hand
+// (hand frame, m/s²), each combined with every REFS vertex (generators.hpp, with_palm_accelerations).
+std::vector<std::vector<WrenchVertex>> read_palm_accelerations(const Reader& r, const Table& t,
+                                                               const std::vector<std::vector<WrenchVertex>>& wrenches,
+                                                               int D, int d, double mass) {
+  const std::string at = t.at("vertices");
+  std::vector<Eigen::Vector3d> accelerations;
+  for (const Eigen::VectorXd& a : read_vertex_list(r, t.raw("vertices"), at, d)) accelerations.push_back(lift(a));
+  const size_t per_pose = wrenches.empty() ? 0 : wrenches.front().size();
+  check_set_size(r, at, static_cast<std::int64_t>(per_pose * accelerations.size()), wrenches.size());
+  return with_palm_accelerations(wrenches, accelerations, mass, D);
+}
+
 SearchSpace read_search(const Reader& r, const Table& t) {
   SearchSpace s;
   const std::string key = t.exactly_one(r.spatial() ? std::vector<std::string>{"bases", "base_x", "palms"}
@@ -1242,10 +1255,12 @@ LoadedScenario build_scenario(const toml::table& description, const std::string&
   s.reference_pose = w.reference;
   out.pivot = w.pivot;
   out.translation_grid = w.grid;
-  const auto req = top.table("required", {"accelerations", "wrenches"});
+  const auto req = top.table("required", {"accelerations", "wrenches", "palm_accelerations"});
   s.sets.accelerations = read_accelerations(r, *req->table("accelerations", {"vertices", "rotation", "per_pose"}), s.poses, D);
   s.sets.wrenches = read_wrenches(r, *req->table("wrenches", keys(r, {"vertices", "half_circle", "gravity"}, {"gravity_cap"})), s.poses.size(), D, d,
                                   s.object.mass);
+  if (const auto pa = req->table("palm_accelerations", {"vertices"}, false))
+    s.sets.wrenches = read_palm_accelerations(r, *pa, s.sets.wrenches, D, d, s.object.mass);
   s.search = read_search(r, *top.table("search", keys(r, {"bases", "base_x", "base_y", "enveloping_tolerance", "touch_tolerance"},
                                                         {"palms", "orientations"})));
   s.reference = read_reference(r, top.table("reference", {"base", "points"}, false), s.hand.fingers.size(),

@@ -260,6 +260,18 @@ void wrap_scenario_file(py::module_& m) {
       py::arg("radius"), py::arg("count"), py::arg("mass"), py::arg("gravity") = std::nullopt,
       "REFS vertices on the upward half circle, gravity -w/m by default.");
   m.def(
+      "with_palm_accelerations",
+      [](const std::vector<std::vector<graspopt::WrenchVertex>>& wrenches, const std::vector<Eigen::VectorXd>& accelerations,
+         double mass, int wrench_dim) {
+        std::vector<Eigen::Vector3d> a;
+        for (size_t h = 0; h < accelerations.size(); ++h)
+          a.push_back(graspopt::lift_point(accelerations[h], "accelerations[" + std::to_string(h) + "]"));
+        return graspopt::with_palm_accelerations(wrenches, a, mass, wrench_dim);
+      },
+      py::arg("wrenches"), py::arg("accelerations"), py::arg("mass"), py::arg("wrench_dim"),
+      "The REFS (per pose) with every palm acceleration a_h (hand frame, m/s^2): each vertex (w, g) becomes\n"
+      "(w + m (a_h, 0), g - a_h), vertex xi |H| + h: the arm's acceleration of the hand as a fictitious gravity.");
+  m.def(
       "spaced_base",
       [](int fingers, double spacing) {
         const graspopt::SpacedBase b = graspopt::spaced_base(fingers, spacing);

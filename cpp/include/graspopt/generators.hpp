@@ -72,6 +72,16 @@ Eigen::Vector3d counteracted_gravity(const Eigen::VectorXd& wrench, double mass)
 std::vector<WrenchVertex> half_circle_wrenches(double radius, int count, double mass,
                                                const std::optional<Eigen::Vector3d>& gravity = std::nullopt);
 
+/// \brief The REFS a hand accelerated by its arm must hold: every vertex ξ (per pose) with every palm
+/// acceleration a_h (hand frame, m/s²; zero angular velocity and acceleration). In the palm's frame the
+/// arm's acceleration is a fictitious gravity −a_h on the object and on every finger link alike, so the
+/// vertex (w, g̃) becomes (w + m (a_h, 0), g̃ − a_h): a palm accelerating upwards at a is gravity g + a.
+/// Order: ξ outer, h inner (vertex ξ |H| + h). An empty `accelerations` leaves the REFS as it is.
+/// \param[in] wrench_dim the wrenches' size (3 planar, 6 spatial): the force's part is the first 2 or 3.
+std::vector<std::vector<WrenchVertex>> with_palm_accelerations(const std::vector<std::vector<WrenchVertex>>& wrenches,
+                                                               const std::vector<Eigen::Vector3d>& accelerations,
+                                                               double mass, int wrench_dim);
+
 /// \brief A base carrying `fingers` ≥ 2 first joints `spacing` apart: mount i at
 /// x = (i − (N−1)/2) · spacing, y = 0, and the base segment between the outermost.
 struct SpacedBase {
