@@ -306,6 +306,30 @@ void check_step1_memory(const Scenario& s) {
 }
 // Why a search stopped: the time limit (as the user wrote it, 1e-09 or 2.5, not std::to_string's six
 // decimals) or the caller, and `when`.
+// Why nothing is feasible when step 1 passed some: the lowest-index such candidate and its first vertex
+// whose LP has no solution, so that a user can look at it (`graspopt evaluate`, graspopt.evaluate).
+std::string infeasible_lp_example(const Scenario& s, long index, Workers& workers) {
+  const Evaluation e = evaluate(s, candidate_at(s, index), workers);
+  std::ostringstream out;
+  out.precision(6);
+  out << "every candidate that passes step 1 has a vertex LP with no solution: e.g. candidate " << index
+      << " (base (" << e.candidate.base.x() << ", " << e.candidate.base.y() << ", " << e.candidate.base.z()
+      << "), points";
+  for (int p : e.candidate.points) out << " " << p;
+  out << ")";
+  size_t k = 0;
+  for (size_t pose = 0; pose < s.sets.accelerations.size(); ++pose)
+    for (size_t j = 0; j < s.sets.accelerations[pose].size(); ++j)
+      for (size_t xi = 0; xi < s.sets.wrenches[pose].size(); ++xi, ++k)
+        if (k < e.values.size() && std::isnan(e.values[k])) {
+          out << " at pose " << pose << ", acceleration vertex " << j << ", wrench vertex " << xi
+              << ": no contact forces within the friction pyramids meet its equations; `graspopt evaluate` with that "
+                 "base and those points shows the candidate";
+          return out.str();
+        }
+  return out.str();
+}
+
 std::string stop_reason(const detail::SearchProgress& progress, const SearchOptions& options, const std::string& when) {
   if (!progress.timed_out()) return "stopped " + when;
   std::ostringstream limit;
@@ -389,7 +413,7 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
     out.status = SearchStatus::Infeasible;
     out.reason = feasible.candidates.empty()
                      ? "no candidate passes step 1 (reachability, joint limits, interference, contacts)"
-                     : "every candidate that passes step 1 has a vertex LP with no solution";
+                     : infeasible_lp_example(s, feasible.candidates.front().index, workers);
   } else {
     out.status = SearchStatus::Optimal;
   }
