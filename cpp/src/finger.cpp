@@ -151,6 +151,12 @@ Finger::Finger(const KDL::Chain& chain, const Eigen::VectorXd& lower, const Eige
   chain_ = std::make_shared<const KDL::Chain>(chain);
 }
 
+Finger Finger::renamed(std::string name) const {
+  Finger copy = *this;
+  copy.name_ = std::move(name);
+  return copy;
+}
+
 bool Finger::within_limits(const Eigen::VectorXd& q, double tolerance) const {
   if (q.size() != joints()) return false;
   for (int k = 0; k < joints(); ++k)

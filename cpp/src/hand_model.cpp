@@ -80,6 +80,7 @@ HandModel::HandModel(std::string urdf, std::string palm, std::vector<FingerSpec>
                                 std::to_string(fingers_.size()) + " fingers");
   for (size_t i = 0; i < specs_.size(); ++i) {
     const FingerSpec& s = specs_[i];
+    if (!s.name.empty()) fingers_[i] = fingers_[i].renamed(s.name);
     if (!s.contact.centre.allFinite()) throw FieldError(spec_field(i, "contact.centre"), "expected finite numbers");
     if (!(std::isfinite(s.contact.radius) && s.contact.radius >= 0.0))
       throw FieldError(spec_field(i, "contact.radius"), "expected a finite number >= 0");

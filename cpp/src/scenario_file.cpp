@@ -474,7 +474,7 @@ std::vector<std::string> keys(const Reader& r, std::vector<std::string> planar, 
 }
 const std::vector<std::string> kFingerKeys = {"name", "mount", "links", "tip", "contact", "rest"};
 // The keys of a hand of links that a URDF hand (hand.urdf) does not take, and the other way round.
-const std::vector<std::string> kLinkHandFingerKeys = {"name", "mount", "links"};
+const std::vector<std::string> kLinkHandFingerKeys = {"mount", "links"};
 const std::vector<std::string> kUrdfFingerKeys = {"tip", "contact", "rest"};
 
 bool is_symmetric(const Eigen::Matrix3d& m) {
@@ -633,9 +633,13 @@ Hand read_urdf_hand(const Reader& r, const Table& t, const std::vector<Table>& f
   std::vector<FingerSpec> specs;
   for (const Table& ft : fingers_t) {
     for (const std::string& key : kLinkHandFingerKeys)
-      ft.forbid(key, "conflicts with 'hand.urdf': a URDF hand's finger is named by its 'tip' link");
+      ft.forbid(key, "conflicts with 'hand.urdf': a URDF hand's finger is placed by its URDF, from the palm to its 'tip' link");
     FingerSpec spec;
     spec.tip = r.string(ft.raw("tip", "the tip link's name"), ft.at("tip"));
+    if (ft.has("name")) {
+      spec.name = r.string(ft.get("name"), ft.at("name"));
+      if (spec.name.empty()) r.fail(ft.at("name"), "expected a non-empty name (or leave it out: the tip link's name)");
+    }
     if (const auto contact = ft.table("contact", {"centre", "radius", "shape"}, false)) {
       if (contact->has("centre")) spec.contact.centre = contact->vector("centre", 3);
       spec.contact.radius = contact->number("radius", 0.0, Sign::NonNegative);

@@ -35,7 +35,7 @@ T typed(const py::handle& value, const std::string& at, const char* expected) {
   }
 }
 
-// {"tip": ..., "contact": {"centre": [...], "radius": r}, "rest": [...]}, or just the tip's name.
+// {"tip": ..., "name": ..., "contact": {"centre": [...], "radius": r}, "rest": [...]}, or just the tip's name.
 FingerSpec finger_spec(const py::handle& item, size_t i) {
   const std::string at = "fingers[" + std::to_string(i) + "]";
   if (py::isinstance<py::str>(item)) return FingerSpec{item.cast<std::string>(), {}, std::nullopt};
@@ -44,8 +44,8 @@ FingerSpec finger_spec(const py::handle& item, size_t i) {
   const py::dict d = item.cast<py::dict>();
   for (const auto& kv : d) {
     const std::string key = py::str(kv.first);
-    if (key != "tip" && key != "contact" && key != "rest")
-      throw py::value_error(at + "." + key + ": unknown key (expected tip, contact, rest)");
+    if (key != "tip" && key != "name" && key != "contact" && key != "rest")
+      throw py::value_error(at + "." + key + ": unknown key (expected tip, name, contact, rest)");
   }
   if (!d.contains("tip")) throw py::value_error(at + ".tip: missing (the tip link's name)");
   FingerSpec spec{typed<std::string>(d["tip"], at + ".tip", "the tip link's name (a str)"), {}, std::nullopt};
@@ -72,6 +72,7 @@ FingerSpec finger_spec(const py::handle& item, size_t i) {
       }
     }
   }
+  if (d.contains("name") && !d["name"].is_none()) spec.name = typed<std::string>(d["name"], at + ".name", "a str");
   if (d.contains("rest") && !d["rest"].is_none()) spec.rest = typed<Eigen::VectorXd>(d["rest"], at + ".rest", "a list of joint angles");
   return spec;
 }

@@ -65,6 +65,8 @@ class Finger {
   const std::vector<Link>& links() const { return links_; }
   const Pose& mount() const { return mount_; }
   const std::string& name() const { return name_; }
+  /// The same finger under another name (a URDF finger is named after its tip link unless the file names it).
+  Finger renamed(std::string name) const;
   const Eigen::VectorXd& lower_limits() const { return lower_; }
   const Eigen::VectorXd& upper_limits() const { return upper_; }
   /// Per-joint torque limits τ_max (N m); +inf where the model gives none.

@@ -39,6 +39,7 @@ struct FingerSpec {
   std::string tip;
   TipContact contact;
   std::optional<Eigen::VectorXd> rest;  ///< the IK's rest posture (one angle per joint); default the limits' midpoint
+  std::string name;  ///< what outputs call the finger; empty: its tip link's name
 };
 
 class HandModel {
