@@ -20,6 +20,7 @@ set(GRASPOPT_SOURCES
   src/step1_common.cpp
   src/convex_solid.cpp
   src/mesh_solid.cpp
+  src/obstacles.cpp
   src/search/step1_table.cpp
   src/search/lp_block_cache.cpp
   src/search/refinement_helper.cpp

@@ -49,7 +49,7 @@ def check_stats(r, scenario=None, subsample=0):
     st = r.stats
     assert st["candidates"] == st["feasible"] + sum(st["rejected"].values())
     assert set(st["rejected"]) <= {"base_object", "unreachable", "joint_limits", "link_object", "contact_change",
-                                   "finger_palm", "finger_finger"}
+                                   "finger_palm", "obstacle", "finger_finger"}
     assert all(v > 0 for v in st["rejected"].values())
     assert 0 <= st["enveloping"] <= st["feasible"]
     assert st["eliminated"] >= 0 and st["lp_infeasible"] >= 0

@@ -212,6 +212,36 @@ double signed_distance(const Shape& shape, const Eigen::Vector3d& point) {
   return c.colliding ? 0.0 : c.distance + 1e-12;
 }
 
+double plane_height(const Shape& shape, const Pose& frame, const Eigen::Vector3d& point, const Eigen::Vector3d& normal) {
+  const Pose at = frame * shape.pose();
+  const Eigen::Vector3d n = at.linear().transpose() * normal;  // the normal in the shape's own frame
+  const double centre = normal.dot(at.translation() - point);
+  const fcl::CollisionGeometry<double>& g = *shape.geometry();
+  switch (shape.kind()) {
+    case Shape::Kind::Box: {
+      const Eigen::Vector3d h = 0.5 * static_cast<const fcl::Boxd&>(g).side;
+      return centre - n.cwiseAbs().dot(h);
+    }
+    case Shape::Kind::Sphere: return centre - static_cast<const fcl::Sphered&>(g).radius;
+    case Shape::Kind::Cylinder: {  // axis z: the rim's lowest point
+      const auto& c = static_cast<const fcl::Cylinderd&>(g);
+      return centre - 0.5 * c.lz * std::abs(n.z()) - c.radius * std::hypot(n.x(), n.y());
+    }
+    case Shape::Kind::Capsule: {
+      const auto& c = static_cast<const fcl::Capsuled&>(g);
+      return centre - 0.5 * c.lz * std::abs(n.z()) - c.radius;
+    }
+    case Shape::Kind::Mesh: {
+      const auto& m = static_cast<const fcl::BVHModel<fcl::OBBRSSd>&>(g);
+      double lowest = kInf;
+      for (int v = 0; v < m.num_vertices; ++v) lowest = std::min(lowest, n.dot(m.vertices[v]));
+      return centre + lowest;
+    }
+    case Shape::Kind::Fcl: break;
+  }
+  return normal.dot(frame * shape.bound_centre() - point) - shape.bound_radius();
+}
+
 void DisabledPairs::add(const std::string& link1, const std::string& link2) {
   auto key = link1 < link2 ? std::make_pair(link1, link2) : std::make_pair(link2, link1);
   const auto at = std::lower_bound(pairs_.begin(), pairs_.end(), key);

@@ -79,11 +79,11 @@ Step1Diagnosis diagnose_step1(const Scenario& s, int examples, bool count_candid
     const Eigen::Vector3d& base = s.search.bases[b];
     const Pose palm = s.search.palm(b);
     const Eigen::Matrix3d rotation = palm.linear();
-    const bool clear = step1->base_clear(palm);
-    if (!clear) {
-      ++d.bases_touching;
-      d.candidates[static_cast<size_t>(Rejection::BaseObject)] += tuples;
-      example(Step1Example{Rejection::BaseObject, base, rotation, -1, {}, -1, ""});
+    const Rejection base_verdict = step1->base_rejection(palm);
+    if (base_verdict != Rejection::None) {
+      ++(base_verdict == Rejection::BaseObject ? d.bases_touching : d.bases_blocked);
+      d.candidates[static_cast<size_t>(base_verdict)] += tuples;
+      example(Step1Example{base_verdict, base, rotation, -1, {}, -1, ""});
       continue;
     }
     for (int i = 0; i < F; ++i)
@@ -96,7 +96,7 @@ Step1Diagnosis diagnose_step1(const Scenario& s, int examples, bool count_candid
     for (long k = 0; k < tuples; ++k) {
       point_tuple(P, F, k, tuple.data());
       for (int i = 0; i < F; ++i) chosen[i] = &tracks[i][tuple[i]];
-      const Rejection r = step1->check_candidate(true, chosen);
+      const Rejection r = step1->check_candidate(Rejection::None, chosen);
       d.candidates[static_cast<size_t>(r)]++;
       if (r == Rejection::FingerFinger)  // the pair's check says whether, not where
         example(Step1Example{r, base, rotation, -1, tuple, -1, "at B_r or at a pose of S_B"});

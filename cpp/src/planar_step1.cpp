@@ -5,6 +5,7 @@
 // any other simple polygon the general ones, chosen once per scenario.
 #include "planar_step1.hpp"
 
+#include "obstacles.hpp"
 #include "step1_common.hpp"
 
 #include "graspopt/geometry.hpp"
@@ -12,6 +13,7 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -89,11 +91,12 @@ Eigen::Vector3d normal_toward(const Eigen::Vector3d& a, const Eigen::Vector3d& b
   return n;
 }
 
-// One finger at one pose; Rejection::None and `out` filled when it is allowed.
-// `to_finger`: hand frame → the finger's frame (ik.finger_frame of the base).
-Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, const PlanarFingerIk& ik, const Pose& to_finger,
-                         int finger_index, const Eigen::Vector3d& base, int point, FingerWorkspace& ws,
-                         FingerPose& out) {
+// One finger at one pose (`pose`: its index in S_B, −1 at B_r); Rejection::None
+// and `out` filled when it is allowed. `to_finger`: hand frame → the finger's
+// frame (ik.finger_frame of the base); `obstacles`: null when the scene has none.
+Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, int pose, const detail::PlacedObstacles* obstacles,
+                         const PlanarFingerIk& ik, const Pose& to_finger, int finger_index, const Eigen::Vector3d& base,
+                         int point, FingerWorkspace& ws, FingerPose& out) {
   // Geometry only: the mechanics come from add_mechanics or
   // add_lp_blocks_at, per pose, only where they are needed.
   const Finger& finger = s.hand.fingers[finger_index];
@@ -135,6 +138,9 @@ Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, const Plana
 
   if (!last_link_clear(obj, out.points.col(links - 1), target, touch)) return Rejection::LinkObject;
 
+  if (obstacles)
+    for (int k = 0; k < links; ++k)
+      if (!obstacles->segment_clear(pose, out.points.col(k), out.points.col(k + 1))) return Rejection::Obstacle;
   return Rejection::None;
 }
 
@@ -182,9 +188,10 @@ class PlanarStep1 final : public Step1 {
                                     std::to_string(f.joints()));
       ik_.emplace_back(f);
     }
+    if (!scenario.obstacles.empty()) obstacles_ = std::make_unique<const detail::PlacedObstacles>(scenario);
   }
 
-  bool base_clear(const Pose& palm) const override {
+  Rejection base_rejection(const Pose& palm) const override {
     const Eigen::Vector3d base = palm.translation();
     auto clear_at = [&](const PlacedObject& obj) {
       for (const auto& seg : s_.hand.base_segments)
@@ -192,10 +199,16 @@ class PlanarStep1 final : public Step1 {
           return false;
       return true;
     };
-    if (!clear_at(reference_)) return false;
+    if (!clear_at(reference_)) return Rejection::BaseObject;
     for (const auto& obj : poses_)
-      if (!clear_at(obj)) return false;
-    return true;
+      if (!clear_at(obj)) return Rejection::BaseObject;
+    if (obstacles_) {  // once when every obstacle is fixed: the base does not move through S_B
+      const int last = obstacles_->moves() ? static_cast<int>(poses_.size()) - 1 : -1;
+      for (int pose = -1; pose <= last; ++pose)
+        for (const auto& seg : s_.hand.base_segments)
+          if (!obstacles_->segment_clear(pose, base + seg.first, base + seg.second)) return Rejection::Obstacle;
+    }
+    return Rejection::None;
   }
 
   void track_finger(int finger, const Pose& palm, int point, FingerWorkspace& ws,
@@ -207,10 +220,13 @@ class PlanarStep1 final : public Step1 {
     t.rotation.setIdentity();  // a planar palm does not turn
     t.failed_pose = -1;
     const Pose to_finger = ik_[finger].finger_frame(translation(base));
-    t.rejection = finger_at_pose(s_, reference_, ik_[finger], to_finger, finger, base, point, ws, t.reference);
+    const detail::PlacedObstacles* obstacles = obstacles_.get();
+    t.rejection =
+        finger_at_pose(s_, reference_, -1, obstacles, ik_[finger], to_finger, finger, base, point, ws, t.reference);
     if (!t.feasible()) return;
     detail::track_poses(poses_.size(), t, [&](size_t i, FingerPose& fp) {
-      return finger_at_pose(s_, poses_[i], ik_[finger], to_finger, finger, base, point, ws, fp);
+      return finger_at_pose(s_, poses_[i], static_cast<int>(i), obstacles, ik_[finger], to_finger, finger, base, point,
+                            ws, fp);
     });
   }
 
@@ -237,6 +253,7 @@ class PlanarStep1 final : public Step1 {
   PlacedObject reference_;
   std::vector<PlacedObject> poses_;
   std::vector<PlanarFingerIk> ik_;  // per finger
+  std::unique_ptr<const detail::PlacedObstacles> obstacles_;  // null: the scene has none (no work per track)
 };
 
 }  // namespace

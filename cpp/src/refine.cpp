@@ -52,7 +52,7 @@ Rejection track_all(const Step1& step1, const Scenario& s, const Pose& palm, con
   }
   std::vector<const FingerTrack*> f;
   for (const FingerTrack& t : tracks) f.push_back(&t);
-  if (full_check) return step1.check_candidate(step1.base_clear(palm), f);
+  if (full_check) return step1.check_candidate(step1.base_rejection(palm), f);
   for (const FingerTrack* t : f)
     if (!t->feasible()) return t->rejection;
   return Rejection::None;

@@ -65,6 +65,27 @@ void check_urdf_magnitudes(const Finger& f, size_t i) {
   }
 }
 
+// One obstacle as step 1 takes it (the reader names the same fields).
+void validate_obstacle(const Scenario& s, const Obstacle& o, const std::string& name) {
+  const bool planar = s.space == Space::Planar;
+  if (o.kind == Obstacle::Kind::Plane) {
+    check::bounded(o.point, name + ".point");
+    check::bounded(o.normal, name + ".normal");
+    if (!(std::abs(o.normal.norm() - 1.0) <= 1e-9)) throw FieldError(name + ".normal", "must be a unit vector");
+    if (planar && (o.point.z() != 0.0 || o.normal.z() != 0.0))
+      throw FieldError(name, "a planar scenario's plane is a line in z = 0 (no z components)");
+    return;
+  }
+  check::bounded(Eigen::MatrixXd(o.pose.matrix()), name + ".pose");
+  if (o.kind == Obstacle::Kind::Box) {
+    check::bounded(o.size, name + ".size");
+    if (!(o.size.minCoeff() > 0.0)) throw FieldError(name + ".size", "expected positive side lengths");
+  } else {
+    if (planar) throw FieldError(name + ".shape", "a planar scenario takes planes and boxes, not meshes");
+    if (o.surface.triangles.empty()) throw FieldError(name + ".file", "the mesh has no triangles");
+  }
+}
+
 }  // namespace
 
 void validate(const Scenario& s) {
@@ -140,6 +161,7 @@ void validate(const Scenario& s) {
   check::bounded(s.search.enveloping_tolerance, "search.enveloping_tolerance");
   check::non_negative(s.search.touch_tolerance, "search.touch_tolerance");
   check::bounded(s.search.touch_tolerance, "search.touch_tolerance");
+  for (size_t i = 0; i < s.obstacles.size(); ++i) validate_obstacle(s, s.obstacles[i], "obstacles[" + std::to_string(i) + "]");
   if (s.space == Space::Planar) {
     // A fingertip contact is a point of a side with the side's inward normal.
     const geometry::ConvexPolygon polygon(s.object.vertices);

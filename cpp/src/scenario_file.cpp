@@ -1159,6 +1159,62 @@ std::optional<Candidate> read_reference(const Reader& r, const std::optional<Tab
   return c;
 }
 
+// `[[obstacles]]` (docs/scenario-format.md, "Obstacles"): planar files give
+// 2-D points, normals, sizes and poses (a half-plane, a rectangle), and no mesh.
+std::vector<Obstacle> read_obstacles(const Reader& r, const Table& top) {
+  namespace fs = std::filesystem;
+  std::vector<Obstacle> out;
+  if (!top.has("obstacles")) return out;
+  const std::string what = "an array of [[obstacles]] tables";
+  const toml::array& items = r.array(top.get("obstacles"), "obstacles", what);
+  for (size_t i = 0; i < items.size(); ++i) {
+    const Table t(r, items.get(i), index("obstacles", i), {"shape", "frame", "point", "normal", "size", "pose", "file", "scale"});
+    Obstacle o;
+    const std::vector<std::string> shapes = r.spatial() ? std::vector<std::string>{"plane", "box", "mesh"}
+                                                        : std::vector<std::string>{"plane", "box"};
+    const std::string shape =
+        r.string(t.raw("shape", r.spatial() ? "\"plane\", \"box\" or \"mesh\"" : "\"plane\" or \"box\""), t.at("shape"),
+                 shapes);
+    o.frame = t.string("frame", "world", {"world", "object"}) == "world" ? Obstacle::Frame::World : Obstacle::Frame::Object;
+    auto only = [&](const std::vector<std::string>& keys) {
+      for (const char* k : {"point", "normal", "size", "pose", "file", "scale"})
+        if (std::find(keys.begin(), keys.end(), k) == keys.end()) t.forbid(k, "not a key of shape " + str_repr(shape));
+    };
+    if (shape == "plane") {
+      only({"point", "normal"});
+      o.kind = Obstacle::Kind::Plane;
+      o.point = lift(t.vector("point", r.dim()));
+      const Eigen::Vector3d n = lift(t.vector("normal", r.dim()));
+      if (!(n.norm() > 1e-12)) r.fail(t.at("normal"), "expected a non-zero vector (the normal pointing to the free side)");
+      o.normal = n.normalized();
+    } else if (shape == "box") {
+      only({"size", "pose"});
+      o.kind = Obstacle::Kind::Box;
+      const Eigen::VectorXd size = t.vector("size", r.dim());
+      if (!(size.minCoeff() > 0)) r.fail(t.at("size"), "expected positive side lengths");
+      // A planar box is a rectangle in z = 0: its depth only has to hold that plane.
+      o.size = size.size() == 3 ? Eigen::Vector3d(size) : Eigen::Vector3d(size(0), size(1), 1.0);
+      if (t.has("pose")) o.pose = read_pose(r, t.get("pose"), t.at("pose"));
+    } else {
+      only({"file", "scale", "pose"});
+      o.kind = Obstacle::Kind::Mesh;
+      fs::path file(r.string(t.raw("file", "the mesh file's name"), t.at("file")));
+      o.file = file.string();
+      if (file.is_relative() && !r.base_dir.empty()) file = fs::path(r.base_dir) / file;
+      const Eigen::Vector3d scale = t.has("scale") ? Eigen::Vector3d(t.vector("scale", 3)) : Eigen::Vector3d::Ones();
+      if (!(scale.minCoeff() > 0)) r.fail(t.at("scale"), "expected three positive factors");
+      o.surface = r.core(t.at("file"), [&] {
+        TriangleMesh m = load_mesh(file.string(), scale);
+        check_closed_mesh(m);
+        return m;
+      });
+      if (t.has("pose")) o.pose = read_pose(r, t.get("pose"), t.at("pose"));
+    }
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
 void read_solver(const std::optional<Table>& t, SolverOptions& opts, Scenario& s) {
   if (!t) return;
   ConeModel& cones = s.cones;
@@ -1217,7 +1273,8 @@ LoadedScenario build_scenario(const toml::table& description, const std::string&
                               const std::string& base_dir) {
   Reader r{source, base_dir};
   const Table top(r, &description, "",
-                  {"format", "name", "space", "hand", "object", "workspace", "required", "search", "reference", "solver"});
+                  {"format", "name", "space", "hand", "object", "workspace", "required", "search", "reference", "solver",
+                   "obstacles"});
   const std::string format = top.string("format", kScenarioFormat);
   if (format != kScenarioFormat) r.fail("format", "expected " + str_repr(kScenarioFormat) + ", got " + str_repr(format));
   LoadedScenario out;
@@ -1250,6 +1307,7 @@ LoadedScenario build_scenario(const toml::table& description, const std::string&
                                                         {"palms", "orientations"})));
   s.reference = read_reference(r, top.table("reference", {"base", "points"}, false), s.hand.fingers.size(),
                                s.object.candidates.size());
+  s.obstacles = read_obstacles(r, top);
   read_solver(top.table("solver", {"threads", "epsilon", "exhaustive", "subsample", "seed", "cone_sides", "cone_approximation",
                                    "objective"},
                         false),

@@ -234,7 +234,7 @@ Evaluation evaluate(const Scenario& s, const Candidate& candidate, Workers& work
   e.candidate = candidate;
   const std::unique_ptr<const Step1> step1 = make_step1(s);
   const Pose palm = candidate.palm();
-  const bool base_ok = step1->base_clear(palm);
+  const Rejection base_verdict = step1->base_rejection(palm);
   for (int i = 0; i < F; ++i) {
     FingerWorkspace ws(s.hand.fingers[i]);
     e.fingers.push_back(step1->track_finger(i, palm, candidate.points[i], ws));
@@ -242,12 +242,13 @@ Evaluation evaluate(const Scenario& s, const Candidate& candidate, Workers& work
   }
   std::vector<const FingerTrack*> f;
   for (const FingerTrack& t : e.fingers) f.push_back(&t);
-  e.rejection = step1->check_candidate(base_ok, f);
+  e.rejection = step1->check_candidate(base_verdict, f);
   if (e.rejection != Rejection::None) {
     // Which finger, and where: the first finger whose own track fails
     // (check_candidate's order), else the rule is the base's or the pair's.
     e.reason = std::string("step 1: ") + to_string(e.rejection);
-    const bool finger_rule = e.rejection != Rejection::BaseObject && e.rejection != Rejection::FingerFinger;
+    if (base_verdict == Rejection::Obstacle) e.reason += " (the palm)";
+    const bool finger_rule = base_verdict == Rejection::None && e.rejection != Rejection::FingerFinger;
     for (const FingerTrack& t : e.fingers) {
       if (!finger_rule || t.feasible()) continue;
       e.reason += " (finger " + std::to_string(t.finger + 1) + " on point " + std::to_string(t.point) +

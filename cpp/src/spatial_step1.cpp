@@ -9,6 +9,7 @@
 
 #include "convex_solid.hpp"
 #include "mesh_solid.hpp"
+#include "obstacles.hpp"
 #include "step1_common.hpp"
 
 #include "graspopt/collision.hpp"
@@ -78,6 +79,7 @@ class SpatialStep1 final : public Step1 {
       planar_.push_back(!urdf && f.planar() ? std::optional<PlanarFingerIk>(std::in_place, f) : std::nullopt);
       rest_.push_back(urdf ? urdf->specs()[i].rest : std::nullopt);
     }
+    if (!s.obstacles.empty()) obstacles_ = std::make_unique<const detail::PlacedObstacles>(s);
     if (urdf) {  // per link, one sphere about all its shapes: the finger pairs' first test
       for (const auto& finger_links : urdf->geometry().links) {
         link_bounds_.emplace_back();
@@ -86,7 +88,7 @@ class SpatialStep1 final : public Step1 {
     }
   }
 
-  bool base_clear(const Pose& palm) const override {
+  Rejection base_rejection(const Pose& palm) const override {
     auto clear_at = [&](const PlacedSolid& obj) {
       const double touch = s_.search.touch_tolerance;
       for (const auto& seg : s_.hand.base_segments) {
@@ -101,10 +103,11 @@ class SpatialStep1 final : public Step1 {
       }
       return true;
     };
-    if (!clear_at(reference_)) return false;
+    if (!clear_at(reference_)) return Rejection::BaseObject;
     for (const auto& obj : poses_)
-      if (!clear_at(obj)) return false;
-    return true;
+      if (!clear_at(obj)) return Rejection::BaseObject;
+    if (obstacles_ && !palm_clear_of_obstacles(palm)) return Rejection::Obstacle;
+    return Rejection::None;
   }
 
   void track_finger(int finger, const Pose& palm, int point, FingerWorkspace& ws, FingerTrack& t) const override {
@@ -116,11 +119,11 @@ class SpatialStep1 final : public Step1 {
     // At B_r: where the finger touches, then fixed in its tip link (paper, assumption 3).
     Eigen::Vector3d tip_point = Eigen::Vector3d::Zero();
     t.rejection = reference_ik(finger, palm, point, t.reference, tip_point);
-    if (t.feasible()) t.rejection = finger_at_pose(reference_, finger, palm, point, ws, t.reference);
+    if (t.feasible()) t.rejection = finger_at_pose(reference_, -1, finger, palm, point, ws, t.reference);
     if (!t.feasible()) return;
     detail::track_poses(poses_.size(), t, [&](size_t i, FingerPose& fp) {
       const Rejection r = pose_ik(poses_[i], finger, palm, point, tip_point, fp);
-      return r == Rejection::None ? finger_at_pose(poses_[i], finger, palm, point, ws, fp) : r;
+      return r == Rejection::None ? finger_at_pose(poses_[i], static_cast<int>(i), finger, palm, point, ws, fp) : r;
     });
   }
 
@@ -246,10 +249,37 @@ class SpatialStep1 final : public Step1 {
     return general_ik(finger, palm, tip_point, target, out);
   }
 
-  // One finger at one pose with its angles in out.q; Rejection::None and
-  // `out` filled when allowed (the planar rules, docs/decisions.md).
-  Rejection finger_at_pose(const PlacedSolid& obj, int finger_index, const Pose& palm, int point, FingerWorkspace& ws,
-                           FingerPose& out) const {
+  // The palm (its base segments and a URDF palm's shapes) clear of every
+  // obstacle: once when they are all fixed (the palm does not move through
+  // S_B), at B_r and every pose when some move with the object.
+  bool palm_clear_of_obstacles(const Pose& palm) const {
+    const int last = obstacles_->moves() ? static_cast<int>(poses_.size()) - 1 : -1;
+    for (int pose = -1; pose <= last; ++pose) {
+      for (const auto& seg : s_.hand.base_segments)
+        if (!obstacles_->segment_clear(pose, palm * seg.first, palm * seg.second)) return false;
+      if (s_.hand.urdf && !obstacles_->shapes_clear(pose, s_.hand.urdf->geometry().palm, palm)) return false;
+    }
+    return true;
+  }
+
+  // A finger's links (segments, and a URDF finger's shapes at `frames`)
+  // clear of every obstacle at pose `pose` (−1: B_r).
+  bool links_clear_of_obstacles(int pose, int finger_index, const FingerPose& fp, const std::vector<Pose>& frames) const {
+    for (Eigen::Index k = 0; k + 1 < fp.points.cols(); ++k)
+      if (!obstacles_->segment_clear(pose, fp.points.col(k), fp.points.col(k + 1))) return false;
+    if (s_.hand.urdf) {
+      const auto& links = s_.hand.urdf->geometry().links[finger_index];
+      for (size_t k = 0; k < links.size(); ++k)
+        if (!obstacles_->shapes_clear(pose, links[k], frames[k])) return false;
+    }
+    return true;
+  }
+
+  // One finger at one pose (`pose`: its index in S_B, −1 at B_r) with its
+  // angles in out.q; Rejection::None and `out` filled when allowed (the
+  // planar rules, docs/decisions.md).
+  Rejection finger_at_pose(const PlacedSolid& obj, int pose, int finger_index, const Pose& palm, int point,
+                           FingerWorkspace& ws, FingerPose& out) const {
     const Finger& finger = s_.hand.fingers[finger_index];
     const Eigen::Vector3d target = obj.pose * s_.object.candidates[point].point;
     const int links = finger.joints();
@@ -266,14 +296,17 @@ class SpatialStep1 final : public Step1 {
     // contact's own shape (HandModel::contact_shape) and an enveloping link's
     // (docs/decisions.md, "The contact's shape, and the whole finger checked");
     // then clear of the palm and of its own links.
+    std::vector<Pose> frames;  // a URDF finger's link frames
     if (s_.hand.urdf) {
       const Eigen::VectorXd q(out.q);
       const std::vector<Clearance> c =
           s_.hand.urdf->finger_object_except_contact(finger_index, q, object_shapes_, obj.pose, palm);
       for (int k = 0; k < links; ++k)
         if (out.enveloping[k] < 0 && (c[k].colliding || c[k].distance <= touch)) return Rejection::LinkObject;
-      if (!urdf_finger_self_clear(finger_index, link_frames(finger, palm, q), palm)) return Rejection::FingerPalm;
+      frames = link_frames(finger, palm, q);
+      if (!urdf_finger_self_clear(finger_index, frames, palm)) return Rejection::FingerPalm;
     }
+    if (obstacles_ && !links_clear_of_obstacles(pose, finger_index, out, frames)) return Rejection::Obstacle;
     return Rejection::None;
   }
 
@@ -386,6 +419,7 @@ class SpatialStep1 final : public Step1 {
   std::vector<std::optional<PlanarFingerIk>> planar_;
   std::vector<std::optional<Eigen::VectorXd>> rest_;
   std::vector<std::vector<Bound>> link_bounds_;  // URDF hands: [finger][link], in the link's frame
+  std::unique_ptr<const detail::PlacedObstacles> obstacles_;  // null: the scene has none (no work per track)
 };
 
 }  // namespace

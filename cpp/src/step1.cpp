@@ -17,6 +17,7 @@ const char* to_string(Rejection r) {
     case Rejection::LinkObject: return "link_object";
     case Rejection::ContactChange: return "contact_change";
     case Rejection::FingerPalm: return "finger_palm";
+    case Rejection::Obstacle: return "obstacle";
     case Rejection::FingerFinger: return "finger_finger";
   }
   return "?";
@@ -36,8 +37,8 @@ FingerTrack Step1::track_finger(int finger, const Pose& palm, int point, FingerW
   return t;
 }
 
-Rejection Step1::check_candidate(bool base_is_clear, const std::vector<const FingerTrack*>& fingers) const {
-  if (!base_is_clear) return Rejection::BaseObject;
+Rejection Step1::check_candidate(Rejection base, const std::vector<const FingerTrack*>& fingers) const {
+  if (base != Rejection::None) return base;
   for (const FingerTrack* t : fingers)
     if (!t->feasible()) return t->rejection;
   if (!fingers_clear(fingers)) return Rejection::FingerFinger;

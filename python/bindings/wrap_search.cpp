@@ -2,6 +2,7 @@
 #include "graspopt/diagnose.hpp"
 #include "graspopt/parallel.hpp"
 #include "graspopt/search.hpp"
+#include "mesh_cast.hpp"
 #include "pose_cast.hpp"
 
 #include <pybind11/eigen.h>
@@ -150,6 +151,20 @@ void wrap_search(py::module_& m) {
       .value("MAX_TORQUE_RATIO", Objective::MaxTorqueRatio, "max_k |τ_k| / τ_max,k")
       .def_property_readonly("label", [](Objective o) { return std::string(to_string(o)); });
 
+  py::class_<Obstacle>(m, "Obstacle", "A static obstacle of the scene (a scenario file's [[obstacles]]).")
+      .def_property_readonly("shape", [](const Obstacle& o) { return std::string(to_string(o.kind)); },
+                             "\"plane\", \"box\" or \"mesh\"")
+      .def_property_readonly("frame", [](const Obstacle& o) { return std::string(to_string(o.frame)); },
+                             "\"world\" (fixed: the frame of the palm placements and the poses) or \"object\" (Σ_O, moving with the object)")
+      .def_readonly("point", &Obstacle::point, "plane: a point on it")
+      .def_readonly("normal", &Obstacle::normal, "plane: the unit normal pointing to the free side")
+      .def_readonly("size", &Obstacle::size, "box: side lengths")
+      .def_property_readonly("pose", [](const Obstacle& o) { return from_pose(o.pose); }, "box, mesh: its pose in its frame (4x4)")
+      .def_readonly("file", &Obstacle::file, "mesh: the file it was read from")
+      .def_property_readonly(
+          "surface", [](const Obstacle& o) { return o.surface.triangles.empty() ? py::object(py::none()) : py::object(from_mesh(o.surface)); },
+          "mesh: (vertices, triangles) in its own frame, before `pose`; None for a plane or a box");
+
   py::class_<Scenario>(m, "Scenario", "Everything a search needs (validated on construction).")
       .def(py::init([](std::string name, Space space, Hand hand, Object object, std::vector<Eigen::Matrix4d> poses,
                        RequiredSets sets, SearchSpace search, ConeModel cones, const Eigen::Matrix4d& reference_pose,
@@ -190,6 +205,7 @@ void wrap_search(py::module_& m) {
       .def_property_readonly("torque_limits", &objective_torque_limits,
                              "τ_max per joint (fingers in order) when the objective is MAX_TORQUE_RATIO; empty otherwise")
       .def_readonly("reference", &Scenario::reference, "a reference grasp to compare with, or None")
+      .def_readonly("obstacles", &Scenario::obstacles, "the static obstacles (Obstacle each; [] when none)")
       .def_property_readonly("candidate_count", &count_candidates, "the number of candidates in S_C (bases x ordered tuples of distinct points)")
       .def("candidate_at", &candidate_at, py::arg("index"), "The candidate with this index in the fixed order.")
       .def(
@@ -345,6 +361,7 @@ void wrap_search(py::module_& m) {
         py::dict out;
         out["bases"] = d.bases;
         out["bases_touching"] = d.bases_touching;
+        out["bases_blocked"] = d.bases_blocked;
         out["tracks"] = tracks;
         out["candidates"] = count_candidates ? py::object(candidates) : py::none();
         out["examples"] = examples_out;

@@ -635,10 +635,12 @@ def diagnosis_lines(scenario, d: dict) -> list[str]:
     rule bites most, the candidates by rule, and the examples."""
     names = [f.name or f"finger {i + 1}" for i, f in enumerate(scenario.hand.fingers)]
     points, poses = len(scenario.object.candidates), len(scenario.poses)
-    clear = d["bases"] - d["bases_touching"]
+    blocked = d.get("bases_blocked", 0)
+    clear = d["bases"] - d["bases_touching"] - blocked
     lines = [f"{scenario.name}: step 1 over {d['bases']} bases x {points} candidate points x {len(names)} fingers, "
              f"at B_r and {poses} poses",
-             f"  bases: {d['bases']}, of which {d['bases_touching']} put the hand base on the object (base_object)",
+             f"  bases: {d['bases']}, of which {d['bases_touching']} put the hand base on the object (base_object)"
+             + (f" and {blocked} the palm on an obstacle (obstacle)" if blocked else ""),
              f"  finger tracks (one finger from one of the {clear} clear bases to one point), by first failing rule:"]
     width = max(12, *(len(n) for n in names))
     lines.append("    " + "rule".ljust(16) + "".join(n.rjust(width + 2) for n in names))

@@ -125,6 +125,51 @@ def _draw_object(ax, scenario, pose, **kw):
     return v
 
 
+OBSTACLE_COLOUR = (0.45, 0.55, 0.75)  # the spatial figures' slate blue (figures3d.OBSTACLE_COLOUR)
+
+
+def _obstacle_frame(o, pose) -> np.ndarray:
+    return np.asarray(pose, float) if o.frame == "object" else np.eye(4)
+
+
+def _draw_boxes(ax, scenario, pose):
+    """The planar scenario's box obstacles (rectangles) at the object's `pose` (for object-frame ones)."""
+    for o in scenario.obstacles:
+        if o.shape != "box":
+            continue
+        P = _obstacle_frame(o, pose) @ np.asarray(o.pose)
+        hx, hy = np.asarray(o.size)[:2] / 2
+        corners = np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]]) @ P[:2, :2].T + P[:2, 3]
+        ax.add_patch(Polygon(corners, closed=True, facecolor=(*OBSTACLE_COLOUR, 0.35), edgecolor=OBSTACLE_COLOUR,
+                             lw=1.0, zorder=0.5))
+
+
+def _draw_planes(ax, scenario, pose):
+    """The planar scenario's half-planes, the solid side shaded to the edges of the axes as they are."""
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    # three times the view about its centre: an equal aspect may widen the limits when drawn
+    cx, cy, wx, wy = (x0 + x1) / 2, (y0 + y1) / 2, 1.5 * (x1 - x0), 1.5 * (y1 - y0)
+    view = np.array([[cx - wx, cy - wy], [cx + wx, cy - wy], [cx + wx, cy + wy], [cx - wx, cy + wy]])
+    for o in scenario.obstacles:
+        if o.shape != "plane":
+            continue
+        F = _obstacle_frame(o, pose)
+        p, n = F[:2, :2] @ np.asarray(o.point)[:2] + F[:2, 3], F[:2, :2] @ np.asarray(o.normal)[:2]
+        h = (view - p) @ n  # the view's corners' heights over the line; clip the box to h ≤ 0
+        solid = []
+        for i in range(4):
+            a, b, ha, hb = view[i], view[(i + 1) % 4], h[i], h[(i + 1) % 4]
+            if ha <= 0:
+                solid.append(a)
+            if (ha < 0) != (hb < 0) and ha != hb:
+                solid.append(a + (b - a) * ha / (ha - hb))
+        if len(solid) >= 3:
+            ax.add_patch(Polygon(np.array(solid), closed=True, facecolor=(*OBSTACLE_COLOUR, 0.25), hatch="///",
+                                 edgecolor=OBSTACLE_COLOUR, lw=1.2, zorder=0.5))
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+
+
 def _draw_base(ax, scenario, base, lw=6.0, alpha=1.0, marker=True):
     b = np.asarray(base)[:2]
     for p0, p1 in scenario.hand.base_segments:
@@ -312,10 +357,17 @@ def draw_grasp(loaded, ev, rho: Optional[float] = None):
                 vv = np.asarray(sc.object.placed_vertices(sc.reference_pose)[v])[:2]
                 items.append((vv, f"{_finger_name(sc, i)}, link {link + 1}: envelops vertex {v}", _outward(vv, centre),
                               CONTACT_COLOUR))
+    _draw_boxes(a0, sc, sc.reference_pose)
     _finish_axes(a0, f"{sc.name}: the grasp at B_r, {sym} = {rho:.4f} {rho_unit(sc)}")
-    a0.legend(handles=_legend_handles(sc, ev, loaded.pivot, candidates=True), fontsize=7, loc="upper left",
-              bbox_to_anchor=(0.0, -0.1), ncol=2, frameon=False)
+    handles = _legend_handles(sc, ev, loaded.pivot, candidates=True)
+    if len(sc.obstacles):
+        handles.append(Patch(facecolor=(*OBSTACLE_COLOUR, 0.3), edgecolor=OBSTACLE_COLOUR, hatch="///"
+                             if any(o.shape == "plane" for o in sc.obstacles) else None, label="obstacles"))
+    a0.legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(0.0, -0.1), ncol=2, frameon=False)
     a0.margins(0.12)
+    if any(o.shape == "plane" for o in sc.obstacles):
+        a0.autoscale_view()
+        _draw_planes(a0, sc, sc.reference_pose)
     _place_labels(a0, items, avoid_xy=markers)
     return fig
 

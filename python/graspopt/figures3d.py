@@ -92,6 +92,7 @@ class SpatialScene:
     torques: Optional[list] = None         # at the worst case: per finger, (joints,) N·m
     rho: Optional[float] = None            # the objective's value (N·m)
     hand_note: str = ""                    # e.g. "links approximated by capsules"
+    obstacles: Optional[list] = None       # [pose] → list of (mesh (V, T) in the world, "plane" | "box" | "mesh")
 
     def __post_init__(self):
         self.object_vertices = np.asarray(self.object_vertices, float).reshape(-1, 3)
@@ -99,7 +100,10 @@ class SpatialScene:
         self.poses = [pose_matrix(*P) if isinstance(P, tuple) else np.asarray(P, float).reshape(4, 4)
                       for P in self.poses]
         n = len(self.poses)
-        for what in ("fingers", "palm", "contacts"):
+        if self.obstacles is None:
+            self.obstacles = [[] for _ in range(n)]
+        self.obstacles = [[(_mesh(m), kind) for m, kind in at] for at in self.obstacles]
+        for what in ("fingers", "palm", "contacts", "obstacles"):
             if len(getattr(self, what)) != n:
                 raise ValueError(f"SpatialScene.{what}: {len(getattr(self, what))} entries, expected one per pose ({n})")
         self.fingers = [[[_mesh(m) for m in per] for per in at] for at in self.fingers]
@@ -296,6 +300,7 @@ def _bounds(scene: SpatialScene, k=None):
         pts.append(scene.placed_object(p))
         pts += [m[0] for per in scene.fingers[p] for m in per] + [m[0] for m in scene.palm[p]]
         pts += [c.point[None, :] for c in scene.contacts[p]]
+        pts += [m[0] for m, kind in scene.obstacles[p] if kind != "plane"]
         if p == scene.worst_pose and scene.forces:
             s = force_scale(scene)
             pts += [(c.point + s * f)[None, :] for c, f in zip(scene.contacts[p], scene.forces)]
@@ -338,6 +343,10 @@ def grasp_figure(scene: SpatialScene, start: int = 0):
         if scene.palm[k]:
             add(_mesh3d(go, _merge(scene.palm[k]), name="palm", color="dimgrey", opacity=1.0, showlegend=True,
                         legendgroup="palm", hoverinfo="name"), k, "palm")
+        for j, (m, kind) in enumerate(scene.obstacles[k]):
+            add(_mesh3d(go, m, name=OBSTACLE_NAMES[kind], color=mcolors.to_hex(OBSTACLE_COLOUR),
+                        opacity=0.3 if kind == "plane" else 0.5, showlegend=True, legendgroup=f"obstacle{j}",
+                        hoverinfo="name"), k, "obstacle")
         cs = scene.contacts[k]
         if cs:
             pts = np.array([c.point for c in cs])
@@ -430,6 +439,8 @@ LIGHT = np.array([-0.4, -0.5, 0.77])  # from the viewer's upper left
 
 
 OBJECT_COLOUR = (0.85, 0.62, 0.3)  # a warm tan: distinct from every finger's colour and from the grey palm
+OBSTACLE_COLOUR = (0.45, 0.55, 0.75)  # a cool slate blue: the static scene, apart from the object and the hand
+OBSTACLE_NAMES = {"plane": "table (plane)", "box": "obstacle (box)", "mesh": "obstacle (mesh)"}
 
 
 def _faces(mesh: Mesh, colour, alpha=1.0, shade=True):
@@ -455,6 +466,10 @@ def _draw_pose(ax, scene: SpatialScene, k: int, lo, hi):
     # it (so that it is seen where it is in front, and the hand through it),
     # then pyramids, forces and contacts over everything.
     ax.computed_zorder = False
+    # The obstacles first, translucent: the scene's floor and furniture behind everything else.
+    for m, kind in scene.obstacles[k]:
+        _collection(ax, *_faces(m, OBSTACLE_COLOUR, 0.22 if kind == "plane" else 0.4, shade=kind != "plane"),
+                    edgecolors=(0.25, 0.3, 0.45, 0.6), linewidths=0.6 if kind == "plane" else 0.4)
     faces, colours = [], []
     for i, meshes in enumerate(scene.fingers[k]):
         for m in meshes:
@@ -511,6 +526,9 @@ def draw_grasp(scene: SpatialScene):
     handles += [Patch(facecolor=finger_colour(i), label=scene.finger_name(i)) for i in range(scene.finger_count)]
     if any(scene.palm):
         handles.append(Patch(facecolor="dimgrey", label="palm"))
+    for kind in dict.fromkeys(kind for at in scene.obstacles for _, kind in at):
+        handles.append(Patch(facecolor=mcolors.to_rgba(OBSTACLE_COLOUR, 0.3 if kind == "plane" else 0.5),
+                             edgecolor=(0.25, 0.3, 0.45), label=OBSTACLE_NAMES[kind]))
     kinds = {c.kind for cs in scene.contacts for c in cs}
     for kind, marker in (("fingertip", "o"), ("enveloping", "s")):
         if kind in kinds:
@@ -617,6 +635,8 @@ def scene_from_evaluation(scenario, ev, name: Optional[str] = None, sides: int =
         contacts.append(cs)
     torques, forces, _ = split_per_finger(scenario, ev)
     worst = int(ev.worst[0]) + 1
+    obstacles = obstacle_meshes(scenario, poses, [vertices] + [m[0] for at in fingers for per in at for m in per]
+                                + [m[0] for m in palm])
     approximation = ("circumscribed" if scenario.cones.approximation == _core.ConeApproximation.CIRCUMSCRIBED
                      else "inscribed")
     return SpatialScene(
@@ -626,9 +646,49 @@ def scene_from_evaluation(scenario, ev, name: Optional[str] = None, sides: int =
         cone_sides=int(scenario.cones.sides), cone_approximation=approximation,
         finger_names=[f.name or f"finger {i + 1}" for i, f in enumerate(scenario.hand.fingers)],
         pose_names=["B_r"] + [f"pose {p}" for p in range(len(poses) - 1)],
-        torques=[list(t) for t in torques], rho=float(ev.rho),
+        torques=[list(t) for t in torques], rho=float(ev.rho), obstacles=obstacles,
         hand_note=("links: the URDF's collision shapes" if shown.startswith("the URDF") else
                    f"links drawn as capsules on their joint chains (a segment link as {LINK_RADIUS * 1000:g} mm)"))
+
+
+def plane_rectangle(point, normal, lo, hi) -> Mesh:
+    """A square of the plane (point, unit normal) under the box [lo, hi]: centred on the box centre's
+    projection, as wide as the box's largest side plus a fifth, two triangles (what a table is drawn as)."""
+    n = np.asarray(normal, float) / np.linalg.norm(normal)
+    c = (lo + hi) / 2
+    c = c - float(n @ (c - np.asarray(point, float))) * n
+    u = np.cross(n, [1.0, 0.0, 0.0] if abs(n[0]) < 0.9 else [0.0, 1.0, 0.0])
+    u /= np.linalg.norm(u)
+    v = np.cross(n, u)
+    half = 0.6 * float((hi - lo).max())
+    corners = np.array([c + half * (a * u + b * v) for a, b in ((-1, -1), (1, -1), (1, 1), (-1, 1))])
+    return corners, np.array([(0, 1, 2), (0, 2, 3)])
+
+
+def obstacle_meshes(scenario, poses, drawn) -> list:
+    """Per pose (B_r first, as ``poses``, the object's 4x4 poses): the scenario's obstacles as meshes in the
+    world, each with its shape: a plane as plane_rectangle under what is drawn (``drawn``: point arrays), a box
+    as its 12 triangles, a mesh as it is; an object-frame obstacle carried by the pose."""
+    if not len(scenario.obstacles):
+        return [[] for _ in poses]
+    pts = np.vstack([np.asarray(p, float).reshape(-1, 3) for p in drawn] +
+                    [transform(P, np.asarray(scenario.object.surface[0])) for P in poses])
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    out = []
+    for P in poses:
+        at = []
+        for o in scenario.obstacles:
+            frame = np.asarray(P, float) if o.frame == "object" else np.eye(4)
+            if o.shape == "plane":
+                p = frame[:3, :3] @ np.asarray(o.point) + frame[:3, 3]
+                m = plane_rectangle(p, frame[:3, :3] @ np.asarray(o.normal), lo, hi)
+            else:
+                local = (_core.box_mesh(np.asarray(o.size) / 2) if o.shape == "box"
+                         else tuple(np.asarray(x) for x in o.surface))
+                m = _placed(local, frame @ np.asarray(o.pose))
+            at.append((m, o.shape))
+        out.append(at)
+    return out
 
 
 def write_evaluation(loaded, ev, out_dir, name: Optional[str] = None) -> list:

@@ -210,6 +210,33 @@ def add_objective(out: dict, scenario) -> None:
                             "description": "rho = max over poses x RAS x REFS vertices of max_k |tau_k| / tau_max,k (no unit)"}
 
 
+def obstacles_json(scenario) -> list[dict]:
+    """The scene's obstacles as the file gave them (docs/scenario-format.md, "Obstacles"), in order: a
+    plane's point and normal, a box's size and pose, a mesh's file and pose (planar: 2-D vectors and
+    [x, y, θ] poses; spatial: 3-vectors and 4x4 poses), each with its frame."""
+    d = point_dim(scenario)
+    out = []
+    for o in scenario.obstacles:
+        x = {"shape": o.shape, "frame": o.frame}
+        if o.shape == "plane":
+            x["point"], x["normal"] = _vec(o.point, d), _vec(o.normal, d)
+        else:
+            pose = np.asarray(o.pose, dtype=float)
+            if o.shape == "box":
+                x["size"] = _vec(o.size, d)
+            else:
+                x["file"] = o.file
+            x["pose"] = ([float(pose[0, 3]), float(pose[1, 3]), float(math.atan2(pose[1, 0], pose[0, 0]))] if d == 2
+                         else [[float(v) for v in row] for row in pose])
+        out.append(x)
+    return out
+
+
+def add_obstacles(out: dict, scenario) -> None:
+    if len(scenario.obstacles):
+        out["obstacles"] = obstacles_json(scenario)
+
+
 def values_summary(scenario, ev) -> dict:
     """The largest φ per pose (over its RAS × REFS vertices), from Evaluation.values_by_pose."""
     out = []
@@ -277,6 +304,7 @@ def result_dict(scenario, result, *, source: Optional[str] = None, reference: An
         out["optimum"] = None
         out["worst"] = None
     out["reference"] = ref_json
+    add_obstacles(out, scenario)
     out["stats"] = stats_json(result.stats)
     if options:
         out["options"] = options
@@ -302,6 +330,7 @@ def evaluation_dict(scenario, ev, *, source: Optional[str] = None, seconds: floa
         out["candidate"] = {"base": _vec(ev.candidate.base, point_dim(scenario)), "points": [int(p) for p in ev.candidate.points],
                             **palm_json(scenario, ev.candidate)}
     out["reference"] = ref_json
+    add_obstacles(out, scenario)
     step1 = ev.rejection == "none"  # infeasible after step 1: a vertex LP has no solution
     rejected = {} if step1 else {ev.rejection: 1}
     out["stats"] = {"candidates": 1, "feasible": int(step1), "enveloping": int(step1 and ev.enveloping),

@@ -88,6 +88,13 @@ class Shape {
 /// geometry gives 0 when FCL finds the point in it, else FCL's distance.
 double signed_distance(const Shape& shape, const Eigen::Vector3d& point);
 
+/// \brief How high the lowest point of `shape` (carried by a frame at
+/// `frame`) lies over the plane through `point` with unit normal `normal`:
+/// min over the solid of normal · (x − point), negative when it reaches
+/// behind the plane. Exact (support functions; a mesh's lowest vertex); an
+/// FCL geometry is taken as its bounding sphere.
+double plane_height(const Shape& shape, const Pose& frame, const Eigen::Vector3d& point, const Eigen::Vector3d& normal);
+
 /// \brief How far apart two things are. FCL's GJK converges to 1e-6 m: a
 /// distance is good to ±1e-6 m; FCL's closed forms (sphere with sphere, box,
 /// capsule or cylinder; capsule–capsule) and mesh distances are exact to

@@ -29,6 +29,7 @@ struct Step1Example {
 struct Step1Diagnosis {
   std::int64_t bases = 0;
   std::int64_t bases_touching = 0;  ///< bases whose hand base touches the object at some pose
+  std::int64_t bases_blocked = 0;   ///< bases clear of the object whose palm touches an obstacle at some pose
   /// tracks[rule][finger][pose + 1]: finger tracks (over every base clear of
   /// the object × candidate point) whose first failing rule is `rule`, first
   /// failing at that pose. tracks[None][finger][0] counts the feasible ones.

@@ -5,6 +5,7 @@
 
 #include "graspopt/finger.hpp"
 #include "graspopt/object.hpp"
+#include "graspopt/obstacle.hpp"
 #include "graspopt/subproblem2.hpp"
 #include "graspopt/types.hpp"
 
@@ -89,6 +90,8 @@ struct Scenario {
   ConeModel cones;
   Objective objective = Objective::MaxTorque;
   std::optional<Candidate> reference;  ///< a grasp to compare the optimum with
+  /// Static obstacles (a table, boxes, meshes) the palm and the fingers must stay clear of; empty: none.
+  std::vector<Obstacle> obstacles;
 };
 
 /// \brief Check a scenario; throws std::invalid_argument naming the field.

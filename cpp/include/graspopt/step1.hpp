@@ -29,6 +29,7 @@ enum class Rejection {
   LinkObject,     ///< a link crosses or touches the object other than as allowed
   ContactChange,  ///< a finger's contacts differ from those at B_r
   FingerPalm,     ///< a URDF finger's collision shapes touch the palm's, or its own links' two or more joints apart
+  Obstacle,       ///< the palm or a finger touches one of the scene's obstacles (Scenario::obstacles)
   FingerFinger,   ///< two fingers touch (keep last: kRejectionKinds counts up to it)
 };
 constexpr size_t kRejectionKinds = static_cast<size_t>(Rejection::FingerFinger) + 1;
@@ -74,9 +75,13 @@ class Step1 {
  public:
   virtual ~Step1() = default;
 
-  /// Does the hand base placed at `palm` stay clear of the object at every
-  /// pose? (The planar kind uses only its translation: planar palms do not turn.)
-  virtual bool base_clear(const Pose& palm) const = 0;
+  /// Does the hand base placed at `palm` stay clear of the object
+  /// (Rejection::BaseObject otherwise) and of the obstacles
+  /// (Rejection::Obstacle) at B_r and every pose? None when it does. (The
+  /// planar kind uses only its translation: planar palms do not turn.)
+  virtual Rejection base_rejection(const Pose& palm) const = 0;
+  /// base_rejection is None.
+  bool base_clear(const Pose& palm) const { return base_rejection(palm) == Rejection::None; }
   /// Track finger `finger` from the palm at `palm` with its fingertip at candidate
   /// `point`: its geometry and contacts at B_r and every pose (no mechanics
   /// yet), into `track`, reusing the storage it holds. When rejected, its
@@ -96,8 +101,8 @@ class Step1 {
   /// track_finger into a new track (its `poses` empty when rejected).
   FingerTrack track_finger(int finger, const Pose& palm, int point, FingerWorkspace& ws) const;
   /// The first step-1 rule a candidate breaks (Rejection::None if feasible),
-  /// given whether its base is clear and its fingers' tracks.
-  Rejection check_candidate(bool base_is_clear, const std::vector<const FingerTrack*>& fingers) const;
+  /// given its base's verdict (base_rejection) and its fingers' tracks.
+  Rejection check_candidate(Rejection base, const std::vector<const FingerTrack*>& fingers) const;
 };
 
 /// \brief The step 1 of the scenario's kind (it must outlive the result).

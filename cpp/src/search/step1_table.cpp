@@ -74,6 +74,7 @@ Step1Table::Step1Table(const Scenario& s, const Step1& step1, const std::vector<
   track_verdict_.assign(tracks_.size(), Rejection::BaseObject);
   maker_.assign(tracks_.size(), 0);
   base_ok_.assign(bases, -1);
+  base_verdict_.assign(bases, Rejection::BaseObject);
 
   // The tracks the candidates need, and the bases whose clearance is asked.
   std::vector<char> needed(tracks_.size(), 0);
@@ -95,7 +96,8 @@ Step1Table::Step1Table(const Scenario& s, const Step1& step1, const std::vector<
     if (base_ok_[b] == 0) base_list.push_back(static_cast<long>(b));
   workers.parallel_for(static_cast<long>(base_list.size()), [&](long i, int) {
     const long b = base_list[i];
-    base_ok_[b] = step1_.base_clear(s_.search.palm(static_cast<size_t>(b))) ? 1 : 0;
+    base_verdict_[b] = step1_.base_rejection(s_.search.palm(static_cast<size_t>(b)));
+    base_ok_[b] = base_verdict_[b] == Rejection::None ? 1 : 0;
   }, 8);
   work_out_tracks(needed, workers, progress);
   if (progress.interrupted()) return;  // stopped in step 1: no verdicts, not complete (solve reports the stop)
@@ -158,7 +160,7 @@ void Step1Table::every_candidate(Workers& workers, std::vector<Verdicts>& parts,
   const long done = work_ - static_cast<long>(parts.size());
   progress.parallel_for(workers, static_cast<long>(parts.size()), [&](long b, int) {
     if (base_ok_[b] != 1) {
-      parts[b].rejected[static_cast<size_t>(Rejection::BaseObject)] = per_base_;
+      parts[b].rejected[static_cast<size_t>(base_verdict_[b])] = per_base_;
       return;
     }
     TupleVisitor<Verdicts> visit{*this, static_cast<int>(b), parts[b]};
@@ -179,7 +181,7 @@ void Step1Table::listed_candidates(const std::vector<long>& list, Workers& worke
       const long c = list[i], b = c / per_base_;
       // The candidate's fingers' verdicts, then their clearance from each
       // other (Step1::check_candidate's order).
-      Rejection r = Rejection::BaseObject;
+      Rejection r = base_verdict_[b];
       if (base_ok_[b] == 1) {
         point_tuple(points_, fingers_, c % per_base_, p.data());
         r = Rejection::None;

@@ -68,6 +68,7 @@ class Step1Table {
   std::vector<std::unique_ptr<FingerTrack>> tracks_;
   std::vector<unsigned char> maker_;  // per track: the thread that made it
   std::vector<signed char> base_ok_;  // per base: -1 unknown, 0 no, 1 yes
+  std::vector<Rejection> base_verdict_;  // per base asked: its base_rejection
   std::vector<long> feasible_;
   std::array<long, kRejectionKinds> rejected_{};
   bool complete_ = false;
