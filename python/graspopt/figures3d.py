@@ -329,6 +329,7 @@ def grasp_figure(scene: SpatialScene, start: int = 0):
 
     fig = go.Figure()
     worst = scene.worst_pose
+    view_lo, view_hi = _cube(*_bounds(scene))
 
     def add(trace, k, role, finger=None):
         trace.meta = {"pose": k, "role": role, "finger": finger}
@@ -344,6 +345,7 @@ def grasp_figure(scene: SpatialScene, start: int = 0):
             add(_mesh3d(go, _merge(scene.palm[k]), name="palm", color="dimgrey", opacity=1.0, showlegend=True,
                         legendgroup="palm", hoverinfo="name"), k, "palm")
         for j, (m, kind) in enumerate(scene.obstacles[k]):
+            m = fitted_plane(m, view_lo, view_hi) if kind == "plane" else m
             add(_mesh3d(go, m, name=OBSTACLE_NAMES[kind], color=mcolors.to_hex(OBSTACLE_COLOUR),
                         opacity=0.3 if kind == "plane" else 0.5, showlegend=True, legendgroup=f"obstacle{j}",
                         hoverinfo="name"), k, "obstacle")
@@ -382,7 +384,7 @@ def grasp_figure(scene: SpatialScene, start: int = 0):
                 add(_mesh3d(go, head, color=col, opacity=1.0, showlegend=False, legendgroup="forces",
                             name="force", hoverinfo="skip"), k, "force", c.finger)
 
-    lo, hi = _cube(*_bounds(scene))
+    lo, hi = view_lo, view_hi
     titles = [_title(scene, k) for k in range(len(scene.poses))]
     steps = []
     for k in range(len(scene.poses)):
@@ -468,8 +470,11 @@ def _draw_pose(ax, scene: SpatialScene, k: int, lo, hi):
     ax.computed_zorder = False
     # The obstacles first, translucent: the scene's floor and furniture behind everything else.
     for m, kind in scene.obstacles[k]:
-        _collection(ax, *_faces(m, OBSTACLE_COLOUR, 0.22 if kind == "plane" else 0.4, shade=kind != "plane"),
-                    edgecolors=(0.25, 0.3, 0.45, 0.6), linewidths=0.6 if kind == "plane" else 0.4)
+        if kind == "plane":  # one quadrilateral filling the view's floor (no diagonal drawn)
+            _collection(ax, [fitted_plane(m, lo, hi)[0]], [mcolors.to_rgba(OBSTACLE_COLOUR, 0.22)],
+                        edgecolors=[(0.25, 0.3, 0.45, 0.6)], linewidths=0.8)
+        else:
+            _collection(ax, *_faces(m, OBSTACLE_COLOUR, 0.4), edgecolors=(0.25, 0.3, 0.45, 0.6), linewidths=0.4)
     faces, colours = [], []
     for i, meshes in enumerate(scene.fingers[k]):
         for m in meshes:
@@ -651,18 +656,25 @@ def scene_from_evaluation(scenario, ev, name: Optional[str] = None, sides: int =
                    f"links drawn as capsules on their joint chains (a segment link as {LINK_RADIUS * 1000:g} mm)"))
 
 
-def plane_rectangle(point, normal, lo, hi) -> Mesh:
-    """A square of the plane (point, unit normal) under the box [lo, hi]: centred on the box centre's
-    projection, as wide as the box's largest side plus a fifth, two triangles (what a table is drawn as)."""
+def plane_rectangle(point, normal, lo, hi, grow: float = 1.2) -> Mesh:
+    """A square of the plane (point, normal) under the box [lo, hi]: centred on the box centre's
+    projection, `grow` times as wide as the box's largest side, two triangles (what a table is drawn as)."""
     n = np.asarray(normal, float) / np.linalg.norm(normal)
     c = (lo + hi) / 2
     c = c - float(n @ (c - np.asarray(point, float))) * n
     u = np.cross(n, [1.0, 0.0, 0.0] if abs(n[0]) < 0.9 else [0.0, 1.0, 0.0])
     u /= np.linalg.norm(u)
     v = np.cross(n, u)
-    half = 0.6 * float((hi - lo).max())
+    half = 0.5 * grow * float((hi - lo).max())
     corners = np.array([c + half * (a * u + b * v) for a, b in ((-1, -1), (1, -1), (1, 1), (-1, 1))])
     return corners, np.array([(0, 1, 2), (0, 2, 3)])
+
+
+def fitted_plane(mesh: Mesh, lo, hi) -> Mesh:
+    """A plane's square (plane_rectangle's) made again to fill the view [lo, hi] (a cube) and no more:
+    neither matplotlib's 3-D axes nor plotly's clip what reaches beyond them."""
+    v = mesh[0]
+    return plane_rectangle(v[0], np.cross(v[1] - v[0], v[2] - v[0]), lo, hi, grow=1.0)
 
 
 def obstacle_meshes(scenario, poses, drawn) -> list:
