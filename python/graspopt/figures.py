@@ -147,6 +147,17 @@ def _draw_boxes(ax, scenario, pose):
 def _draw_planes(ax, scenario, pose):
     """The planar scenario's half-planes, the solid side shaded to the edges of the axes as they are."""
     (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    size = max(x1 - x0, y1 - y0)
+    for o in scenario.obstacles:  # a line just outside the view (a table under the scene): widened to show it
+        if o.shape == "plane":
+            F = _obstacle_frame(o, pose)
+            p, n = F[:2, :2] @ np.asarray(o.point)[:2] + F[:2, 3], F[:2, :2] @ np.asarray(o.normal)[:2]
+            c = np.array([(x0 + x1) / 2, (y0 + y1) / 2])
+            near = c - float((c - p) @ n) * n
+            if np.linalg.norm(near - c) < 1.5 * size:
+                pad = 0.05 * size
+                x0, x1 = min(x0, near[0] - pad), max(x1, near[0] + pad)
+                y0, y1 = min(y0, near[1] - pad), max(y1, near[1] + pad)
     # three times the view about its centre: an equal aspect may widen the limits when drawn
     cx, cy, wx, wy = (x0 + x1) / 2, (y0 + y1) / 2, 1.5 * (x1 - x0), 1.5 * (y1 - y0)
     view = np.array([[cx - wx, cy - wy], [cx + wx, cy - wy], [cx + wx, cy + wy], [cx - wx, cy + wy]])
