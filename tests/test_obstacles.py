@@ -338,3 +338,15 @@ def test_a_planar_table():
     with pytest.raises(go.ScenarioError) as e:
         go.build(d)
     assert e.value.field == "obstacles[0].shape"
+
+
+def test_diagnose_counts_the_palms_on_the_table(capsys):
+    """The table under the cube: the palms from below and from the side (its segment down to z = −0.03)
+    are blocked, every candidate of theirs counted under `obstacle`, as the search counts them."""
+    sc = go.build(description([table(-HALF)]))
+    d = go.diagnose(sc)
+    assert d["bases_blocked"] == 2 and d["bases_touching"] == 0
+    assert d["candidates"]["obstacle"] == go.solve(sc, threads=1).stats["rejected"]["obstacle"]
+    assert {x["rule"] for x in d["examples"]} >= {"obstacle"}
+    lines = "\n".join(cli.diagnosis_lines(sc, d))
+    assert "2 the palm on an obstacle (obstacle)" in lines
