@@ -350,3 +350,58 @@ def test_diagnose_counts_the_palms_on_the_table(capsys):
     assert {x["rule"] for x in d["examples"]} >= {"obstacle"}
     lines = "\n".join(cli.diagnosis_lines(sc, d))
     assert "2 the palm on an obstacle (obstacle)" in lines
+
+
+# --------------------------------------------------------------------------------- a URDF hand
+def test_the_allegro_palm_and_links_against_a_table_and_a_box():
+    """The Allegro example's optimum (examples/allegro-box.toml) against a table and a small box. Its
+    collision shapes (boxes and spheres only) placed by Pinocchio's own reading of the URDF at graspopt's
+    joint angles give each shape's lowest point in numpy (a box: centre − Σ|R_zi| h_i; a sphere: centre − r):
+    the palm's box is lowest. A table just under it leaves the grasp feasible with the same ρ, one just
+    over it rejects the palm; a 2 mm box 0.1 mm into the thumb's link_13.0 at its lowest corner rejects
+    the finger, the same box 0.1 mm below that corner does not (FCL's GJK: ±1e-6 m)."""
+    from test_allegro_box import EXAMPLE
+    from test_contact_shape import OPTIMUM, RHO, PinocchioHand, finger_pose
+    from test_urdf import allegro_path  # skips without example-robot-data
+
+    urdf = allegro_path()
+    d = tomllib.loads(EXAMPLE.read_text())
+    sc = go.load_file(str(EXAMPLE)).scenario
+    candidate = sc.candidate_at(OPTIMUM)
+    ev = go.evaluate(sc, candidate)
+    assert ev.feasible and ev.rho == pytest.approx(RHO, rel=1e-12)
+    pin_hand = PinocchioHand(urdf)
+    P = np.asarray(candidate.palm)
+    lowest = {}  # shape name -> (z, its lowest point) over B_r and every pose
+    for k in range(len(sc.poses) + 1):
+        pin_hand.place(sc.hand.urdf, [np.asarray(finger_pose(t, k).q) for t in ev.fingers])
+        ours = np.linalg.inv(pin_hand.world_from_ours(P))
+        for g, obj in enumerate(pin_hand.geom.geometryObjects):
+            M = ours @ pin_hand.gdata.oMg[g].homogeneous
+            geo, kind = obj.geometry, type(obj.geometry).__name__
+            if kind == "Box":
+                h = np.asarray(geo.halfSide)
+                corner = M[:3, 3] - M[:3, :3] @ (np.sign(M[2, :3]) * h)
+            else:
+                assert kind == "Sphere"
+                corner = M[:3, 3] - np.array([0.0, 0.0, geo.radius])
+            if obj.name not in lowest or corner[2] < lowest[obj.name][0]:
+                lowest[obj.name] = (corner[2], corner)
+    order = sorted(lowest, key=lambda n: lowest[n][0])
+    assert order[0].startswith("palm_link") and order[1].startswith("link_13.0")
+    palm_z, thumb = lowest[order[0]][0], lowest[order[1]][1]
+    assert palm_z == pytest.approx(-0.1126, abs=1e-4)
+
+    def evaluated(obstacles):
+        d["obstacles"] = obstacles
+        return go.evaluate(go.build(d, base_dir=EXAMPLE.parent), candidate)
+
+    clear = evaluated([table(palm_z - 1e-6)])
+    assert clear.feasible and clear.rho == ev.rho
+    palm = evaluated([table(palm_z + 1e-6)])
+    assert palm.rejection == "obstacle" and "the palm" in palm.reason
+    box = lambda top: {"shape": "box", "size": [0.002, 0.002, 0.002],  # noqa: E731
+                       "pose": pose(t=(thumb[0], thumb[1], top - 0.001)).tolist()}
+    into = evaluated([box(thumb[2] + 1e-4)])
+    assert into.rejection == "obstacle" and "finger 4" in into.reason  # the thumb: link_13.0 is its second link
+    assert evaluated([box(thumb[2] - 1e-4)]).feasible

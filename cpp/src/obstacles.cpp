@@ -75,8 +75,11 @@ bool PlacedObstacles::segment_clear(const Placed& o, const Eigen::Vector3d& a, c
 
 bool PlacedObstacles::shapes_clear(const Placed& o, const std::vector<Shape>& shapes, const Pose& frame) const {
   if (o.kind == Obstacle::Kind::Plane) {
-    for (const Shape& sh : shapes)
+    for (const Shape& sh : shapes) {
+      // The bounding sphere above the plane first: a mesh's exact height visits every vertex.
+      if (o.normal.dot(frame * sh.bound_centre() - o.point) - sh.bound_radius() > touch_) continue;
       if (!(plane_height(sh, frame, o.point, o.normal) > touch_)) return false;
+    }
     return true;
   }
   if (!shapes_apart(shapes, frame, {o.shape}, Pose::Identity(), touch_)) return false;
