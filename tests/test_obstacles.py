@@ -244,12 +244,14 @@ def test_the_optimum_stays_above_the_table_by_more_than_the_tolerance(solved):
 
 
 # --------------------------------------------------------------------------------- output
-def test_result_json_and_figures_show_the_table(tmp_path):
+def test_result_json_and_figures_show_the_table(tmp_path, capsys):
     path = tmp_path / "cube.toml"
     path.write_text(go.dump(description([table(-HALF), {"shape": "box", "size": [0.03, 0.1, 0.04],
                                                          "pose": pose(t=(0.09, 0.0, 0.0)).tolist()}])))
     out = tmp_path / "out"
     assert cli.main(["solve", str(path), "--out", str(out), "--quiet", "--no-bracket"]) == 0
+    assert cli.main(["validate", str(path)]) == 0
+    assert "2 obstacles" in capsys.readouterr().out
     data = json.loads((out / "result.json").read_text())
     validate(data)
     assert data["obstacles"] == [

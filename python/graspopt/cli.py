@@ -558,7 +558,8 @@ def _cmd_validate(args) -> int:
     sc = loaded.scenario
     n, bases = sc.candidate_count, len(sc.search.bases)
     print(f"{args.file}: valid: {n:,} candidates ({bases:,} bases x {n // bases:,} point tuples), "
-          f"{len(sc.hand.fingers)} fingers, {len(sc.object.candidates)} candidate points, {len(sc.poses)} poses")
+          f"{len(sc.hand.fingers)} fingers, {len(sc.object.candidates)} candidate points, {len(sc.poses)} poses"
+          + (f", {len(sc.obstacles)} obstacles" if len(sc.obstacles) else ""))
     frame = object_frame_json(loaded)
     if frame is not None:
         print(f"  object frame Σ_O (the frame of every position in the file's other tables and in the results): the "
