@@ -106,6 +106,47 @@ TEST(SpatialStep1, EachRuleFailsOnAHandBuiltScene) {
   EXPECT_EQ(evaluate(s, at(over, {0, 2}, down)).rejection, Rejection::BaseObject);
 }
 
+// A ceiling over the hand-built scene (a plane with normal −z: solid above).
+// Each finger reaches from (−0.05, 0.04) in its x-z plane to (0, 0.02 + lift)
+// with two 0.05 links, its elbow above that line: half-way along it and
+// √(0.05² − (d/2)²) across, d the distance; the perpendicular's z share is
+// 0.05/d. Lifted by 0.001 (pose 1) the elbow is higher (d is shorter), so
+// the ceiling first touches there; the palm (z = 0.04) stays under it.
+TEST(SpatialStep1, ACeilingRejectsFromTheHighestElbow) {
+  const Vector3d above(-0.05, 0.0, 0.04);
+  auto elbow_z = [](double lift) {
+    const double dz = 0.02 + lift - 0.04, d = std::hypot(0.05, dz);
+    return 0.04 + dz / 2 + std::sqrt(0.05 * 0.05 - d * d / 4) * 0.05 / d;
+  };
+  const double highest = elbow_z(0.001);
+  ASSERT_GT(highest, elbow_z(0.0));
+  auto with_ceiling = [&](double z, Obstacle::Frame frame) {
+    Scenario s = cube_scene(Vector3d(0.0, 0.01, 0.0));
+    Obstacle o;
+    o.kind = Obstacle::Kind::Plane;
+    o.frame = frame;
+    o.point = Vector3d(0.0, 0.0, z);
+    o.normal = -Vector3d::UnitZ();
+    s.obstacles.push_back(o);
+    validate(s);
+    return evaluate(s, at(above, {0, 2}));
+  };
+  EXPECT_EQ(with_ceiling(highest + 1e-7, Obstacle::Frame::World).rejection, Rejection::None);
+  const Evaluation low = with_ceiling(highest - 1e-7, Obstacle::Frame::World);
+  EXPECT_EQ(low.rejection, Rejection::Obstacle);
+  EXPECT_EQ(low.fingers[0].failed_pose, 1) << low.reason;
+  EXPECT_NEAR(low.fingers[0].reference.points(2, 1), elbow_z(0.0), 1e-12);  // the hand derivation is step 1's elbow
+  // Carried with the object the ceiling rises by 0.001 at pose 1: then the elbow at B_r decides.
+  const Evaluation carried = with_ceiling(elbow_z(0.0) - 1e-7, Obstacle::Frame::Object);
+  EXPECT_EQ(carried.rejection, Rejection::Obstacle);
+  EXPECT_EQ(carried.fingers[0].failed_pose, -1) << carried.reason;
+  EXPECT_EQ(with_ceiling(elbow_z(0.0) + 1e-7, Obstacle::Frame::Object).rejection, Rejection::None);
+  EXPECT_EQ(with_ceiling(elbow_z(0.0) + 1e-7, Obstacle::Frame::World).rejection, Rejection::Obstacle);
+  // Down to the palm's height (0.04) the palm's segment touches first: the base's verdict.
+  EXPECT_EQ(with_ceiling(0.04, Obstacle::Frame::World).rejection, Rejection::Obstacle);
+  EXPECT_NE(with_ceiling(0.04, Obstacle::Frame::World).reason.find("the palm"), std::string::npos);
+}
+
 // A URDF finger (tests/data/three_finger_hand.urdf, finger a: three z
 // joints from (0.02, 0, 0.01) on the palm, bending towards +y, a contact
 // sphere of radius 0.008 on its tip) on the −x face of a 0.04 cube, the palm
