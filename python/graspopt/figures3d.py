@@ -322,7 +322,7 @@ def _mesh3d(go, mesh: Mesh, **kw):
 
 def grasp_figure(scene: SpatialScene, start: int = 0):
     """The plotly Figure of grasp.html. Every trace's ``meta`` is {"pose": k,
-    "role": "object" | "finger" | "palm" | "contacts" | "force" | "pyramid",
+    "role": "object" | "finger" | "palm" | "obstacle" | "contacts" | "force" | "pyramid",
     "finger": i or None}; slider step k shows the traces of pose k; the
     page opens on pose ``start``."""
     import plotly.graph_objects as go
