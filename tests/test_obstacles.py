@@ -306,13 +306,11 @@ def test_round_trip_through_dump_and_loads(tmp_path):
                                     "pose": pose(rot_y(0.3), (0.0, 0.05, 0.0)).tolist()},
                      {"shape": "mesh", "file": str(mesh), "scale": [0.1, 0.1, 0.1],
                       "pose": pose(t=(0.0, -0.2, 0.0)).tolist()}])
+    from test_scenario_file import assert_same_scenario
     a, b = go.build(d), go.loads(go.dump(d))
     assert len(a.obstacles) == len(b.obstacles) == 3
     assert tomllib.loads(go.dump(d))["obstacles"] == d["obstacles"]
-    for x, y in zip(a.obstacles, b.obstacles):
-        assert (x.shape, x.frame, x.file) == (y.shape, y.frame, y.file)
-        for k in ("point", "normal", "size", "pose"):
-            np.testing.assert_array_equal(getattr(x, k), getattr(y, k))
+    assert_same_scenario(a, b)  # the obstacles' shape, frame, file, point, normal, size and pose among all else
     assert [o.shape for o in a.obstacles] == ["plane", "box", "mesh"]
     assert a.obstacles[1].frame == "object"
     np.testing.assert_allclose(a.obstacles[2].surface[0].max(axis=0), [0.1, 0.1, 0.1])

@@ -76,6 +76,11 @@ def assert_same_scenario(a, b):
         np.testing.assert_array_equal(a.reference.base, b.reference.base)
         assert list(a.reference.points) == list(b.reference.points)
     assert a.candidate_count == b.candidate_count
+    assert len(a.obstacles) == len(b.obstacles)
+    for x, y in zip(a.obstacles, b.obstacles):
+        assert (x.shape, x.frame, x.file) == (y.shape, y.frame, y.file)
+        for k in ("point", "normal", "size", "pose"):
+            np.testing.assert_array_equal(getattr(x, k), getattr(y, k), err_msg=k)
 
 
 @pytest.mark.parametrize("case", ["case1", "case2"])
