@@ -86,10 +86,11 @@ def point_index(scenario, p) -> int:
 
 
 # --------------------------------------------------------------------------------- independent kinematics
-def finger_points(palm: np.ndarray, finger: int, target_world) -> np.ndarray:
+def finger_points(palm: np.ndarray, finger: int, target_world, required: bool = True):
     """Joint 1, the elbow and the fingertip (world) of `finger` reaching `target_world` from `palm`: the
     elbow where circles of radius L about joint 1 and about the target meet (palm frame, xz plane), the one
-    whose joint angles lie within the limits (a link direction at angle q is (cos q, 0, −sin q))."""
+    whose joint angles lie within the limits (a link direction at angle q is (cos q, 0, −sin q)); None
+    when neither does, unless `required`."""
     m = np.array([0.0, 0.0, MOUNT_Z if finger == 0 else -MOUNT_Z])
     t = palm[:3, :3].T @ (np.asarray(target_world, float) - palm[:3, 3])
     assert abs(t[1]) < 1e-12  # in the finger's plane
@@ -106,7 +107,9 @@ def finger_points(palm: np.ndarray, finger: int, target_world) -> np.ndarray:
         (lo1, hi1), (lo2, hi2) = LIMITS[finger]
         if lo1 <= q1 <= hi1 and lo2 <= q2 <= hi2:
             found.append(np.array([e[0], 0.0, e[1]]))
-    assert len(found) == 1
+    assert len(found) == 1 or (not required and not found)
+    if not found:
+        return None
     return np.array([palm[:3, :3] @ p + palm[:3, 3] for p in (m, found[0], t)])
 
 
@@ -405,3 +408,64 @@ def test_the_allegro_palm_and_links_against_a_table_and_a_box():
     into = evaluated([box(thumb[2] + 1e-4)])
     assert into.rejection == "obstacle" and "finger 4" in into.reason  # the thumb: link_13.0 is its second link
     assert evaluated([box(thumb[2] - 1e-4)]).feasible
+
+
+# --------------------------------------------------------------------------------- sweeps
+def point_box_distance(p, centre, half):
+    """Distance from each point p (..., 3) to an axis-aligned solid box (0 inside)."""
+    return np.linalg.norm(np.maximum(np.abs(np.asarray(p) - centre) - half, 0.0), axis=-1)
+
+
+def segments_box_distance(points, centre, half, samples: int = 2001) -> float:
+    """The least distance from the polyline's points, sampled every 1/2000 of each segment, to the box:
+    within 1/4000 of a link (10 µm here) of the exact distance."""
+    ts = np.linspace(0.0, 1.0, samples)[:, None]
+    return min(float(point_box_distance(a + ts * (b - a), centre, half).min()) for a, b in zip(points[:-1], points[1:]))
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_random_palms_and_tables_agree_with_numpy(seed):
+    """The side pinch from palms moved at random (x in −0.075 … −0.065, z in −0.005 … 0.005), a table
+    at random within 1 mm of the lowest point numpy finds (links, palm segment, at B_r and lifted):
+    rejected exactly when the table's top is within the touch tolerance of that point or above it."""
+    rng = np.random.default_rng(seed)
+    told = 0
+    for _ in range(8):
+        base = np.array([rng.uniform(-0.075, -0.065), 0.0, rng.uniform(-0.005, 0.005)])
+        palm = pose(t=base)
+        pts = [finger_points(palm, i, (0.0, 0.0, (HALF if i == 0 else -HALF) + lift), required=False)
+               for i in range(2) for lift in (0.0, LIFT)]
+        if any(p is None for p in pts):
+            continue  # outside the joint limits somewhere: not this test's rule
+        low = min(lowest_z(np.vstack(pts)), base[2] - MOUNT_Z)
+        t = low + rng.uniform(-1e-3, 1e-3)
+        d = description([table(t)], palms=("side",))
+        d["search"]["palms"] = [palm.tolist()]
+        sc = go.build(d)
+        ev = go.evaluate(sc, go.Candidate(base, side_candidate(sc).points, np.eye(3)))
+        assert (ev.rejection == "obstacle") == (low <= t + TOUCH), (base, t, low, ev.reason)
+        assert ev.rejection in ("obstacle", "none"), ev.reason
+        told += 1
+    assert told >= 3
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_random_boxes_agree_with_sampled_distances(seed):
+    """Small boxes (1–2 cm) at random about finger 2 of the side pinch: rejected when numpy's sampled
+    distance from the links (at B_r or lifted) is below 1e-5 m, accepted when it is above 2e-5 m
+    (between the two the sampling cannot tell)."""
+    rng = np.random.default_rng(100 + seed)
+    f, g = side_grasp_points(0.0)[1], side_grasp_points(LIFT)[1]
+    palm_segment = np.array([[-0.07, 0.0, MOUNT_Z], [-0.07, 0.0, -MOUNT_Z]])
+    told = 0
+    for _ in range(25):
+        half = rng.uniform(0.005, 0.01, 3)
+        centre = f[1] + rng.uniform(-0.02, 0.02, 3)
+        dist = min(segments_box_distance(p, centre, half) for p in (f, g, palm_segment))
+        if 1e-5 <= dist <= 2e-5 or point_box_distance(np.zeros(3), centre, half + HALF) == 0.0:
+            continue  # undecidable by sampling, or the box overlaps the cube (then finger 1 may touch it too)
+        box = {"shape": "box", "size": list(2 * half), "pose": pose(t=centre).tolist()}
+        ev = evaluate_with([box])
+        assert (ev.rejection == "obstacle") == (dist < 1e-5), (centre, half, dist, ev.reason)
+        told += 1
+    assert told >= 10
