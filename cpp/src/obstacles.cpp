@@ -98,6 +98,17 @@ bool PlacedObstacles::segment_clear(int pose, const Eigen::Vector3d& a, const Ei
   return true;
 }
 
+bool PlacedObstacles::palm_clear(const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& segments,
+                                 const std::vector<Shape>* shapes, const Pose& palm) const {
+  const int last = moves_ ? static_cast<int>(moving_.size()) - 2 : -1;
+  for (int pose = -1; pose <= last; ++pose) {
+    for (const auto& seg : segments)
+      if (!segment_clear(pose, palm * seg.first, palm * seg.second)) return false;
+    if (shapes && !shapes_clear(pose, *shapes, palm)) return false;
+  }
+  return true;
+}
+
 bool PlacedObstacles::shapes_clear(int pose, const std::vector<Shape>& shapes, const Pose& frame) const {
   if (shapes.empty()) return true;
   for (const Placed& o : world_)

@@ -13,6 +13,7 @@
 #include "mesh_solid.hpp"
 
 #include <memory>
+#include <utility>
 #include <vector>
 
 namespace graspopt {
@@ -24,13 +25,16 @@ class PlacedObstacles {
   /// \throws FieldError naming `obstacles[i]…` for one step 1 cannot take.
   explicit PlacedObstacles(const Scenario& s);
   bool empty() const { return count_ == 0; }
-  /// Does any obstacle move with the object (then the palm is asked at every pose)?
-  bool moves() const { return moves_; }
   /// At B_r (pose −1) or pose `pose` of S_B: is the segment [a, b] (hand
   /// frame) more than the touch tolerance from every obstacle?
   bool segment_clear(int pose, const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
   /// The same for collision shapes carried by a frame at `frame` (hand frame).
   bool shapes_clear(int pose, const std::vector<Shape>& shapes, const Pose& frame) const;
+  /// The palm placed at `palm`: its `segments` (palm frame) and `shapes` (a
+  /// URDF palm's; null: none) clear of every obstacle at B_r and every pose.
+  /// Asked once when every obstacle is fixed: the palm does not move through S_B.
+  bool palm_clear(const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& segments,
+                  const std::vector<Shape>* shapes, const Pose& palm) const;
 
  private:
   struct Placed {

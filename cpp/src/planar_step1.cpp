@@ -202,12 +202,9 @@ class PlanarStep1 final : public Step1 {
     if (!clear_at(reference_)) return Rejection::BaseObject;
     for (const auto& obj : poses_)
       if (!clear_at(obj)) return Rejection::BaseObject;
-    if (obstacles_) {  // once when every obstacle is fixed: the base does not move through S_B
-      const int last = obstacles_->moves() ? static_cast<int>(poses_.size()) - 1 : -1;
-      for (int pose = -1; pose <= last; ++pose)
-        for (const auto& seg : s_.hand.base_segments)
-          if (!obstacles_->segment_clear(pose, base + seg.first, base + seg.second)) return Rejection::Obstacle;
-    }
+    // A planar hand is its segments (a URDF one's shapes are not tested in the plane).
+    if (obstacles_ && !obstacles_->palm_clear(s_.hand.base_segments, nullptr, translation(base)))
+      return Rejection::Obstacle;
     return Rejection::None;
   }
 

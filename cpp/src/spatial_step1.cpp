@@ -106,7 +106,8 @@ class SpatialStep1 final : public Step1 {
     if (!clear_at(reference_)) return Rejection::BaseObject;
     for (const auto& obj : poses_)
       if (!clear_at(obj)) return Rejection::BaseObject;
-    if (obstacles_ && !palm_clear_of_obstacles(palm)) return Rejection::Obstacle;
+    if (obstacles_ && !obstacles_->palm_clear(s_.hand.base_segments, s_.hand.urdf ? &s_.hand.urdf->geometry().palm : nullptr, palm))
+      return Rejection::Obstacle;
     return Rejection::None;
   }
 
@@ -247,19 +248,6 @@ class SpatialStep1 final : public Step1 {
     const Eigen::Vector3d target = obj.pose * s_.object.candidates[point].point;
     if (planar_[finger]) return planar_ik(finger, palm, target, out);
     return general_ik(finger, palm, tip_point, target, out);
-  }
-
-  // The palm (its base segments and a URDF palm's shapes) clear of every
-  // obstacle: once when they are all fixed (the palm does not move through
-  // S_B), at B_r and every pose when some move with the object.
-  bool palm_clear_of_obstacles(const Pose& palm) const {
-    const int last = obstacles_->moves() ? static_cast<int>(poses_.size()) - 1 : -1;
-    for (int pose = -1; pose <= last; ++pose) {
-      for (const auto& seg : s_.hand.base_segments)
-        if (!obstacles_->segment_clear(pose, palm * seg.first, palm * seg.second)) return false;
-      if (s_.hand.urdf && !obstacles_->shapes_clear(pose, s_.hand.urdf->geometry().palm, palm)) return false;
-    }
-    return true;
   }
 
   // A finger's links (segments, and a URDF finger's shapes at `frames`)
