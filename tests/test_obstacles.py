@@ -337,6 +337,7 @@ def test_a_planar_table():
     d["obstacles"] = [{"shape": "plane", "point": [0.0, -0.05], "normal": [0.0, 1.0]}]
     blocked = go.solve(go.build(d), threads=1)
     assert blocked.status == "infeasible" and blocked.stats["rejected"] == {"obstacle": blocked.stats["candidates"]}
+    assert "obstacles" in blocked.reason
     d["obstacles"] = [{"shape": "mesh", "file": "x.obj"}]
     with pytest.raises(go.ScenarioError) as e:
         go.build(d)

@@ -389,7 +389,9 @@ SearchResult solve(const Scenario& s, const SearchOptions& options) {
   } else if (chosen < 0) {
     out.status = SearchStatus::Infeasible;
     out.reason = feasible.candidates.empty()
-                     ? "no candidate passes step 1 (reachability, joint limits, interference, contacts)"
+                     ? (s.obstacles.empty()
+                            ? "no candidate passes step 1 (reachability, joint limits, interference, contacts)"
+                            : "no candidate passes step 1 (reachability, joint limits, interference, contacts, obstacles)")
                      : "every candidate that passes step 1 has a vertex LP with no solution";
   } else {
     out.status = SearchStatus::Optimal;
