@@ -163,9 +163,10 @@ def test_the_table_rejects_from_the_height_the_lowest_link_reaches():
 
 
 def test_an_object_frame_table_moves_with_the_object():
-    """The same plane given in Σ_O rises with the object: at the lifted pose it is 1 cm higher while the
-    elbow rose only to −0.0359, so there it is 0.0359 − 0.01 … the rejection starts at the elbow's lifted
-    height minus the lift (−0.0459), at pose 1; fixed in the world the same plane clears."""
+    """The same plane given in Σ_O rises with the object: at the lifted pose (1 cm up) finger 2's elbow is
+    at −0.0359, only 0.76 cm higher than at B_r, so relative to the object it is lowest there: a plane at
+    z_O in Σ_O first touches it at z_O = −0.0359 − 0.01 = −0.0459, at pose 1. Fixed in the world, the same
+    plane (under the elbow's lowest, −0.0435, at B_r) clears."""
     _, g2 = side_grasp_points(LIFT)
     start = g2[1][2] - LIFT  # in Σ_O: where the plane touches the lifted elbow
     assert start == pytest.approx(-0.0459, abs=1e-4)
