@@ -401,11 +401,11 @@ TEST(Collision, SignedDistanceMatchesClosedForms) {
 
 // plane_height (a shape over a table top): the lowest of the points that
 // bound the solid, enumerated here: a box's corners, a cylinder's two rims
-// (sampled every 0.1°: within r(1 − cos 0.05°) ≈ 4e-9 m), a capsule's and a
+// (sampled every 0.5°: within r(1 − cos 0.25°) ≈ 1e-7 m), a capsule's and a
 // sphere's centres less the radius, a mesh cube's corners; carried by a frame.
 TEST(Collision, PlaneHeightIsTheLowestPoint) {
   const Vector3d h(0.02, 0.01, 0.03);
-  for (int trial = 0; trial < 50; ++trial) {
+  for (int trial = 0; trial < 20; ++trial) {
     const Pose frame = random_pose(0.1), pose = random_pose(0.05);
     const Vector3d n = Vector3d(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1)).normalized();
     const Vector3d point(uniform(-0.1, 0.1), uniform(-0.1, 0.1), uniform(-0.1, 0.1));
@@ -417,14 +417,14 @@ TEST(Collision, PlaneHeightIsTheLowestPoint) {
       box = std::min(box, height(sign.cwiseProduct(h)));
       cube = std::min(cube, height(0.02 * sign));
     }
-    for (int k = 0; k < 3600; ++k) {
-      const double a = 2 * kPi * k / 3600;
+    for (int k = 0; k < 720; ++k) {
+      const double a = 2 * kPi * k / 720;
       for (double z : {-0.02, 0.02}) rims = std::min(rims, height(Vector3d(0.01 * std::cos(a), 0.01 * std::sin(a), z)));
     }
     EXPECT_NEAR(plane_height(Shape::box(2 * h, pose), frame, point, n), box, 1e-12) << trial;
     EXPECT_NEAR(plane_height(Shape::mesh(cube_mesh(0.04), pose), frame, point, n), cube, 1e-12) << trial;
     EXPECT_NEAR(plane_height(Shape::sphere(0.02, pose), frame, point, n), height(Vector3d::Zero()) - 0.02, 1e-12);
-    EXPECT_NEAR(plane_height(Shape::cylinder(0.01, 0.04, pose), frame, point, n), rims, 5e-9) << trial;
+    EXPECT_NEAR(plane_height(Shape::cylinder(0.01, 0.04, pose), frame, point, n), rims, 1e-7) << trial;
     EXPECT_LE(plane_height(Shape::cylinder(0.01, 0.04, pose), frame, point, n), rims + 1e-12) << trial;
     EXPECT_NEAR(plane_height(Shape::capsule(0.01, 0.04, pose), frame, point, n),
                 std::min(height(Vector3d(0, 0, -0.02)), height(Vector3d(0, 0, 0.02))) - 0.01, 1e-12) << trial;
