@@ -302,11 +302,16 @@ std::vector<Pose> link_frames(const Finger& finger, const Pose& base, const Eige
   std::vector<Pose> frames;
   Pose at = base * finger.mount();
   const KDL::Chain& chain = finger.chain();
+  const Eigen::VectorXd q_full = finger.full_configuration(q);
   for (unsigned k = 0; k < chain.getNrOfSegments(); ++k) {
     const KDL::Segment& seg = chain.getSegment(k);
     // Not seg.pose(q): KDL joints cache their last pose, which races between threads.
     const KDL::Vector axis = seg.getJoint().JointAxis();
-    at = at * Eigen::AngleAxisd(q[k], Eigen::Vector3d(axis.x(), axis.y(), axis.z()).normalized());
+    const Eigen::Vector3d a = Eigen::Vector3d(axis.x(), axis.y(), axis.z()).normalized();
+    if (finger.segment_kinds()[k] == JointKind::Prismatic)
+      at = at * Eigen::Translation3d(q_full[k] * a);
+    else
+      at = at * Eigen::AngleAxisd(q_full[k], a);
     frames.push_back(at);
     const KDL::Frame& f = seg.getFrameToTip();
     Pose tip = Pose::Identity();
@@ -326,10 +331,10 @@ void check_fits(const std::vector<Finger>& fingers, const HandGeometry& g, const
     throw std::invalid_argument("hand geometry: it describes " + std::to_string(g.links.size()) + " fingers, the hand has " +
                                 std::to_string(fingers.size()));
   for (size_t i = 0; i < fingers.size(); ++i)
-    if (static_cast<int>(g.links[i].size()) != fingers[i].joints() ||
-        static_cast<int>(g.link_names[i].size()) != fingers[i].joints())
+    if (static_cast<int>(g.links[i].size()) != fingers[i].segments() ||
+        static_cast<int>(g.link_names[i].size()) != fingers[i].segments())
       throw std::invalid_argument("hand geometry: finger " + fingers[i].name() + " has " +
-                                  std::to_string(fingers[i].joints()) + " links, its geometry " +
+                                  std::to_string(fingers[i].segments()) + " links, its geometry " +
                                   std::to_string(g.links[i].size()));
   if (q && q->size() != fingers.size())
     throw std::invalid_argument("q: " + std::to_string(q->size()) + " joint vectors for " +

@@ -10,6 +10,7 @@
 #include <kdl/jntarray.hpp>
 #include <kdl/jntspaceinertiamatrix.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -91,6 +92,7 @@ Finger::Finger(std::vector<Link> links, const Pose& mount, std::string name)
   check::finite(Eigen::MatrixXd(mount_.matrix()), "mount");
   for (int k = 0; k < joints(); ++k) validate_link(links_[k], k);
   planar_ = is_planar(links_, mount_);
+  set_independent(joints_);
 
   auto chain = std::make_shared<KDL::Chain>();
   for (const Link& l : links_) {
@@ -111,44 +113,153 @@ Finger::Finger(std::vector<Link> links, const Pose& mount, std::string name)
   for (int k = 0; k < joints(); ++k) effort_[k] = links_[k].torque_limit;
 }
 
+namespace {
+
+JointKind kind_of(const KDL::Joint& j, const std::string& what) {
+  switch (j.getType()) {
+    case KDL::Joint::RotAxis:
+    case KDL::Joint::RotX:
+    case KDL::Joint::RotY:
+    case KDL::Joint::RotZ: return JointKind::Revolute;
+    case KDL::Joint::TransAxis:
+    case KDL::Joint::TransX:
+    case KDL::Joint::TransY:
+    case KDL::Joint::TransZ: return JointKind::Prismatic;
+    default: throw std::invalid_argument("chain: " + what + " is neither revolute nor prismatic");
+  }
+}
+
+}  // namespace
+
+const char* to_string(JointKind kind) { return kind == JointKind::Prismatic ? "prismatic" : "revolute"; }
+
+void Finger::set_independent(int n) {
+  segments_ = joints_ = n;
+  if (segment_kinds_.empty()) segment_kinds_.assign(static_cast<size_t>(n), JointKind::Revolute);
+  joint_kinds_ = segment_kinds_;
+  joint_segments_.resize(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k) joint_segments_[static_cast<size_t>(k)] = k;
+  periodic_.assign(static_cast<size_t>(n), false);
+  for (int k = 0; k < n; ++k) periodic_[static_cast<size_t>(k)] = segment_kinds_[static_cast<size_t>(k)] == JointKind::Revolute;
+  coupled_ = false;
+  coupling_ = Eigen::MatrixXd::Identity(n, n);
+  coupling_offset_ = Eigen::VectorXd::Zero(n);
+}
+
 Finger::Finger(const KDL::Chain& chain, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-               const Eigen::VectorXd& effort_limits, const Pose& mount, std::string name)
-    : joints_(static_cast<int>(chain.getNrOfJoints())), mount_(mount), name_(std::move(name)), lower_(lower),
-      upper_(upper), effort_(effort_limits) {
-  const int n = joints_;
+               const Eigen::VectorXd& effort_limits, const Pose& mount, std::string name,
+               const std::vector<JointCoupling>& couplings)
+    : mount_(mount), name_(std::move(name)) {
+  const int n = static_cast<int>(chain.getNrOfJoints());
   if (n == 0) throw std::invalid_argument("chain: a finger needs at least one joint");
   if (chain.getNrOfSegments() != chain.getNrOfJoints())
-    throw std::invalid_argument("chain: every segment must have exactly one revolute joint (fold fixed ones)");
+    throw std::invalid_argument(
+        "chain: every segment must have exactly one revolute or prismatic joint (fold fixed ones)");
   check::finite(Eigen::MatrixXd(mount_.matrix()), "mount");
-  check::size(lower_, n, "lower");
-  check::size(upper_, n, "upper");
-  if (effort_.size() == 0) effort_.setConstant(n, std::numeric_limits<double>::infinity());
-  check::size(effort_, n, "effort_limits");
+  check::size(lower, n, "lower");
+  check::size(upper, n, "upper");
+  Eigen::VectorXd effort = effort_limits;
+  if (effort.size() == 0) effort.setConstant(n, std::numeric_limits<double>::infinity());
+  check::size(effort, n, "effort_limits");
+  if (!couplings.empty() && static_cast<int>(couplings.size()) != n)
+    throw std::invalid_argument("couplings: expected one per segment (" + std::to_string(n) + "), got " +
+                                std::to_string(couplings.size()));
   bool planar = std::abs(mount_.translation().z()) <= 1e-12 &&
                 (mount_.linear() * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()).norm() <= 1e-12;
+  std::vector<std::string> what(static_cast<size_t>(n));
   for (int k = 0; k < n; ++k) {
     const KDL::Segment& seg = chain.getSegment(k);
     const KDL::Joint& j = seg.getJoint();
-    const std::string what = "joint " + std::to_string(k) + " ('" + j.getName() + "')";
-    if (j.getType() != KDL::Joint::RotAxis && j.getType() != KDL::Joint::RotX && j.getType() != KDL::Joint::RotY &&
-        j.getType() != KDL::Joint::RotZ)
-      throw std::invalid_argument("chain: " + what + " is not revolute");
+    what[k] = "joint " + std::to_string(k) + " ('" + j.getName() + "')";
+    const JointKind kind = kind_of(j, what[k]);
+    segment_kinds_.push_back(kind);
     if (from_kdl(j.JointOrigin()).norm() > 1e-12)
-      throw std::invalid_argument("chain: " + what + " must sit at its segment's origin");
-    if (std::isnan(lower_[k]) || std::isnan(upper_[k]) || lower_[k] > upper_[k] || lower_[k] == kInf ||
-        upper_[k] == -kInf)
-      throw std::invalid_argument("lower/upper: " + what + " has limits that are NaN or inverted");
-    if (!(effort_[k] > 0.0)) throw std::invalid_argument("effort_limits: " + what + " must be positive");
-    // Planar as for links: z axes, tips in the plane, and no rotation the Link model lacks.
+      throw std::invalid_argument("chain: " + what[k] + " must sit at its segment's origin");
+    if (std::isnan(lower[k]) || std::isnan(upper[k]) || lower[k] > upper[k] || lower[k] == kInf ||
+        upper[k] == -kInf)
+      throw std::invalid_argument("lower/upper: " + what[k] + " has limits that are NaN or inverted");
+    // A length has no turn to wrap: a prismatic joint's travel is bounded both ways.
+    if (kind == JointKind::Prismatic && !(std::isfinite(lower[k]) && std::isfinite(upper[k])))
+      throw std::invalid_argument("lower/upper: " + what[k] + " is prismatic: it needs finite limits (m)");
+    if (!(effort[k] > 0.0)) throw std::invalid_argument("effort_limits: " + what[k] + " must be positive");
+    // Planar as for links: revolute, z axes, tips in the plane, and no rotation the Link model lacks.
     // getFrameToTip() returns a copy: keep it alive while R views its rotation.
     const KDL::Frame f_tip = seg.getFrameToTip();
     Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(f_tip.M.data);
-    if ((from_kdl(j.JointAxis()) - Eigen::Vector3d::UnitZ()).norm() > 1e-12 || std::abs(f_tip.p.z()) > 1e-12 ||
-        (R - Eigen::Matrix3d::Identity()).norm() > 1e-12)
+    if (kind != JointKind::Revolute || (from_kdl(j.JointAxis()) - Eigen::Vector3d::UnitZ()).norm() > 1e-12 ||
+        std::abs(f_tip.p.z()) > 1e-12 || (R - Eigen::Matrix3d::Identity()).norm() > 1e-12)
       planar = false;
   }
-  planar_ = planar;
+  set_independent(n);
+  lower_ = lower, upper_ = upper, effort_ = effort;
+  const bool any_coupled = std::any_of(couplings.begin(), couplings.end(), [](const JointCoupling& c) { return c.leader >= 0; });
+  if (any_coupled) reduce(couplings, what);
+  planar_ = planar && !coupled_;
   chain_ = std::make_shared<const KDL::Chain>(chain);
+}
+
+// The independent joints (leader −1) become the variables; each coupled joint a row
+// of C, its limits a bound on its leader (docs/decisions.md, "Prismatic and coupled joints").
+void Finger::reduce(const std::vector<JointCoupling>& couplings, const std::vector<std::string>& what) {
+  const int n = segments_;
+  std::vector<int> index(static_cast<size_t>(n), -1);  // a segment's independent joint
+  joint_segments_.clear();
+  for (int s = 0; s < n; ++s) {
+    const JointCoupling& c = couplings[s];
+    if (c.leader < 0) {
+      index[s] = static_cast<int>(joint_segments_.size());
+      joint_segments_.push_back(s);
+      continue;
+    }
+    if (c.leader >= n || c.leader == s || couplings[c.leader].leader >= 0)
+      throw std::invalid_argument("couplings: " + what[s] + " must follow an independent joint of the same chain");
+    if (!std::isfinite(c.multiplier) || !std::isfinite(c.offset))
+      throw std::invalid_argument("couplings: " + what[s] + ": its multiplier and offset must be finite");
+  }
+  joints_ = static_cast<int>(joint_segments_.size());
+  coupled_ = true;
+  coupling_ = Eigen::MatrixXd::Zero(n, joints_);
+  coupling_offset_ = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd lo(joints_), hi(joints_), effort(joints_);
+  joint_kinds_.clear();
+  periodic_.assign(static_cast<size_t>(joints_), true);
+  for (int k = 0; k < joints_; ++k) {
+    const int s = joint_segments_[k];
+    lo[k] = lower_[s], hi[k] = upper_[s], effort[k] = effort_[s];
+    joint_kinds_.push_back(segment_kinds_[s]);
+    periodic_[k] = segment_kinds_[s] == JointKind::Revolute;
+  }
+  for (int s = 0; s < n; ++s) {
+    const JointCoupling& c = couplings[s];
+    if (c.leader < 0) {
+      coupling_(s, index[s]) = 1.0;
+      continue;
+    }
+    const int k = index[c.leader];
+    coupling_(s, k) = c.multiplier;
+    coupling_offset_[s] = c.offset;
+    periodic_[k] = false;  // a turn of the leader moves its follower by 2π·multiplier (or a length)
+    // lower_s ≤ m q + c ≤ upper_s, as a bound on q.
+    if (c.multiplier == 0.0) {
+      if (!(c.offset >= lower_[s] && c.offset <= upper_[s]))
+        throw std::invalid_argument("lower/upper: " + what[s] + " is held at its offset " + std::to_string(c.offset) +
+                                    ", outside its limits");
+      continue;
+    }
+    double a = (lower_[s] - c.offset) / c.multiplier, b = (upper_[s] - c.offset) / c.multiplier;
+    if (c.multiplier < 0.0) std::swap(a, b);
+    lo[k] = std::max(lo[k], a), hi[k] = std::min(hi[k], b);
+    if (!(lo[k] <= hi[k]))
+      throw std::invalid_argument("lower/upper: " + what[s] + " mimics " + what[c.leader] +
+                                  ": their limits leave the leader no value (intersected: [" + std::to_string(lo[k]) +
+                                  ", " + std::to_string(hi[k]) + "])");
+  }
+  lower_ = lo, upper_ = hi, effort_ = effort;
+}
+
+Eigen::VectorXd Finger::full_configuration(const Eigen::VectorXd& q) const {
+  if (!coupled_) return q;
+  return coupling_ * q + coupling_offset_;
 }
 
 bool Finger::within_limits(const Eigen::VectorXd& q, double tolerance) const {
@@ -195,7 +306,10 @@ struct FingerWorkspace::Impl {
       check::size(copy, finger.joints(), "q");
       check::finite(copy, "q");
     }
-    q.data = qv;
+    if (finger.coupled())
+      q.data.noalias() = finger.coupling() * qv + finger.coupling_offset();
+    else
+      q.data = qv;
   }
 };
 
@@ -214,18 +328,18 @@ void link_points(const Finger& finger, FingerWorkspace& ws, const Pose& base,
                  const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::Matrix3Xd> points) {
   auto& w = detail::FingerWorkspaceAccess::impl(ws);
   w.set_q(finger, q);
-  if (points.cols() != finger.joints() + 1)
-    throw std::invalid_argument("points: expected " + std::to_string(finger.joints() + 1) + " columns");
+  if (points.cols() != finger.segments() + 1)
+    throw std::invalid_argument("points: expected " + std::to_string(finger.segments() + 1) + " columns");
   const Pose to_hand = base * finger.mount();
   points.col(0) = to_hand.translation();
-  w.frames.resize(finger.joints());
+  w.frames.resize(finger.segments());
   w.fk.JntToCart(w.q, w.frames);  // every segment's tip frame in one pass
-  for (int k = 0; k < finger.joints(); ++k) points.col(k + 1) = to_hand * from_kdl(w.frames[k].p);
+  for (int k = 0; k < finger.segments(); ++k) points.col(k + 1) = to_hand * from_kdl(w.frames[k].p);
 }
 
 std::vector<Eigen::Vector3d> link_points(const Finger& finger, FingerWorkspace& ws, const Pose& base,
                                          const Eigen::VectorXd& q) {
-  Eigen::Matrix3Xd columns(3, finger.joints() + 1);
+  Eigen::Matrix3Xd columns(3, finger.segments() + 1);
   link_points(finger, ws, base, q, columns);
   std::vector<Eigen::Vector3d> points;
   for (Eigen::Index k = 0; k < columns.cols(); ++k) points.emplace_back(columns.col(k));
@@ -234,9 +348,9 @@ std::vector<Eigen::Vector3d> link_points(const Finger& finger, FingerWorkspace& 
 
 Eigen::MatrixXd point_jacobian(const Finger& finger, FingerWorkspace& ws, const Pose& base,
                                const Eigen::VectorXd& q, int link, const Eigen::Vector3d& point) {
-  if (link < 0 || link >= finger.joints()) {
+  if (link < 0 || link >= finger.segments()) {
     std::ostringstream msg;
-    msg << "link: expected 0.." << finger.joints() - 1 << ", got " << link;
+    msg << "link: expected 0.." << finger.segments() - 1 << ", got " << link;
     throw std::invalid_argument(msg.str());
   }
   check::finite(point, "point");
@@ -246,14 +360,15 @@ Eigen::MatrixXd point_jacobian(const Finger& finger, FingerWorkspace& ws, const 
   // KDL gives the Jacobian of the tip frame of segment `link`, with its
   // reference point at that tip, in the chain base frame; move the reference
   // point to `point` expressed in the chain base frame.
-  w.jacobian.resize(finger.joints());
+  w.jacobian.resize(finger.segments());
   w.jac.JntToJac(w.q, w.jacobian, link + 1);
   KDL::Frame tip;
   w.fk.JntToCart(w.q, tip, link + 1);
   const Eigen::Vector3d point_chain = to_hand.inverse() * point;
   w.jacobian.changeRefPoint(to_kdl(point_chain) - tip.p);
   Eigen::MatrixXd J = to_hand.linear() * w.jacobian.data.topRows<3>();
-  for (int k = link + 1; k < finger.joints(); ++k) J.col(k).setZero();
+  for (int k = link + 1; k < finger.segments(); ++k) J.col(k).setZero();
+  if (finger.coupled()) return J * finger.coupling();  // q̇_full = C q̇
   return J;
 }
 
@@ -261,6 +376,7 @@ Eigen::MatrixXd joint_inertia(const Finger& finger, FingerWorkspace& ws, const E
   auto& w = detail::FingerWorkspaceAccess::impl(ws);
   w.set_q(finger, q);
   w.dyn[0].JntToMass(w.q, w.mass);
+  if (finger.coupled()) return finger.coupling().transpose() * w.mass.data * finger.coupling();  // Cᵀ M C
   return w.mass.data;
 }
 
@@ -268,7 +384,7 @@ Eigen::MatrixXd gravity_basis(const Finger& finger, FingerWorkspace& ws, const P
                               const Eigen::VectorXd& q) {
   auto& w = detail::FingerWorkspaceAccess::impl(ws);
   w.set_q(finger, q);
-  Eigen::MatrixXd chain_basis = Eigen::MatrixXd::Zero(finger.joints(), 3);
+  Eigen::MatrixXd chain_basis = Eigen::MatrixXd::Zero(finger.segments(), 3);
   // A planar finger (z axes, mounted in the plane) feels no torque from
   // gravity along z: its third column is zero and needs no solve.
   const int axes = finger.planar() && (base.linear().col(2) - Eigen::Vector3d::UnitZ()).norm() < 1e-12 ? 2 : 3;
@@ -278,6 +394,7 @@ Eigen::MatrixXd gravity_basis(const Finger& finger, FingerWorkspace& ws, const P
   }
   // g_hand = R g_chain, so g_r = B_chain Rᵀ g_hand.
   const Eigen::Matrix3d R = (base * finger.mount()).linear();
+  if (finger.coupled()) return finger.coupling().transpose() * chain_basis * R.transpose();  // τ = Cᵀ τ_full
   return chain_basis * R.transpose();
 }
 

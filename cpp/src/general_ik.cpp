@@ -46,7 +46,9 @@ void box(double lower, double upper, double& lo, double& hi) {
 }
 
 // FK and the point Jacobian, made per call so that GeneralIk stays immutable.
+// x is the finger's independent joints; a coupled finger's chain sees C x + c0.
 struct Eval {
+  const Finger& finger;
   KDL::Chain chain;
   KDL::ChainFkSolverPos_recursive fk;
   KDL::ChainJntToJacSolver jac;
@@ -56,15 +58,18 @@ struct Eval {
   int dims;  // 3, or 2 (x, y) for a planar finger
   int evaluations = 0;
 
-  Eval(const KDL::Chain& c, const Eigen::Vector3d& pt, const Eigen::Vector3d& t, int d)
-      : chain(c), fk(chain), jac(chain), q(chain.getNrOfJoints()), J(chain.getNrOfJoints()), point(pt), target(t),
-        dims(d) {}
+  Eval(const Finger& f, const Eigen::Vector3d& pt, const Eigen::Vector3d& t, int d)
+      : finger(f), chain(f.chain()), fk(chain), jac(chain), q(chain.getNrOfJoints()), J(chain.getNrOfJoints()),
+        point(pt), target(t), dims(d) {}
   Eval(const Eval&) = delete;
 
   // r = p(q) − target (first `dims` rows); Jr its Jacobian when not null.
   Eigen::Vector3d residual(const double* x, Eigen::MatrixXd* Jr) {
     ++evaluations;
-    for (unsigned k = 0; k < q.rows(); ++k) q(k) = x[k];
+    if (finger.coupled())
+      q.data = finger.coupling() * Eigen::Map<const Eigen::VectorXd>(x, finger.joints()) + finger.coupling_offset();
+    else
+      for (unsigned k = 0; k < q.rows(); ++k) q(k) = x[k];
     KDL::Frame F;
     fk.JntToCart(q, F);
     const KDL::Vector offset = F.M * KDL::Vector(point.x(), point.y(), point.z());
@@ -72,7 +77,10 @@ struct Eval {
     if (Jr) {
       jac.JntToJac(q, J);
       J.changeRefPoint(offset);
-      *Jr = J.data.topRows(dims);
+      if (finger.coupled())
+        *Jr = J.data.topRows(dims) * finger.coupling();
+      else
+        *Jr = J.data.topRows(dims);
     }
     if (dims == 2) r.z() = 0.0;
     return r;
@@ -96,13 +104,13 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
 // Of solutions that meet the target outside the limits, the one whose worst
 // joint is least outside (each joint wrapped by 2π nearest the middle, so a
 // turn is never counted as a violation): what a user needs to move a limit.
-void least_outside(const std::vector<Eigen::VectorXd>& solutions, const Eigen::VectorXd& lower,
+void least_outside(const Finger& finger, const std::vector<Eigen::VectorXd>& solutions, const Eigen::VectorXd& lower,
                    const Eigen::VectorXd& upper, const Eigen::VectorXd& mid, GeneralIkResult& out) {
   for (Eigen::VectorXd x : solutions) {
     int worst = -1;
     double by = 0.0;
     for (Eigen::Index k = 0; k < x.size(); ++k) {
-      if (std::isfinite(lower[k]) && std::isfinite(upper[k]))
+      if (finger.periodic(static_cast<int>(k)) && std::isfinite(lower[k]) && std::isfinite(upper[k]))
         x[k] -= 2.0 * kPi * std::round((x[k] - mid[k]) / (2.0 * kPi));
       const double excess = std::max(lower[k] - x[k], x[k] - upper[k]);
       if (excess > by) worst = static_cast<int>(k), by = excess;
@@ -177,13 +185,23 @@ struct GeneralIk::Impl {
       starts.push_back(s);
     }
     reach_links = 0.0;
-    for (int k = 0; k < n; ++k) reach_links += from_kdl(f.chain().getSegment(k).getFrameToTip().p).norm();
+    for (int s = 0; s < f.segments(); ++s) reach_links += from_kdl(f.chain().getSegment(s).getFrameToTip().p).norm();
+    // A prismatic joint adds its travel: the largest |q_s| its independent joints' limits allow.
+    for (int s = 0; s < f.segments(); ++s) {
+      if (f.segment_kinds()[s] != JointKind::Prismatic) continue;
+      double travel = std::abs(f.coupling_offset()[s]);
+      for (int k = 0; k < n; ++k)
+        if (f.coupling()(s, k) != 0.0)
+          travel += std::abs(f.coupling()(s, k)) * std::max(std::abs(lower[k]), std::abs(upper[k]));
+      reach_links += travel;
+    }
   }
 
   // Phase 1 from `x`: the error down to the tolerance, within `lo`..`hi`.
   void descend(Eval& e, Eigen::VectorXd& x, const std::vector<double>& lo, const std::vector<double>& hi) const {
     const int n = finger.joints();
-    if (options.solver == IkSolver::Lma) {
+    // KDL's LMA solves for every segment's joint on its own: a coupled finger takes SLSQP.
+    if (options.solver == IkSolver::Lma && !finger.coupled()) {
       descend_lma(e, x, lo, hi);
       return;
     }
@@ -307,7 +325,7 @@ struct GeneralIk::Impl {
       return result;
     }
 
-    Eval e(finger.chain(), point, target, dims);
+    Eval e(finger, point, target, dims);
     const bool redundant = n > dims;
     const auto lo = as_vector(lower), hi = as_vector(upper);
     double best_error = kInf;
@@ -354,7 +372,7 @@ struct GeneralIk::Impl {
     for (size_t i = 0; i < outside.size(); ++i) {
       Eigen::VectorXd x = outside[i];
       for (int k = 0; k < n; ++k) {
-        if (!std::isfinite(lower[k]) || !std::isfinite(upper[k])) continue;
+        if (!finger.periodic(k) || !std::isfinite(lower[k]) || !std::isfinite(upper[k])) continue;
         x[k] -= 2.0 * kPi * std::round((x[k] - mid[k]) / (2.0 * kPi));  // nearest the middle
       }
       offer(x, static_cast<int>(starts.size() + i));
@@ -363,11 +381,12 @@ struct GeneralIk::Impl {
     if (!outside.empty()) {
       result.status = IkStatus::OutsideLimits;
       result.error = best_error;
-      least_outside(outside, lower, upper, mid, result);
+      least_outside(finger, outside, lower, upper, mid, result);
       why << "reachable only outside the joint limits";
       if (result.outside_joint >= 0)
         why << ": at best joint " << result.outside_joint << " by " << result.outside_by
-            << " rad (q = " << result.outside_q.transpose() << ")";
+            << (finger.joint_kinds()[static_cast<size_t>(result.outside_joint)] == JointKind::Prismatic ? " m" : " rad")
+            << " (q = " << result.outside_q.transpose() << ")";
       why << "; within them the error stays " << best_error << " m";
       result.reason = why.str();
       return result;

@@ -115,7 +115,7 @@ Eigen::Matrix3Xd HandModel::joint_points(int i, const Eigen::VectorXd& q, const 
   if (q.size() != f.joints())
     throw std::invalid_argument("q: expected " + std::to_string(f.joints()) + " angles, got " + std::to_string(q.size()));
   FingerWorkspace ws(f);
-  Eigen::Matrix3Xd points(3, f.joints() + 1);
+  Eigen::Matrix3Xd points(3, f.segments() + 1);
   link_points(f, ws, base, q, points);
   return points;
 }
@@ -135,7 +135,7 @@ Eigen::Vector3d HandModel::contact_point(int i, const Eigen::VectorXd& q, const 
 }
 
 Eigen::MatrixXd HandModel::contact_jacobian(int i, const Eigen::VectorXd& q, const Pose& base) const {
-  return point_jacobian(i, q, finger(i).joints() - 1, contact_centre(i, q, base), base);
+  return point_jacobian(i, q, finger(i).segments() - 1, contact_centre(i, q, base), base);
 }
 
 Eigen::MatrixXd HandModel::point_jacobian(int i, const Eigen::VectorXd& q, int link, const Eigen::Vector3d& point,

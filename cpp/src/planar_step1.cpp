@@ -105,7 +105,7 @@ Rejection finger_at_pose(const Scenario& s, const PlacedObject& obj, const Plana
   if (found == IkStatus::OutsideLimits) return Rejection::JointLimits;
   if (found != IkStatus::Ok) return Rejection::Unreachable;  // NoConvergence too: no configuration found
 
-  const int links = finger.joints();
+  const int links = finger.segments();
   out.q = q;
   out.points.resize(3, links + 1);
   link_points(finger, ws, base_pose, out.q, out.points);
@@ -176,10 +176,10 @@ class PlanarStep1 final : public Step1 {
       : s_(scenario), reference_(place(scenario.object, scenario.reference_pose, general)) {
     for (const Pose& p : scenario.poses) poses_.push_back(place(scenario.object, p, general));
     for (const Finger& f : scenario.hand.fingers) {
-      if (f.joints() > detail::kMaxStepLinks)
+      if (f.segments() > detail::kMaxStepLinks)
         throw std::invalid_argument("hand.fingers: step 1 takes fingers of at most " +
                                     std::to_string(detail::kMaxStepLinks) + " links, got " +
-                                    std::to_string(f.joints()));
+                                    std::to_string(f.segments()));
       ik_.emplace_back(f);
     }
   }

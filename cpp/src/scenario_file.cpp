@@ -673,9 +673,9 @@ Hand read_urdf_hand(const Reader& r, const Table& t, const std::vector<Table>& f
     const Table& ft = fingers_t[i];
     const Finger& f = model->finger(static_cast<int>(i));
     if (!f.planar())
-      r.fail(ft.at("tip"), "finger " + str_repr(f.name()) + " is not planar (every joint axis along the palm's z, every "
-                           "link in its plane z = 0): a URDF hand that is not planar needs the spatial problem "
-                           "(space = \"spatial\")");
+      r.fail(ft.at("tip"), "finger " + str_repr(f.name()) + " is not planar (every joint revolute and uncoupled, every "
+                           "joint axis along the palm's z, every link in its plane z = 0): a URDF hand that is not "
+                           "planar needs the spatial problem (space = \"spatial\")");
     const TipContact& c = specs[i].contact;
     if (c.radius != 0.0 || !c.centre.isZero(0.0))
       r.fail(ft.at("contact"), "the planar search puts the tip link's origin on the object: expected centre [0, 0, 0] "

@@ -68,10 +68,10 @@ class SpatialStep1 final : public Step1 {
     const HandModel* urdf = s.hand.urdf.get();
     for (size_t i = 0; i < s.hand.fingers.size(); ++i) {
       const Finger& f = s.hand.fingers[i];
-      if (f.joints() > detail::kMaxStepLinks)
+      if (f.segments() > detail::kMaxStepLinks)
         throw FieldError("hand.fingers[" + std::to_string(i) + "]",
                          "step 1 takes fingers of at most " + std::to_string(detail::kMaxStepLinks) + " links, got " +
-                             std::to_string(f.joints()));
+                             std::to_string(f.segments()));
       general_.emplace_back(f);
       // The closed form for a finger of links in one plane; a URDF finger
       // touches with its contact sphere, which only the general solver knows.
@@ -252,7 +252,7 @@ class SpatialStep1 final : public Step1 {
                            FingerPose& out) const {
     const Finger& finger = s_.hand.fingers[finger_index];
     const Eigen::Vector3d target = obj.pose * s_.object.candidates[point].point;
-    const int links = finger.joints();
+    const int links = finger.segments();
     out.points.resize(3, links + 1);
     link_points(finger, ws, palm, out.q, out.points);
     if (s_.hand.urdf) out.points.col(links) = target;  // the last link reaches its contact, not its frame's origin

@@ -405,8 +405,14 @@ void check_joint(const TiXmlElement& joint, std::vector<JointEdge>& edges) {
   const std::string owner = "joint " + quoted(name);
   origin(joint, owner);
   if (const TiXmlElement* axis = joint.FirstChildElement("axis")) vector3(*axis, "xyz", owner, false);
-  if (const TiXmlElement* limit = joint.FirstChildElement("limit"))
+  const TiXmlElement* limit = joint.FirstChildElement("limit");
+  if (limit)
     for (const char* a : {"lower", "upper", "effort", "velocity"}) number(*limit, a, owner, false);
+  // urdfdom refuses these without a word graspopt can pass on: say it here.
+  const char* type = joint.Attribute("type");
+  if (!limit && type && (std::string(type) == "revolute" || std::string(type) == "prismatic"))
+    refuse(joint, owner, "is " + std::string(type) + " and has no <limit>: the URDF requires <limit lower upper effort "
+                         "velocity> for it (m for a prismatic joint)");
   auto link_of = [&](const char* element) {
     const TiXmlElement* e = joint.FirstChildElement(element);
     const char* l = e ? e->Attribute("link") : nullptr;

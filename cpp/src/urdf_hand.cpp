@@ -117,11 +117,63 @@ const urdf::Link* child_of(const urdf::Link& link, size_t k) {
 void check_joint(const urdf::Joint& j) {
   const std::string where = "joint " + in_quotes(j.name) + " (" + in_quotes(j.parent_link_name) + " -> " +
                             in_quotes(j.child_link_name) + ")";
-  if (j.type != urdf::Joint::REVOLUTE && j.type != urdf::Joint::CONTINUOUS && j.type != urdf::Joint::FIXED)
-    fail(where + " is " + type_name(j.type) + ": a finger's joints must be revolute or continuous (or fixed, folded)");
-  if (j.mimic)
-    fail(where + " mimics joint " + in_quotes(j.mimic->joint_name) +
-         ": coupled (mimic) joints are not supported; each joint is driven on its own");
+  if (j.type != urdf::Joint::REVOLUTE && j.type != urdf::Joint::CONTINUOUS && j.type != urdf::Joint::PRISMATIC &&
+      j.type != urdf::Joint::FIXED)
+    fail(where + " is " + type_name(j.type) +
+         ": a finger's joints must be revolute, continuous or prismatic (or fixed, folded)");
+}
+
+// A finger joint's <mimic> whose leader is not on the finger's own path (convert_all names the finger it is on).
+struct MimicOffPath : std::invalid_argument {
+  std::string follower, leader;
+  MimicOffPath(const std::string& message, std::string f, std::string l)
+      : std::invalid_argument(message), follower(std::move(f)), leader(std::move(l)) {}
+};
+
+// The moving joints' names from `palm` down to `tip` (empty when tip is not below palm).
+std::vector<std::string> path_joints(const urdf::ModelInterface& model, const std::string& palm, const std::string& tip) {
+  std::vector<std::string> names;
+  for (urdf::LinkConstSharedPtr l = model.getLink(tip); l && l->name != palm; l = l->getParent()) {
+    if (!l->parent_joint) return {};
+    if (moving(*l->parent_joint)) names.push_back(l->parent_joint->name);
+  }
+  return names;
+}
+
+// Each <mimic> of the path's moving joints (`joints`, segment order) as a JointCoupling on an
+// independent joint of the same path: a leader that mimics in turn is followed to its own leader.
+std::vector<JointCoupling> couplings_of(const std::vector<const urdf::Joint*>& joints) {
+  std::vector<JointCoupling> out(joints.size());
+  bool any = false;
+  for (const urdf::Joint* j : joints) any = any || j->mimic;
+  if (!any) return {};
+  auto segment_of = [&joints](const std::string& name) {
+    for (size_t k = 0; k < joints.size(); ++k)
+      if (joints[k]->name == name) return static_cast<int>(k);
+    return -1;
+  };
+  for (size_t s = 0; s < joints.size(); ++s) {
+    JointCoupling c;  // q_s = c.multiplier q_leader + c.offset
+    const urdf::Joint* at = joints[s];
+    for (size_t hops = 0; at->mimic; ++hops) {
+      const urdf::JointMimic& m = *at->mimic;
+      const int leader = segment_of(m.joint_name);
+      if (leader < 0)
+        throw MimicOffPath("joint " + in_quotes(joints[s]->name) + " mimics joint " + in_quotes(m.joint_name) +
+                               ", which is not on this finger's palm-to-tip path",
+                           joints[s]->name, m.joint_name);
+      if (hops >= joints.size())
+        fail("joint " + in_quotes(joints[s]->name) + ": its <mimic> joints form a cycle");
+      if (!std::isfinite(m.multiplier) || !std::isfinite(m.offset))
+        fail("joint " + in_quotes(at->name) + ": <mimic> multiplier and offset must be finite");
+      c.offset = c.multiplier * m.offset + c.offset;
+      c.multiplier *= m.multiplier;
+      c.leader = leader;
+      at = joints[static_cast<size_t>(leader)];
+    }
+    out[s] = c;
+  }
+  return out;
 }
 
 // package://pkg/rest: the first directory named pkg at or above the URDF's
@@ -244,6 +296,7 @@ Finger convert(const urdf::ModelInterface& model, const std::string& palm, const
 
   KDL::Chain chain;
   std::vector<double> lower, upper, effort;
+  std::vector<const urdf::Joint*> joints;  // the moving ones, one per segment
   Pose mount = Pose::Identity();
   Pose to_here = Pose::Identity();  // from the current segment's link (or the palm) to the current link
   bool started = false;
@@ -277,7 +330,10 @@ Finger convert(const urdf::ModelInterface& model, const std::string& palm, const
       const Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
       if (!(axis.norm() > 1e-12)) fail("joint " + in_quotes(j.name) + ": its <axis> is zero");
       const Eigen::Vector3d a = axis.normalized();
-      seg_joint = KDL::Joint(j.name, KDL::Vector::Zero(), KDL::Vector(a.x(), a.y(), a.z()), KDL::Joint::RotAxis);
+      const bool prismatic = j.type == urdf::Joint::PRISMATIC;
+      seg_joint = KDL::Joint(j.name, KDL::Vector::Zero(), KDL::Vector(a.x(), a.y(), a.z()),
+                             prismatic ? KDL::Joint::TransAxis : KDL::Joint::RotAxis);
+      joints.push_back(&j);
       seg_link = link.name;
       if (!link.inertial)
         fail("link " + in_quotes(link.name) + " (moved by joint " + in_quotes(j.name) +
@@ -288,7 +344,8 @@ Finger convert(const urdf::ModelInterface& model, const std::string& palm, const
       if (j.type == urdf::Joint::CONTINUOUS) {
         lower.push_back(-kInf), upper.push_back(kInf);  // unbounded
       } else {
-        if (!j.limits) fail("joint " + in_quotes(j.name) + ": a revolute joint needs <limit lower upper>");
+        if (!j.limits)
+          fail("joint " + in_quotes(j.name) + ": a " + type_name(j.type) + " joint needs <limit lower upper>");
         if (!(j.limits->lower <= j.limits->upper))
           fail("joint " + in_quotes(j.name) + ": <limit> lower > upper");
         lower.push_back(j.limits->lower), upper.push_back(j.limits->upper);
@@ -305,7 +362,7 @@ Finger convert(const urdf::ModelInterface& model, const std::string& palm, const
   finish_segment(to_here);  // the last segment ends at the tip link's frame
 
   auto vec = [](const std::vector<double>& v) { return Eigen::Map<const Eigen::VectorXd>(v.data(), v.size()).eval(); };
-  return Finger(chain, vec(lower), vec(upper), vec(effort), mount, tip);
+  return Finger(chain, vec(lower), vec(upper), vec(effort), mount, tip, couplings_of(joints));
 }
 
 // The palm's shapes: its own and those of every link fixed to it (directly
@@ -330,6 +387,19 @@ UrdfHandParts convert_all(const urdf::ModelInterfaceSharedPtr& model, const std:
     std::vector<std::vector<Shape>> shapes;
     try {
       parts.fingers.push_back(convert(*model, palm, tips[i], reading, shapes));
+    } catch (const MimicOffPath& e) {
+      // One actuator shared by two fingers (a parallel-jaw gripper's) is not modelled: say so, not decouple them.
+      std::string on;
+      for (size_t other = 0; other < tips.size() && on.empty(); ++other) {
+        const std::vector<std::string> names = path_joints(*model, palm, tips[other]);
+        if (other != i && std::find(names.begin(), names.end(), e.leader) != names.end())
+          on = " (it moves finger " + std::to_string(other + 1) + ", tip " + in_quotes(tips[other]) + ")";
+      }
+      throw UrdfHandError(UrdfHandError::Part::Finger, static_cast<int>(i),
+                          std::string("urdf: ") + e.what() + on +
+                              ": a <mimic> is supported between joints of one finger only; one actuator shared by "
+                              "two fingers (a parallel-jaw gripper's) is not, and the joints will not be driven "
+                              "apart silently (docs/decisions.md, \"Prismatic and coupled joints\")");
     } catch (const std::invalid_argument& e) {
       throw UrdfHandError(UrdfHandError::Part::Finger, static_cast<int>(i), e.what());
     }
@@ -408,8 +478,7 @@ UrdfHandParts urdf_hand_parts_from_string(const std::string& xml, const std::str
 
 std::vector<std::string> joint_names(const Finger& finger) {
   std::vector<std::string> names;
-  for (unsigned k = 0; k < finger.chain().getNrOfSegments(); ++k)
-    names.push_back(finger.chain().getSegment(k).getJoint().getName());
+  for (int s : finger.joint_segments()) names.push_back(finger.chain().getSegment(s).getJoint().getName());
   return names;
 }
 

@@ -342,13 +342,39 @@ std::string second_joint_error(const std::string& name, const std::string& type)
   return error_of(robot(link("l1") + link("l2") + joint("j1", "revolute", "palm", "l1") + joint(name, type, "l1", "l2")));
 }
 }  // namespace
-TEST(UrdfErrors, Prismatic) { EXPECT_MESSAGE(second_joint_error("slide", "prismatic"), "'slide'", "prismatic"); }
 TEST(UrdfErrors, Floating) { EXPECT_MESSAGE(second_joint_error("free", "floating"), "'free'", "floating"); }
 TEST(UrdfErrors, Planar) { EXPECT_MESSAGE(second_joint_error("slab", "planar"), "'slab'", "planar"); }
-TEST(UrdfErrors, Mimic) {
+// A <mimic> of a joint that is not on the finger's path (here: on no finger) is refused.
+TEST(UrdfErrors, MimicOffThePath) {
   EXPECT_MESSAGE(error_of(robot(link("l1") + link("l2") + joint("j1", "revolute", "palm", "l1") +
-                                joint("j2", "revolute", "l1", "l2", "<mimic joint=\"j1\" multiplier=\"1\"/>"))),
-                 "'j2'", "mimic");
+                                joint("j2", "revolute", "l1", "l2", "<mimic joint=\"j9\" multiplier=\"1\"/>"))),
+                 "'j2' mimics joint 'j9', which is not on this finger's palm-to-tip path", "one finger only");
+}
+
+// A telescoping finger: two prismatic joints along z, the second mimicking the first 1:1, each link
+// 0.1 kg with its centre at its origin. By hand, with q̇_1 = q̇_2 = q̇: the tip moves 2 q̇ along z
+// (J = 2 e_z); kinetic energy ½ m1 q̇² + ½ m2 (2 q̇)², so M_r = m1 + 4 m2; joint 1 holds both links and
+// joint 2 the outer one against g = −9.81 e_z, and the actuator drives both: g_r = (m1 + 2 m2) 9.81.
+TEST(UrdfHand, TelescopingMimicFingerByHand) {
+  const std::string xml = robot(link("l1") + link("l2") + joint("j1", "prismatic", "palm", "l1") +
+                                joint("j2", "prismatic", "l1", "l2", "<mimic joint=\"j1\"/>"));
+  const std::vector<Finger> f = urdf_fingers_from_string(xml, "palm", {"l2"});
+  ASSERT_EQ(f[0].joints(), 1);
+  ASSERT_EQ(f[0].segments(), 2);
+  EXPECT_EQ(f[0].joint_kinds()[0], JointKind::Prismatic);
+  EXPECT_EQ(joint_names(f[0]), std::vector<std::string>{"j1"});
+  EXPECT_FALSE(f[0].planar());
+  FingerWorkspace ws(f[0]);
+  for (double q : {-0.4, 0.0, 0.7}) {
+    const VectorXd qv = VectorXd::Constant(1, q);
+    const std::vector<Vector3d> p = link_points(f[0], ws, Pose::Identity(), qv);
+    ASSERT_EQ(p.size(), 3u);
+    EXPECT_LT((p[2] - Vector3d(0.1, 0.0, 2.0 * q)).norm(), 1e-15);
+    const MatrixXd J = point_jacobian(f[0], ws, Pose::Identity(), qv, 1, p[2]);
+    EXPECT_LT((J - Vector3d(0.0, 0.0, 2.0)).norm(), 1e-14) << J;
+    EXPECT_NEAR(joint_inertia(f[0], ws, qv)(0, 0), 0.1 + 4 * 0.1, 1e-14);
+    EXPECT_NEAR(gravity_torques(f[0], ws, Pose::Identity(), qv, Vector3d(0, 0, -9.81))[0], 0.3 * 9.81, 1e-13);
+  }
 }
 TEST(UrdfErrors, MissingInertialOnMovingLink) {
   EXPECT_MESSAGE(error_of(robot(link("l1", false) + link("l2") + joint("j1", "revolute", "palm", "l1") +

@@ -226,7 +226,7 @@ void wrap_hand(py::module_& m) {
             return rows(h.joint_points(i, q, to_pose(base)));
           },
           py::arg("finger"), py::arg("q"), py::arg("base") = kIdentity,
-          "Joint origins and the tip link's origin ((joints + 1) x 3).")
+          "Joint origins and the tip link's origin ((segments + 1) x 3).")
       .def(
           "tip_frame",
           [](const HandModel& h, int i, const Eigen::VectorXd& q, const Eigen::Matrix4d& base) {

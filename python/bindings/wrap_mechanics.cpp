@@ -63,18 +63,35 @@ void wrap_mechanics(py::module_& m) {
   m.def("rod_link", &rod_link, py::arg("length"), py::arg("mass"), py::arg("lower"), py::arg("upper"),
         "A uniform thin rod along the link's x axis, rotating about z.");
 
-  py::class_<Finger>(m, "Finger", "A serial chain of revolute joints on the hand base (a KDL chain).")
+  py::class_<Finger>(m, "Finger",
+                     "A serial chain of revolute and prismatic joints on the hand base (a KDL chain), some possibly "
+                     "coupled (URDF <mimic>): its variables are its independent joints.")
       .def(py::init([](std::vector<Link> links, const Eigen::Matrix4d& mount, std::string name) {
              return Finger(std::move(links), to_pose(mount), std::move(name));
            }),
            py::arg("links"), py::arg("mount") = Eigen::Matrix4d::Identity(), py::arg("name") = "")
-      .def_property_readonly("joints", &Finger::joints, "the number of joints")
+      .def_property_readonly("joints", &Finger::joints, "the number of its variables (independent joints)")
+      .def_property_readonly("segments", &Finger::segments,
+                             "the number of its chain's links (each with its joint): link_points has segments + 1")
+      .def_property_readonly(
+          "joint_kinds",
+          [](const Finger& f) {
+            std::vector<std::string> kinds;
+            for (JointKind k : f.joint_kinds()) kinds.emplace_back(to_string(k));
+            return kinds;
+          },
+          "per independent joint, 'revolute' (rad, its torque N m) or 'prismatic' (m, its force N)")
+      .def_property_readonly("coupled", &Finger::coupled, "True when some joint mimics another")
+      .def_property_readonly("coupling", &Finger::coupling, "C (segments x joints) of q_full = C q + c0")
+      .def_property_readonly("coupling_offset", &Finger::coupling_offset, "c0 of q_full = C q + c0")
+      .def("full_configuration", &Finger::full_configuration, py::arg("q"),
+           "every segment's joint value for the independent joints q")
       .def_property_readonly("links", &Finger::links, "its Links (a hand of links; empty for a URDF finger)")
       .def_property_readonly("mount", [](const Finger& f) { return from_pose(f.mount()); }, "its first joint's frame in the palm frame (4x4)")
       .def_property_readonly("name", &Finger::name, "its name (a URDF finger: its tip link's)")
       .def_property_readonly("planar", &Finger::planar, "True when every joint axis is along the palm's z and every link in its plane z = 0")
-      .def_property_readonly("lower_limits", &Finger::lower_limits, "each joint's lower limit (rad)")
-      .def_property_readonly("upper_limits", &Finger::upper_limits, "each joint's upper limit (rad)")
+      .def_property_readonly("lower_limits", &Finger::lower_limits, "each joint's lower limit (rad; m for a prismatic joint)")
+      .def_property_readonly("upper_limits", &Finger::upper_limits, "each joint's upper limit (rad; m for a prismatic joint)")
       .def("within_limits", &Finger::within_limits, py::arg("q"), py::arg("tolerance") = kJointLimitTolerance)
       .def(
           "link_points",
@@ -86,7 +103,7 @@ void wrap_mechanics(py::module_& m) {
             return out;
           },
           py::arg("q"), py::arg("base") = Eigen::Matrix4d::Identity(),
-          "Joint origins and the fingertip ((joints + 1) × 3), hand frame.")
+          "Joint origins and the fingertip ((segments + 1) × 3), hand frame.")
       .def(
           "point_jacobian",
           [](const Finger& f, const Eigen::VectorXd& q, int link, const Eigen::VectorXd& point,
@@ -95,7 +112,7 @@ void wrap_mechanics(py::module_& m) {
             return point_jacobian(f, ws, to_pose(base), q, link, lift_point(point, "point"));
           },
           py::arg("q"), py::arg("link"), py::arg("point"), py::arg("base") = Eigen::Matrix4d::Identity(),
-          "Linear-velocity Jacobian (3 × joints) of a point attached to a link.")
+          "Linear-velocity Jacobian (3 × joints) of a point attached to a link (a segment index).")
       .def(
           "joint_inertia",
           [](const Finger& f, const Eigen::VectorXd& q) {

@@ -18,8 +18,8 @@ namespace graspopt_python {
 void wrap_urdf(py::module_& m) {
   // Finger is bound in wrap_mechanics.cpp; what URDF brings is added to that class.
   auto finger = py::reinterpret_borrow<py::class_<Finger>>(py::type::of<Finger>());
-  finger.def_property_readonly("effort_limits", &Finger::effort_limits, "τ_max per joint (N m); inf where none.")
-      .def_property_readonly("joint_names", &joint_names, "The KDL (URDF) joint names, base first.");
+  finger.def_property_readonly("effort_limits", &Finger::effort_limits, "τ_max per joint (N m; N for a prismatic joint); inf where none.")
+      .def_property_readonly("joint_names", &joint_names, "The URDF names of its independent joints, base first.");
 
   m.def("load_urdf_fingers", &load_urdf_fingers, py::arg("path"), py::arg("palm"), py::arg("tips"),
         "Fingers from a URDF file: one per tip link, each the chain from the palm link to it.");
@@ -76,12 +76,12 @@ void wrap_urdf(py::module_& m) {
       "_time_fk_jacobian",
       [](const Finger& f, const std::vector<Eigen::VectorXd>& qs) {
         FingerWorkspace ws(f);
-        Eigen::Matrix3Xd pts(3, f.joints() + 1);
+        Eigen::Matrix3Xd pts(3, f.segments() + 1);
         double sink = 0.0;
         const auto t0 = std::chrono::steady_clock::now();
         for (const auto& q : qs) {
           link_points(f, ws, Pose::Identity(), q, pts);
-          sink += point_jacobian(f, ws, Pose::Identity(), q, f.joints() - 1, pts.col(f.joints())).sum();
+          sink += point_jacobian(f, ws, Pose::Identity(), q, f.segments() - 1, pts.col(f.segments())).sum();
         }
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         return py::make_tuple(s / static_cast<double>(qs.size()), sink);

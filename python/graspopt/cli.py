@@ -30,8 +30,8 @@ import numpy as np
 from . import _core
 from .output_files import OutputError, OutputFolder, output_file
 from .progress import ProgressBar
-from .result_json import (clean, evaluation_dict, point_dim, reference_json, result_dict, rho_unit, split_per_finger,
-                          torque_ratios, write_json_atomic, write_values_csv)
+from .result_json import (clean, evaluation_dict, joint_units, point_dim, reference_json, result_dict, rho_unit,
+                          split_per_finger, torque_ratios, write_json_atomic, write_values_csv)
 from .result_json import bracket_json, object_frame_json, refined_json
 from .scale_check import scale_warnings
 from .scenario_file import ScenarioError, load_file
@@ -264,10 +264,12 @@ def _worst_lines(scenario, ev) -> list[str]:
     torques, _, _ = split_per_finger(scenario, ev)
     acc = np.asarray(scenario.sets.accelerations[pose][a])
     wr = np.asarray(scenario.sets.wrenches[pose][w].wrench)
-    tau = "; ".join(f"{f.name or i + 1}: " + ", ".join(f"{t:+.4f}" for t in ts)
-                    for i, (f, ts) in enumerate(zip(scenario.hand.fingers, torques)))
+    units = joint_units(scenario)
+    mixed = any(u != "N·m" for per in units for u in per)  # a prismatic joint's value is a force: each says its unit
+    tau = "; ".join(f"{f.name or i + 1}: " + ", ".join(f"{t:+.4f}" + (f" {u}" if mixed else "") for t, u in zip(ts, us))
+                    for i, (f, ts, us) in enumerate(zip(scenario.hand.fingers, torques, units)))
     lines = [f"  worst case: pose {pose}, acceleration vertex {a} {_fmt_vec(acc)}, wrench vertex {w} {_fmt_vec(wr)}",
-             f"  torques there (N·m): {tau}"]
+             f"  torques there: {tau}" if mixed else f"  torques there (N·m): {tau}"]
     ratios = torque_ratios(scenario, torques)
     if ratios is not None:
         lines.append("  |τ| / τ_max there: " + "; ".join(

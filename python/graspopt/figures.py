@@ -31,7 +31,7 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import FancyArrowPatch, Patch, Polygon, Rectangle  # noqa: E402
 
 from . import _core  # noqa: E402
-from .result_json import clean as _clean, point_dim, ratio_objective, rho_unit, split_per_finger  # noqa: E402
+from .result_json import clean as _clean, joint_units, point_dim, ratio_objective, rho_unit, split_per_finger  # noqa: E402
 from .scenario_file import as_loaded  # noqa: E402
 
 FINGER_COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink"]
@@ -410,28 +410,37 @@ def _nice(x: float) -> float:
     return max(m * e for m in (1, 2, 5) if m * e <= x * (1 + 1e-12))
 
 
-def torque_bars(ax, finger_names, torques, rho: float, sym: str, where: str, limits=None, legend_loc="lower right"):
+def torque_bars(ax, finger_names, torques, rho: float, sym: str, where: str, limits=None, legend_loc="lower right",
+                units=None):
     """The joint torques at the worst case as bars, one colour per finger, ±ρ
-    dashed. torques: per finger, its joints' τ (N·m); limits (per finger, per
+    dashed. torques: per finger, its joints' τ (N·m; a prismatic joint's force, N); units: per finger, per joint,
+    "N·m" or "N" (None: all N·m); limits (per finger, per
     joint τ_max) when the objective is the ratio: then the bars are τ_k / τ_max,k; where: the worst pose's name.
     Shared by the planar worst_case.png and the spatial grasp.png (figures3d)."""
     ratio = limits is not None
+    units = units if units is not None else [["N·m"] * len(ts) for ts in torques]
+    kinds = {u for us in units for u in us}
+    mixed = kinds != {"N·m"}  # a prismatic joint: every bar says its unit
     labels, vals, cols = [], [], []
     for i, ts in enumerate(torques):
         for j, t in enumerate(ts):
-            labels.append(f"{finger_names[i]}\njoint {j + 1}" + (f"\nτ_max {limits[i][j]:g} N·m" if ratio else ""))
+            unit = units[i][j]
+            labels.append(f"{finger_names[i]}\njoint {j + 1}" + (f" [{unit}]" if mixed and not ratio else "")
+                          + (f"\nτ_max {limits[i][j]:g} {unit}" if ratio else ""))
             vals.append(t / limits[i][j] if ratio else t)
             cols.append(_colour(i))
     ax.bar(range(len(vals)), vals, color=cols)
     grouped = len(vals) > 6  # many joints: number them under each bar, the finger's name once beneath its group
     if grouped:
-        labels = [f"{j + 1}" for ts in torques for j in range(len(ts))]
+        labels = [f"{j + 1}" + (" [N]" if mixed and not ratio and units[i][j] == "N" else "")
+                  for i, ts in enumerate(torques) for j in range(len(ts))]
     for k, v in enumerate(vals):
         label = f"{v:+.3f}"
         ax.annotate("0" if label in ("+0.000", "-0.000") else label, (k, v), xytext=(0, 3 if v >= 0 else -3), textcoords="offset points", ha="center",
                     va="bottom" if v >= 0 else "top", fontsize=6 if grouped else 8,
                     rotation=90 if grouped else 0)  # many bars: upright labels of neighbours overlapped
-    ax.axhline(rho, color="red", ls="--", lw=1, label=f"±{sym} = ±{rho:.4f} {'' if ratio else 'N·m'}".rstrip())
+    rho_unit_text = "" if ratio else " or ".join(sorted(kinds))
+    ax.axhline(rho, color="red", ls="--", lw=1, label=f"±{sym} = ±{rho:.4f} {rho_unit_text}".rstrip())
     ax.axhline(-rho, color="red", ls="--", lw=1)
     ax.axhline(0, color="black", lw=0.6)
     ax.set_xticks(range(len(vals)), labels, fontsize=8)
@@ -445,7 +454,9 @@ def torque_bars(ax, finger_names, torques, rho: float, sym: str, where: str, lim
                 ax.axvline(start - 0.5, color="0.75", lw=0.6)
             start += len(ts)
         ax.set_xlabel("joint, per finger", fontsize=8, labelpad=22)
-    ax.set_ylabel("joint torque over its limit, τ_k / τ_max,k" if ratio else "joint torque τ [N·m]")
+    ax.set_ylabel("joint torque over its limit, τ_k / τ_max,k" if ratio else
+                  {"N·m": "joint torque τ [N·m]", "N": "joint force τ [N] (prismatic joints)"}.get(
+                      rho_unit_text, "joint torque τ [N·m], prismatic joints' force [N]"))
     ax.set_ylim(-(1.35 if grouped else 1.15) * rho, (1.35 if grouped else 1.15) * rho)  # room for the labels
     ax.legend(fontsize=8, loc=legend_loc)
     ax.set_title(f"joint torques at the worst case ({where})", fontsize=10)
@@ -468,7 +479,8 @@ def draw_worst_case(loaded, ev, rho: Optional[float] = None):
     # With per-joint limits in the objective each bar is τ_k / τ_max,k, so ±ρ bounds them all.
     limits = ([np.asarray(sc.hand.fingers[i].effort_limits, dtype=float) for i in range(len(torques))]
               if ratio_objective(sc) else None)
-    torque_bars(a0, [_finger_name(sc, i) for i in range(len(torques))], torques, rho, sym, f"pose {pose}", limits)
+    torque_bars(a0, [_finger_name(sc, i) for i in range(len(torques))], torques, rho, sym, f"pose {pose}", limits,
+                units=joint_units(sc))
 
     markers = _draw_grasp(a1, sc, ev, pose, contacts=False)
     verts = np.asarray(sc.object.placed_vertices(sc.poses[pose]))[:, :2]
@@ -535,7 +547,7 @@ def draw_worst_case(loaded, ev, rho: Optional[float] = None):
             f"REFS vertex {w}, the wrench to resist:\n  w_d = {wrench_text(sc, wr)}\n"
             f"μ = {mu:g}: cones of half-angle atan μ = {math.degrees(half):.1f}°\n"
             + (f"{sym} = {rho:.4f}: the largest |τ_k| / τ_max,k over\n" if ratio_objective(sc)
-               else f"{sym} = {rho:.4f} N·m: the largest |τ| over\n")
+               else f"{sym} = {rho:.4f} {rho_unit(sc)}: the largest |τ| over\n")
             + "every pose × RAS vertex × REFS vertex")
     side.text(0.0, 1.0, info, transform=side.transAxes, fontsize=8, va="top", ha="left", gid="info-box",
               bbox=dict(facecolor="white", edgecolor="0.7", boxstyle="round,pad=0.4"))

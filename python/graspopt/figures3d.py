@@ -39,6 +39,7 @@ from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
 from . import _core  # noqa: E402
 from .figures import CONTACT_COLOUR, DPI, FINGER_COLOURS, _nice, _num, torque_bars  # noqa: E402
+from .result_json import joint_units, rho_unit  # noqa: E402
 from .scenario_file import as_loaded  # noqa: E402
 
 Mesh = tuple  # (vertices n×3 float, triangles k×3 int)
@@ -89,8 +90,10 @@ class SpatialScene:
     cone_approximation: str = "inscribed"  # "inscribed" (edges on the cone) or "circumscribed" (faces touch it)
     finger_names: Optional[list] = None    # default "finger 1", ...
     pose_names: Optional[list] = None      # default "B_r", "pose 1", ...
-    torques: Optional[list] = None         # at the worst case: per finger, (joints,) N·m
-    rho: Optional[float] = None            # the objective's value (N·m)
+    torques: Optional[list] = None         # at the worst case: per finger, (joints,) N·m (a prismatic joint's N)
+    rho: Optional[float] = None            # the objective's value (in rho_unit)
+    torque_units: Optional[list] = None    # per finger, per joint: "N·m", or "N" for a prismatic joint; None: all N·m
+    rho_unit: str = "N·m"                  # ρ's unit: "N" for a hand of prismatic joints, "N or N·m" for both
     hand_note: str = ""                    # e.g. "links approximated by capsules"
 
     def __post_init__(self):
@@ -410,7 +413,7 @@ GLOSSARY = ("B_r: the reference pose, where the contacts are chosen;  pose k: th
 def _title(scene: SpatialScene, k: int) -> str:
     parts = [f"{scene.name}: the grasp at {scene.pose_name(k)}"]
     if scene.rho is not None:
-        parts.append(f"ρ = {scene.rho:.4g} N·m")
+        parts.append(f"ρ = {scene.rho:.4g} {scene.rho_unit}")
     if k == scene.worst_pose:
         parts.append("the worst case: contact forces (N) and friction pyramids")
     note = f"hand: {scene.hand_note}; " if scene.hand_note else ""
@@ -506,7 +509,8 @@ def draw_grasp(scene: SpatialScene):
     if bars:
         ax = fig.add_subplot(gs[-1])
         torque_bars(ax, [scene.finger_name(i) for i in range(len(scene.torques))], scene.torques, scene.rho, "ρ",
-                    scene.pose_name(scene.worst_pose), legend_loc="best")  # clear of the bars' value labels
+                    scene.pose_name(scene.worst_pose), legend_loc="best",  # clear of the bars' value labels
+                    units=scene.torque_units)
     handles = [Patch(facecolor=mcolors.to_rgba(OBJECT_COLOUR, 0.45), edgecolor=(0.35, 0.25, 0.1), label="object")]
     handles += [Patch(facecolor=finger_colour(i), label=scene.finger_name(i)) for i in range(scene.finger_count)]
     if any(scene.palm):
@@ -524,7 +528,7 @@ def draw_grasp(scene: SpatialScene):
                              label=f"friction pyramid: μ = {scene.friction:g}, {scene.cone_sides} sides, "
                                    f"{scene.cone_approximation}"))
     fig.legend(handles=handles, loc="lower center", ncol=min(4, len(handles)), fontsize=8, frameon=False)
-    head = f"{scene.name}: the grasp" + (f", ρ = {scene.rho:.4g} N·m" if scene.rho is not None else "")
+    head = f"{scene.name}: the grasp" + (f", ρ = {scene.rho:.4g} {scene.rho_unit}" if scene.rho is not None else "")
     note = f"; hand: {scene.hand_note}" if scene.hand_note else ""
     fig.suptitle(head + f" (lengths in m{note})", fontsize=11)
     fig.text(0.5, 0.925, GLOSSARY, ha="center", va="top", fontsize=8, color="0.3")
@@ -626,7 +630,8 @@ def scene_from_evaluation(scenario, ev, name: Optional[str] = None, sides: int =
         cone_sides=int(scenario.cones.sides), cone_approximation=approximation,
         finger_names=[f.name or f"finger {i + 1}" for i, f in enumerate(scenario.hand.fingers)],
         pose_names=["B_r"] + [f"pose {p}" for p in range(len(poses) - 1)],
-        torques=[list(t) for t in torques], rho=float(ev.rho),
+        torques=[list(t) for t in torques], rho=float(ev.rho), torque_units=joint_units(scenario),
+        rho_unit=rho_unit(scenario),
         hand_note=("links: the URDF's collision shapes" if shown.startswith("the URDF") else
                    f"links drawn as capsules on their joint chains (a segment link as {LINK_RADIUS * 1000:g} mm)"))
 

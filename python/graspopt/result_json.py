@@ -59,9 +59,28 @@ def ratio_objective(scenario) -> bool:
     return scenario.objective == _core.Objective.MAX_TORQUE_RATIO
 
 
+def joint_kinds(scenario) -> list:
+    """Per finger, its joints' kinds in the order of its joint angles: "revolute" or "prismatic"."""
+    return [list(f.joint_kinds) for f in scenario.hand.fingers]
+
+
+def joint_unit(kind: str) -> str:
+    """The unit of a joint's torque: N·m for a revolute joint, N (a force) for a prismatic one."""
+    return "N" if kind == "prismatic" else "N·m"
+
+
+def joint_units(scenario) -> list:
+    """Per finger, per joint, the unit of its torque (joint_unit)."""
+    return [[joint_unit(k) for k in kinds] for kinds in joint_kinds(scenario)]
+
+
 def rho_unit(scenario) -> str:
-    """The unit printed after a value of ρ or φ."""
-    return "× τ_max" if ratio_objective(scenario) else "N·m"
+    """The unit printed after a value of ρ or φ: the paper's max_k |τ_k| is in N·m for revolute joints, N for
+    prismatic ones, and mixes the two for a hand of both (docs/decisions.md, "Prismatic and coupled joints")."""
+    if ratio_objective(scenario):
+        return "× τ_max"
+    units = {u for per in joint_units(scenario) for u in per}
+    return " or ".join(sorted(units)) if len(units) > 1 else units.pop()
 
 
 def torque_ratios(scenario, torques) -> Optional[list[list[Optional[float]]]]:
@@ -132,7 +151,7 @@ def optimum_json(scenario, ev) -> dict:
         "fingertips": fingertips,
         "joint_angles": angles,
         "joint_names": joint_names(scenario),
-        "joint_kinds": [["revolute"] * f.joints for f in scenario.hand.fingers],
+        "joint_kinds": joint_kinds(scenario),
         "configurations": [[_vec(track.poses[p].q) for track in ev.fingers] for p in range(len(scenario.poses))],
         "contacts": contacts,
         "enveloping": bool(ev.enveloping),

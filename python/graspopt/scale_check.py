@@ -1,5 +1,5 @@
 """Unit slips that load without error (issue 26): a 40 m box meant in mm, bases in mm, a 150 kg object for a
-hand of 0.1 kg, a 35 rad joint limit, μ = 30. Each is a valid scenario, so none is refused; the command line
+hand of 0.1 kg, a 35 rad joint limit (of a revolute joint; a prismatic one's limits are lengths), μ = 30. Each is a valid scenario, so none is refused; the command line
 warns with the figure that looks wrong (docs/decisions.md, "Unit slips").
 
 The thresholds are generous: the paper's examples, the spatial examples and every test scenario pass silent."""
@@ -61,7 +61,9 @@ def scale_warnings(scenario) -> list[str]:
     if hand_mass and scenario.object.mass > 100.0 * hand_mass:
         out.append(f"the object's mass is {scenario.object.mass:.3g} kg, over 100 times the hand's links' "
                    f"({hand_mass:.3g} kg): is it in g, or is the hand's mass in kg too?")
-    efforts = [e for f in fingers for e in np.asarray(f.effort_limits, dtype=float) if math.isfinite(e)]
+    # torques only (N m): a prismatic joint's effort limit is a force (N), no lever arm to compare
+    efforts = [e for f in fingers for e, kind in zip(np.asarray(f.effort_limits, dtype=float), f.joint_kinds)
+               if math.isfinite(e) and kind == "revolute"]
     weight = scenario.object.mass * 9.81
     if efforts and weight * reach > 10.0 * sum(efforts):
         out.append(f"the object weighs {weight:.3g} N, and at the fingers' reach ({reach:.3g} m) that is over 10 "
@@ -70,8 +72,8 @@ def scale_warnings(scenario) -> list[str]:
         out.append(f"friction μ = {scenario.object.friction:.3g}, above 2 (rubber on rubber is about 1): is it "
                    "meant?")
     for i, f in enumerate(fingers):
-        for k, (lo, hi) in enumerate(zip(np.asarray(f.lower_limits), np.asarray(f.upper_limits))):
-            if max(abs(lo), abs(hi)) > TWO_PI + 1e-9:
+        for k, (lo, hi, kind) in enumerate(zip(np.asarray(f.lower_limits), np.asarray(f.upper_limits), f.joint_kinds)):
+            if kind == "revolute" and max(abs(lo), abs(hi)) > TWO_PI + 1e-9:  # a prismatic joint's are in m
                 out.append(f"finger {i + 1} ({f.name or 'unnamed'}) joint {k + 1}: limits [{lo:.3g}, {hi:.3g}] rad "
                            "go beyond ±2π: are they in degrees?")
     return out

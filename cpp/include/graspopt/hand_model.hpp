@@ -62,7 +62,7 @@ class HandModel {
   int size() const { return static_cast<int>(fingers_.size()); }
   const Finger& finger(int i) const;
 
-  /// Joint origins and the tip link's origin (3 × (joints + 1)), world frame.
+  /// Joint origins and the tip link's origin (3 × (segments + 1)), world frame.
   Eigen::Matrix3Xd joint_points(int i, const Eigen::VectorXd& q, const Pose& base = Pose::Identity()) const;
   /// The tip link's frame in the world.
   Pose tip_frame(int i, const Eigen::VectorXd& q, const Pose& base = Pose::Identity()) const;
@@ -73,7 +73,7 @@ class HandModel {
                                 const Pose& base = Pose::Identity()) const;
   /// ṗ = J q̇ (3 × joints) of the contact centre (fixed in the tip link).
   Eigen::MatrixXd contact_jacobian(int i, const Eigen::VectorXd& q, const Pose& base = Pose::Identity()) const;
-  /// Of a world point attached to link `link` (as graspopt::point_jacobian).
+  /// Of a world point attached to link `link` (a segment, as graspopt::point_jacobian).
   Eigen::MatrixXd point_jacobian(int i, const Eigen::VectorXd& q, int link, const Eigen::Vector3d& point,
                                  const Pose& base = Pose::Identity()) const;
   /// M_r(q).

@@ -1,7 +1,7 @@
 // graspopt: real hands from URDF. Each finger is the serial chain from a
 // named palm link to a named tip link, converted by graspopt's own code (not
-// kdl_parser) into a Finger: a KDL chain with one revolute joint per segment,
-// plus what KDL drops (position and effort limits). docs/decisions.md,
+// kdl_parser) into a Finger: a KDL chain with one revolute or prismatic joint
+// per segment, plus what KDL drops (position and effort limits, <mimic>). docs/decisions.md,
 // "Hands from URDF, and inverse kinematics", gives the rules.
 #pragma once
 
@@ -34,10 +34,13 @@ inline constexpr int kMaxUrdfChainJoints = 1000;
 /// segment names are the URDF joint and child link names; the chain's last
 /// tip frame is the tip link's frame.
 /// Continuous joints get limits ±inf; effort limits come from <limit effort>
-/// (+inf where it is 0 or absent).
+/// (+inf where it is 0 or absent; N for a prismatic joint). A joint that
+/// <mimic>s another of the same path is coupled to it (Finger's couplings).
+/// The fingers' joint values are their independent joints' (rad or m).
 /// \throws std::invalid_argument for a missing or malformed file, a link that
 ///   is not there, a tip not below the palm, and each unsupported construct
-///   (prismatic, floating, planar joints, mimic joints, a moving link without
+///   (floating and planar joints, a <mimic> whose leader is not on the
+///   finger's path, e.g. on another finger, a moving link without
 ///   <inertial>, a moving joint hanging off a finger's path), naming the joint
 ///   or link and what is wrong; and, for any link or joint of the file, for
 ///   text beyond the limits above, a number graspopt uses that is not finite
@@ -86,7 +89,7 @@ UrdfHandParts load_urdf_hand_parts(const std::string& path, const std::string& p
 UrdfHandParts urdf_hand_parts_from_string(const std::string& xml, const std::string& palm,
                                           const std::vector<std::string>& tips, const std::string& base_dir = ".");
 
-/// \brief The URDF names of a finger's joints (its KDL joint names), base first.
+/// \brief The URDF names of a finger's independent joints (its variables), base first.
 std::vector<std::string> joint_names(const Finger& finger);
 
 }  // namespace graspopt
