@@ -292,6 +292,32 @@ def test_result_json_and_the_summary_say_prismatic_and_newtons(tmp_path, capsys)
     assert "N·m" not in text.split("torques there: ")[1].splitlines()[0]
 
 
+def test_the_figures_label_a_prismatic_joints_value_in_newtons(tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from graspopt import figures, figures3d
+
+    s = graspopt.build(pinch_scenario(tmp_path / "pinch.urdf", telescoping=False))
+    scene = figures3d.scene_from_evaluation(s, graspopt.solve(s).optimum)
+    assert scene.rho_unit == "N" and scene.torque_units == [["N"], ["N"]]
+    fig = figures3d.draw_grasp(scene)
+    bars = [ax for ax in fig.axes if ax.get_ylabel()][-1]
+    assert bars.get_ylabel() == "joint force τ [N] (prismatic joints)"
+    assert all(t.get_text().endswith("[N]") for t in bars.get_xticklabels())
+    assert bars.get_legend().get_texts()[0].get_text().endswith(" N")
+    assert "ρ = 1.49 N" in fig._suptitle.get_text()
+    plt.close(fig)
+    # A hand of both: each bar its unit, ρ in "N or N·m".
+    fig, ax = plt.subplots()
+    figures.torque_bars(ax, ["a", "b"], [[0.1, 2.0], [-0.3]], 2.0, "ρ", "B_r", units=[["N·m", "N"], ["N·m"]])
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["a\njoint 1 [N·m]", "a\njoint 2 [N]", "b\njoint 1 [N·m]"]
+    assert ax.get_legend().get_texts()[0].get_text() == "±ρ = ±2.0000 N or N·m"
+    plt.close(fig)
+
+
 # ---------------------------------------------------------------------------------------------- refusals
 def test_a_planar_scenario_refuses_a_prismatic_finger(tmp_path):
     """A finger in the plane (z axes, links at z = 0) whose second joint slides along its link: not planar."""

@@ -302,7 +302,9 @@ std::vector<Pose> link_frames(const Finger& finger, const Pose& base, const Eige
   std::vector<Pose> frames;
   Pose at = base * finger.mount();
   const KDL::Chain& chain = finger.chain();
-  const Eigen::VectorXd q_full = finger.full_configuration(q);
+  Eigen::VectorXd coupled;  // only a coupled finger pays for the copy
+  if (finger.coupled()) coupled = finger.full_configuration(q);
+  const Eigen::VectorXd& q_full = finger.coupled() ? coupled : q;
   for (unsigned k = 0; k < chain.getNrOfSegments(); ++k) {
     const KDL::Segment& seg = chain.getSegment(k);
     // Not seg.pose(q): KDL joints cache their last pose, which races between threads.
