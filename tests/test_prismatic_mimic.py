@@ -318,6 +318,19 @@ def test_the_figures_label_a_prismatic_joints_value_in_newtons(tmp_path):
     plt.close(fig)
 
 
+def test_unit_slip_warnings_leave_a_prismatic_joints_limits_alone(tmp_path):
+    """Limits beyond ±2π are a slip of degrees for a revolute joint, a length for a prismatic one."""
+    from graspopt.scale_check import _finger_reach, scale_warnings
+
+    d = pinch_scenario(tmp_path / "pinch.urdf", telescoping=False)
+    (tmp_path / "pinch.urdf").write_text(pinch_urdf(False).replace('upper="0.07"', 'upper="7.0"'))
+    s = graspopt.build(d)
+    assert s.hand.fingers[0].upper_limits[0] == 7.0
+    assert not [w for w in scale_warnings(s) if "degrees" in w]
+    # The reach counts the travel: the tip link is the sliding link itself, 7 m out at its limit (0 at q = 0).
+    assert _finger_reach(s.hand.fingers[0]) == pytest.approx(7.0, abs=1e-12)
+
+
 # ---------------------------------------------------------------------------------------------- refusals
 def test_a_planar_scenario_refuses_a_prismatic_finger(tmp_path):
     """A finger in the plane (z axes, links at z = 0) whose second joint slides along its link: not planar."""
