@@ -116,6 +116,15 @@ def test_coupled_limits_are_intersected_and_efforts_are_the_leaders(fingers):
     assert list(a.effort_limits) == [2.0, 20.0, 1.5]
 
 
+def test_reach_counts_the_prismatic_travel(fingers):
+    a, _, c = fingers
+    # a: the origins 0.02 0.01 0 (mount, not counted), then 0.04 0 0.005, 0.03 0 0, 0.025 0 0; a2 slides up to 0.03
+    assert a.reach == pytest.approx(math.hypot(0.04, 0.005) + 0.03 + 0.025 + 0.03, abs=1e-15)
+    # c: 0 0 0.02, 0 0.01 0.02, 0 0 0.015; c1 travels up to 0.02 (its limits intersected), c3 = -0.5 c1 + 0.01
+    # up to 0.01 + 0.5 · 0.02
+    assert c.reach == pytest.approx(0.02 + math.hypot(0.01, 0.02) + 0.015 + 0.02 + (0.01 + 0.5 * 0.02), abs=1e-15)
+
+
 class Reference:
     """Pinocchio's model of a URDF with every joint independent; a finger's joints set, the rest at zero."""
 

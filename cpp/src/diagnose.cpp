@@ -20,7 +20,8 @@ std::string joint_limits_detail(const Scenario& s, int finger_index, const Pose&
   const int k = ik.outside_joint;
   const double q = ik.outside_q[k], lo = finger.lower_limits()[k], hi = finger.upper_limits()[k];
   std::ostringstream out;
-  out << "joint " << k + 1 << " would need q = " << q << " rad, " << ik.outside_by << " rad "
+  const char* unit = finger.joint_kinds()[static_cast<size_t>(k)] == JointKind::Prismatic ? " m" : " rad";
+  out << "joint " << k + 1 << " would need q = " << q << unit << ", " << ik.outside_by << unit << " "
       << (q > hi ? "above its upper" : "below its lower") << " limit " << (q > hi ? hi : lo)
       << " (the least any solution needs)";
   return out.str();
@@ -29,11 +30,8 @@ std::string joint_limits_detail(const Scenario& s, int finger_index, const Pose&
 std::string unreachable_detail(const Scenario& s, int finger_index, const Pose& base, int point, int pose) {
   const Finger& finger = s.hand.fingers[finger_index];
   const Pose& at = pose < 0 ? s.reference_pose : s.poses[pose];
-  FingerWorkspace ws(finger);
-  const std::vector<Eigen::Vector3d> points = link_points(finger, ws, base, Eigen::VectorXd::Zero(finger.joints()));
-  double reach = 0.0;  // the links end to end: their lengths do not depend on q
-  for (size_t k = 1; k < points.size(); ++k) reach += (points[k] - points[k - 1]).norm();
-  const double distance = (at * s.object.candidates[point].point - points.front()).norm();
+  const double reach = graspopt::reach(finger);  // the links end to end, a prismatic joint drawn out
+  const double distance = (at * s.object.candidates[point].point - (base * finger.mount()).translation()).norm();
   std::ostringstream out;
   out.precision(4);
   out << "the point is " << distance << " m from the finger's first joint, ";

@@ -324,6 +324,21 @@ FingerWorkspace::~FingerWorkspace() = default;
 FingerWorkspace::FingerWorkspace(FingerWorkspace&&) noexcept = default;
 FingerWorkspace& FingerWorkspace::operator=(FingerWorkspace&&) noexcept = default;
 
+double reach(const Finger& finger) {
+  double r = 0.0;
+  for (int s = 0; s < finger.segments(); ++s) r += from_kdl(finger.chain().getSegment(s).getFrameToTip().p).norm();
+  for (int s = 0; s < finger.segments(); ++s) {  // q_s = Σ_k C_sk q_k + c_s over the independent joints' limits
+    if (finger.segment_kinds()[s] != JointKind::Prismatic) continue;
+    double travel = std::abs(finger.coupling_offset()[s]);
+    for (int k = 0; k < finger.joints(); ++k)
+      if (finger.coupling()(s, k) != 0.0)
+        travel += std::abs(finger.coupling()(s, k)) *
+                  std::max(std::abs(finger.lower_limits()[k]), std::abs(finger.upper_limits()[k]));
+    r += travel;
+  }
+  return r;
+}
+
 void link_points(const Finger& finger, FingerWorkspace& ws, const Pose& base,
                  const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::Matrix3Xd> points) {
   auto& w = detail::FingerWorkspaceAccess::impl(ws);

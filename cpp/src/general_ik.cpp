@@ -184,17 +184,7 @@ struct GeneralIk::Impl {
       for (int k = 0; k < n; ++k) s[k] = lo[k] + (hi[k] - lo[k]) * radical_inverse(i, primes[k % 16]);
       starts.push_back(s);
     }
-    reach_links = 0.0;
-    for (int s = 0; s < f.segments(); ++s) reach_links += from_kdl(f.chain().getSegment(s).getFrameToTip().p).norm();
-    // A prismatic joint adds its travel: the largest |q_s| its independent joints' limits allow.
-    for (int s = 0; s < f.segments(); ++s) {
-      if (f.segment_kinds()[s] != JointKind::Prismatic) continue;
-      double travel = std::abs(f.coupling_offset()[s]);
-      for (int k = 0; k < n; ++k)
-        if (f.coupling()(s, k) != 0.0)
-          travel += std::abs(f.coupling()(s, k)) * std::max(std::abs(lower[k]), std::abs(upper[k]));
-      reach_links += travel;
-    }
+    reach_links = reach(f);  // a prismatic joint's travel included
   }
 
   // Phase 1 from `x`: the error down to the tolerance, within `lo`..`hi`.

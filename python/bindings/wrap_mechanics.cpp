@@ -82,6 +82,8 @@ void wrap_mechanics(py::module_& m) {
           },
           "per independent joint, 'revolute' (rad, its torque N m) or 'prismatic' (m, its force N)")
       .def_property_readonly("coupled", &Finger::coupled, "True when some joint mimics another")
+      .def_property_readonly("reach", [](const Finger& f) { return reach(f); },
+                             "the links end to end, each prismatic joint at its largest travel (m)")
       .def_property_readonly("coupling", &Finger::coupling, "C (segments x joints) of q_full = C q + c0")
       .def_property_readonly("coupling_offset", &Finger::coupling_offset, "c0 of q_full = C q + c0")
       .def("full_configuration", &Finger::full_configuration, py::arg("q"),

@@ -19,13 +19,8 @@ TWO_PI = 2.0 * math.pi
 
 def _finger_reach(finger) -> float:
     """How far the fingertip can be from the finger's first joint: its links' lengths end to end, each
-    prismatic joint drawn out to its limit of the larger magnitude."""
-    q = np.zeros(finger.joints)
-    for k, (kind, lo, hi) in enumerate(zip(finger.joint_kinds, finger.lower_limits, finger.upper_limits)):
-        if kind == "prismatic":
-            q[k] = lo if abs(lo) > abs(hi) else hi
-    points = np.asarray(finger.link_points(q))
-    return float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
+    prismatic joint drawn out to its largest travel (Finger.reach)."""
+    return float(finger.reach)
 
 
 def _object_points(scenario) -> np.ndarray:

@@ -158,6 +158,10 @@ class FingerWorkspace {
   std::unique_ptr<Impl> impl_;
 };
 
+/// \brief How far the chain's last tip frame can be from the first joint (m): its segments' lengths
+/// end to end plus each prismatic joint's largest travel |q_s| within the limits (+inf when unbounded).
+double reach(const Finger& finger);
+
 /// \brief Joint origins and the fingertip, in the hand frame of a base at `base`.
 /// \return segments() + 1 points: point k is link k's joint; the last is the fingertip.
 std::vector<Eigen::Vector3d> link_points(const Finger& finger, FingerWorkspace& ws, const Pose& base,
