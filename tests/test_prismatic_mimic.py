@@ -340,6 +340,24 @@ def test_unit_slip_warnings_leave_a_prismatic_joints_limits_alone(tmp_path):
     assert _finger_reach(s.hand.fingers[0]) == pytest.approx(7.0, abs=1e-12)
 
 
+@pytest.mark.parametrize("limits, rejection, reason", [
+    ((0.0, 0.05), "unreachable", "the point is 0.06 m from the finger's first joint, 0.01 m beyond its links' reach "
+                                 "of 0.05 m"),
+    ((0.065, 0.07), "joint_limits", "joint 1 would need q = 0.06 m, 0.005 m below its lower limit 0.065")])
+def test_a_slide_that_misses_its_target_is_told_in_metres(tmp_path, limits, rejection, reason):
+    """Finger L's slide needs q = 0.06 m for candidate 0: beyond a travel of 0.05 m it is out of reach (the
+    travel is the reach); from a lower limit of 0.065 m it is outside the limits, by 0.005 m."""
+    d = pinch_scenario(tmp_path / "pinch.urdf", telescoping=False)
+    (tmp_path / "pinch.urdf").write_text(pinch_urdf(False).replace(
+        '<limit lower="0.0" upper="0.07" effort="10.0" velocity="1"/></joint>\n<link name="r1"',
+        f'<limit lower="{limits[0]}" upper="{limits[1]}" effort="10.0" velocity="1"/></joint>\n<link name="r1"'))
+    s = graspopt.build(d)
+    assert (s.hand.fingers[0].lower_limits[0], s.hand.fingers[0].upper_limits[0]) == limits
+    ev = graspopt.evaluate(s, graspopt.Candidate(np.array([0.0, 0.0, 0.1]), [0, 1], np.eye(3)))
+    assert ev.rejection == rejection
+    assert reason in ev.reason, ev.reason
+
+
 # ---------------------------------------------------------------------------------------------- refusals
 def test_a_planar_scenario_refuses_a_prismatic_finger(tmp_path):
     """A finger in the plane (z axes, links at z = 0) whose second joint slides along its link: not planar."""
