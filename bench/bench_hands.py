@@ -69,7 +69,7 @@ def main() -> None:
         t0 = time.perf_counter()
         for q in qs:
             p = f.link_points(q)[-1]
-            f.point_jacobian(q, f.joints - 1, p)
+            f.point_jacobian(q, f.segments - 1, p)
         py = (time.perf_counter() - t0) / calls
 
         tip = model.getFrameId(f.name)

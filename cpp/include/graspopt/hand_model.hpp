@@ -38,7 +38,7 @@ struct TipContact {
 struct FingerSpec {
   std::string tip;
   TipContact contact;
-  std::optional<Eigen::VectorXd> rest;  ///< the IK's rest posture (one angle per joint); default the limits' midpoint
+  std::optional<Eigen::VectorXd> rest;  ///< the IK's rest posture (one value per independent joint, rad or m); default the limits' midpoint
 };
 
 class HandModel {
