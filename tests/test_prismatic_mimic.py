@@ -28,6 +28,7 @@ import pytest
 
 import graspopt
 from graspopt import cli
+from test_cli import validate
 
 pin = pytest.importorskip("pinocchio")
 
@@ -294,6 +295,7 @@ def test_result_json_and_the_summary_say_prismatic_and_newtons(tmp_path, capsys)
     assert cli.main(["solve", str(path), "--out", str(out), "--no-figures", "--no-bracket"]) == 0
     text = capsys.readouterr().out
     data = json.loads((out / "result.json").read_text())
+    validate(data)  # the result.json schema's joint_kinds enum
     assert data["optimum"]["joint_kinds"] == [["prismatic"], ["prismatic"]]
     assert data["optimum"]["joint_names"] == [["j1"], ["k1"]]
     assert f"ρ = {F + 0.05 * G0:.6f} N," in text

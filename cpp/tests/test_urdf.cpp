@@ -351,6 +351,30 @@ TEST(UrdfErrors, MimicOffThePath) {
                  "'j2' mimics joint 'j9', which is not on this finger's palm-to-tip path", "one finger only");
 }
 
+// Couplings the Finger constructor refuses, each naming the joint: a leader off the chain, a leader that
+// is coupled itself, a multiplier that is not finite, and one per segment or none.
+TEST(UrdfHand, BadCouplingsAreRefused) {
+  const std::string xml = robot(link("l1") + link("l2") + joint("j1", "revolute", "palm", "l1") +
+                                joint("j2", "revolute", "l1", "l2"));
+  const Finger f = urdf_fingers_from_string(xml, "palm", {"l2"})[0];
+  const VectorXd lo = f.lower_limits(), hi = f.upper_limits(), effort = f.effort_limits();
+  auto refusal = [&](const std::vector<JointCoupling>& c) {
+    try {
+      Finger(f.chain(), lo, hi, effort, f.mount(), "f", c);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_MESSAGE(refusal({{}, {5, 1.0, 0.0}}), "'j2'", "must follow an independent joint of the same chain");
+  EXPECT_MESSAGE(refusal({{1, 1.0, 0.0}, {0, 1.0, 0.0}}), "'j1'", "must follow an independent joint");
+  EXPECT_MESSAGE(refusal({{}, {0, std::nan(""), 0.0}}), "'j2'", "must be finite");
+  EXPECT_MESSAGE(refusal({{}}), "couplings", "one per segment");
+  // m = 0 holds the joint at its offset: within its limits [-1, 1] it loads, outside it does not.
+  EXPECT_EQ(refusal({{}, {0, 0.0, 0.5}}), "(no error)");
+  EXPECT_MESSAGE(refusal({{}, {0, 0.0, 1.5}}), "'j2'", "held at its offset");
+}
+
 // A telescoping finger: two prismatic joints along z, the second mimicking the first 1:1, each link
 // 0.1 kg with its centre at its origin. By hand, with q̇_1 = q̇_2 = q̇: the tip moves 2 q̇ along z
 // (J = 2 e_z); kinetic energy ½ m1 q̇² + ½ m2 (2 q̇)², so M_r = m1 + 4 m2; joint 1 holds both links and
