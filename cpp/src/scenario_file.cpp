@@ -652,7 +652,8 @@ Hand read_urdf_hand(const Reader& r, const Table& t, const std::vector<Table>& f
       }
     }
     if (ft.has("rest")) {
-      const toml::array& a = r.array(ft.get("rest"), ft.at("rest"), "an array of joint angles (rad), one per joint");
+      const toml::array& a = r.array(ft.get("rest"), ft.at("rest"),
+                                     "an array of joint values (rad; m for a prismatic joint), one per independent joint");
       spec.rest = r.vector(ft.get("rest"), ft.at("rest"), static_cast<int>(a.size()));
     }
     specs.push_back(std::move(spec));
