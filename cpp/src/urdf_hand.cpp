@@ -125,9 +125,8 @@ void check_joint(const urdf::Joint& j) {
 
 // A finger joint's <mimic> whose leader is not on the finger's own path (convert_all names the finger it is on).
 struct MimicOffPath : std::invalid_argument {
-  std::string follower, leader;
-  MimicOffPath(const std::string& message, std::string f, std::string l)
-      : std::invalid_argument(message), follower(std::move(f)), leader(std::move(l)) {}
+  std::string leader;
+  MimicOffPath(const std::string& message, std::string l) : std::invalid_argument(message), leader(std::move(l)) {}
 };
 
 // The moving joints' names from `palm` down to `tip` (empty when tip is not below palm).
@@ -161,7 +160,7 @@ std::vector<JointCoupling> couplings_of(const std::vector<const urdf::Joint*>& j
       if (leader < 0)
         throw MimicOffPath("joint " + in_quotes(joints[s]->name) + " mimics joint " + in_quotes(m.joint_name) +
                                ", which is not on this finger's palm-to-tip path",
-                           joints[s]->name, m.joint_name);
+                           m.joint_name);
       if (hops >= joints.size())
         fail("joint " + in_quotes(joints[s]->name) + ": its <mimic> joints form a cycle");
       if (!std::isfinite(m.multiplier) || !std::isfinite(m.offset))
@@ -397,9 +396,9 @@ UrdfHandParts convert_all(const urdf::ModelInterfaceSharedPtr& model, const std:
       }
       throw UrdfHandError(UrdfHandError::Part::Finger, static_cast<int>(i),
                           std::string("urdf: ") + e.what() + on +
-                              ": a <mimic> is supported between joints of one finger only; one actuator shared by "
-                              "two fingers (a parallel-jaw gripper's) is not, and the joints will not be driven "
-                              "apart silently (docs/decisions.md, \"Prismatic and coupled joints\")");
+                              ": a <mimic> is supported between joints of one finger only, not as one actuator "
+                              "shared by two fingers (a parallel-jaw gripper's), and graspopt will not drive the "
+                              "two joints apart");
     } catch (const std::invalid_argument& e) {
       throw UrdfHandError(UrdfHandError::Part::Finger, static_cast<int>(i), e.what());
     }
