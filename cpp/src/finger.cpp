@@ -140,7 +140,8 @@ void Finger::set_independent(int n) {
   joint_segments_.resize(static_cast<size_t>(n));
   for (int k = 0; k < n; ++k) joint_segments_[static_cast<size_t>(k)] = k;
   periodic_.assign(static_cast<size_t>(n), false);
-  for (int k = 0; k < n; ++k) periodic_[static_cast<size_t>(k)] = segment_kinds_[static_cast<size_t>(k)] == JointKind::Revolute;
+  for (int k = 0; k < n; ++k)
+    periodic_[static_cast<size_t>(k)] = segment_kinds_[static_cast<size_t>(k)] == JointKind::Revolute;
   coupled_ = false;
   coupling_ = Eigen::MatrixXd::Identity(n, n);
   coupling_offset_ = Eigen::VectorXd::Zero(n);
@@ -192,8 +193,8 @@ Finger::Finger(const KDL::Chain& chain, const Eigen::VectorXd& lower, const Eige
   }
   set_independent(n);
   lower_ = lower, upper_ = upper, effort_ = effort;
-  const bool any_coupled = std::any_of(couplings.begin(), couplings.end(), [](const JointCoupling& c) { return c.leader >= 0; });
-  if (any_coupled) reduce(couplings, what);
+  if (std::any_of(couplings.begin(), couplings.end(), [](const JointCoupling& c) { return c.leader >= 0; }))
+    reduce(couplings, what);
   planar_ = planar && !coupled_;
   chain_ = std::make_shared<const KDL::Chain>(chain);
 }

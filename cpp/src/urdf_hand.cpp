@@ -130,7 +130,8 @@ struct MimicOffPath : std::invalid_argument {
 };
 
 // The moving joints' names from `palm` down to `tip` (empty when tip is not below palm).
-std::vector<std::string> path_joints(const urdf::ModelInterface& model, const std::string& palm, const std::string& tip) {
+std::vector<std::string> path_joints(const urdf::ModelInterface& model, const std::string& palm,
+                                     const std::string& tip) {
   std::vector<std::string> names;
   for (urdf::LinkConstSharedPtr l = model.getLink(tip); l && l->name != palm; l = l->getParent()) {
     if (!l->parent_joint) return {};

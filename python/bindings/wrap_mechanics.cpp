@@ -91,9 +91,13 @@ void wrap_mechanics(py::module_& m) {
       .def_property_readonly("links", &Finger::links, "its Links (a hand of links; empty for a URDF finger)")
       .def_property_readonly("mount", [](const Finger& f) { return from_pose(f.mount()); }, "its first joint's frame in the palm frame (4x4)")
       .def_property_readonly("name", &Finger::name, "its name (a URDF finger: its tip link's)")
-      .def_property_readonly("planar", &Finger::planar, "True when every joint axis is along the palm's z and every link in its plane z = 0")
-      .def_property_readonly("lower_limits", &Finger::lower_limits, "each joint's lower limit (rad; m for a prismatic joint)")
-      .def_property_readonly("upper_limits", &Finger::upper_limits, "each joint's upper limit (rad; m for a prismatic joint)")
+      .def_property_readonly("planar", &Finger::planar,
+                             "True when every joint is revolute and uncoupled, its axis along the palm's z, and "
+                             "every link in its plane z = 0")
+      .def_property_readonly("lower_limits", &Finger::lower_limits,
+                             "each joint's lower limit (rad; m for a prismatic joint)")
+      .def_property_readonly("upper_limits", &Finger::upper_limits,
+                             "each joint's upper limit (rad; m for a prismatic joint)")
       .def("within_limits", &Finger::within_limits, py::arg("q"), py::arg("tolerance") = kJointLimitTolerance)
       .def(
           "link_points",

@@ -18,7 +18,9 @@ namespace graspopt_python {
 void wrap_urdf(py::module_& m) {
   // Finger is bound in wrap_mechanics.cpp; what URDF brings is added to that class.
   auto finger = py::reinterpret_borrow<py::class_<Finger>>(py::type::of<Finger>());
-  finger.def_property_readonly("effort_limits", &Finger::effort_limits, "τ_max per joint (N m; N for a prismatic joint); inf where none.")
+  finger
+      .def_property_readonly("effort_limits", &Finger::effort_limits,
+                             "τ_max per joint (N m; N for a prismatic joint); inf where none.")
       .def_property_readonly("joint_names", &joint_names, "The URDF names of its independent joints, base first.");
 
   m.def("load_urdf_fingers", &load_urdf_fingers, py::arg("path"), py::arg("palm"), py::arg("tips"),

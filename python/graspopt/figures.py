@@ -31,7 +31,8 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import FancyArrowPatch, Patch, Polygon, Rectangle  # noqa: E402
 
 from . import _core  # noqa: E402
-from .result_json import clean as _clean, joint_units, point_dim, ratio_objective, rho_unit, split_per_finger  # noqa: E402
+from .result_json import (clean as _clean, joint_units, point_dim, ratio_objective, rho_unit,  # noqa: E402
+                          split_per_finger)
 from .scenario_file import as_loaded  # noqa: E402
 
 FINGER_COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink"]

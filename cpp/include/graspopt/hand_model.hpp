@@ -38,7 +38,8 @@ struct TipContact {
 struct FingerSpec {
   std::string tip;
   TipContact contact;
-  std::optional<Eigen::VectorXd> rest;  ///< the IK's rest posture (one value per independent joint, rad or m); default the limits' midpoint
+  /// The IK's rest posture (one value per independent joint, rad or m); default the limits' midpoint.
+  std::optional<Eigen::VectorXd> rest;
 };
 
 class HandModel {
