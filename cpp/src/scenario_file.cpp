@@ -656,7 +656,8 @@ Hand read_urdf_hand(const Reader& r, const Table& t, const std::vector<Table>& f
       }
     }
     if (ft.has("rest")) {
-      const toml::array& a = r.array(ft.get("rest"), ft.at("rest"), "an array of joint angles (rad), one per joint");
+      const toml::array& a = r.array(ft.get("rest"), ft.at("rest"),
+                                     "an array of joint values (rad; m for a prismatic joint), one per independent joint");
       spec.rest = r.vector(ft.get("rest"), ft.at("rest"), static_cast<int>(a.size()));
     }
     specs.push_back(std::move(spec));
@@ -677,9 +678,9 @@ Hand read_urdf_hand(const Reader& r, const Table& t, const std::vector<Table>& f
     const Table& ft = fingers_t[i];
     const Finger& f = model->finger(static_cast<int>(i));
     if (!f.planar())
-      r.fail(ft.at("tip"), "finger " + str_repr(f.name()) + " is not planar (every joint axis along the palm's z, every "
-                           "link in its plane z = 0): a URDF hand that is not planar needs the spatial problem "
-                           "(space = \"spatial\")");
+      r.fail(ft.at("tip"), "finger " + str_repr(f.name()) + " is not planar (every joint revolute and uncoupled, every "
+                           "joint axis along the palm's z, every link in its plane z = 0): a URDF hand that is not "
+                           "planar needs the spatial problem (space = \"spatial\")");
     const TipContact& c = specs[i].contact;
     if (c.radius != 0.0 || !c.centre.isZero(0.0))
       r.fail(ft.at("contact"), "the planar search puts the tip link's origin on the object: expected centre [0, 0, 0] "
