@@ -1,7 +1,7 @@
 """Issue 25, first part: the whole fingertip link checked. A URDF finger's
 every collision shape, the tip link's included, must stay clear of the object
 but the shape that carries the contact (docs/decisions.md, "The contact's
-shape, and the whole finger checked (issue 25)").
+shape, and the whole finger checked").
 
 - A two-link finger written here: its tip link holds the contact sphere and a
   box along the link that reaches 2 mm into the box object when the link lies
@@ -487,3 +487,12 @@ def test_the_allegro_fingers_follow_the_object_from_their_configuration_at_b_r(a
                 N = np.eye(len(q)) - np.linalg.pinv(J) @ J
                 worst = max(worst, np.linalg.norm(N @ (q - q_br[i])))
     assert worst < 1e-5, worst
+
+
+def test_the_old_optimum_s_reason_names_the_distal_link_inside_the_box(allegro):
+    """evaluate's reason says which shape meets the object (issue 26): the index finger's distal phalanx
+    box on link_3.0, which Pinocchio and coal find 4.63 mm inside the box (the test above)."""
+    urdf, sc = allegro
+    ev = graspopt.evaluate(sc, sc.candidate_at(OLD_OPTIMUM))
+    assert "(finger 1 on point" in ev.reason and "at the reference pose B_r" in ev.reason
+    assert "the collision shape of link 'link_3.0' overlaps the object" in ev.reason, ev.reason

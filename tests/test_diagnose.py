@@ -120,3 +120,47 @@ def test_unreachable_says_how_far_beyond_the_reach(case1):
     assert example["finger"] == 0 and list(example["points"]) == [0] and example["pose"] == -1
     assert np.allclose(example["base"][:2], [-0.05, -0.155])
     assert example["detail"] == "the point is 0.1147 m from the finger's first joint, 0.0147 m beyond its links' reach of 0.1 m"
+
+
+def _box_depth(points, half, samples=20001):
+    """How deep the polyline's segments reach into the axis-aligned box |x| ≤ half (centred at the origin):
+    sampled finely, each inside point's distance to the nearest face (numpy only, no graspopt geometry)."""
+    out = []
+    for a, b in zip(points[:-1], points[1:]):
+        t = np.linspace(0.0, 1.0, samples)[:, None]
+        p = a + t * (b - a)
+        inside = np.all(np.abs(p) < half, axis=1)
+        out.append(float(np.max(np.min(half - np.abs(p[inside]), axis=1))) if inside.any() else 0.0)
+    return out
+
+
+@pytest.mark.parametrize("space", ["planar", "spatial"])
+def test_link_object_says_which_link_and_how_deep(space, case1):
+    """Case I, planar and as a spatial file: a link_object example names the link and its depth into the box,
+    checked against the depth sampled along that link's segment at the configuration evaluate gives (numpy)."""
+    if space == "spatial":
+        from test_spatial_results import small_spatial
+        d = small_spatial(4)
+        d["search"]["bases"] = [[0.01, -0.045, 0.0], [0.01, -0.05, 0.0], [0.0, -0.045, 0.0]]  # close under the box
+        s = go.build(d)
+    else:
+        s = case1
+    diag = go.diagnose(s, examples=50)
+    examples = [e for e in diag["examples"] if e["rule"] == "link_object" and "into the object" in e["detail"]]
+    assert examples, [e["detail"] for e in diag["examples"]]
+    half = np.array([0.05, 0.1, 0.03 if space == "spatial" else 1.0]) / 2.0  # Case I's 0.05 x 0.10 box
+    for e in examples[:5]:
+        m = re.match(r"link (\d+) \(.*\) reaches ([\d.e+-]+) mm into the object", e["detail"])
+        assert m, e["detail"]
+        link, depth = int(m.group(1)), float(m.group(2)) / 1e3
+        points = [e["points"][0], (e["points"][0] + 1) % len(s.object.candidates)]
+        if e["finger"] == 1:
+            points.reverse()
+        ev = go.evaluate(s, go.Candidate(np.asarray(e["base"]), points))
+        track = ev.fingers[e["finger"]]
+        fp = track.reference if e["pose"] < 0 else track.poses[e["pose"]]
+        X = np.asarray(s.reference_pose if e["pose"] < 0 else s.poses[e["pose"]])
+        pts = (np.linalg.inv(X) @ np.c_[np.asarray(fp.points), np.ones(len(fp.points))].T).T[:, :3]  # box frame
+        sampled = _box_depth(pts, half)
+        assert int(np.argmax(sampled)) + 1 == link
+        assert depth == pytest.approx(max(sampled), rel=2e-3, abs=2e-6)

@@ -1,6 +1,6 @@
 """URDF and description inputs that crashed, hung, exhausted memory or were read wrong (issue 24),
-each refused now with a message naming what the file or dict says (docs/decisions.md, "URDF limits
-(issue 24)"). Every URDF here is generated in the test. Inputs that crashed the process before the fix
+each refused now with a message naming what the file or dict says (docs/decisions.md, "URDF
+limits"). Every URDF here is generated in the test. Inputs that crashed the process before the fix
 run in a child process, so that a regression fails its test instead of ending the session."""
 
 import math

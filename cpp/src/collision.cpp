@@ -1,5 +1,5 @@
 // Collision geometry and its queries through FCL (docs/decisions.md,
-// "Collision geometry (issue 14)").
+// "Collision geometry").
 #include "graspopt/collision.hpp"
 
 #include "convex_solid.hpp"

@@ -4,7 +4,16 @@
 
 #include "graspopt/candidates.hpp"
 #include "graspopt/general_ik.hpp"
+#include "graspopt/geometry.hpp"
+#include "graspopt/hand_model.hpp"
+#include "convex_solid.hpp"
+#include "mesh_solid.hpp"
 
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <optional>
 #include <sstream>
 
 namespace graspopt {
@@ -42,6 +51,97 @@ std::string unreachable_detail(const Scenario& s, int finger_index, const Pose& 
   return out.str();
 }
 
+std::string link_object_detail(const Scenario& s, const FingerTrack& t) {
+  if (t.rejection != Rejection::LinkObject) return "";
+  const bool at_reference = t.failed_pose < 0;
+  if (!at_reference && static_cast<size_t>(t.failed_pose) >= t.poses.size()) return "";
+  const FingerPose& fp = at_reference ? t.reference : t.poses[static_cast<size_t>(t.failed_pose)];
+  const Pose& at = at_reference ? s.reference_pose : s.poses[static_cast<size_t>(t.failed_pose)];
+  const Eigen::Index links = fp.points.cols() - 1;
+  if (links < 1 || fp.q.size() == 0) return "";
+  const double touch = s.search.touch_tolerance;
+  // The object where the track failed, as step 1's geometry sees it: how deep a segment reaches into it
+  // (NaN where the geometry gives no depth: a non-convex object) and whether it comes within `touch`.
+  std::function<double(const Eigen::Vector3d&, const Eigen::Vector3d&)> depth_of;
+  std::function<bool(const Eigen::Vector3d&, const Eigen::Vector3d&)> touches;
+  const double no_depth = std::numeric_limits<double>::quiet_NaN();
+  if (s.space == Space::Spatial) {
+    if (const std::optional<geometry::ConvexSolid> convex = geometry::convex_solid_if_convex(s.object.surface)) {
+      auto solid = std::make_shared<const geometry::ConvexSolid>(geometry::placed(*convex, at));
+      depth_of = [solid](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return geometry::segment_solid_depth(*solid, a, b); };
+      touches = [solid, touch](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+        return geometry::segment_solid_distance(*solid, a, b) <= touch;
+      };
+    } else {
+      auto mesh = std::make_shared<const geometry::MeshSolid>(s.object.surface);
+      const Pose inverse = at.inverse();
+      depth_of = [no_depth](const Eigen::Vector3d&, const Eigen::Vector3d&) { return no_depth; };
+      touches = [mesh, inverse, touch](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+        return mesh->segment_within(inverse * a, inverse * b, touch);
+      };
+    }
+  } else {
+    std::vector<Eigen::Vector3d> placed;
+    for (const Eigen::Vector3d& v : s.object.vertices) placed.push_back(at * v);
+    auto simple = std::make_shared<const geometry::SimplePolygon>(placed);
+    if (simple->convex) {
+      auto poly = std::make_shared<const geometry::ConvexPolygon>(placed);
+      depth_of = [poly](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return geometry::segment_penetration_depth(*poly, a, b); };
+    } else {
+      depth_of = [no_depth](const Eigen::Vector3d&, const Eigen::Vector3d&) { return no_depth; };
+    }
+    touches = [simple, touch](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+      return geometry::segment_polygon_distance(*simple, a, b) <= touch;
+    };
+  }
+  std::ostringstream out;
+  out.precision(3);
+  // The deepest link, else one that touches (the last link meets the object at its contact by
+  // construction, so only its depth counts).
+  int deepest = -1, touching = -1;
+  double depth = 0.0;
+  for (Eigen::Index k = 0; k < links; ++k) {
+    const Eigen::Vector3d a = fp.points.col(k), b = fp.points.col(k + 1);
+    const double d = depth_of(a, b);
+    if (d > depth) depth = d, deepest = static_cast<int>(k);
+    if (touching < 0 && k + 1 < links && touches(a, b)) touching = static_cast<int>(k);
+  }
+  if (deepest >= 0 && depth > touch) {
+    out << "link " << deepest + 1 << " (from joint " << deepest + 1 << " to "
+        << (deepest + 1 < links ? "joint " + std::to_string(deepest + 2) : std::string("the contact")) << ") reaches "
+        << depth * 1e3 << " mm into the object";
+    if (fp.enveloping.size() > deepest && fp.enveloping[deepest] >= 0)
+      out << " (an enveloping link may reach " << s.search.enveloping_tolerance * 1e3 << " mm)";
+    return out.str();
+  }
+  if (touching >= 0) {
+    out << "link " << touching + 1 << " touches " << (std::isnan(depth_of(fp.points.col(touching), fp.points.col(touching + 1))) ? "or crosses " : "")
+        << "the object (within search.touch_tolerance, " << touch << " m)";
+    if (fp.enveloping.size() > touching && fp.enveloping[touching] < 0) out << " where it envelops no edge";
+    return out.str();
+  }
+  // A URDF finger's collision shapes (FCL), but the contact's own.
+  if (s.hand.urdf && s.space == Space::Spatial) {  // the planar step 1 does not use the shapes
+    const Eigen::VectorXd q(fp.q);
+    const std::vector<Clearance> c = s.hand.urdf->finger_object_except_contact(t.finger, q, {Shape::mesh(s.object.surface)},
+                                                                               at, t.palm());
+    for (size_t k = 0; k < c.size(); ++k)
+      if (c[k].colliding || c[k].distance <= touch) {
+        const auto& names = s.hand.urdf->geometry().link_names;
+        out << "the collision shape of link " << (t.finger < static_cast<int>(names.size()) && k < names[t.finger].size()
+                                                     ? "'" + names[t.finger][k] + "'" : std::to_string(k + 1))
+            << (c[k].colliding ? " overlaps the object" : " touches the object") << " (FCL; only the contact's own shape may)";
+        return out.str();
+      }
+  }
+  return "";
+}
+
+std::string rejection_detail(const Scenario& s, const FingerTrack& t) {
+  if (t.rejection == Rejection::LinkObject) return link_object_detail(s, t);
+  return rejection_detail(s, t.rejection, t.finger, t.palm(), t.point, t.failed_pose);
+}
+
 std::string rejection_detail(const Scenario& s, Rejection rule, int finger, const Pose& base, int point, int pose) {
   if (rule == Rejection::JointLimits) return joint_limits_detail(s, finger, base, point, pose);
   if (rule == Rejection::Unreachable) return unreachable_detail(s, finger, base, point, pose);
@@ -59,11 +159,11 @@ Step1Diagnosis diagnose_step1(const Scenario& s, int examples, bool count_candid
   d.tracks.assign(kRejectionKinds, std::vector<std::vector<std::int64_t>>(F, std::vector<std::int64_t>(poses + 1, 0)));
   d.candidates.assign(kRejectionKinds, 0);
   std::vector<int> kept(kRejectionKinds, 0);
-  auto example = [&](Step1Example e) {
+  auto example = [&](Step1Example e, const FingerTrack* track = nullptr) {
     int& n = kept[static_cast<size_t>(e.rule)];
     if (n >= examples) return;
     ++n;
-    if (e.finger >= 0) e.detail = rejection_detail(s, e.rule, e.finger, palm_pose(e.base, e.rotation), e.points[0], e.pose);
+    if (track) e.detail = rejection_detail(s, *track);
     d.examples.push_back(std::move(e));
   };
 
@@ -89,7 +189,7 @@ Step1Diagnosis diagnose_step1(const Scenario& s, int examples, bool count_candid
         FingerTrack& t = tracks[i][p];
         step1->track_finger(i, palm, p, ws[i], t);
         d.tracks[static_cast<size_t>(t.rejection)][i][t.feasible() ? 0 : t.failed_pose + 1]++;
-        if (!t.feasible()) example(Step1Example{t.rejection, base, rotation, i, {p}, t.failed_pose, ""});
+        if (!t.feasible()) example(Step1Example{t.rejection, base, rotation, i, {p}, t.failed_pose, ""}, &t);
       }
     for (long k = 0; k < tuples; ++k) {
       point_tuple(P, F, k, tuple.data());

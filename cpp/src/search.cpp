@@ -254,7 +254,7 @@ Evaluation evaluate(const Scenario& s, const Candidate& candidate, Workers& work
       e.reason += " (finger " + std::to_string(t.finger + 1) + " on point " + std::to_string(t.point) +
                   (t.failed_pose < 0 ? std::string(", at the reference pose B_r)")
                                      : ", at pose " + std::to_string(t.failed_pose) + ")");
-      const std::string detail = rejection_detail(s, t.rejection, t.finger, t.palm(), t.point, t.failed_pose);
+      const std::string detail = rejection_detail(s, t);
       if (!detail.empty()) e.reason += ": " + detail;
       break;
     }

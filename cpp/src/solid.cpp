@@ -273,7 +273,7 @@ bool closed_surface(const ConvexPolyhedron& p) {
 // Qhull (qhull_r with its default merging of facets coplanar within rounding, C-0) finds the hull; Qc and Qi
 // keep every other point with a facet, so that the points within the tolerance of each face are at hand. Its
 // facets are then joined into the faces of that tolerance (docs/decisions.md, "Convex hulls and candidate
-// counts (issue 24)").
+// counts").
 ConvexPolyhedron convex_hull(const std::vector<Eigen::Vector3d>& input) {
   if (input.size() < 4)
     throw std::invalid_argument("convex polyhedron: needs at least 4 vertices, got " + index_text(static_cast<int>(input.size())));

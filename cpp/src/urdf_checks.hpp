@@ -1,5 +1,5 @@
 // What graspopt checks in a URDF's text before and after urdfdom reads it
-// (docs/decisions.md, "URDF limits (issue 24)"). urdfdom parses with TinyXML
+// (docs/decisions.md, "URDF limits"). urdfdom parses with TinyXML
 // 2.6, which recurses once per nested element (a file nested 60,000 deep
 // overflowed the stack), compares each attribute with every earlier one of
 // its element (40,000 attributes took 32 s), keeps about 220 bytes per node,

@@ -437,7 +437,7 @@ TEST(UrdfErrors, MissingFileAndMalformedText) {
   EXPECT_MESSAGE(error_of("<robot name=\"r\"><link name=\"a\"></robot>"), "not a valid URDF", "urdf");
 }
 // Issue 24: what urdfdom dropped without a word, and trees that are not trees (docs/decisions.md,
-// "URDF limits (issue 24)"); tests/test_urdf_limits.py has every attribute.
+// "URDF limits"); tests/test_urdf_limits.py has every attribute.
 TEST(UrdfErrors, NonFiniteNumbersAreNamed) {
   const std::string nan_mass =
       "<link name=\"l1\"><inertial><mass value=\"nan\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" "

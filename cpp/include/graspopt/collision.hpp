@@ -3,7 +3,7 @@
 // pose in the frame of what carries it (a finger link, the palm, the object).
 // A HandGeometry holds the shapes of a hand's palm and of each finger link;
 // the queries place them at joint angles q and a palm pose and ask FCL.
-// docs/decisions.md, "Collision geometry (issue 14)", gives the rules: the
+// docs/decisions.md, "Collision geometry", gives the rules: the
 // tolerances, which pairs are checked, how URDF meshes are found.
 #pragma once
 

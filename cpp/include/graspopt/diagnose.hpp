@@ -55,5 +55,10 @@ std::string unreachable_detail(const Scenario& scenario, int finger, const Pose&
 /// \brief The detail of a finger's rejection by `rule`: joint_limits_detail
 /// or unreachable_detail ("" for the other rules).
 std::string rejection_detail(const Scenario& scenario, Rejection rule, int finger, const Pose& palm, int point, int pose);
+/// \brief Of a track rejected as link_object, at the configuration step 1 found where it failed:
+/// which link reaches how deep into the object (or touches it), or which URDF collision shape meets it.
+std::string link_object_detail(const Scenario& scenario, const FingerTrack& track);
+/// \brief The detail of a rejected track: link_object_detail, or rejection_detail by its rule.
+std::string rejection_detail(const Scenario& scenario, const FingerTrack& track);
 
 }  // namespace graspopt

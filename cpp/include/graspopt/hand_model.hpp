@@ -22,7 +22,7 @@ namespace graspopt {
 
 /// \brief Where a finger touches: a sphere fixed in its tip link (radius 0: a
 /// point), and the collision shape that carries it (docs/decisions.md, "The
-/// contact's shape, and the whole finger checked (issue 25)").
+/// contact's shape, and the whole finger checked").
 struct TipContact {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< in the tip link's frame (m)
   double radius = 0.0;                               ///< m, ≥ 0

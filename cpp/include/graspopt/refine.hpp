@@ -4,7 +4,7 @@
 // along its side become continuous parameters, and NLopt minimises the
 // largest vertex value max_v V_v(θ) in epigraph form (min t s.t. V_v(θ) ≤ t)
 // with the contact structure held fixed (docs/decisions.md, "Continuous
-// refinement (issue 16)").
+// refinement").
 //
 // V_v(θ) is the vertex LP's optimum; its gradient comes from the same LP:
 // dV_v/dθ = yᵀ(∂b/∂θ − ∂A/∂θ z*), y the LP's duals and z* its primal, with

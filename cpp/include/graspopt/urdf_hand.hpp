@@ -18,7 +18,7 @@ namespace graspopt {
 /// The largest URDF file read (a regular file only: a FIFO or a device is refused before it is read).
 inline constexpr std::size_t kMaxUrdfFileBytes = std::size_t{64} << 20;
 /// What a URDF's text may hold, checked in one pass before urdfdom (and its TinyXML, which
-/// recurses per element) reads it; docs/decisions.md, "URDF limits (issue 24)".
+/// recurses per element) reads it; docs/decisions.md, "URDF limits".
 /// Elements open at once: robot/link/collision/geometry/box is 5.
 inline constexpr int kMaxUrdfDepth = 64;
 /// XML nodes (elements, attributes, texts, comments): TinyXML keeps each (about 220 bytes).
