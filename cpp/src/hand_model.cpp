@@ -200,6 +200,27 @@ HandModel load_hand(const std::string& path, const std::string& palm, const std:
   return HandModel(path, palm, fingers, std::move(parts), ik_options);
 }
 
+HandModel load_hand(const std::vector<UrdfFingerSource>& sources, std::vector<FingerSpec> fingers,
+                    const IkOptions& ik_options) {
+  if (sources.size() != fingers.size())
+    throw std::invalid_argument("fingers: " + std::to_string(fingers.size()) + " specs for " +
+                                std::to_string(sources.size()) + " sources");
+  for (size_t i = 0; i < fingers.size(); ++i) {
+    if (fingers[i].tip.empty()) fingers[i].tip = sources[i].tip;
+    if (fingers[i].tip != sources[i].tip)
+      throw FieldError(spec_field(i, "tip"), "the spec's tip " + quoted(fingers[i].tip) + " is not its source's " +
+                                                 quoted(sources[i].tip));
+    const std::string name = fingers[i].name.empty() ? fingers[i].tip : fingers[i].name;
+    for (size_t k = 0; k < i; ++k)
+      if ((fingers[k].name.empty() ? fingers[k].tip : fingers[k].name) == name)
+        throw FieldError(spec_field(i, "name"), "finger " + std::to_string(k + 1) + " is named " + quoted(name) +
+                                                    " too: name each finger apart (copies of one URDF share their "
+                                                    "tip link's name, and outputs call a finger by its name)");
+  }
+  UrdfHandParts parts = load_urdf_hand_parts(sources);
+  return HandModel("", "", std::move(fingers), std::move(parts), ik_options);
+}
+
 namespace {
 
 // The five predefined XML entities and numeric character references (ASCII).

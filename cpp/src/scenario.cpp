@@ -3,6 +3,7 @@
 #include "graspopt/candidates.hpp"
 #include "graspopt/errors.hpp"
 #include "graspopt/geometry.hpp"
+#include "graspopt/hand_model.hpp"
 #include "graspopt/urdf_hand.hpp"
 
 #include "convex_solid.hpp"
@@ -102,7 +103,9 @@ void validate(const Scenario& s) {
         if (!std::isfinite(s.hand.fingers[i].effort_limits()[k])) {
           const std::string why = "the objective max_torque_ratio needs a torque limit on every joint";
           if (s.hand.fingers[i].links().empty())  // from a URDF: its joint names the place
-            throw FieldError("hand.urdf", "joint '" + joint_names(s.hand.fingers[i])[static_cast<size_t>(k)] +
+            throw FieldError(s.hand.urdf && s.hand.urdf->urdf().empty() ? "hand.fingers[" + std::to_string(i) + "].urdf"
+                                                                       : std::string("hand.urdf"),
+                             "joint '" + joint_names(s.hand.fingers[i])[static_cast<size_t>(k)] +
                                               "' (finger " + std::to_string(i + 1) + ") has no <limit effort>; " + why);
           throw FieldError("hand.fingers[" + std::to_string(i) + "].links[" + std::to_string(k) + "].torque_limit", why);
         }

@@ -472,10 +472,10 @@ std::vector<std::string> keys(const Reader& r, std::vector<std::string> planar, 
   if (r.spatial()) planar.insert(planar.end(), spatial.begin(), spatial.end());
   return planar;
 }
-const std::vector<std::string> kFingerKeys = {"name", "mount", "links", "tip", "contact", "rest"};
+const std::vector<std::string> kFingerKeys = {"name", "mount", "links", "tip", "contact", "rest", "urdf", "palm"};
 // The keys of a hand of links that a URDF hand (hand.urdf) does not take, and the other way round.
 const std::vector<std::string> kLinkHandFingerKeys = {"mount", "links"};
-const std::vector<std::string> kUrdfFingerKeys = {"tip", "contact", "rest"};
+const std::vector<std::string> kUrdfFingerKeys = {"tip", "contact", "rest", "palm"};
 
 bool is_symmetric(const Eigen::Matrix3d& m) {
   return (m - m.transpose()).cwiseAbs().maxCoeff() <= 1e-12 * (1 + m.cwiseAbs().maxCoeff());
@@ -608,72 +608,51 @@ std::string package_file(const Reader& r, const std::string& at, const std::stri
 const char* const kPlanarIgnoresShapes =
     "the planar step 1 does not use a URDF hand's collision shapes (it would be ignored): only for space = \"spatial\"";
 
-// `[hand] urdf = ..., palm = ...` with `[[hand.fingers]] tip, contact, rest`
-// (docs/scenario-format.md, "URDF hands"). The planar search runs such a hand
-// only when every finger is planar and touches with its tip link's origin.
-Hand read_urdf_hand(const Reader& r, const Table& t, const std::vector<Table>& fingers_t) {
-  t.forbid("base", "conflicts with 'hand.urdf': a URDF hand's fingers are placed by its URDF");
+// A file named in the scenario (`hand.urdf`, `hand.srdf`, `hand.fingers[i].urdf`, at `at`): package://
+// looked up (package_file), a relative name from the scenario's directory.
+std::string scenario_file(const Reader& r, const std::string& at, const std::string& name, const std::string& what) {
   namespace fs = std::filesystem;
-  const std::string name = r.string(t.get("urdf"), t.at("urdf"));
-  if (name.empty()) r.fail(t.at("urdf"), "expected the URDF file's name, got an empty string");
+  if (name.empty()) r.fail(at, "expected the " + what + " file's name, got an empty string");
   const bool package = name.rfind("package://", 0) == 0;
-  fs::path urdf(package ? package_file(r, t.at("urdf"), name) : name);
-  if (!package && urdf.is_relative() && !r.base_dir.empty()) urdf = fs::path(r.base_dir) / urdf;
-  const std::string palm = r.string(t.raw("palm", "the palm link's name"), t.at("palm"));
-  std::string srdf;  // optional: the pairs the finger-finger and finger-palm checks skip
-  if (t.has("srdf")) {
-    if (!r.spatial()) r.fail(t.at("srdf"), kPlanarIgnoresShapes);
-    const std::string sname = r.string(t.get("srdf"), t.at("srdf"));
-    if (sname.empty()) r.fail(t.at("srdf"), "expected the SRDF file's name, got an empty string");
-    const bool spackage = sname.rfind("package://", 0) == 0;
-    fs::path sp(spackage ? package_file(r, t.at("srdf"), sname) : sname);
-    if (!spackage && sp.is_relative() && !r.base_dir.empty()) sp = fs::path(r.base_dir) / sp;
-    srdf = sp.string();
+  fs::path file(package ? package_file(r, at, name) : name);
+  if (!package && file.is_relative() && !r.base_dir.empty()) file = fs::path(r.base_dir) / file;
+  return file.string();
+}
+
+// A URDF finger's `tip`, `name`, `contact` and `rest`.
+FingerSpec read_urdf_finger_spec(const Reader& r, const Table& ft) {
+  FingerSpec spec;
+  spec.tip = r.string(ft.raw("tip", "the tip link's name"), ft.at("tip"));
+  if (ft.has("name")) {
+    spec.name = r.string(ft.get("name"), ft.at("name"));
+    if (spec.name.empty()) r.fail(ft.at("name"), "expected a non-empty name (or leave it out: the tip link's name)");
   }
-  std::vector<FingerSpec> specs;
-  for (const Table& ft : fingers_t) {
-    for (const std::string& key : kLinkHandFingerKeys)
-      ft.forbid(key, "conflicts with 'hand.urdf': a URDF hand's finger is placed by its URDF, from the palm to its 'tip' link");
-    FingerSpec spec;
-    spec.tip = r.string(ft.raw("tip", "the tip link's name"), ft.at("tip"));
-    if (ft.has("name")) {
-      spec.name = r.string(ft.get("name"), ft.at("name"));
-      if (spec.name.empty()) r.fail(ft.at("name"), "expected a non-empty name (or leave it out: the tip link's name)");
+  if (const auto contact = ft.table("contact", {"centre", "radius", "shape"}, false)) {
+    if (contact->has("centre")) spec.contact.centre = contact->vector("centre", 3);
+    spec.contact.radius = contact->number("radius", 0.0, Sign::NonNegative);
+    if (contact->has("shape")) {  // the tip link's <collision> index, or a <collision> name
+      if (!r.spatial()) r.fail(contact->at("shape"), kPlanarIgnoresShapes);
+      const Node* v = contact->get("shape");
+      if (v->is_string())
+        spec.contact.shape = contact->string("shape", "");
+      else if (v->is_integer())
+        spec.contact.shape = static_cast<int>(contact->integer("shape", std::nullopt, 0, 1 << 20));
+      else
+        r.fail(contact->at("shape"), "expected the tip link's <collision> index (an integer >= 0, URDF order) or a "
+                                     "<collision> element's name (a string), got " + describe(v));
     }
-    if (const auto contact = ft.table("contact", {"centre", "radius", "shape"}, false)) {
-      if (contact->has("centre")) spec.contact.centre = contact->vector("centre", 3);
-      spec.contact.radius = contact->number("radius", 0.0, Sign::NonNegative);
-      if (contact->has("shape")) {  // the tip link's <collision> index, or a <collision> name
-        if (!r.spatial()) r.fail(contact->at("shape"), kPlanarIgnoresShapes);
-        const Node* v = contact->get("shape");
-        if (v->is_string())
-          spec.contact.shape = contact->string("shape", "");
-        else if (v->is_integer())
-          spec.contact.shape = static_cast<int>(contact->integer("shape", std::nullopt, 0, 1 << 20));
-        else
-          r.fail(contact->at("shape"), "expected the tip link's <collision> index (an integer >= 0, URDF order) or a "
-                                       "<collision> element's name (a string), got " + describe(v));
-      }
-    }
-    if (ft.has("rest")) {
-      const toml::array& a = r.array(ft.get("rest"), ft.at("rest"),
-                                     "an array of joint values (rad; m for a prismatic joint), one per independent joint");
-      spec.rest = r.vector(ft.get("rest"), ft.at("rest"), static_cast<int>(a.size()));
-    }
-    specs.push_back(std::move(spec));
   }
-  // The URDF loader's errors name the file, the palm or a finger: each becomes the field that asked for it.
-  const auto model = r.core("hand", [&]() -> std::shared_ptr<const HandModel> {
-    try {
-      return std::make_shared<const HandModel>(load_hand(urdf.string(), palm, specs, {}, srdf));
-    } catch (const SrdfError& e) {
-      r.fail(t.at("srdf"), e.what());
-    } catch (const UrdfHandError& e) {
-      if (e.part() == UrdfHandError::Part::Palm) r.fail(t.at("palm"), e.what());
-      if (e.part() == UrdfHandError::Part::Finger) r.fail(fingers_t.at(e.finger()).at("tip"), e.what());
-      r.fail(t.at("urdf"), e.what());
-    }
-  });
+  if (ft.has("rest")) {
+    const toml::array& a = r.array(ft.get("rest"), ft.at("rest"),
+                                   "an array of joint values (rad; m for a prismatic joint), one per independent joint");
+    spec.rest = r.vector(ft.get("rest"), ft.at("rest"), static_cast<int>(a.size()));
+  }
+  return spec;
+}
+
+// The hand of a URDF model: its fingers, after the planar search's conditions on them.
+Hand hand_from_model(const Reader& r, const Table& t, const std::vector<Table>& fingers_t, const std::vector<FingerSpec>& specs,
+               const std::shared_ptr<const HandModel>& model) {
   for (size_t i = 0; i < fingers_t.size() && !r.spatial(); ++i) {  // the spatial step 1 takes any URDF finger
     const Table& ft = fingers_t[i];
     const Finger& f = model->finger(static_cast<int>(i));
@@ -695,9 +674,85 @@ Hand read_urdf_hand(const Reader& r, const Table& t, const std::vector<Table>& f
   return hand;
 }
 
+// `[hand] urdf = ..., palm = ...` with `[[hand.fingers]] tip, contact, rest`
+// (docs/scenario-format.md, "URDF hands"). The planar search runs such a hand
+// only when every finger is planar and touches with its tip link's origin.
+Hand read_urdf_hand(const Reader& r, const Table& t, const std::vector<Table>& fingers_t) {
+  t.forbid("base", "conflicts with 'hand.urdf': a URDF hand's fingers are placed by its URDF");
+  const std::string urdf = scenario_file(r, t.at("urdf"), r.string(t.get("urdf"), t.at("urdf")), "URDF");
+  const std::string palm = r.string(t.raw("palm", "the palm link's name"), t.at("palm"));
+  std::string srdf;  // optional: the pairs the finger-finger and finger-palm checks skip
+  if (t.has("srdf")) {
+    if (!r.spatial()) r.fail(t.at("srdf"), kPlanarIgnoresShapes);
+    srdf = scenario_file(r, t.at("srdf"), r.string(t.get("srdf"), t.at("srdf")), "SRDF");
+  }
+  std::vector<FingerSpec> specs;
+  for (const Table& ft : fingers_t) {
+    for (const std::string& key : kLinkHandFingerKeys)
+      ft.forbid(key, "conflicts with 'hand.urdf': a URDF hand's finger is placed by its URDF, from the palm to its 'tip' link");
+    for (const char* key : {"urdf", "palm"})
+      ft.forbid(key, "conflicts with 'hand.urdf': either the hand names one URDF and its palm, or every finger names "
+                     "its own (docs/scenario-format.md, \"A hand of several URDFs\")");
+    specs.push_back(read_urdf_finger_spec(r, ft));
+  }
+  // The URDF loader's errors name the file, the palm or a finger: each becomes the field that asked for it.
+  const auto model = r.core("hand", [&]() -> std::shared_ptr<const HandModel> {
+    try {
+      return std::make_shared<const HandModel>(load_hand(urdf, palm, specs, {}, srdf));
+    } catch (const SrdfError& e) {
+      r.fail(t.at("srdf"), e.what());
+    } catch (const UrdfHandError& e) {
+      if (e.part() == UrdfHandError::Part::Palm) r.fail(t.at("palm"), e.what());
+      if (e.part() == UrdfHandError::Part::Finger) r.fail(fingers_t.at(e.finger()).at("tip"), e.what());
+      r.fail(t.at("urdf"), e.what());
+    }
+  });
+  return hand_from_model(r, t, fingers_t, specs, model);
+}
+
+// `[[hand.fingers]] urdf = ..., palm = ..., tip = ..., mount = ...`, [hand] naming no URDF
+// (docs/scenario-format.md, "A hand of several URDFs").
+Hand read_urdf_fingers_hand(const Reader& r, const Table& t, const std::vector<Table>& fingers_t) {
+  const char* const each = "each finger of a hand of several URDFs names its own (hand.fingers[i].urdf, .palm, .mount)";
+  t.forbid("base", each);
+  t.forbid("palm", each);
+  t.forbid("srdf", "not for a hand of several URDFs yet: an SRDF's link names would not say which copy of a URDF "
+                   "they mean (docs/decisions.md, \"A hand of several URDFs\")");
+  size_t first = 0;  // the first finger naming a URDF
+  while (!fingers_t[first].has("urdf")) ++first;
+  const std::string mix = fingers_t[first].at("urdf") + " names a URDF, so every finger of the hand must name its own";
+  std::vector<UrdfFingerSource> sources;
+  std::vector<FingerSpec> specs;
+  for (size_t i = 0; i < fingers_t.size(); ++i) {
+    const Table& ft = fingers_t[i];
+    ft.forbid("links", "a finger of links in a hand of URDF fingers (" + mix + ")");
+    if (!ft.has("urdf")) r.fail(ft.at("urdf"), "missing field (expected the URDF file's name: " + mix + ")");
+    UrdfFingerSource source;
+    source.urdf = scenario_file(r, ft.at("urdf"), r.string(ft.get("urdf"), ft.at("urdf")), "URDF");
+    source.palm = r.string(ft.raw("palm", "the link of the finger's URDF its chain starts from"), ft.at("palm"));
+    if (ft.has("mount")) source.mount = read_pose(r, ft.get("mount"), ft.at("mount"));
+    specs.push_back(read_urdf_finger_spec(r, ft));
+    source.tip = specs.back().tip;
+    sources.push_back(std::move(source));
+  }
+  const auto model = r.core("hand", [&]() -> std::shared_ptr<const HandModel> {
+    try {
+      return std::make_shared<const HandModel>(load_hand(sources, specs));
+    } catch (const UrdfHandError& e) {
+      const Table& ft = fingers_t.at(static_cast<size_t>(e.finger()));
+      if (e.part() == UrdfHandError::Part::Palm) r.fail(ft.at("palm"), e.what());
+      if (e.part() == UrdfHandError::Part::Finger) r.fail(ft.at("tip"), e.what());
+      r.fail(ft.at("urdf"), e.what());
+    }
+  });
+  return hand_from_model(r, t, fingers_t, specs, model);
+}
+
 Hand read_hand(const Reader& r, const Table& t) {
   const std::vector<Table> fingers_t = t.tables("fingers", "an array of finger tables ([[hand.fingers]])", kFingerKeys);
   if (t.has("urdf")) return read_urdf_hand(r, t, fingers_t);
+  for (const Table& ft : fingers_t)
+    if (ft.has("urdf")) return read_urdf_fingers_hand(r, t, fingers_t);
   t.forbid("palm", "only for a URDF hand ('hand.urdf')");
   t.forbid("srdf", "only for a URDF hand ('hand.urdf')");
   for (const Table& ft : fingers_t)

@@ -10,8 +10,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <stdexcept>
 
 namespace graspopt {
@@ -70,11 +72,15 @@ struct Part {
   std::vector<Shape> shapes;
 };
 
+// A mesh file read once per (file, scale) for a hand of several URDFs (its copies share it).
+using MeshCache = std::map<std::string, Shape>;
+
 // How <collision> is read: not at all for load_urdf_fingers (mass only),
-// meshes relative to the URDF's directory otherwise.
+// meshes relative to the URDF's directory otherwise (through `meshes` when set).
 struct GeometryReading {
   bool wanted = false;
   std::filesystem::path urdf_dir;
+  MeshCache* meshes = nullptr;
 };
 
 // A link's own <inertial>, in the link's frame.
@@ -203,6 +209,13 @@ std::filesystem::path mesh_path(const std::string& filename, const GeometryReadi
        " at or above the URDF's directory " + in_quotes(reading.urdf_dir.string()));
 }
 
+// A mesh cache key's scale part: exact (hexadecimal floats).
+std::string shortest_scale(const Eigen::Vector3d& scale) {
+  char buffer[96];
+  std::snprintf(buffer, sizeof buffer, "%a %a %a", scale.x(), scale.y(), scale.z());
+  return buffer;
+}
+
 // A link's <collision> shapes, each at its pose in the link's frame.
 std::vector<Shape> link_shapes(const urdf::Link& link, const GeometryReading& reading) {
   std::vector<Shape> shapes;
@@ -232,7 +245,16 @@ std::vector<Shape> link_shapes(const urdf::Link& link, const GeometryReading& re
         case urdf::Geometry::MESH: {
           const auto& m = static_cast<const urdf::Mesh&>(*c->geometry);
           const std::string file = mesh_path(m.filename, reading, link.name).string();
-          shapes.push_back(Shape::mesh(load_mesh(file, Eigen::Vector3d(m.scale.x, m.scale.y, m.scale.z)), at));
+          const Eigen::Vector3d scale(m.scale.x, m.scale.y, m.scale.z);
+          if (!reading.meshes) {
+            shapes.push_back(Shape::mesh(load_mesh(file, scale), at));
+            break;
+          }
+          const std::string key = file + "\n" + shortest_scale(scale);
+          auto found = reading.meshes->find(key);
+          if (found == reading.meshes->end())
+            found = reading.meshes->emplace(key, Shape::mesh(load_mesh(file, scale))).first;
+          shapes.push_back(found->second.placed(at));
           break;
         }
       }
@@ -272,8 +294,10 @@ void add_fixed_subtree(const urdf::Link& link, const Pose& pose, const urdf::Joi
 }
 
 // One finger; its links' shapes (each in its link's frame) into `shapes` when geometry is read.
+// `palm_mount`: the palm link's frame in the hand frame (a hand of several URDFs).
 Finger convert(const urdf::ModelInterface& model, const std::string& palm, const std::string& tip,
-               const GeometryReading& reading, std::vector<std::vector<Shape>>& shapes) {
+               const GeometryReading& reading, std::vector<std::vector<Shape>>& shapes,
+               const Pose& palm_mount = Pose::Identity()) {
   const urdf::LinkConstSharedPtr palm_link = model.getLink(palm), tip_link = model.getLink(tip);
   if (!palm_link) fail("palm: no link " + in_quotes(palm) + " in the URDF");
   if (!tip_link) fail("tip: no link " + in_quotes(tip) + " in the URDF");
@@ -362,7 +386,7 @@ Finger convert(const urdf::ModelInterface& model, const std::string& palm, const
   finish_segment(to_here);  // the last segment ends at the tip link's frame
 
   auto vec = [](const std::vector<double>& v) { return Eigen::Map<const Eigen::VectorXd>(v.data(), v.size()).eval(); };
-  return Finger(chain, vec(lower), vec(upper), vec(effort), mount, tip, couplings_of(joints));
+  return Finger(chain, vec(lower), vec(upper), vec(effort), palm_mount * mount, tip, couplings_of(joints));
 }
 
 // The palm's shapes: its own and those of every link fixed to it (directly
@@ -378,42 +402,55 @@ void add_palm_shapes(const urdf::Link& link, const Pose& pose, const GeometryRea
   }
 }
 
+// Finger tips[i] of `model` (from `palm`, the palm at `palm_mount`) and its links' shapes into `parts`;
+// its errors blame finger `blame`.
+void add_finger(UrdfHandParts& parts, const urdf::ModelInterface& model, const std::string& palm,
+                const std::vector<std::string>& tips, size_t i, const GeometryReading& reading, const Pose& palm_mount,
+                int blame) {
+  std::vector<std::vector<Shape>> shapes;
+  try {
+    parts.fingers.push_back(convert(model, palm, tips[i], reading, shapes, palm_mount));
+  } catch (const MimicOffPath& e) {
+    // One actuator shared by two fingers (a parallel-jaw gripper's) is not modelled: say so, not decouple them.
+    std::string on;
+    for (size_t other = 0; other < tips.size() && on.empty(); ++other) {
+      const std::vector<std::string> names = path_joints(model, palm, tips[other]);
+      if (other != i && std::find(names.begin(), names.end(), e.leader) != names.end())
+        on = " (it moves finger " + std::to_string(other + 1) + ", tip " + in_quotes(tips[other]) + ")";
+    }
+    throw UrdfHandError(UrdfHandError::Part::Finger, blame,
+                        std::string("urdf: ") + e.what() + on +
+                            ": a <mimic> is supported between joints of one finger only, not as one actuator "
+                            "shared by two fingers (a parallel-jaw gripper's), and graspopt will not drive the "
+                            "two joints apart");
+  } catch (const std::invalid_argument& e) {
+    throw UrdfHandError(UrdfHandError::Part::Finger, blame, e.what());
+  }
+  parts.geometry.links.push_back(std::move(shapes));
+  std::vector<std::string> names;
+  for (unsigned k = 0; k < parts.fingers.back().chain().getNrOfSegments(); ++k)
+    names.push_back(parts.fingers.back().chain().getSegment(k).getName());
+  parts.geometry.link_names.push_back(std::move(names));
+}
+
+// The palm link's shapes (and its fixed links'), placed at `palm_mount`, into `parts`; errors blame the palm.
+void add_palm(UrdfHandParts& parts, const urdf::ModelInterface& model, const std::string& palm,
+              const GeometryReading& reading, const Pose& palm_mount, int blame) {
+  try {
+    if (reading.wanted) add_palm_shapes(*model.getLink(palm), palm_mount, reading, parts.geometry.palm);
+  } catch (const std::invalid_argument& e) {
+    throw UrdfHandError(UrdfHandError::Part::Palm, blame, e.what());
+  }
+}
+
 UrdfHandParts convert_all(const urdf::ModelInterfaceSharedPtr& model, const std::string& palm,
                           const std::vector<std::string>& tips, const GeometryReading& reading) {
   if (tips.empty()) fail("tips: name at least one tip link");
   if (!model->getLink(palm)) throw UrdfHandError(UrdfHandError::Part::Palm, -1, "urdf: palm: no link " + in_quotes(palm) + " in the URDF");
   UrdfHandParts parts;
-  for (size_t i = 0; i < tips.size(); ++i) {
-    std::vector<std::vector<Shape>> shapes;
-    try {
-      parts.fingers.push_back(convert(*model, palm, tips[i], reading, shapes));
-    } catch (const MimicOffPath& e) {
-      // One actuator shared by two fingers (a parallel-jaw gripper's) is not modelled: say so, not decouple them.
-      std::string on;
-      for (size_t other = 0; other < tips.size() && on.empty(); ++other) {
-        const std::vector<std::string> names = path_joints(*model, palm, tips[other]);
-        if (other != i && std::find(names.begin(), names.end(), e.leader) != names.end())
-          on = " (it moves finger " + std::to_string(other + 1) + ", tip " + in_quotes(tips[other]) + ")";
-      }
-      throw UrdfHandError(UrdfHandError::Part::Finger, static_cast<int>(i),
-                          std::string("urdf: ") + e.what() + on +
-                              ": a <mimic> is supported between joints of one finger only, not as one actuator "
-                              "shared by two fingers (a parallel-jaw gripper's), and graspopt will not drive the "
-                              "two joints apart");
-    } catch (const std::invalid_argument& e) {
-      throw UrdfHandError(UrdfHandError::Part::Finger, static_cast<int>(i), e.what());
-    }
-    parts.geometry.links.push_back(std::move(shapes));
-    std::vector<std::string> names;
-    for (unsigned k = 0; k < parts.fingers.back().chain().getNrOfSegments(); ++k)
-      names.push_back(parts.fingers.back().chain().getSegment(k).getName());
-    parts.geometry.link_names.push_back(std::move(names));
-  }
-  try {
-    if (reading.wanted) add_palm_shapes(*model->getLink(palm), Pose::Identity(), reading, parts.geometry.palm);
-  } catch (const std::invalid_argument& e) {
-    throw UrdfHandError(UrdfHandError::Part::Palm, -1, e.what());
-  }
+  for (size_t i = 0; i < tips.size(); ++i)
+    add_finger(parts, *model, palm, tips, i, reading, Pose::Identity(), static_cast<int>(i));
+  add_palm(parts, *model, palm, reading, Pose::Identity(), -1);
   return parts;
 }
 
@@ -474,6 +511,40 @@ UrdfHandParts load_urdf_hand_parts(const std::string& path, const std::string& p
 UrdfHandParts urdf_hand_parts_from_string(const std::string& xml, const std::string& palm,
                                           const std::vector<std::string>& tips, const std::string& base_dir) {
   return convert_all(parse_text(xml), palm, tips, GeometryReading{true, std::filesystem::path(base_dir)});
+}
+
+UrdfHandParts load_urdf_hand_parts(const std::vector<UrdfFingerSource>& sources) {
+  if (sources.empty()) fail("fingers: name at least one finger");
+  std::map<std::string, urdf::ModelInterfaceSharedPtr> models;  // each file parsed once
+  MeshCache meshes;
+  UrdfHandParts parts;
+  std::vector<size_t> palms_placed;  // the sources whose palm shapes are in (one per file, palm and mount)
+  for (size_t i = 0; i < sources.size(); ++i) {
+    const UrdfFingerSource& s = sources[i];
+    const int blame = static_cast<int>(i);
+    auto found = models.find(s.urdf);
+    if (found == models.end()) {
+      try {
+        found = models.emplace(s.urdf, parse_file(s.urdf)).first;
+      } catch (const UrdfHandError& e) {
+        throw UrdfHandError(e.part(), blame, e.what());
+      }
+    }
+    const urdf::ModelInterface& model = *found->second;
+    if (!model.getLink(s.palm))
+      throw UrdfHandError(UrdfHandError::Part::Palm, blame,
+                          "urdf: palm: no link " + in_quotes(s.palm) + " in the URDF " + in_quotes(s.urdf));
+    const GeometryReading reading{true, std::filesystem::path(s.urdf).parent_path(), &meshes};
+    add_finger(parts, model, s.palm, {s.tip}, 0, reading, s.mount, blame);
+    const bool placed = std::any_of(palms_placed.begin(), palms_placed.end(), [&](size_t k) {
+      return sources[k].urdf == s.urdf && sources[k].palm == s.palm && sources[k].mount.matrix() == s.mount.matrix();
+    });
+    if (!placed) {
+      add_palm(parts, model, s.palm, reading, s.mount, blame);
+      palms_placed.push_back(i);
+    }
+  }
+  return parts;
 }
 
 std::vector<std::string> joint_names(const Finger& finger) {

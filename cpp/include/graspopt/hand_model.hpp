@@ -120,6 +120,16 @@ class HandModel {
 HandModel load_hand(const std::string& path, const std::string& palm, const std::vector<FingerSpec>& fingers,
                     const IkOptions& ik_options = {}, const std::string& srdf = "");
 
+/// \brief A hand of several URDF files (load_urdf_hand_parts of `sources`):
+/// finger i is sources[i]'s, its contact and rest fingers[i]'s (fingers[i].tip
+/// empty or sources[i].tip). HandModel::urdf() and palm() are then empty. No
+/// SRDF: its link names would not say which copy of a file they mean.
+/// \throws UrdfHandError (its finger() the source to blame), std::invalid_argument
+///   for a bad spec, FieldError naming `fingers[i].name` for a name two fingers
+///   share (copies of one file must be named apart: outputs call fingers by name).
+HandModel load_hand(const std::vector<UrdfFingerSource>& sources, std::vector<FingerSpec> fingers,
+                    const IkOptions& ik_options = {});
+
 /// \brief What read_srdf_disabled_pairs throws (a std::invalid_argument).
 class SrdfError : public std::invalid_argument {
  public:

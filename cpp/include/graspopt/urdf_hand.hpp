@@ -62,7 +62,8 @@ class UrdfHandError : public std::invalid_argument {
   UrdfHandError(Part part, int finger, const std::string& message)
       : std::invalid_argument(message), part_(part), finger_(finger) {}
   Part part() const noexcept { return part_; }
-  int finger() const noexcept { return finger_; }  ///< the index into `tips` (Part::Finger), else -1
+  /// The index into `tips` (Part::Finger), else -1; for a hand of several URDFs the finger asking, for every part.
+  int finger() const noexcept { return finger_; }
 
  private:
   Part part_;
@@ -88,6 +89,26 @@ UrdfHandParts load_urdf_hand_parts(const std::string& path, const std::string& p
 /// The same from URDF text; meshes relative to `base_dir`.
 UrdfHandParts urdf_hand_parts_from_string(const std::string& xml, const std::string& palm,
                                           const std::vector<std::string>& tips, const std::string& base_dir = ".");
+
+/// \brief One finger of a hand of several URDF files: the chain from link
+/// `palm` to link `tip` of the file `urdf`, the palm link placed at `mount`
+/// in the hand frame.
+struct UrdfFingerSource {
+  std::string urdf;
+  std::string palm;
+  std::string tip;
+  Pose mount = Pose::Identity();
+};
+
+/// \brief A hand of several URDF files (or of one file several times, each copy
+/// at its own mount): per source, its finger (its mount `mount` times the
+/// URDF's own) and its links' shapes as load_urdf_hand_parts gives them; the
+/// palm's shapes are each source's palm link and the links fixed to it, placed
+/// by its mount (once per file, palm and mount). Each file is parsed, and each
+/// mesh read, once. docs/decisions.md, "A hand of several URDFs".
+/// \throws UrdfHandError as load_urdf_hand_parts, its finger() the index of
+///   the source to blame whatever the part.
+UrdfHandParts load_urdf_hand_parts(const std::vector<UrdfFingerSource>& sources);
 
 /// \brief The URDF names of a finger's independent joints (its variables), base first.
 std::vector<std::string> joint_names(const Finger& finger);
