@@ -1,6 +1,7 @@
 // Collision geometry and its queries through FCL (docs/decisions.md,
 // "Collision geometry (issue 14)").
 #include "graspopt/collision.hpp"
+#include "graspopt/shape_triangles.hpp"
 
 #include "convex_solid.hpp"
 
@@ -88,6 +89,20 @@ Shape Shape::capsule(double radius, double length, const Pose& pose) {
   return Shape(Kind::Capsule, std::make_shared<fcl::Capsuled>(radius, length), pose,
                "capsule r " + numbers({radius}, "") + " length " + numbers({length}, ""), Eigen::Vector3d::Zero(),
                radius + 0.5 * length);
+}
+
+std::optional<TriangleMesh> shape_triangles(const Shape& shape) {
+  const auto* model = shape.kind() == Shape::Kind::Mesh
+                          ? dynamic_cast<const fcl::BVHModel<fcl::OBBRSSd>*>(shape.geometry().get())
+                          : nullptr;
+  if (!model) return std::nullopt;
+  TriangleMesh out;
+  out.vertices.assign(model->vertices, model->vertices + model->num_vertices);
+  for (int t = 0; t < model->num_tris; ++t) {
+    const fcl::Triangle& tri = model->tri_indices[t];
+    out.triangles.emplace_back(static_cast<int>(tri[0]), static_cast<int>(tri[1]), static_cast<int>(tri[2]));
+  }
+  return out;
 }
 
 Shape Shape::mesh(const TriangleMesh& mesh, const Pose& pose) {

@@ -19,7 +19,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <array>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <optional>
 #include <string>
 
@@ -179,29 +182,58 @@ class SpatialStep1 final : public Step1 {
   }
 
   // Every pair of different URDF fingers, link by link, at B_r and every pose
-  // (after the segment test, so only for candidates that pass all else).
+  // (after the segment test, so only for candidates that pass all else). A
+  // pair's verdict depends on its two tracks only, and the candidates that
+  // share a pair are many (a third finger's every point): it is kept.
   bool urdf_fingers_clear(const std::vector<const FingerTrack*>& fingers) const {
-    const HandModel& hand = *s_.hand.urdf;
-    const HandGeometry& g = hand.geometry();
+    for (size_t i = 0; i < fingers.size(); ++i)
+      for (size_t j = i + 1; j < fingers.size(); ++j)
+        if (!urdf_pair_clear(*fingers[i], *fingers[j])) return false;
+    return true;
+  }
+
+  // A pair of tracks as what makes them: each finger and point, and the palm (tracks are per thread).
+  struct PairKey {
+    std::array<int, 4> fingers_points;
+    std::array<double, 12> palm;
+    bool operator<(const PairKey& o) const {
+      return fingers_points != o.fingers_points ? fingers_points < o.fingers_points : palm < o.palm;
+    }
+  };
+  static constexpr size_t kMaxKeptPairs = size_t{1} << 20;  // beyond: computed every time (memory stays bounded)
+
+  bool urdf_pair_clear(const FingerTrack& a, const FingerTrack& b) const {
+    PairKey key{{a.finger, a.point, b.finger, b.point}, {}};
+    for (int k = 0; k < 3; ++k) key.palm[static_cast<size_t>(k)] = a.base(k);
+    for (int k = 0; k < 9; ++k) key.palm[static_cast<size_t>(3 + k)] = a.rotation(k % 3, k / 3);
+    const bool same_palm = a.base == b.base && a.rotation == b.rotation;
+    if (same_palm) {
+      std::lock_guard<std::mutex> lock(pairs_mutex_);
+      const auto found = pairs_clear_.find(key);
+      if (found != pairs_clear_.end()) return found->second;
+    }
+    const bool clear = urdf_pair_clear_now(a, b);
+    if (same_palm) {
+      std::lock_guard<std::mutex> lock(pairs_mutex_);
+      if (pairs_clear_.size() < kMaxKeptPairs) pairs_clear_.emplace(key, clear);
+    }
+    return clear;
+  }
+
+  bool urdf_pair_clear_now(const FingerTrack& a, const FingerTrack& b) const {
+    const HandGeometry& g = s_.hand.urdf->geometry();
     const double touch = s_.search.touch_tolerance;
-    const size_t n = fingers.size();
-    std::vector<std::vector<Pose>> frames(n);
+    const auto &la = g.links[a.finger], &lb = g.links[b.finger];
     for (int pose = -1; pose < static_cast<int>(poses_.size()); ++pose) {
-      for (size_t i = 0; i < n; ++i) {
-        const FingerTrack& t = *fingers[i];
-        const FingerPose& fp = pose < 0 ? t.reference : t.poses[static_cast<size_t>(pose)];
-        frames[i] = link_frames(s_.hand.fingers[t.finger], t.palm(), Eigen::VectorXd(fp.q));
-      }
-      for (size_t i = 0; i < n; ++i)
-        for (size_t j = i + 1; j < n; ++j) {
-          const int fi = fingers[i]->finger, fj = fingers[j]->finger;
-          const auto &li = g.links[fi], &lj = g.links[fj];
-          for (size_t k = 0; k < li.size(); ++k)
-            for (size_t m = 0; m < lj.size(); ++m) {
-              const Bound &bi = link_bounds_[fi][k], &bj = link_bounds_[fj][m];
-              if ((frames[i][k] * bi.centre - frames[j][m] * bj.centre).norm() - bi.radius - bj.radius > touch) continue;
-              if (!shapes_apart(li[k], frames[i][k], lj[m], frames[j][m], touch, &g.disabled)) return false;
-            }
+      const FingerPose& pa = pose < 0 ? a.reference : a.poses[static_cast<size_t>(pose)];
+      const FingerPose& pb = pose < 0 ? b.reference : b.poses[static_cast<size_t>(pose)];
+      const std::vector<Pose> fa = link_frames(s_.hand.fingers[a.finger], a.palm(), Eigen::VectorXd(pa.q));
+      const std::vector<Pose> fb = link_frames(s_.hand.fingers[b.finger], b.palm(), Eigen::VectorXd(pb.q));
+      for (size_t k = 0; k < la.size(); ++k)
+        for (size_t m = 0; m < lb.size(); ++m) {
+          const Bound &bi = link_bounds_[a.finger][k], &bj = link_bounds_[b.finger][m];
+          if ((fa[k] * bi.centre - fb[m] * bj.centre).norm() - bi.radius - bj.radius > touch) continue;
+          if (!shapes_apart(la[k], fa[k], lb[m], fb[m], touch, &g.disabled)) return false;
         }
     }
     return true;
@@ -410,6 +442,8 @@ class SpatialStep1 final : public Step1 {
   std::vector<std::optional<PlanarFingerIk>> planar_;
   std::vector<std::optional<Eigen::VectorXd>> rest_;
   std::vector<std::vector<Bound>> link_bounds_;  // URDF hands: [finger][link], in the link's frame
+  mutable std::mutex pairs_mutex_;                // guards pairs_clear_ (step 1 is shared by the threads)
+  mutable std::map<PairKey, bool> pairs_clear_;   // urdf_pair_clear's verdicts
   std::unique_ptr<const detail::PlacedObstacles> obstacles_;  // null: the scene has none (no work per track)
 };
 

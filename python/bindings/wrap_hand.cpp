@@ -4,6 +4,8 @@
 #include "graspopt/hand_model.hpp"
 #include "graspopt/mesh.hpp"
 #include "graspopt/scenario.hpp"
+#include "graspopt/shape_triangles.hpp"
+#include "mesh_cast.hpp"
 #include "pose_cast.hpp"
 
 #include <pybind11/eigen.h>
@@ -139,6 +141,13 @@ void wrap_hand(py::module_& m) {
             return Shape::mesh(mesh_from(v, t), to_pose(pose));
           },
           py::arg("vertices"), py::arg("triangles"), py::arg("pose") = kIdentity, "A triangle surface.")
+      .def_property_readonly(
+          "triangles",
+          [](const Shape& s) -> py::object {
+            const auto mesh = shape_triangles(s);
+            return mesh ? py::object(graspopt_python::from_mesh(*mesh)) : py::object(py::none());
+          },
+          "A mesh's (vertices n x 3, triangles k x 3) in its own frame (its pose not applied); None for other kinds.")
       .def_property_readonly("kind", &Shape::kind)
       .def_property_readonly("pose", [](const Shape& s) { return from_pose(s.pose()); })
       .def_property_readonly("link", [](const Shape& s) { return s.source().link; },

@@ -201,8 +201,8 @@ _NUMBER = r"([-+0-9.eE]+)"
 def shape_mesh(shape, frame=None, sides: int = 24) -> Mesh:
     """A graspopt Shape (box, sphere, cylinder, capsule) as a mesh in the world,
     its carrier at ``frame`` (4×4). The size is read from its description, the
-    only place the bindings give it (six significant digits); meshes and FCL
-    geometry do not expose their triangles: ValueError."""
+    only place the bindings give it (six significant digits); a mesh's triangles
+    are its own (Shape.triangles); FCL geometry does not expose them: ValueError."""
     frame = np.eye(4) if frame is None else np.asarray(frame, float)
     P = frame @ np.asarray(shape.pose)
     text = repr(shape)
@@ -217,6 +217,9 @@ def shape_mesh(shape, frame=None, sides: int = 24) -> Mesh:
             return _placed(_core.cylinder_mesh(radius, length, sides), P)
         half = np.array([0.0, 0.0, length / 2])
         return _placed(capsule_mesh(-half, half, radius, sides), P)
+    if shape.kind == K.MESH:
+        vertices, triangles = shape.triangles
+        return _placed((np.asarray(vertices, float), np.asarray(triangles, int)), P)
     raise ValueError(f"shape_mesh: {text} does not expose its geometry to Python; pass its mesh to the scene instead")
 
 
@@ -595,7 +598,7 @@ def _capsule_chain(points, radii, sides: int) -> list:
 
 def _urdf_links(model, i: int, q, palm, sides: int) -> Optional[list]:
     """Finger i of a URDF hand at joint angles q: its links' own collision shapes placed by the chain's frames;
-    None when a shape cannot be drawn (a mesh: the bindings do not give its triangles)."""
+    None when a shape cannot be drawn (an FCL geometry: the bindings do not give its triangles)."""
     frames = model.link_frames(i, np.asarray(q, float), palm)
     try:
         return [shape_mesh(shape, frame, sides) for shapes, frame in zip(model.link_shapes(i), frames)
