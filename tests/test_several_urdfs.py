@@ -318,15 +318,22 @@ def test_the_optimum_is_clear_of_the_cube_the_stage_and_the_other_fingers(trifin
         assert abs(abs(p[side]) - HALF) <= 1e-12 and np.all(np.abs(p) <= HALF + 1e-12)
         assert np.allclose(n, -np.sign(p[side]) * np.eye(3)[side])
 
+    tip_points = []  # each contact point fixed in its tip link (where the sphere touched at B_r)
+    for i, t in enumerate(ev.fingers):
+        T0 = hand.tip_frame(i, np.asarray(t.reference.q), P)
+        tip_points.append(np.linalg.inv(T0) @ np.append(np.asarray(points[i].point), 1.0))
     for k, X in enumerate(poses):
         qs = [np.asarray(t.reference.q if k == 0 else t.poses[k - 1].q) for t in ev.fingers]
         placed = [pf.placed(q, P @ M) for q, M in zip(qs, Ms)]  # Σ_O from each copy's URDF root
         for i, objects in enumerate(placed):
-            # The contact sphere on the cube's face at its point (moved with the cube at a pose of S_B).
-            centre = hand.contact_centre(i, qs[i], P)
-            assert np.allclose(centre, (P @ Ms[i] @ pf.tip(qs[i]))[:3, 3], atol=1e-9)
+            T = P @ Ms[i] @ pf.tip(qs[i])  # Pinocchio's tip frame
+            assert np.allclose(hand.tip_frame(i, qs[i], P), T, atol=1e-9)
             p, n = np.asarray(points[i].point), np.asarray(points[i].normal)
-            assert np.allclose(np.linalg.inv(X)[:3] @ np.append(centre, 1.0), p - RADIUS * n, atol=1e-6)
+            # The point fixed in the tip link on the candidate point, carried with the cube (paper, assumption
+            # 3); at B_r the sphere's centre r off the face, at a pose it turns a little about that point.
+            assert np.allclose(T @ tip_points[i], X @ np.append(p, 1.0), atol=1e-9)
+            centre = np.linalg.inv(X)[:3] @ np.append(T[:3, 3], 1.0)
+            assert np.allclose(centre, p - RADIUS * n, atol=1e-9 if k == 0 else 5e-4), (k, i)
             for link, go, W in objects:
                 d_cube = pf.distance(go.geometry, W, cube, X)
                 V = stl_vertices(go.meshPath) * np.asarray(go.meshScale)
@@ -334,12 +341,17 @@ def test_the_optimum_is_clear_of_the_cube_the_stage_and_the_other_fingers(trifin
                 # The stage (z = -HALF in Σ_O): every vertex of every shape above it.
                 assert world[:, 2].min() > -HALF + TOUCH, (k, i, link)
                 if link == "finger_lower_link":
-                    # The contact's shape: only its hemispherical end may touch the cube, and nothing of it
-                    # is inside: every vertex outside the cube, or on the cap about the contact centre.
+                    # The contact's shape: only its hemispherical end may touch the cube. At B_r no vertex is
+                    # inside; at a pose those inside (the sphere turned) are on the cap, a fraction of a mm in.
                     in_cube = (np.linalg.inv(X)[:3, :3] @ (world - X[:3, 3]).T).T
-                    inside = np.all(np.abs(in_cube) < HALF - 1e-6, axis=1)
-                    assert not inside.any(), (k, i, int(inside.sum()))
-                    assert d_cube > -1e-4
+                    depth = HALF - np.abs(in_cube).max(axis=1)
+                    inside = depth > 1e-6
+                    if k == 0:
+                        assert not inside.any(), (k, i, int(inside.sum()))
+                    else:
+                        assert np.all(depth[inside] < 2e-4), (k, i, depth.max())
+                        assert np.all(np.linalg.norm(in_cube[inside] - centre, axis=1) < RADIUS + 1e-3)
+                    assert d_cube > (-1e-6 if k == 0 else -2e-4), (k, i, d_cube)
                 else:
                     assert d_cube > TOUCH, (k, i, link, d_cube)
         # The fingers against each other: every link and housing of one copy against every one of another's.

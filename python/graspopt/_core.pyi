@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BracketResult', 'Candidate', 'CandidatePoint', 'Clearance', 'ConeApproximation', 'ConeModel', 'Contact', 'ContactKind', 'ContinuousGrasp', 'ConvexPolyhedron', 'Evaluation', 'Finger', 'FingerPose', 'FingerState', 'FingerTrack', 'GeneralIk', 'GeneralIkResult', 'GraspInstance', 'Hand', 'HandModel', 'IkOptions', 'IkResult', 'IkSolver', 'IkStatus', 'JOINT_LIMIT_TOLERANCE', 'Link', 'LpWorkspace', 'MassProperties', 'Object', 'Objective', 'RefineProblem', 'RefineResult', 'RequiredSets', 'Scenario', 'SearchResult', 'SearchSpace', 'Shape', 'Space', 'VertexLp', 'VertexResult', 'VertexStatus', 'WrenchVertex', 'assemble_grasp', 'axis_rotation_accelerations', 'axis_rotation_workspace', 'ball_in_hull_radius', 'box_face_candidates', 'box_mass_properties', 'box_mesh', 'box_polyhedron', 'check_closed_mesh', 'contact_jacobian', 'convex_hull', 'cylinder_candidates', 'cylinder_mass_properties', 'cylinder_mesh', 'diagnose', 'epsilon_quality', 'evaluate', 'face_lattice_candidates', 'finger_state', 'friction_cone_generators', 'grasp_matrix', 'gravity_cap_wrenches', 'half_circle_wrenches', 'inverse_kinematics', 'inverse_kinematics_planar', 'load_hand', 'load_mesh', 'load_urdf_fingers', 'lp_solve', 'max_radius', 'mesh_mass_properties', 'mesh_surface_candidates', 'per_edge_candidates', 'planar_pose', 'planar_rotation_about', 'point_dim', 'polygon_inertia', 'polyhedron_mass_properties', 'polyhedron_mesh', 'primitive_wrenches', 'range_values', 'rectangle_object', 'refine', 'rod_link', 'rotation_accelerations', 'rotation_workspace', 'round_decimals', 'shape_clearance', 'side_candidates', 'solve', 'solve_bracket', 'solve_vertex', 'spaced_base', 'spherical_cap_directions', 'translation_grid_workspace', 'translation_workspace', 'urdf_fingers_from_string', 'with_palm_accelerations', 'wrench_dim']
+__all__: list[str] = ['BracketResult', 'Candidate', 'CandidatePoint', 'Clearance', 'ConeApproximation', 'ConeModel', 'Contact', 'ContactKind', 'ContinuousGrasp', 'ConvexPolyhedron', 'Evaluation', 'Finger', 'FingerPose', 'FingerState', 'FingerTrack', 'GeneralIk', 'GeneralIkResult', 'GraspInstance', 'Hand', 'HandModel', 'IkOptions', 'IkResult', 'IkSolver', 'IkStatus', 'JOINT_LIMIT_TOLERANCE', 'Link', 'LpWorkspace', 'MassProperties', 'Object', 'Objective', 'Obstacle', 'RefineProblem', 'RefineResult', 'RequiredSets', 'Scenario', 'SearchResult', 'SearchSpace', 'Shape', 'Space', 'VertexLp', 'VertexResult', 'VertexStatus', 'WrenchVertex', 'assemble_grasp', 'axis_rotation_accelerations', 'axis_rotation_workspace', 'ball_in_hull_radius', 'box_face_candidates', 'box_mass_properties', 'box_mesh', 'box_polyhedron', 'check_closed_mesh', 'contact_jacobian', 'convex_hull', 'cylinder_candidates', 'cylinder_mass_properties', 'cylinder_mesh', 'diagnose', 'epsilon_quality', 'evaluate', 'face_lattice_candidates', 'finger_state', 'friction_cone_generators', 'grasp_matrix', 'gravity_cap_wrenches', 'half_circle_wrenches', 'inverse_kinematics', 'inverse_kinematics_planar', 'load_hand', 'load_mesh', 'load_urdf_fingers', 'lp_solve', 'max_radius', 'mesh_mass_properties', 'mesh_surface_candidates', 'per_edge_candidates', 'planar_pose', 'planar_rotation_about', 'point_dim', 'polygon_inertia', 'polyhedron_mass_properties', 'polyhedron_mesh', 'primitive_wrenches', 'range_values', 'rectangle_object', 'refine', 'rod_link', 'rotation_accelerations', 'rotation_workspace', 'round_decimals', 'shape_clearance', 'side_candidates', 'solve', 'solve_bracket', 'solve_vertex', 'spaced_base', 'spherical_cap_directions', 'translation_grid_workspace', 'translation_workspace', 'urdf_fingers_from_string', 'with_palm_accelerations', 'wrench_dim']
 class Space:
     """
     Members:
@@ -118,10 +118,14 @@ class Link:
         ...
 class Finger:
     """
-    A serial chain of revolute joints on the hand base (a KDL chain).
+    A serial chain of revolute and prismatic joints on the hand base (a KDL chain), some possibly coupled (URDF <mimic>): its variables are its independent joints.
     """
     def __init__(self, links: collections.abc.Sequence[Link], mount: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 4]"] = ..., name: str = '') -> None:
         ...
+    def full_configuration(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        every segment's joint value for the independent joints q
+        """
     def gravity_basis(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], base: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 4]"] = ...) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """
         B(q) with g_r(q, g) = B(q) g.
@@ -136,28 +140,48 @@ class Finger:
         """
     def link_points(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], base: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 4]"] = ...) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """
-        Joint origins and the fingertip ((joints + 1) × 3), hand frame.
+        Joint origins and the fingertip ((segments + 1) × 3), hand frame.
         """
     def point_jacobian(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], link: typing.SupportsInt | typing.SupportsIndex, point: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], base: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 4]"] = ...) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """
-        Linear-velocity Jacobian (3 × joints) of a point attached to a link.
+        Linear-velocity Jacobian (3 × joints) of a point attached to a link (a segment index).
         """
     def within_limits(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-09) -> bool:
         ...
     @property
+    def coupled(self) -> bool:
+        """
+        True when some joint mimics another
+        """
+    @property
+    def coupling(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        C (segments x joints) of q_full = C q + c0
+        """
+    @property
+    def coupling_offset(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        c0 of q_full = C q + c0
+        """
+    @property
     def effort_limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
-        τ_max per joint (N m); inf where none.
+        τ_max per joint (N m; N for a prismatic joint); inf where none.
+        """
+    @property
+    def joint_kinds(self) -> list[str]:
+        """
+        per independent joint, 'revolute' (rad, its torque N m) or 'prismatic' (m, its force N)
         """
     @property
     def joint_names(self) -> list[str]:
         """
-        The KDL (URDF) joint names, base first.
+        The URDF names of its independent joints, base first.
         """
     @property
     def joints(self) -> int:
         """
-        the number of joints
+        the number of its variables (independent joints)
         """
     @property
     def links(self) -> list[Link]:
@@ -167,7 +191,7 @@ class Finger:
     @property
     def lower_limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
-        each joint's lower limit (rad)
+        each joint's lower limit (rad; m for a prismatic joint)
         """
     @property
     def mount(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
@@ -182,12 +206,22 @@ class Finger:
     @property
     def planar(self) -> bool:
         """
-        True when every joint axis is along the palm's z and every link in its plane z = 0
+        True when every joint is revolute and uncoupled, its axis along the palm's z, and every link in its plane z = 0
+        """
+    @property
+    def reach(self) -> float:
+        """
+        the links end to end, each prismatic joint at its largest travel (m)
+        """
+    @property
+    def segments(self) -> int:
+        """
+        the number of its chain's links (each with its joint): link_points has segments + 1
         """
     @property
     def upper_limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
-        each joint's upper limit (rad)
+        each joint's upper limit (rad; m for a prismatic joint)
         """
 class IkStatus:
     """
@@ -802,6 +836,50 @@ class Objective:
     @property
     def value(self) -> int:
         ...
+class Obstacle:
+    """
+    A static obstacle of the scene (a scenario file's [[obstacles]]).
+    """
+    @property
+    def file(self) -> str:
+        """
+        mesh: the file it was read from
+        """
+    @property
+    def frame(self) -> str:
+        """
+        "world" (fixed: the frame of the palm placements and the poses) or "object" (Σ_O, moving with the object)
+        """
+    @property
+    def normal(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        plane: the unit normal pointing to the free side
+        """
+    @property
+    def point(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        plane: a point on it
+        """
+    @property
+    def pose(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        """
+        box, mesh: its pose in its frame (4x4)
+        """
+    @property
+    def shape(self) -> str:
+        """
+        "plane", "box" or "mesh"
+        """
+    @property
+    def size(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        box: side lengths
+        """
+    @property
+    def surface(self) -> typing.Any:
+        """
+        mesh: (vertices, triangles) in its own frame, before `pose`; None for a plane or a box
+        """
 class Scenario:
     """
     Everything a search needs (validated on construction).
@@ -845,6 +923,11 @@ class Scenario:
     def objective(self) -> Objective:
         """
         Objective.MAX_TORQUE or Objective.MAX_TORQUE_RATIO
+        """
+    @property
+    def obstacles(self) -> list[Obstacle]:
+        """
+        the static obstacles (Obstacle each; [] when none)
         """
     @property
     def poses(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]]:
@@ -1357,6 +1440,11 @@ class Shape:
     @property
     def pose(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
         ...
+    @property
+    def triangles(self) -> typing.Any:
+        """
+        A mesh's (vertices n x 3, triangles k x 3) in its own frame (its pose not applied); None for other kinds.
+        """
 class Clearance:
     """
     How far apart two things are (m); 0 and colliding when they overlap.
@@ -1425,7 +1513,7 @@ class HandModel:
         """
     def joint_points(self, finger: typing.SupportsInt | typing.SupportsIndex, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], base: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 4]"] = ...) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """
-        Joint origins and the tip link's origin ((joints + 1) x 3).
+        Joint origins and the tip link's origin ((segments + 1) x 3).
         """
     def link_frames(self, finger: typing.SupportsInt | typing.SupportsIndex, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], base: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 4]"] = ...) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]]:
         """
