@@ -399,9 +399,14 @@ def test_shape_mesh_of_the_primitives():
     radial = np.linalg.norm(local[:, :2], axis=1)
     assert np.all((np.abs(radial - 0.01) < 1e-12) | (radial < 1e-12))  # the rims and the caps' centres
     np.testing.assert_allclose(np.abs(local[:, 2]), 0.02, atol=1e-12)
+    # A mesh: its own triangles, placed by its pose and the frame (the vertices as given, in order).
     bv, bt = box(HALF)
-    with pytest.raises(ValueError, match="does not expose"):
-        figures3d.shape_mesh(graspopt.Shape.mesh(bv, bt))
+    v, t = figures3d.shape_mesh(graspopt.Shape.mesh(bv, bt, P), frame)
+    np.testing.assert_allclose(v, np.asarray(bv) @ world[:3, :3].T + world[:3, 3], atol=1e-15)
+    assert np.array_equal(t, np.asarray(bt))
+    v, t = graspopt.Shape.mesh(bv, bt, P).triangles  # in its own frame: the pose not applied
+    assert np.array_equal(v, np.asarray(bv, float)) and np.array_equal(t, np.asarray(bt))
+    assert graspopt.Shape.box([0.01, 0.01, 0.01]).triangles is None
 
 
 # ----------------------------------------------------------------------------------------------- Allegro
