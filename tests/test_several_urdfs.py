@@ -293,14 +293,37 @@ class PinocchioFinger:
 
 @pytest.fixture(scope="module")
 def optimum(trifinger):
+    """The full example solved (both searches of the command line: ~25 s; one search ~11 s here)."""
     _, sc = trifinger
     r = graspopt.solve(sc)
     assert r.status == "optimal", r.reason
     return r
 
 
+def one_turn() -> graspopt.Scenario:
+    """The example with its platform at one yaw (15°: its second orientation), 12,144 candidates: quick."""
+    d = description()
+    d["search"]["orientations"] = d["search"]["orientations"][1:2]
+    return graspopt.build(d, base_dir=str(EXAMPLE.parent))
+
+
+def test_one_turns_optimum_is_clear_of_the_cube_the_stage_and_the_other_fingers(trifinger):
+    urdf, _ = trifinger
+    sc = one_turn()
+    r = graspopt.solve(sc)
+    assert r.status == "optimal", r.reason
+    check_clear(urdf, sc, r)
+
+
+@pytest.mark.long
 def test_the_optimum_is_clear_of_the_cube_the_stage_and_the_other_fingers(trifinger, optimum):
     urdf, sc = trifinger
+    check_clear(urdf, sc, optimum)
+
+
+def check_clear(urdf, sc, optimum):
+    """Pinocchio + coal on the same URDF, graspopt's joint angles and palm pose only: every collision shape
+    clear of the cube (the contact's shape: touching only), of the stage and of the other fingers."""
     hand = sc.hand.urdf
     ev = optimum.optimum
     assert ev.feasible and ev.rho == optimum.rho
@@ -362,7 +385,8 @@ def test_the_optimum_is_clear_of_the_cube_the_stage_and_the_other_fingers(trifin
                         assert pf.distance(gi.geometry, Wi, gj.geometry, Wj) > TOUCH, (k, i, li, j, lj)
 
 
-def test_the_example_is_quick_and_its_numbers_are_the_readme_s(trifinger, optimum):
+@pytest.mark.long
+def test_the_example_s_numbers_are_the_readme_s(trifinger, optimum):
     """The README quotes the example's ρ and candidate count: they are these (the count from the file:
     palm placements × ordered triples of distinct points)."""
     _, sc = trifinger
