@@ -135,14 +135,13 @@ def test_the_palm_is_the_three_housings(trifinger):
 
 
 # ---------------------------------------------------------------------------------- two files, and refusals
-def spatial_two_files(tmp_path, fingers=None) -> dict:
+def spatial_two_files() -> dict:
     """Finger l of the planar test hand and finger a of the three-finger one, a's palm turned and moved."""
-    if fingers is None:
-        fingers = [
-            {"urdf": str(DATA / "planar_two_finger_hand.urdf"), "palm": "palm", "tip": "l_tip"},
-            {"urdf": str(DATA / "three_finger_hand.urdf"), "palm": "palm", "tip": "a_tip",
-             "mount": TWO_FILE_MOUNT.tolist()},
-        ]
+    fingers = [
+        {"urdf": str(DATA / "planar_two_finger_hand.urdf"), "palm": "palm", "tip": "l_tip"},
+        {"urdf": str(DATA / "three_finger_hand.urdf"), "palm": "palm", "tip": "a_tip",
+         "mount": TWO_FILE_MOUNT.tolist()},
+    ]
     return {
         "format": "graspopt-scenario/1", "name": "two-files", "space": "spatial",
         "hand": {"fingers": fingers},
@@ -158,8 +157,8 @@ def spatial_two_files(tmp_path, fingers=None) -> dict:
 TWO_FILE_MOUNT = np.array([[0.0, -1.0, 0.0, 0.01], [1.0, 0.0, 0.0, 0.1], [0.0, 0.0, 1.0, -0.005], [0.0, 0.0, 0.0, 1.0]])
 
 
-def test_a_hand_of_two_files_loads_and_solves(tmp_path):
-    s = graspopt.build(spatial_two_files(tmp_path))
+def test_a_hand_of_two_files_loads_and_solves():
+    s = graspopt.build(spatial_two_files())
     hand = s.hand.urdf
     planar = graspopt.load_hand(str(DATA / "planar_two_finger_hand.urdf"), palm="palm", fingers=["l_tip"])
     three = graspopt.load_hand(str(DATA / "three_finger_hand.urdf"), palm="palm", fingers=["a_tip"])
@@ -196,8 +195,8 @@ def test_one_file_finger_by_finger_is_the_single_urdf_hand():
     assert a.rho == b.rho and a.optimum_index == b.optimum_index
 
 
-def test_the_two_forms_do_not_mix(tmp_path):
-    d = spatial_two_files(tmp_path)
+def test_the_two_forms_do_not_mix():
+    d = spatial_two_files()
     mixed = copy.deepcopy(d)
     mixed["hand"]["urdf"] = str(DATA / "three_finger_hand.urdf")
     mixed["hand"]["palm"] = "palm"
@@ -223,7 +222,7 @@ def test_the_two_forms_do_not_mix(tmp_path):
 
 
 def test_errors_name_the_finger_that_asked(tmp_path):
-    d = spatial_two_files(tmp_path)
+    d = spatial_two_files()
     gone = copy.deepcopy(d)
     gone["hand"]["fingers"][1]["urdf"] = str(tmp_path / "nowhere.urdf")
     with pytest.raises(graspopt.ScenarioError, match=r"hand\.fingers\[1\]\.urdf: urdf: cannot open file .*nowhere\.urdf"):
