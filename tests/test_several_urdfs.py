@@ -150,11 +150,13 @@ def spatial_two_files() -> dict:
         "workspace": {"translation": {"x": [0.0], "y": [0.0], "z": [0.0]}},
         "required": {"accelerations": {"vertices": [[0.0] * 6]},
                      "wrenches": {"vertices": [[0.0, 0.0, 0.098, 0.0, 0.0, 0.0]]}},
-        "search": {"bases": [[0.0, -0.06, 0.0]], "touch_tolerance": 1e-9, "enveloping_tolerance": 0.001},
+        "search": {"bases": [[x, y, -0.005] for x in (0.0, 0.01, 0.02) for y in (0.03, 0.04, 0.05)],
+                   "touch_tolerance": 1e-9, "enveloping_tolerance": 0.001},
     }
 
 
-TWO_FILE_MOUNT = np.array([[0.0, -1.0, 0.0, 0.01], [1.0, 0.0, 0.0, 0.1], [0.0, 0.0, 1.0, -0.005], [0.0, 0.0, 0.0, 1.0]])
+# Finger a's palm turned by π about z and put 4 cm along x, 1 cm down: the two fingers face each other.
+TWO_FILE_MOUNT = np.array([[-1.0, 0.0, 0.0, 0.04], [0.0, -1.0, 0.0, 0.0], [0.0, 0.0, 1.0, -0.01], [0.0, 0.0, 0.0, 1.0]])
 
 
 def test_a_hand_of_two_files_loads_and_solves():
@@ -176,9 +178,15 @@ def test_a_hand_of_two_files_loads_and_solves():
     assert len(hand.palm_shapes) == len(planar.palm_shapes) + len(three.palm_shapes) == 2
     assert np.allclose(np.asarray(hand.palm_shapes[1].pose), TWO_FILE_MOUNT @ np.asarray(three.palm_shapes[0].pose))
     assert [list(f.joint_names) for f in s.hand.fingers] == [["l1", "l2"], ["a1", "a2", "a3"]]
-    r = graspopt.solve(s)
-    assert r.status in ("optimal", "infeasible")
-    assert r.status != "optimal" or math.isfinite(r.rho)
+    # Solved: branch and bound and the exhaustive search agree, and the optimum's contacts are on their points.
+    r, every = graspopt.solve(s), graspopt.solve(s, exhaustive=True)
+    assert r.status == every.status == "optimal" and r.stats["feasible"] > 0
+    assert r.rho == every.rho and r.optimum_index == every.optimum_index
+    ev = r.optimum
+    for i, track in enumerate(ev.fingers):
+        point = np.asarray(s.object.candidates[ev.candidate.points[i]].point)
+        assert np.allclose(hand.contact_centre(i, np.asarray(track.reference.q), np.asarray(ev.candidate.palm)), point,
+                           atol=1e-9)
 
 
 def test_one_file_finger_by_finger_is_the_single_urdf_hand():
