@@ -18,7 +18,8 @@ def _headings():
 
 def _tracked():
     files = subprocess.run(["git", "ls-files"], cwd=REPO, capture_output=True, text=True).stdout.split()
-    return [REPO / f for f in files if f.endswith((".cpp", ".hpp", ".py", ".md", ".toml", ".sh", ".txt", ".in"))]
+    return [REPO / f for f in files if f.endswith((".cpp", ".hpp", ".py", ".md", ".toml", ".sh", ".txt", ".in"))
+            and f != "tests/test_doc_references.py"]  # this file's own examples
 
 
 def test_every_pointer_names_a_section():
