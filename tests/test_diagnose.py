@@ -140,14 +140,14 @@ def test_link_object_says_which_link_and_how_deep(space, case1):
     checked against the depth sampled along that link's segment at the configuration evaluate gives (numpy)."""
     if space == "spatial":
         from test_spatial_results import small_spatial
-        d = small_spatial(4)
-        d["search"]["bases"] = [[0.01, -0.045, 0.0], [0.01, -0.05, 0.0], [0.0, -0.045, 0.0]]  # close under the box
-        s = go.build(d)
+        s = go.build(small_spatial(4))
     else:
         s = case1
     diag = go.diagnose(s, examples=50)
-    examples = [e for e in diag["examples"] if e["rule"] == "link_object" and "into the object" in e["detail"]]
-    assert examples, [e["detail"] for e in diag["examples"]]
+    link_object = [e for e in diag["examples"] if e["rule"] == "link_object"]
+    assert link_object and all(e["detail"] for e in link_object), [e["detail"] for e in link_object if not e["detail"]]
+    examples = [e for e in link_object if "into the object" in e["detail"]]
+    assert examples
     half = np.array([0.05, 0.1, 0.03 if space == "spatial" else 1.0]) / 2.0  # Case I's 0.05 x 0.10 box
     for e in examples[:5]:
         m = re.match(r"link (\d+) \(.*\) reaches ([\d.e+-]+) mm into the object", e["detail"])
@@ -163,4 +163,4 @@ def test_link_object_says_which_link_and_how_deep(space, case1):
         pts = (np.linalg.inv(X) @ np.c_[np.asarray(fp.points), np.ones(len(fp.points))].T).T[:, :3]  # box frame
         sampled = _box_depth(pts, half)
         assert int(np.argmax(sampled)) + 1 == link
-        assert depth == pytest.approx(max(sampled), rel=2e-3, abs=2e-6)
+        assert depth == pytest.approx(max(sampled), rel=1e-3, abs=3e-6)  # 4 digits printed

@@ -348,7 +348,7 @@ def test_load_mutated_documents(case):
         _load_checked(_write(Path(tmp), text), text)
 
 
-@fuzz_settings(60)
+@fuzz_settings(30)  # each corrupted Allegro file loads its URDF's meshes: ~0.5 s an example
 @given(corrupted_bytes())
 def test_load_corrupted_bytes(data):
     with tempfile.TemporaryDirectory() as tmp:
@@ -366,7 +366,7 @@ def test_build_mutated_descriptions(case):
         assert e.field and _field_in(doc, e.field), e
 
 
-@fuzz_settings(6, share=20)
+@fuzz_settings(3, share=20)  # a process per example (~5 s each); the long tier runs 400 / 20
 @given(st.one_of(mutated().map(lambda c: _text(c[1]).encode()), corrupted_bytes()))
 def test_cli_validate_on_fuzzed_files(data):
     """The command line on the same inputs: exit 0 or 2, no traceback; exit 2 names the loader's field."""

@@ -65,9 +65,14 @@ std::string link_object_detail(const Scenario& s, const FingerTrack& t) {
   std::function<double(const Eigen::Vector3d&, const Eigen::Vector3d&)> depth_of;
   std::function<bool(const Eigen::Vector3d&, const Eigen::Vector3d&)> touches;
   const double no_depth = std::numeric_limits<double>::quiet_NaN();
+  // A convex object's face planes (signed distance, positive outside): the last link's rule.
+  std::function<double(size_t, const Eigen::Vector3d&)> face_distance;
+  size_t faces = 0;
   if (s.space == Space::Spatial) {
     if (const std::optional<geometry::ConvexSolid> convex = geometry::convex_solid_if_convex(s.object.surface)) {
       auto solid = std::make_shared<const geometry::ConvexSolid>(geometry::placed(*convex, at));
+      faces = solid->normals.size();
+      face_distance = [solid](size_t i, const Eigen::Vector3d& x) { return solid->plane_distance(i, x); };
       depth_of = [solid](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return geometry::segment_solid_depth(*solid, a, b); };
       touches = [solid, touch](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
         return geometry::segment_solid_distance(*solid, a, b) <= touch;
@@ -86,6 +91,8 @@ std::string link_object_detail(const Scenario& s, const FingerTrack& t) {
     auto simple = std::make_shared<const geometry::SimplePolygon>(placed);
     if (simple->convex) {
       auto poly = std::make_shared<const geometry::ConvexPolygon>(placed);
+      faces = poly->normals.size();
+      face_distance = [poly](size_t i, const Eigen::Vector3d& x) { return poly->edge_distance(static_cast<int>(i), x.head<2>()); };
       depth_of = [poly](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return geometry::segment_penetration_depth(*poly, a, b); };
     } else {
       depth_of = [no_depth](const Eigen::Vector3d&, const Eigen::Vector3d&) { return no_depth; };
@@ -95,7 +102,7 @@ std::string link_object_detail(const Scenario& s, const FingerTrack& t) {
     };
   }
   std::ostringstream out;
-  out.precision(3);
+  out.precision(4);
   // The deepest link, else one that touches (the last link meets the object at its contact by
   // construction, so only its depth counts).
   int deepest = -1, touching = -1;
@@ -119,6 +126,19 @@ std::string link_object_detail(const Scenario& s, const FingerTrack& t) {
         << "the object (within search.touch_tolerance, " << touch << " m)";
     if (fp.enveloping.size() > touching && fp.enveloping[touching] < 0) out << " where it envelops no edge";
     return out.str();
+  }
+  // The last link meets the object only at its contact: it must come from outside the face(s) it is on.
+  if (faces > 0) {
+    const Eigen::Vector3d joint = fp.points.col(links - 1), contact = fp.points.col(links);
+    double outside = -std::numeric_limits<double>::infinity();
+    bool on_face = false;
+    for (size_t i = 0; i < faces; ++i)
+      if (std::abs(face_distance(i, contact)) <= touch) on_face = true, outside = std::max(outside, face_distance(i, joint));
+    if (on_face && !(outside > touch)) {
+      out << "the last link (from joint " << links << " to the contact) lies along or inside the face its contact is "
+          << "on: its joint is " << -outside * 1e3 << " mm inside that face's plane (it must come from outside)";
+      return out.str();
+    }
   }
   // A URDF finger's collision shapes (FCL), but the contact's own.
   if (s.hand.urdf && s.space == Space::Spatial) {  // the planar step 1 does not use the shapes
