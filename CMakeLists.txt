@@ -12,6 +12,7 @@ endif()
 option(GRASPOPT_BUILD_TESTS "Build the C++ tests (ctest)" OFF)
 option(GRASPOPT_BUILD_PYTHON "Build the pybind11 module (set by scikit-build-core)" OFF)
 set(GRASPOPT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+set(GRASPOPT_SANITIZE_SKIP "alignment,null" CACHE STRING "UBSan checks left out of an address,undefined build")
 
 # ccache, when installed, keeps what earlier builds in this checkout compiled
 # (the set-up does not install it); a machine without it builds as usual.

@@ -81,6 +81,12 @@ endif()
 
 if(GRASPOPT_SANITIZE)
   target_compile_options(graspopt PUBLIC -fsanitize=${GRASPOPT_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # UBSan's null and alignment checks instrument every load and store and cost 40 % of the ASan + UBSan
+  # build (docs/decisions.md, "The test run's two tiers"); with ASan beside it a null dereference is still
+  # reported (SEGV, with its stack). GRASPOPT_SANITIZE_SKIP="" keeps them.
+  if(GRASPOPT_SANITIZE MATCHES "undefined" AND GRASPOPT_SANITIZE MATCHES "address" AND GRASPOPT_SANITIZE_SKIP)
+    target_compile_options(graspopt PUBLIC -fno-sanitize=${GRASPOPT_SANITIZE_SKIP})
+  endif()
   target_link_options(graspopt PUBLIC -fsanitize=${GRASPOPT_SANITIZE})
 endif()
 

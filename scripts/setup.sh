@@ -53,9 +53,10 @@ if [ ${#need_pip[@]} -gt 0 ]; then
 fi
 
 # Rebuild the Python package only when a source file changed since the last
-# install. The build folder is build/module; with --test the same build makes
-# the C++ tests too (ctest --test-dir build/module), so the core is compiled
-# once for the module and the tests. The stamp says which (a build with the
+# install. The build folder is build/module; with --test the same build is
+# configured with the C++ tests (ctest --test-dir build/module), which
+# scripts/test.sh builds there (only those its tier runs in Release), so the
+# core is compiled once for the module and the tests. The stamp says which (a build with the
 # tests serves the main job as well), and into which interpreter (its sys.prefix):
 # graspopt installed into pyenv's site-packages is not in a venv, and the other way
 # round. A stamp written before it named the interpreter ("hash mode") is taken as

@@ -5,15 +5,25 @@ include(GoogleTest)
 
 # One executable per test_*.cpp. Discovery runs just before ctest does
 # (PRE_TEST), not at build time: a sanitized executable is slow to start, and
-# the ThreadSanitizer build makes only test_parallel.
+# the default tier's ThreadSanitizer build makes only test_thread_team.
 # The tests' own sources compile without optimisation whatever the build type:
 # the code under test (the library) keeps its flags, and the test files, whose
 # time goes to gtest's and Eigen's templates, build 2-3x faster (test_mechanics:
 # 88 s at -O1 against 40 s at -O0 under ASan). GRASPOPT_TEST_CXX_FLAGS overrides.
 set(GRASPOPT_TEST_CXX_FLAGS "-O0" CACHE STRING "Extra compile flags of the C++ test sources (not the library)")
 separate_arguments(GRASPOPT_TEST_CXX_FLAGS_LIST UNIX_COMMAND "${GRASPOPT_TEST_CXX_FLAGS}")
+# In the module's build (pip, SKBUILD) no test is part of `all`: scripts/test.sh builds the ones a tier
+# runs there (target graspopt_tests: every one).
+add_custom_target(graspopt_tests)
+if(SKBUILD)
+  set(GRASPOPT_TEST_EXCLUDE EXCLUDE_FROM_ALL)
+else()
+  set(GRASPOPT_TEST_EXCLUDE "")
+endif()
+find_package(Threads REQUIRED)
 function(graspopt_add_test name)
-  add_executable(${name} ${name}.cpp)
+  add_executable(${name} ${GRASPOPT_TEST_EXCLUDE} ${name}.cpp)
+  add_dependencies(graspopt_tests ${name})
   target_compile_options(${name} PRIVATE ${GRASPOPT_TEST_CXX_FLAGS_LIST})
   target_link_libraries(${name} PRIVATE graspopt::graspopt GTest::gtest GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST)
@@ -23,6 +33,17 @@ graspopt_add_test(test_mechanics)
 graspopt_add_test(test_lp)
 graspopt_add_test(test_subproblem2)
 graspopt_add_test(test_parallel)
+# The thread team alone: parallel.cpp and its test, none of the rest of the library, so that the default
+# tier's ThreadSanitizer build is seconds, not minutes (scripts/test.sh); the library's flags (sanitizers
+# included) come from the graspopt target's.
+add_executable(test_thread_team ${GRASPOPT_TEST_EXCLUDE} test_thread_team.cpp ${PROJECT_SOURCE_DIR}/cpp/src/parallel.cpp)
+add_dependencies(graspopt_tests test_thread_team)
+target_compile_options(test_thread_team PRIVATE $<TARGET_PROPERTY:graspopt,INTERFACE_COMPILE_OPTIONS>
+  $<TARGET_PROPERTY:graspopt,COMPILE_OPTIONS>)
+target_link_options(test_thread_team PRIVATE $<TARGET_PROPERTY:graspopt,INTERFACE_LINK_OPTIONS>)
+target_include_directories(test_thread_team PRIVATE ${PROJECT_SOURCE_DIR}/cpp/include)
+target_link_libraries(test_thread_team PRIVATE GTest::gtest GTest::gtest_main Threads::Threads)
+gtest_discover_tests(test_thread_team DISCOVERY_MODE PRE_TEST)
 graspopt_add_test(test_step1)
 # Non-convex planar objects: geometry, step 1's rules, searches.
 graspopt_add_test(test_polygon)
