@@ -18,7 +18,7 @@ import graspopt as go
 
 ROOT = Path(__file__).resolve().parents[1]
 RULES = ["none", "base_object", "unreachable", "joint_limits", "link_object", "contact_change", "finger_palm",
-         "obstacle", "finger_finger"]
+         "obstacle", "coupled_joints", "finger_finger"]
 
 
 def test_candidate_counts_are_the_searchs(case1):

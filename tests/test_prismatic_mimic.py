@@ -11,9 +11,11 @@
 - Two spatial pinches solved end to end whose ρ is derived by hand below (a prismatic finger's "torque"
   is a force: τ = aᵀ f + g_r, a the joint axis): one with two prismatic fingers, one with a telescoping
   finger of two prismatic joints coupled 1:1 (τ = τ_1 + τ_2 through the multiplier: virtual work).
-- Refusals: a planar scenario with a prismatic finger; a <mimic> whose leader is on another finger (the
-  Panda hand's two fingers) or on no finger; a prismatic joint without <limit>; coupled limits that leave
-  nothing.
+- A <mimic> whose leader is on another listed finger (the Panda hand's two fingers) is a coupling of the hand
+  (tests/test_franka_pinch.py solves with it); refused on no listed finger or across the files of a hand of
+  several URDFs.
+- Refusals: a planar scenario with a prismatic finger; a prismatic joint without <limit>; coupled limits that
+  leave nothing.
 """
 
 from __future__ import annotations
@@ -375,26 +377,40 @@ def test_a_planar_scenario_refuses_a_prismatic_finger(tmp_path):
         graspopt.load_file(str(path))
 
 
-def test_a_mimic_across_fingers_is_refused_naming_both_joints(tmp_path):
+def test_a_mimic_across_fingers_is_a_coupling_of_the_hand_and_refused_across_files(tmp_path):
+    """The Panda hand's two fingers from one URDF: joint 2 follows joint 1 as a coupling of the hand (the
+    follower a variable of its own finger); a finger whose leader is in no listed finger, or a hand of several
+    URDFs (each file its own robot), is refused naming both joints."""
     path = panda_urdf()
-    with pytest.raises(ValueError, match=r"panda_finger_joint2.*mimics joint 'panda_finger_joint1'.*"
-                                         r"moves finger 1, tip 'panda_leftfinger'.*one finger only"):
-        graspopt.load_urdf_fingers(str(path), "panda_hand", ["panda_leftfinger", "panda_rightfinger"])
+    fingers = graspopt.load_urdf_fingers(str(path), "panda_hand", ["panda_leftfinger", "panda_rightfinger"])
+    assert [f.joint_names for f in fingers] == [["panda_finger_joint1"], ["panda_finger_joint2"]]
+    hand = graspopt.load_hand(str(path), palm="panda_hand", fingers=[{"tip": "panda_leftfinger"},
+                                                                       {"tip": "panda_rightfinger"}])
+    assert hand.couplings == [{"follower_finger": 1, "follower_joint": 0, "leader_finger": 0, "leader_joint": 0,
+                               "multiplier": 1.0, "offset": 0.0}]
+    with pytest.raises(ValueError, match=r"panda_finger_joint2.*mimics joint 'panda_finger_joint1'.*neither this "
+                                         r"finger's palm-to-tip path nor another listed finger's"):
+        graspopt.load_urdf_fingers(str(path), "panda_hand", ["panda_rightfinger"])
     d = pinch_scenario(tmp_path / "pinch.urdf", telescoping=False)
-    d["hand"] = {"urdf": str(path), "palm": "panda_hand",
-                 "fingers": [{"tip": "panda_leftfinger"}, {"tip": "panda_rightfinger"}]}
-    with pytest.raises(graspopt.ScenarioError, match=r"hand\.fingers\[1\]\.tip.*panda_finger_joint2.*panda_finger_joint1"):
+    d["hand"] = {"fingers": [{"urdf": str(path), "palm": "panda_hand", "tip": "panda_leftfinger"},
+                             {"urdf": str(path), "palm": "panda_hand", "tip": "panda_rightfinger"}]}
+    with pytest.raises(graspopt.ScenarioError, match=r"hand\.fingers\[1\].*panda_finger_joint2.*panda_finger_joint1.*"
+                                                     r"several URDFs a <mimic> ties joints of one finger only"):
         graspopt.build(d)
 
 
-def test_a_mimic_of_a_joint_off_the_finger_is_refused():
+def test_a_mimic_of_a_joint_off_the_finger_is_refused_or_ties_the_finger_that_has_it(tmp_path):
     text = HAND.replace('<mimic joint="b2"', '<mimic joint="a1"')  # b3 follows finger a's first joint
-    with pytest.raises(ValueError, match=r"joint 'b3' mimics joint 'a1', which is not on this finger's palm-to-tip "
-                                         r"path: a <mimic> is supported between joints of one finger only"):
+    with pytest.raises(ValueError, match=r"joint 'b3' mimics joint 'a1', which is on neither this finger's "
+                                         r"palm-to-tip path nor another listed finger's"):
         graspopt.urdf_fingers_from_string(text, "palm", ["b_tip"])
-    with pytest.raises(ValueError, match=r"'a1', which is not on this finger's palm-to-tip path \(it moves finger 1, "
-                                         r"tip 'a_tip'\)"):
-        graspopt.urdf_fingers_from_string(text, "palm", ["a_tip", "b_tip"])
+    # With finger a listed, b3 is a variable of finger b (its third) tied to a1 (finger a's first).
+    b = graspopt.urdf_fingers_from_string(text, "palm", ["a_tip", "b_tip"])[1]
+    assert b.joint_names == ["b1", "b2", "b3"]
+    (tmp_path / "joints.urdf").write_text(text)
+    hand = graspopt.load_hand(str(tmp_path / "joints.urdf"), palm="palm", fingers=[{"tip": "a_tip"}, {"tip": "b_tip"}])
+    assert hand.couplings == [{"follower_finger": 1, "follower_joint": 2, "leader_finger": 0, "leader_joint": 0,
+                               "multiplier": B_MIMIC[0], "offset": B_MIMIC[1]}]
 
 
 def test_a_prismatic_joint_without_limits_is_refused():

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -48,6 +49,22 @@ std::string unreachable_detail(const Scenario& s, int finger_index, const Pose& 
     out << (distance - reach) << " m beyond its links' reach of " << reach << " m";
   else
     out << "within its links' reach of " << reach << " m, but no configuration puts the fingertip there";
+  return out.str();
+}
+
+std::string coupling_detail(const Scenario& s, const std::vector<const FingerTrack*>& fingers) {
+  const std::vector<FingerCoupling>& couplings = s.hand.couplings();
+  const std::optional<BrokenCoupling> b = broken_coupling(couplings, fingers);
+  if (!b) return "";
+  const FingerCoupling& c = couplings[static_cast<size_t>(b->coupling)];
+  const Finger &follower = s.hand.fingers[c.follower_finger], &leader = s.hand.fingers[c.leader_finger];
+  const char* unit = follower.joint_kinds()[static_cast<size_t>(c.follower_joint)] == JointKind::Prismatic ? " m" : " rad";
+  std::ostringstream out;
+  out.precision(6);
+  out << "finger " << c.follower_finger + 1 << "'s joint " << c.follower_joint + 1 << " (" << follower.name()
+      << ") is at " << b->value << unit << ", but its <mimic> of finger " << c.leader_finger + 1 << "'s joint "
+      << c.leader_joint + 1 << " (" << leader.name() << ") puts it at " << b->wanted << unit << " ("
+      << (b->pose < 0 ? std::string("at the reference pose B_r") : "at pose " + std::to_string(b->pose)) << ")";
   return out.str();
 }
 
@@ -218,6 +235,7 @@ Step1Diagnosis diagnose_step1(const Scenario& s, int examples, bool count_candid
       d.candidates[static_cast<size_t>(r)]++;
       if (r == Rejection::FingerFinger)  // the pair's check says whether, not where
         example(Step1Example{r, base, rotation, -1, tuple, -1, "at B_r or at a pose of S_B"});
+      if (r == Rejection::CoupledJoints) example(Step1Example{r, base, rotation, -1, tuple, -1, coupling_detail(s, chosen)});
     }
   }
   return d;

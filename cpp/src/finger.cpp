@@ -353,10 +353,18 @@ void link_points(const Finger& finger, FingerWorkspace& ws, const Pose& base,
   if (points.cols() != finger.segments() + 1)
     throw std::invalid_argument("points: expected " + std::to_string(finger.segments() + 1) + " columns");
   const Pose to_hand = base * finger.mount();
-  points.col(0) = to_hand.translation();
   w.frames.resize(finger.segments());
   w.fk.JntToCart(w.q, w.frames);  // every segment's tip frame in one pass
-  for (int k = 0; k < finger.segments(); ++k) points.col(k + 1) = to_hand * from_kdl(w.frames[k].p);
+  // Link k starts where its joint puts it: at a revolute joint's origin (the last link's tip frame), and
+  // slid along its axis by a prismatic one (a gripper's jaw is not a rod from the palm's centre).
+  const std::vector<JointKind>& kinds = finger.segment_kinds();
+  for (int k = 0; k < finger.segments(); ++k) {
+    const KDL::Frame start = k == 0 ? KDL::Frame::Identity() : w.frames[k - 1];
+    points.col(k) = kinds[static_cast<size_t>(k)] == JointKind::Prismatic
+                        ? to_hand * from_kdl(start * (finger.chain().getSegment(k).getJoint().JointAxis() * w.q(k)))
+                        : to_hand * from_kdl(start.p);
+  }
+  points.col(finger.segments()) = to_hand * from_kdl(w.frames[finger.segments() - 1].p);
 }
 
 std::vector<Eigen::Vector3d> link_points(const Finger& finger, FingerWorkspace& ws, const Pose& base,

@@ -74,7 +74,8 @@ HandModel::HandModel(std::string urdf, std::string palm, std::vector<FingerSpec>
       palm_(std::move(palm)),
       specs_(std::move(specs)),
       fingers_(std::move(parts.fingers)),
-      geometry_(std::move(parts.geometry)) {
+      geometry_(std::move(parts.geometry)),
+      couplings_(std::move(parts.couplings)) {
   if (specs_.size() != fingers_.size())
     throw std::invalid_argument("fingers: " + std::to_string(specs_.size()) + " specs for " +
                                 std::to_string(fingers_.size()) + " fingers");

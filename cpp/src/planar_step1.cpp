@@ -179,7 +179,8 @@ FingerState mechanics_of(const Scenario& s, const PlacedObject& obj, FingerWorks
 class PlanarStep1 final : public Step1 {
  public:
   PlanarStep1(const Scenario& scenario, bool general)
-      : s_(scenario), reference_(place(scenario.object, scenario.reference_pose, general)) {
+      : Step1(scenario.hand.couplings()), s_(scenario),
+        reference_(place(scenario.object, scenario.reference_pose, general)) {
     for (const Pose& p : scenario.poses) poses_.push_back(place(scenario.object, p, general));
     for (const Finger& f : scenario.hand.fingers) {
       if (f.segments() > detail::kMaxStepLinks)

@@ -78,7 +78,7 @@ void prepare_pose(const Scenario& s, const std::vector<FingerTrack>& tracks, int
                   const Eigen::VectorXd& limits, VertexLp& lp) {
   std::vector<const FingerLpBlocks*> blocks;
   for (const FingerTrack& t : tracks) blocks.push_back(t.poses[pose].lp.get());
-  lp.prepare(s.space, blocks, mass, limits);
+  lp.prepare(s.space, blocks, mass, limits, shared_actuators(s.hand.fingers, s.hand.couplings()));
 }
 
 bool same_shape(const lp::Problem& a, const lp::Problem& b) {

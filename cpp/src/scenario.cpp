@@ -19,6 +19,12 @@
 
 namespace graspopt {
 
+const std::vector<FingerCoupling>& Hand::couplings() const {
+  static const std::vector<FingerCoupling> none;
+  return urdf ? urdf->couplings() : none;
+}
+
+
 Pose palm_pose(const Eigen::Vector3d& position, const Eigen::Matrix3d& rotation) {
   Pose p = Pose::Identity();
   p.linear() = rotation;

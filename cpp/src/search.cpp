@@ -248,7 +248,9 @@ Evaluation evaluate(const Scenario& s, const Candidate& candidate, Workers& work
     // (check_candidate's order), else the rule is the base's or the pair's.
     e.reason = std::string("step 1: ") + to_string(e.rejection);
     if (base_verdict == Rejection::Obstacle) e.reason += " (the palm)";
-    const bool finger_rule = base_verdict == Rejection::None && e.rejection != Rejection::FingerFinger;
+    if (e.rejection == Rejection::CoupledJoints) e.reason += ": " + coupling_detail(s, f);
+    const bool finger_rule = base_verdict == Rejection::None && e.rejection != Rejection::FingerFinger &&
+                             e.rejection != Rejection::CoupledJoints;
     for (const FingerTrack& t : e.fingers) {
       if (!finger_rule || t.feasible()) continue;
       e.reason += " (finger " + std::to_string(t.finger + 1) + " on point " + std::to_string(t.point) +

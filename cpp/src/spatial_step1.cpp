@@ -51,7 +51,7 @@ Eigen::Vector3d normal_toward(const Eigen::Vector3d& along, const Eigen::Vector3
 
 class SpatialStep1 final : public Step1 {
  public:
-  SpatialStep1(const Scenario& s, detail::SpatialObjectPath path) : s_(s) {
+  SpatialStep1(const Scenario& s, detail::SpatialObjectPath path) : Step1(s.hand.couplings()), s_(s) {
     if (s.object.surface.triangles.empty())
       throw FieldError("object.surface", "a spatial scenario's object needs its surface (a box, cylinder, polyhedron or mesh)");
     std::optional<geometry::ConvexSolid> convex;
@@ -333,13 +333,22 @@ class SpatialStep1 final : public Step1 {
     return Rejection::None;
   }
 
+  // The link the last link's rule applies to: the last one, or the last that does not start at the
+  // contact when the ones after it do (a prismatic joint slides its link's start there: the pinch's jaw
+  // whose frame is on its pad); a link that starts at the contact is only the contact.
+  int last_link(const FingerPose& out, const Eigen::Vector3d& target) const {
+    int last = static_cast<int>(out.enveloping.size()) - 1;
+    while (last > 0 && (out.points.col(last) - target).norm() <= s_.search.touch_tolerance) --last;
+    return last;
+  }
+
   // The link rules on a convex solid (hand frame), out.enveloping filled.
   Rejection convex_links(const geometry::ConvexSolid& solid, const Eigen::Vector3d& target, FingerPose& out) const {
     const double delta = s_.search.enveloping_tolerance, touch = s_.search.touch_tolerance;
-    const int links = static_cast<int>(out.enveloping.size());
+    const int last = last_link(out, target);
     // Links before the last: clear of the object, or enveloping one sharp
     // edge within δ and reaching no deeper than δ into the object.
-    for (int k = 0; k + 1 < links; ++k) {
+    for (int k = 0; k < last; ++k) {
       const Eigen::Vector3d a = out.points.col(k), b = out.points.col(k + 1);
       int near = -1, count = 0;
       for (size_t e = 0; e < solid.edges.size(); ++e) {
@@ -361,7 +370,8 @@ class SpatialStep1 final : public Step1 {
     // The last link meets the object only at its contact: its joint lies
     // strictly outside the plane of the face the contact is on (the object
     // is convex, so the whole link but the contact is then outside it).
-    const Eigen::Vector3d joint = out.points.col(links - 1);
+    const Eigen::Vector3d joint = out.points.col(last);
+    if ((joint - target).norm() <= touch) return Rejection::None;  // a link that starts at its contact is that point
     double outside = -std::numeric_limits<double>::infinity();
     bool on_face = false;
     for (size_t f = 0; f < solid.normals.size(); ++f) {
@@ -380,9 +390,9 @@ class SpatialStep1 final : public Step1 {
   // surface, and the last link is tested against every triangle.
   Rejection mesh_links(const PlacedSolid& obj, const Eigen::Vector3d& target, FingerPose& out) const {
     const double delta = s_.search.enveloping_tolerance, touch = s_.search.touch_tolerance;
-    const int links = static_cast<int>(out.enveloping.size());
+    const int last = last_link(out, target);
     const geometry::MeshSolid& m = *mesh_;
-    for (int k = 0; k + 1 < links; ++k) {
+    for (int k = 0; k < last; ++k) {
       const Eigen::Vector3d a = obj.inverse * out.points.col(k), b = obj.inverse * out.points.col(k + 1);
       const std::vector<int> near = m.ridges_within(a, b, delta);
       if (near.size() > 1) return Rejection::LinkObject;
@@ -398,8 +408,9 @@ class SpatialStep1 final : public Step1 {
         return Rejection::LinkObject;
       }
     }
-    if (!m.meets_only_at(obj.inverse * out.points.col(links - 1), obj.inverse * target, touch))
-      return Rejection::LinkObject;
+    const Eigen::Vector3d joint = out.points.col(last);
+    if ((joint - target).norm() > touch && !m.meets_only_at(obj.inverse * joint, obj.inverse * target, touch))
+      return Rejection::LinkObject;  // (a link that starts at its contact is that point: nothing to test)
     return Rejection::None;
   }
 

@@ -35,6 +35,7 @@ void Subproblem1Workspace::begin(const Scenario& scenario, const std::vector<con
     object_inertia_.clear();
     for (const Pose& p : scenario.poses) object_inertia_.push_back(object_mass_matrix(scenario.object, scenario.space, p));
     torque_limits_ = objective_torque_limits(scenario);
+    shared_ = shared_actuators(scenario.hand.fingers, scenario.hand.couplings());
   }
   prepared_for_ = &scenario;
 }
@@ -49,7 +50,7 @@ VertexLp& Subproblem1Workspace::at(int pose) {
                                " (Step1::add_mechanics or add_lp_blocks_at must run first)");
       blocks_.push_back(fp.lp.get());
     }
-    lps_[pose].prepare(scenario_->space, blocks_, object_inertia_[pose], torque_limits_);
+    lps_[pose].prepare(scenario_->space, blocks_, object_inertia_[pose], torque_limits_, shared_);
     built_[pose] = 1;
   }
   return lps_[pose];

@@ -172,11 +172,23 @@ void VertexLp::prepare(const GraspInstance& instance, const ConeModel& cones) {
     throw std::invalid_argument("instance.contacts: must be grouped by finger, in finger order, with finger indices 0.." +
                                 std::to_string(fingers - 1));
   for (const FingerLpBlocks& b : blocks) pointers.push_back(&b);
-  prepare(instance.space, pointers, instance.object_inertia, instance.torque_limits);
+  prepare(instance.space, pointers, instance.object_inertia, instance.torque_limits, instance.shared);
+}
+
+std::vector<SharedActuator> shared_actuators(const std::vector<Finger>& fingers,
+                                             const std::vector<FingerCoupling>& couplings) {
+  std::vector<int> first(fingers.size() + 1, 0);  // each finger's first joint in the grasp
+  for (size_t i = 0; i < fingers.size(); ++i) first[i + 1] = first[i] + fingers[i].joints();
+  std::vector<SharedActuator> out;
+  for (const FingerCoupling& c : couplings)
+    out.push_back({first[static_cast<size_t>(c.leader_finger)] + c.leader_joint,
+                   first[static_cast<size_t>(c.follower_finger)] + c.follower_joint, c.multiplier});
+  return out;
 }
 
 void VertexLp::prepare(Space space, const std::vector<const FingerLpBlocks*>& fingers,
-                       const Eigen::MatrixXd& object_inertia, const Eigen::VectorXd& torque_limits) {
+                       const Eigen::MatrixXd& object_inertia, const Eigen::VectorXd& torque_limits,
+                       const std::vector<SharedActuator>& shared) {
   if (fingers.empty()) throw std::invalid_argument("fingers: a grasp needs at least one finger");
   space_ = space;
   wrench_ = wrench_dim(space_);
@@ -211,14 +223,32 @@ void VertexLp::prepare(Space space, const std::vector<const FingerLpBlocks*>& fi
         throw std::invalid_argument("torque_limits[" + std::to_string(k) + "]: must be positive and finite (N m)");
   }
 
-  // min φ over (free q̈, λ, φ):  [J_free 0 0; 0 G E 0] x = b_eq,  ±[M_free Jᵀ E] x − φ ≤ ∓ held.
+  // A shared actuator's joints, and which of them are the LP's variables (a determined finger's are not).
+  std::vector<int> free_column(static_cast<size_t>(joints_), -1);
+  for (int i = 0; i < finger_count_; ++i)
+    if (place_[i].free_joint >= 0)
+      for (int k = 0; k < fingers_[i].joints(); ++k) free_column[place_[i].joint + k] = place_[i].free_joint + k;
+  shared_ = shared;
+  tie_rows_.assign(shared_.size(), -1);
+  int ties = 0;
+  for (size_t t = 0; t < shared_.size(); ++t) {
+    const SharedActuator& a = shared_[t];
+    if (a.leader < 0 || a.leader >= joints_ || a.follower < 0 || a.follower >= joints_ || a.leader == a.follower ||
+        !std::isfinite(a.multiplier))
+      throw std::invalid_argument("shared[" + std::to_string(t) + "]: expected two different joints of the grasp's " +
+                                  std::to_string(joints_) + " and a finite multiplier");
+    if (free_column[a.leader] >= 0 || free_column[a.follower] >= 0) tie_rows_[t] = ties++;
+  }
+
+  // min φ over (free q̈, λ, φ):  [J_free 0 0; 0 G E 0; T 0 0] x = b_eq,  ±[M_free Jᵀ E] x − φ ≤ ∓ held,
+  // T the free q̈'s ties q̈_f − m q̈_l of the shared actuators, whose rows of τ are merged below.
   const int nq = free_joints_, nk = free_rows_;
   const int n = nq + generators_ + 1;
   const int phi = n - 1;
   problem_.c.setZero(n);
   problem_.c[phi] = 1.0;
-  problem_.A_eq.setZero(nk + wrench_, n);
-  problem_.b_eq.setZero(nk + wrench_);
+  problem_.A_eq.setZero(nk + wrench_ + ties, n);
+  problem_.b_eq.setZero(nk + wrench_ + ties);
   problem_.A_ub.setZero(2 * joints_, n);
   problem_.b_ub.setZero(2 * joints_);
   for (int i = 0; i < finger_count_; ++i) {
@@ -238,6 +268,19 @@ void VertexLp::prepare(Space space, const std::vector<const FingerLpBlocks*>& fi
   } else {
     problem_.A_ub.col(phi).head(joints_) = -torque_limits;
     problem_.A_ub.col(phi).tail(joints_) = -torque_limits;
+  }
+  // A shared actuator: the leader's rows bound τ_l + m τ_f (with the leader's limit), the follower's bound nothing.
+  for (size_t t = 0; t < shared_.size(); ++t) {
+    const SharedActuator& a = shared_[t];
+    for (int sign = 0; sign < 2; ++sign) {
+      const int l = sign * joints_ + a.leader, f = sign * joints_ + a.follower;
+      problem_.A_ub.row(l).head(phi) += a.multiplier * problem_.A_ub.row(f).head(phi);
+      problem_.A_ub.row(f).setZero();
+    }
+    if (tie_rows_[t] < 0) continue;
+    const int row = nk + wrench_ + tie_rows_[t];
+    if (free_column[a.follower] >= 0) problem_.A_eq(row, free_column[a.follower]) += 1.0;
+    if (free_column[a.leader] >= 0) problem_.A_eq(row, free_column[a.leader]) -= a.multiplier;
   }
   problem_.lower.setZero(n);
   problem_.lower.head(nq).setConstant(-lp::kInfinity);
@@ -283,10 +326,35 @@ VertexStatus VertexLp::load_rhs(const Eigen::VectorXd& acceleration, const Eigen
     qdd.noalias() = f[B::PseudoInverse] * b;
     held.noalias() += f[B::Inertia] * qdd;
   }
-  problem_.b_eq.tail(wrench_).noalias() = object_inertia_ * acceleration;
-  problem_.b_eq.tail(wrench_) += wrench;
+  auto object_rows = problem_.b_eq.segment(free_rows_, wrench_);
+  object_rows.noalias() = object_inertia_ * acceleration;
+  object_rows += wrench;
   problem_.b_ub.head(joints_) = -held_;
   problem_.b_ub.tail(joints_) = held_;
+  return shared_.empty() ? VertexStatus::Optimal : load_shared_rhs();
+}
+
+VertexStatus VertexLp::load_shared_rhs() {
+  // Per shared actuator: the torque its joints hold already (a determined finger's), merged as A_ub's rows
+  // were; the tie q̈_f − m q̈_l = 0 with a determined side's q̈ on the right, or checked when both are.
+  std::vector<bool> determined(static_cast<size_t>(joints_), false);
+  for (int i = 0; i < finger_count_; ++i)
+    if (fingers_[i].determined())
+      for (int k = 0; k < fingers_[i].joints(); ++k) determined[place_[i].joint + k] = true;
+  for (size_t t = 0; t < shared_.size(); ++t) {
+    const SharedActuator& a = shared_[t];
+    const double held = held_[a.leader] + a.multiplier * held_[a.follower];
+    problem_.b_ub[a.leader] = -held;
+    problem_.b_ub[joints_ + a.leader] = held;
+    problem_.b_ub[a.follower] = problem_.b_ub[joints_ + a.follower] = 0.0;
+    const double known = (determined[a.leader] ? a.multiplier * qdd_[a.leader] : 0.0) -
+                         (determined[a.follower] ? qdd_[a.follower] : 0.0);
+    if (tie_rows_[t] >= 0) {
+      problem_.b_eq[free_rows_ + wrench_ + tie_rows_[t]] = known;
+    } else if (std::abs(known) > kCompatibility * (1.0 + std::abs(qdd_[a.leader]) + std::abs(qdd_[a.follower]))) {
+      return VertexStatus::KinematicallyIncompatible;  // both determined, and they move apart
+    }
+  }
   return VertexStatus::Optimal;
 }
 
@@ -366,7 +434,11 @@ void VertexLp::canonicalize(VertexResult& r) {
   for (int sign = 0; sign < 2; ++sign)  // ±τ_k / τ_max,k − s_k ≤ 0
     for (int k = 0; k < J; ++k) {
       const int from = sign * J + k, row = 2 * J + from;
-      const double limit = -p.A_ub(from, phi);  // τ_max,k (1 without limits)
+      const double limit = -p.A_ub(from, phi);  // τ_max,k (1 without limits); 0: a shared actuator's follower
+      if (limit == 0.0) {
+        q.A_ub(row, n + k) = -1.0;  // s_k ≥ 0 only: the follower's torque is in its leader's
+        continue;
+      }
       q.A_ub.row(row).head(phi) = p.A_ub.row(from).head(phi) / limit;
       q.A_ub(row, n + k) = -1.0;
       q.b_ub(row) = p.b_ub(from) / limit;

@@ -146,9 +146,18 @@ std::vector<std::string> path_joints(const urdf::ModelInterface& model, const st
   return names;
 }
 
+// A path's joint whose <mimic> leader is off the path (on another finger, convert_all finds which).
+struct OffPathMimic {
+  int segment = -1;
+  std::string follower, leader;
+  double multiplier = 1.0, offset = 0.0;
+};
+
 // Each <mimic> of the path's moving joints (`joints`, segment order) as a JointCoupling on an
-// independent joint of the same path: a leader that mimics in turn is followed to its own leader.
-std::vector<JointCoupling> couplings_of(const std::vector<const urdf::Joint*>& joints) {
+// independent joint of the same path: a leader that mimics in turn is followed to its own leader. A
+// leader off the path: into `off_path` (the joint stays independent in its finger) when given, else refused.
+std::vector<JointCoupling> couplings_of(const std::vector<const urdf::Joint*>& joints,
+                                        std::vector<OffPathMimic>* off_path) {
   std::vector<JointCoupling> out(joints.size());
   bool any = false;
   for (const urdf::Joint* j : joints) any = any || j->mimic;
@@ -164,6 +173,13 @@ std::vector<JointCoupling> couplings_of(const std::vector<const urdf::Joint*>& j
     for (size_t hops = 0; at->mimic; ++hops) {
       const urdf::JointMimic& m = *at->mimic;
       const int leader = segment_of(m.joint_name);
+      if (leader < 0 && off_path) {
+        if (!std::isfinite(m.multiplier) || !std::isfinite(m.offset))
+          fail("joint " + in_quotes(at->name) + ": <mimic> multiplier and offset must be finite");
+        // This joint a follower across fingers (hops 0), or coupled here to one that is (c as it stands).
+        if (hops == 0) off_path->push_back({static_cast<int>(s), at->name, m.joint_name, m.multiplier, m.offset});
+        break;
+      }
       if (leader < 0)
         throw MimicOffPath("joint " + in_quotes(joints[s]->name) + " mimics joint " + in_quotes(m.joint_name) +
                                ", which is not on this finger's palm-to-tip path",
@@ -297,7 +313,7 @@ void add_fixed_subtree(const urdf::Link& link, const Pose& pose, const urdf::Joi
 // `palm_mount`: the palm link's frame in the hand frame (a hand of several URDFs).
 Finger convert(const urdf::ModelInterface& model, const std::string& palm, const std::string& tip,
                const GeometryReading& reading, std::vector<std::vector<Shape>>& shapes,
-               const Pose& palm_mount = Pose::Identity()) {
+               const Pose& palm_mount = Pose::Identity(), std::vector<OffPathMimic>* off_path = nullptr) {
   const urdf::LinkConstSharedPtr palm_link = model.getLink(palm), tip_link = model.getLink(tip);
   if (!palm_link) fail("palm: no link " + in_quotes(palm) + " in the URDF");
   if (!tip_link) fail("tip: no link " + in_quotes(tip) + " in the URDF");
@@ -386,7 +402,7 @@ Finger convert(const urdf::ModelInterface& model, const std::string& palm, const
   finish_segment(to_here);  // the last segment ends at the tip link's frame
 
   auto vec = [](const std::vector<double>& v) { return Eigen::Map<const Eigen::VectorXd>(v.data(), v.size()).eval(); };
-  return Finger(chain, vec(lower), vec(upper), vec(effort), palm_mount * mount, tip, couplings_of(joints));
+  return Finger(chain, vec(lower), vec(upper), vec(effort), palm_mount * mount, tip, couplings_of(joints, off_path));
 }
 
 // The palm's shapes: its own and those of every link fixed to it (directly
@@ -403,15 +419,15 @@ void add_palm_shapes(const urdf::Link& link, const Pose& pose, const GeometryRea
 }
 
 // Finger tips[i] of `model` (from `palm`, the palm at `palm_mount`) and its links' shapes into `parts`;
-// its errors blame finger `blame`.
+// its errors blame finger `blame`. `off_path` (when given) takes its <mimic>s whose leader is off its path.
 void add_finger(UrdfHandParts& parts, const urdf::ModelInterface& model, const std::string& palm,
                 const std::vector<std::string>& tips, size_t i, const GeometryReading& reading, const Pose& palm_mount,
-                int blame) {
+                int blame, std::vector<OffPathMimic>* off_path = nullptr) {
   std::vector<std::vector<Shape>> shapes;
   try {
-    parts.fingers.push_back(convert(model, palm, tips[i], reading, shapes, palm_mount));
+    parts.fingers.push_back(convert(model, palm, tips[i], reading, shapes, palm_mount, off_path));
   } catch (const MimicOffPath& e) {
-    // One actuator shared by two fingers (a parallel-jaw gripper's) is not modelled: say so, not decouple them.
+    // A hand of several URDFs (no off_path): each file is its own robot, and its <mimic>s stay inside it.
     std::string on;
     for (size_t other = 0; other < tips.size() && on.empty(); ++other) {
       const std::vector<std::string> names = path_joints(model, palm, tips[other]);
@@ -420,8 +436,8 @@ void add_finger(UrdfHandParts& parts, const urdf::ModelInterface& model, const s
     }
     throw UrdfHandError(UrdfHandError::Part::Finger, blame,
                         std::string("urdf: ") + e.what() + on +
-                            ": a <mimic> is supported between joints of one finger only, not as one actuator "
-                            "shared by two fingers (a parallel-jaw gripper's), and graspopt will not drive the "
+                            ": in a hand of several URDFs a <mimic> ties joints of one finger only (fingers "
+                            "that share an actuator come from one [hand] urdf), and graspopt will not drive the "
                             "two joints apart");
   } catch (const std::invalid_argument& e) {
     throw UrdfHandError(UrdfHandError::Part::Finger, blame, e.what());
@@ -443,13 +459,54 @@ void add_palm(UrdfHandParts& parts, const urdf::ModelInterface& model, const std
   }
 }
 
+// Finger i's joint m.follower tied to the listed finger whose path moves m.leader (through that finger's
+// own coupling when the leader follows a joint of it): q = multiplier · q_leader + offset, by variable.
+FingerCoupling finger_coupling(const std::vector<Finger>& fingers, size_t i, const OffPathMimic& m) {
+  const Finger& follower = fingers[i];
+  FingerCoupling c;
+  c.follower_finger = static_cast<int>(i);
+  const std::vector<int>& own = follower.joint_segments();
+  c.follower_joint = static_cast<int>(std::find(own.begin(), own.end(), m.segment) - own.begin());
+  for (size_t j = 0; j < fingers.size() && c.leader_finger < 0; ++j) {
+    if (j == i) continue;
+    const KDL::Chain& chain = fingers[j].chain();
+    for (unsigned t = 0; t < chain.getNrOfSegments(); ++t) {
+      if (chain.getSegment(t).getJoint().getName() != m.leader) continue;
+      // q_t = C(t, k) q_k + c0(t): one independent joint k per segment's row.
+      Eigen::Index k = 0;
+      fingers[j].coupling().row(t).cwiseAbs().maxCoeff(&k);
+      c.leader_finger = static_cast<int>(j);
+      c.leader_joint = static_cast<int>(k);
+      c.multiplier = m.multiplier * fingers[j].coupling()(t, k);
+      c.offset = m.multiplier * fingers[j].coupling_offset()[t] + m.offset;
+      break;
+    }
+  }
+  if (c.leader_finger < 0)
+    throw UrdfHandError(UrdfHandError::Part::Finger, static_cast<int>(i),
+                        "urdf: joint " + in_quotes(m.follower) + " mimics joint " + in_quotes(m.leader) +
+                            ", which is on neither this finger's palm-to-tip path nor another listed finger's: "
+                            "a <mimic> ties joints of the fingers the hand lists");
+  return c;
+}
+
 UrdfHandParts convert_all(const urdf::ModelInterfaceSharedPtr& model, const std::string& palm,
                           const std::vector<std::string>& tips, const GeometryReading& reading) {
   if (tips.empty()) fail("tips: name at least one tip link");
   if (!model->getLink(palm)) throw UrdfHandError(UrdfHandError::Part::Palm, -1, "urdf: palm: no link " + in_quotes(palm) + " in the URDF");
   UrdfHandParts parts;
+  std::vector<std::vector<OffPathMimic>> off_path(tips.size());
   for (size_t i = 0; i < tips.size(); ++i)
-    add_finger(parts, *model, palm, tips, i, reading, Pose::Identity(), static_cast<int>(i));
+    add_finger(parts, *model, palm, tips, i, reading, Pose::Identity(), static_cast<int>(i), &off_path[i]);
+  for (size_t i = 0; i < tips.size(); ++i)
+    for (const OffPathMimic& m : off_path[i]) parts.couplings.push_back(finger_coupling(parts.fingers, i, m));
+  for (const FingerCoupling& c : parts.couplings)
+    for (const FingerCoupling& d : parts.couplings)
+      if (c.leader_finger == d.follower_finger && c.leader_joint == d.follower_joint)
+        throw UrdfHandError(UrdfHandError::Part::Finger, c.follower_finger,
+                            "urdf: joint " + in_quotes(joint_names(parts.fingers[c.follower_finger])[c.follower_joint]) +
+                                " mimics a joint of another finger that mimics in turn: a <mimic> across fingers "
+                                "must name a joint that moves on its own");
   add_palm(parts, *model, palm, reading, Pose::Identity(), -1);
   return parts;
 }

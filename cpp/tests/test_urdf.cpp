@@ -348,7 +348,8 @@ TEST(UrdfErrors, Planar) { EXPECT_MESSAGE(second_joint_error("slab", "planar"), 
 TEST(UrdfErrors, MimicOffThePath) {
   EXPECT_MESSAGE(error_of(robot(link("l1") + link("l2") + joint("j1", "revolute", "palm", "l1") +
                                 joint("j2", "revolute", "l1", "l2", "<mimic joint=\"j9\" multiplier=\"1\"/>"))),
-                 "'j2' mimics joint 'j9', which is not on this finger's palm-to-tip path", "one finger only");
+                 "'j2' mimics joint 'j9', which is on neither this finger's palm-to-tip path",
+                 "nor another listed finger's");
 }
 
 // Couplings the Finger constructor refuses, each naming the joint: a leader off the chain, a leader that

@@ -180,6 +180,22 @@ void wrap_hand(py::module_& m) {
       .def_property_readonly("urdf", &HandModel::urdf)
       .def_property_readonly("palm", &HandModel::palm)
       .def_property_readonly("fingers", &HandModel::fingers)
+      .def_property_readonly("couplings", [](const HandModel& h) {
+        py::list out;
+        for (const FingerCoupling& c : h.couplings()) {
+          py::dict d;
+          d["follower_finger"] = c.follower_finger;
+          d["follower_joint"] = c.follower_joint;
+          d["leader_finger"] = c.leader_finger;
+          d["leader_joint"] = c.leader_joint;
+          d["multiplier"] = c.multiplier;
+          d["offset"] = c.offset;
+          out.append(d);
+        }
+        return out;
+      }, "The <mimic>s across fingers: each a dict of follower_finger, follower_joint, leader_finger, leader_joint "
+         "(indices, from 0; joints among the finger's variables), multiplier and offset: "
+         "q_follower = multiplier * q_leader + offset.")
       .def_property_readonly("tips", [](const HandModel& h) {
         std::vector<std::string> tips;
         for (const auto& s : h.specs()) tips.push_back(s.tip);

@@ -1539,6 +1539,11 @@ class HandModel:
     def contacts(self) -> list:
         ...
     @property
+    def couplings(self) -> list:
+        """
+        The <mimic>s across fingers: each a dict of follower_finger, follower_joint, leader_finger, leader_joint (indices, from 0; joints among the finger's variables), multiplier and offset: q_follower = multiplier * q_leader + offset.
+        """
+    @property
     def disabled_pairs(self) -> int:
         """
         How many link pairs the SRDF disabled (0 without one).

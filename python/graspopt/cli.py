@@ -32,7 +32,7 @@ from .output_files import OutputError, OutputFolder, output_file
 from .progress import ProgressBar
 from .result_json import (clean, evaluation_dict, joint_units, point_dim, reference_json, result_dict, rho_unit,
                           split_per_finger, torque_ratios, write_json_atomic, write_values_csv)
-from .result_json import bracket_json, object_frame_json, refined_json
+from .result_json import actuator_torques, bracket_json, couplings, joint_names, object_frame_json, refined_json
 from .scale_check import scale_warnings
 from .scenario_file import ScenarioError, load_file
 
@@ -270,10 +270,18 @@ def _worst_lines(scenario, ev) -> list[str]:
                     for i, (f, ts, us) in enumerate(zip(scenario.hand.fingers, torques, units)))
     lines = [f"  worst case: pose {pose}, acceleration vertex {a} {_fmt_vec(acc)}, wrench vertex {w} {_fmt_vec(wr)}",
              f"  torques there: {tau}" if mixed else f"  torques there (N·m): {tau}"]
+    names = joint_names(scenario)
+    for c, t in zip(couplings(scenario), actuator_torques(scenario, torques)):
+        lines.append(f"  one actuator drives {names[c['leader_finger']][c['leader_joint']]} and "
+                     f"{names[c['follower_finger']][c['follower_joint']]} (<mimic>, multiplier {c['multiplier']:g}): "
+                     f"τ_leader + {c['multiplier']:g} τ_follower = {t:+.4f} "
+                     f"{joint_units(scenario)[c['leader_finger']][c['leader_joint']]}")
     ratios = torque_ratios(scenario, torques)
     if ratios is not None:
+        followers = {(c["follower_finger"], c["follower_joint"]) for c in couplings(scenario)}
         lines.append("  |τ| / τ_max there: " + "; ".join(
-            f"{f.name or i + 1}: " + ", ".join("no limit" if r is None else f"{r:.4f}" for r in rs)
+            f"{f.name or i + 1}: " + ", ".join("its leader's actuator" if (i, k) in followers else
+                                               "no limit" if r is None else f"{r:.4f}" for k, r in enumerate(rs))
             for i, (f, rs) in enumerate(zip(scenario.hand.fingers, ratios))))
     return lines
 

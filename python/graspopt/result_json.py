@@ -84,12 +84,40 @@ def rho_unit(scenario) -> str:
 
 
 def torque_ratios(scenario, torques) -> Optional[list[list[Optional[float]]]]:
-    """|τ_k| / τ_max,k per finger (None for a joint without a limit); None when no joint has one."""
+    """|τ_k| / τ_max,k per finger (None for a joint without a limit); None when no joint has one. A joint another
+    finger's joint drives (a coupling across fingers) has no actuator of its own: None; its leader's ratio is its
+    actuator's, |τ_leader + multiplier τ_follower| / τ_max,leader (what the vertex LP bounds)."""
     limits = [np.asarray(f.effort_limits, dtype=float) for f in scenario.hand.fingers]
     if not any(np.isfinite(lim).any() for lim in limits):
         return None
-    return [[_num(abs(t) / m) if math.isfinite(m) else None for t, m in zip(ts, lim)]
-            for ts, lim in zip(torques, limits)]
+    actuated = [np.array(ts, dtype=float) for ts in torques]
+    for c, torque in zip(couplings(scenario), actuator_torques(scenario, torques)):
+        actuated[c["leader_finger"]][c["leader_joint"]] = torque
+        actuated[c["follower_finger"]][c["follower_joint"]] = math.nan
+    return [[_num(abs(t) / m) if math.isfinite(m) and math.isfinite(t) else None for t, m in zip(ts, lim)]
+            for ts, lim in zip(actuated, limits)]
+
+
+def couplings(scenario) -> list[dict]:
+    """The hand's joints that another finger's joint drives (a URDF <mimic> across fingers, HandModel.couplings:
+    q_follower = multiplier q_leader + offset); [] for a hand without any."""
+    return list(scenario.hand.urdf.couplings) if scenario.hand.urdf is not None else []
+
+
+def actuator_torques(scenario, torques) -> list[float]:
+    """Per coupling across fingers, its one actuator's torque τ_leader + multiplier τ_follower (virtual work: what
+    the vertex LP bounds in place of the two joints' own), from the joint torques per finger."""
+    return [float(torques[c["leader_finger"]][c["leader_joint"]] +
+                  c["multiplier"] * torques[c["follower_finger"]][c["follower_joint"]]) for c in couplings(scenario)]
+
+
+def couplings_json(scenario) -> list[dict]:
+    """result.json's `optimum.couplings`: each coupling across fingers by finger index and joint name."""
+    names = joint_names(scenario)
+    joint = lambda finger, k: {"finger": int(finger), "joint": names[finger][k]}  # noqa: E731
+    return [{"follower": joint(c["follower_finger"], c["follower_joint"]),
+             "leader": joint(c["leader_finger"], c["leader_joint"]),
+             "multiplier": _num(c["multiplier"]), "offset": _num(c["offset"])} for c in couplings(scenario)]
 
 
 def split_per_finger(scenario, evaluation):
@@ -158,6 +186,7 @@ def optimum_json(scenario, ev) -> dict:
         "enveloped_vertices": envelops,
         "epsilon_quality": epsilon_quality(scenario, ev),
         **palm_json(scenario, ev.candidate),
+        **({"couplings": couplings_json(scenario)} if couplings(scenario) else {}),
     }
 
 
@@ -218,6 +247,8 @@ def worst_json(scenario, ev) -> dict:
     ratios = torque_ratios(scenario, torques)
     if ratios is not None:  # only where limits are given: the paper's files stay as they were
         out["torque_ratios"] = ratios
+    if couplings(scenario):  # one actuator per coupling across fingers: its torque, which ρ bounds
+        out["actuator_torques"] = [_num(t) for t in actuator_torques(scenario, torques)]
     return out
 
 

@@ -60,5 +60,7 @@ std::string rejection_detail(const Scenario& scenario, Rejection rule, int finge
 std::string link_object_detail(const Scenario& scenario, const FingerTrack& track);
 /// \brief The detail of a rejected track: link_object_detail, or rejection_detail by its rule.
 std::string rejection_detail(const Scenario& scenario, const FingerTrack& track);
+/// \brief Of fingers rejected as coupled_joints: which joint, where, its value and the coupling's, in words.
+std::string coupling_detail(const Scenario& scenario, const std::vector<const FingerTrack*>& fingers);
 
 }  // namespace graspopt

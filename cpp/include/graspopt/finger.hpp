@@ -41,6 +41,22 @@ struct JointCoupling {
   double offset = 0.0;
 };
 
+/// \brief A joint of one finger driven by a joint of another finger: a URDF
+/// <mimic> across fingers, as a parallel-jaw gripper's two jaws on one
+/// actuator (docs/decisions.md, "Prismatic and coupled joints"). Joints are
+/// indices into each finger's independent joints (its variables):
+/// q_follower = multiplier · q_leader + offset. Step 1 keeps only candidates
+/// whose fingers satisfy it; the vertex LP bounds the actuator's torque
+/// τ_leader + multiplier · τ_follower (virtual work) in place of the two.
+struct FingerCoupling {
+  int follower_finger = -1, follower_joint = -1;
+  int leader_finger = -1, leader_joint = -1;
+  double multiplier = 1.0;
+  double offset = 0.0;
+};
+/// How far (joint units: rad or m) step 1 lets a follower's joint be from multiplier · q_leader + offset.
+inline constexpr double kCouplingTolerance = 1e-6;
+
 /// \brief One link of a finger and the revolute joint at its start.
 /// Vectors are in the link frame: the frame of the link's parent end,
 /// rotated by the joint angle about `axis`.

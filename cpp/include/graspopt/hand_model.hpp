@@ -56,6 +56,8 @@ class HandModel {
   const std::vector<Finger>& fingers() const { return fingers_; }
   const std::vector<FingerSpec>& specs() const { return specs_; }
   const HandGeometry& geometry() const { return geometry_; }
+  /// The joints of one finger that a joint of another drives (a <mimic> across fingers).
+  const std::vector<FingerCoupling>& couplings() const { return couplings_; }
   /// The contact's shape of finger i: an index into geometry().links[i].back()
   /// (the last link's shapes, the tip link's and those fixed with it), or −1
   /// when that link has no shapes. The only shape of the finger allowed to
@@ -107,6 +109,7 @@ class HandModel {
   std::vector<FingerSpec> specs_;
   std::vector<Finger> fingers_;
   HandGeometry geometry_;
+  std::vector<FingerCoupling> couplings_;
   std::vector<GeneralIk> ik_;
   std::vector<int> contact_shapes_;
 };

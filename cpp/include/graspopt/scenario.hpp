@@ -28,6 +28,9 @@ struct Hand {
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> base_segments;
   /// The URDF hand the fingers come from (`[hand] urdf = ...`); null for a hand of links.
   std::shared_ptr<const HandModel> urdf;
+  /// The joints of one finger that another finger's joint drives (the URDF's <mimic>s across fingers,
+  /// HandModel::couplings); none for a hand of links.
+  const std::vector<FingerCoupling>& couplings() const;
 };
 
 /// \brief A vertex of the REFS and the gravity it counteracts: the fingers'

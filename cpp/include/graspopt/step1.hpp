@@ -16,6 +16,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace graspopt {
@@ -30,6 +31,7 @@ enum class Rejection {
   ContactChange,  ///< a finger's contacts differ from those at B_r
   FingerPalm,     ///< a URDF finger's collision shapes touch the palm's, or its own links' two or more joints apart
   Obstacle,       ///< the palm or a finger touches one of the scene's obstacles (Scenario::obstacles)
+  CoupledJoints,  ///< a joint driven by another finger's (FingerCoupling) is not where the coupling puts it
   FingerFinger,   ///< two fingers touch (keep last: kRejectionKinds counts up to it)
 };
 constexpr size_t kRejectionKinds = static_cast<size_t>(Rejection::FingerFinger) + 1;
@@ -90,6 +92,11 @@ class Step1 {
                             FingerTrack& track) const = 0;
   /// Do the fingers stay clear of each other at B_r and every pose?
   virtual bool fingers_clear(const std::vector<const FingerTrack*>& fingers) const = 0;
+  /// Do the fingers' joints keep the hand's couplings across fingers (Hand::couplings, to
+  /// kCouplingTolerance) at B_r and every pose? True for a hand without any.
+  bool couplings_hold(const std::vector<const FingerTrack*>& fingers) const;
+  /// What the fingers of a candidate break together: CoupledJoints, FingerFinger, or None.
+  Rejection fingers_rejection(const std::vector<const FingerTrack*>& fingers) const;
   /// Add the mechanics (FingerState: M_r, g_r basis, contacts, J) at B_r
   /// and every pose, and the LP blocks at every pose, to a feasible track.
   virtual void add_mechanics(FingerWorkspace& ws, FingerTrack& track) const = 0;
@@ -103,7 +110,24 @@ class Step1 {
   /// The first step-1 rule a candidate breaks (Rejection::None if feasible),
   /// given its base's verdict (base_rejection) and its fingers' tracks.
   Rejection check_candidate(Rejection base, const std::vector<const FingerTrack*>& fingers) const;
+
+ protected:
+  explicit Step1(std::vector<FingerCoupling> couplings) : couplings_(std::move(couplings)) {}
+
+ private:
+  std::vector<FingerCoupling> couplings_;  // the hand's couplings across fingers
 };
+
+/// \brief Where a candidate's fingers break a coupling across fingers: which
+/// (an index into the couplings), at which pose (−1: B_r), the follower's
+/// joint value and the value the coupling wants (rad or m).
+struct BrokenCoupling {
+  int coupling = -1, pose = -1;
+  double value = 0.0, wanted = 0.0;
+};
+/// The first coupling the tracks (one per finger, in finger order) break, at B_r then pose by pose; none: nullopt.
+std::optional<BrokenCoupling> broken_coupling(const std::vector<FingerCoupling>& couplings,
+                                              const std::vector<const FingerTrack*>& fingers);
 
 /// \brief The step 1 of the scenario's kind (it must outlive the result).
 /// Throws std::invalid_argument when no kind of step 1 takes the scenario.

@@ -59,6 +59,7 @@ class Subproblem1Workspace {
   std::vector<char> built_;
   std::vector<Eigen::MatrixXd> object_inertia_;  // M_B of the scenario at each pose (hand frame)
   Eigen::VectorXd torque_limits_;             // the objective's τ_max per joint (empty: max_k |τ_k|)
+  std::vector<SharedActuator> shared_;        // the hand's actuators that drive two joints
   const Scenario* prepared_for_ = nullptr;     // the scenario both belong to
   std::vector<const FingerLpBlocks*> blocks_;  // scratch of at()
 };

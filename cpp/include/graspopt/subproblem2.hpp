@@ -43,6 +43,18 @@ struct FingerState {
 FingerState finger_state(Space space, const Finger& finger, FingerWorkspace& ws, const Pose& base,
                          const Eigen::VectorXd& q, const std::vector<Contact>& contacts);
 
+/// \brief One actuator driving two joints of a grasp (a FingerCoupling,
+/// joints numbered over the whole grasp, fingers in order): the LP bounds its
+/// torque τ_leader + multiplier · τ_follower (virtual work) in place of the
+/// two joints' own, and ties q̈_follower = multiplier · q̈_leader.
+struct SharedActuator {
+  int leader = -1, follower = -1;
+  double multiplier = 1.0;
+};
+/// The couplings across fingers of a hand as SharedActuators of a grasp by all of `fingers`, in order.
+std::vector<SharedActuator> shared_actuators(const std::vector<Finger>& fingers,
+                                             const std::vector<FingerCoupling>& couplings);
+
 /// \brief A grasp at one pose: the matrices of eq. (8)-(9).
 struct GraspInstance {
   Space space = Space::Planar;
@@ -56,6 +68,7 @@ struct GraspInstance {
   Eigen::MatrixXd object_inertia;   ///< M_B, D × D
   /// τ_max per joint (M) for the objective max_k |τ_k| / τ_max,k; empty: max_k |τ_k|.
   Eigen::VectorXd torque_limits;
+  std::vector<SharedActuator> shared;  ///< actuators that drive two joints (none: one per joint)
   int total_joints() const { return static_cast<int>(inertia.rows()); }
 };
 
@@ -161,8 +174,11 @@ class VertexLp {
   /// storage kept from the last prepare, so a search reuses it) and M_B.
   /// \param[in] torque_limits τ_max per joint (all fingers, in order) to
   ///   minimise max_k |τ_k| / τ_max,k; empty (the default): max_k |τ_k|.
+  /// \param[in] shared actuators that drive two joints: their torque bounded (with the leader's
+  ///   limit) in place of the two joints' own.
   void prepare(Space space, const std::vector<const FingerLpBlocks*>& fingers, const Eigen::MatrixXd& object_inertia,
-               const Eigen::VectorXd& torque_limits = Eigen::VectorXd());
+               const Eigen::VectorXd& torque_limits = Eigen::VectorXd(),
+               const std::vector<SharedActuator>& shared = {});
   /// \brief Solve at one vertex. Warm-starts from the previous solve.
   /// \param[in] acceleration r̈_d (D)
   /// \param[in] wrench w_d (D)
@@ -202,6 +218,7 @@ class VertexLp {
 
  private:
   void form_output(VertexResult& r) const;  // τ, f, q̈ from x_ and this solve's scratch
+  VertexStatus load_shared_rhs();           // load_rhs's part for the shared actuators
   // Where finger i's pieces sit: its joints and rows in the full q̈ and
   // J q̈ = Gᵀ r̈_d, its λ among the generators, and (when not determined)
   // its q̈ columns and rows in the LP.
@@ -216,6 +233,8 @@ class VertexLp {
   int finger_count_ = 0;                 // fingers_ may hold more, kept for their storage
   std::vector<FingerLpBlocks> fingers_;
   std::vector<Place> place_;
+  std::vector<SharedActuator> shared_;
+  std::vector<int> tie_rows_;  // per shared actuator: its q̈ row in A_eq, or −1 when both joints are determined
   Eigen::MatrixXd object_inertia_;  // M_B
   // Scratch of one solve.
   Eigen::VectorXd kinematic_, gravity_torque_, qdd_, held_;

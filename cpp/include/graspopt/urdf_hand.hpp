@@ -74,6 +74,9 @@ class UrdfHandError : public std::invalid_argument {
 struct UrdfHandParts {
   std::vector<Finger> fingers;
   HandGeometry geometry;  ///< link names are the URDF links moved by each joint
+  /// The <mimic>s between two listed fingers of one URDF (a parallel gripper's); the follower is a
+  /// variable of its finger, tied to the leader by step 1 and the vertex LP.
+  std::vector<FingerCoupling> couplings;
 };
 
 /// \brief load_urdf_fingers plus every <collision> (box, sphere, cylinder,

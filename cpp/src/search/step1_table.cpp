@@ -47,10 +47,11 @@ struct TupleVisitor {
       }
       tracks[i] = table.track(base, i, p);
       if (i + 1 == table.fingers()) {
-        if (table.step1().fingers_clear(tracks))
+        const Rejection r = table.step1().fingers_rejection(tracks);
+        if (r == Rejection::None)
           out.feasible.push_back(base * table.per_base() + next);
         else
-          ++out.rejected[static_cast<size_t>(Rejection::FingerFinger)];
+          ++out.rejected[static_cast<size_t>(r)];
         ++next;
       } else {
         taken[p] = 1;
@@ -189,7 +190,7 @@ void Step1Table::listed_candidates(const std::vector<long>& list, Workers& worke
           r = rejection(static_cast<int>(b), k, p[k]);
           f[k] = track(static_cast<int>(b), k, p[k]);
         }
-        if (r == Rejection::None && !step1_.fingers_clear(f)) r = Rejection::FingerFinger;
+        if (r == Rejection::None) r = step1_.fingers_rejection(f);
       }
       if (r == Rejection::None)
         out.feasible.push_back(c);
