@@ -52,6 +52,7 @@ set(GRASPOPT_SOURCES
 )
 
 add_library(graspopt ${GRASPOPT_SOURCES})
+set_target_properties(graspopt PROPERTIES UNITY_BUILD ${GRASPOPT_UNITY_BUILD})
 add_library(graspopt::graspopt ALIAS graspopt)
 # In a wheel (scikit-build-core) the library, its headers and its CMake package go under the Python package
 # (graspopt/lib, graspopt/include), not into site-packages' root; `python -m graspopt --cmakedir` names the

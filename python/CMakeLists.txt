@@ -15,6 +15,7 @@ python_add_library(_core MODULE
   bindings/wrap_hand.cpp
   bindings/wrap_refine.cpp
   WITH_SOABI)
+set_target_properties(_core PROPERTIES UNITY_BUILD ${GRASPOPT_UNITY_BUILD})  # CMakeLists.txt: GRASPOPT_UNITY_BUILD
 target_link_libraries(_core PRIVATE graspopt::graspopt pybind11::headers)
 target_compile_definitions(_core PRIVATE GRASPOPT_VERSION="${PROJECT_VERSION}")
 install(TARGETS _core DESTINATION graspopt)

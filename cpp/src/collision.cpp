@@ -26,7 +26,6 @@
 namespace graspopt {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 void require_size(double value, const char* shape, const char* what) {
   if (!(std::isfinite(value) && value > 0.0))

@@ -86,7 +86,6 @@ Eigen::MatrixXd friction_cone_generators(Space space, const Eigen::Vector3d& nor
     return E;
   }
   if (sides < 3) throw std::invalid_argument("sides: a friction pyramid needs at least 3 sides, got " + std::to_string(sides));
-  constexpr double kPi = 3.141592653589793238462643383279502884;
   // Inscribed: edges on the cone, at 2πk/m. Circumscribed: faces tangent to
   // it at 2πk/m, so its edges sit at (2k+1)π/m and reach μ / cos(π/m). Both
   // kinds are then nested as m doubles (4 ⊂ 8 ⊂ 16 …, or ⊃), so each side of

@@ -18,8 +18,6 @@
 namespace graspopt {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPi = 3.141592653589793238462643383279502884;
 // A planar finger's target this far off its plane is unreachable (m), as in the closed form.
 constexpr double kPlaneTolerance = 1e-9;
 // A start that ends with ‖Jᵀ r̂‖ below this (m, the rate the error can still

@@ -17,7 +17,6 @@ namespace {
 
 std::string spec_field(size_t i, const std::string& key) { return "fingers[" + std::to_string(i) + "]." + key; }
 
-std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
 // The contact's shape of one finger (TipContact::shape): an index into the
 // last link's shapes, or -1 when it has none.
@@ -31,7 +30,7 @@ int choose_contact_shape(const Finger& finger, const std::vector<Shape>& last, c
         ++count;
         if (last[m].source().index == *k) return static_cast<int>(m);
       }
-      throw FieldError(field, "the tip link " + quoted(spec.tip) + " has no <collision> element " + std::to_string(*k) +
+      throw FieldError(field, "the tip link " + in_quotes(spec.tip) + " has no <collision> element " + std::to_string(*k) +
                                   " (it has " + std::to_string(count) + ", counted from 0 in the URDF's order)");
     }
     const std::string& name = std::get<std::string>(*spec.contact.shape);
@@ -40,13 +39,13 @@ int choose_contact_shape(const Finger& finger, const std::vector<Shape>& last, c
     for (size_t m = 0; m < last.size(); ++m) {
       if (last[m].source().name != name) continue;
       if (found >= 0)
-        throw FieldError(field, "two <collision> elements named " + quoted(name) + " (links " +
-                                    quoted(last[found].source().link) + " and " + quoted(last[m].source().link) +
+        throw FieldError(field, "two <collision> elements named " + in_quotes(name) + " (links " +
+                                    in_quotes(last[found].source().link) + " and " + in_quotes(last[m].source().link) +
                                     "): give the tip link's element by its index instead");
       found = static_cast<int>(m);
     }
     if (found < 0)
-      throw FieldError(field, "no <collision name=" + quoted(name) + "> on the tip link " + quoted(spec.tip) +
+      throw FieldError(field, "no <collision name=" + in_quotes(name) + "> on the tip link " + in_quotes(spec.tip) +
                                   " or a link fixed to it");
     return found;
   }
@@ -209,12 +208,12 @@ HandModel load_hand(const std::vector<UrdfFingerSource>& sources, std::vector<Fi
   for (size_t i = 0; i < fingers.size(); ++i) {
     if (fingers[i].tip.empty()) fingers[i].tip = sources[i].tip;
     if (fingers[i].tip != sources[i].tip)
-      throw FieldError(spec_field(i, "tip"), "the spec's tip " + quoted(fingers[i].tip) + " is not its source's " +
-                                                 quoted(sources[i].tip));
+      throw FieldError(spec_field(i, "tip"), "the spec's tip " + in_quotes(fingers[i].tip) + " is not its source's " +
+                                                 in_quotes(sources[i].tip));
     const std::string name = fingers[i].name.empty() ? fingers[i].tip : fingers[i].name;
     for (size_t k = 0; k < i; ++k)
       if ((fingers[k].name.empty() ? fingers[k].tip : fingers[k].name) == name)
-        throw FieldError(spec_field(i, "name"), "finger " + std::to_string(k + 1) + " is named " + quoted(name) +
+        throw FieldError(spec_field(i, "name"), "finger " + std::to_string(k + 1) + " is named " + in_quotes(name) +
                                                     " too: name each finger apart (copies of one URDF share their "
                                                     "tip link's name, and outputs call a finger by its name)");
   }
@@ -233,7 +232,7 @@ std::string xml_unescape(const std::string& s, const std::string& where) {
       continue;
     }
     const size_t end = s.find(';', i);
-    if (end == std::string::npos) throw SrdfError(where + ": an '&' without ';' in " + quoted(s));
+    if (end == std::string::npos) throw SrdfError(where + ": an '&' without ';' in " + in_quotes(s));
     const std::string name = s.substr(i + 1, end - i - 1);
     if (name == "amp") out += '&';
     else if (name == "lt") out += '<';
@@ -289,13 +288,13 @@ DisabledPairs srdf_disabled_pairs_from_string(const std::string& xml) {
       while (i < close && xml[i] != '=' && !std::isspace(static_cast<unsigned char>(xml[i]))) ++i;
       const std::string name = xml.substr(name_start, i - name_start);
       while (i < close && std::isspace(static_cast<unsigned char>(xml[i]))) ++i;
-      if (i >= close || xml[i] != '=') throw SrdfError(where + ": attribute " + quoted(name) + " has no value");
+      if (i >= close || xml[i] != '=') throw SrdfError(where + ": attribute " + in_quotes(name) + " has no value");
       ++i;
       while (i < close && std::isspace(static_cast<unsigned char>(xml[i]))) ++i;
-      if (i >= close || (xml[i] != '"' && xml[i] != '\'')) throw SrdfError(where + ": attribute " + quoted(name) + "'s value is not quoted");
+      if (i >= close || (xml[i] != '"' && xml[i] != '\'')) throw SrdfError(where + ": attribute " + in_quotes(name) + "'s value is not quoted");
       const char q = xml[i];
       const size_t value_end = xml.find(q, i + 1);
-      if (value_end == std::string::npos || value_end > close) throw SrdfError(where + ": attribute " + quoted(name) + " is not closed");
+      if (value_end == std::string::npos || value_end > close) throw SrdfError(where + ": attribute " + in_quotes(name) + " is not closed");
       const std::string value = xml_unescape(xml.substr(i + 1, value_end - i - 1), where);
       if (name == "link1") link1 = value, has1 = true;
       if (name == "link2") link2 = value, has2 = true;
@@ -315,12 +314,12 @@ DisabledPairs read_srdf_disabled_pairs(const std::string& path) {
   try {
     text = internal::read_input_file(path, kMaxSrdfFileBytes, "an SRDF file");
   } catch (const internal::InputFileError& e) {
-    throw SrdfError("srdf: cannot open file " + quoted(path) + ": " + e.what());
+    throw SrdfError("srdf: cannot open file " + in_quotes(path) + ": " + e.what());
   }
   try {
     return srdf_disabled_pairs_from_string(text);
   } catch (const SrdfError& e) {
-    throw SrdfError(std::string(e.what()).replace(0, 6, "srdf: file " + quoted(path) + ":"));
+    throw SrdfError(std::string(e.what()).replace(0, 6, "srdf: file " + in_quotes(path) + ":"));
   }
 }
 

@@ -9,7 +9,6 @@
 namespace graspopt {
 namespace {
 
-constexpr double kPi = 3.141592653589793238462643383279502884;
 // |cos| of the elbow beyond 1 by this much is still reachable (rounding).
 constexpr double kReachTolerance = 1e-12;
 // A target farther than this from the finger's plane is unreachable (m).

@@ -17,7 +17,6 @@ namespace geometry {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct Interval {
   double lo = kInf, hi = -kInf;

@@ -30,7 +30,6 @@ namespace graspopt {
 // ------------------------------------------------------------------------------------------- expressions
 namespace {
 
-constexpr double kPi = 3.141592653589793;  // math.pi
 
 /// Recursive descent over Python's grammar for + - * / (unary signs bind
 /// tighter than * and /), floats throughout, as the Python reader's ast walk did.

@@ -24,7 +24,6 @@ namespace graspopt {
 
 namespace {
 
-constexpr double kPi = 3.141592653589793238462643383279502884;
 
 std::string index_text(int i) { return std::to_string(i); }
 

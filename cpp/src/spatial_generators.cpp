@@ -9,7 +9,6 @@ namespace graspopt {
 
 namespace {
 
-constexpr double kPi = 3.141592653589793238462643383279502884;
 
 Eigen::Vector3d unit_axis(const Eigen::Vector3d& axis, const std::string& name) {
   check::finite(axis, name);

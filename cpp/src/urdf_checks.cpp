@@ -1,5 +1,6 @@
 #include "urdf_checks.hpp"
 
+#include "graspopt/errors.hpp"
 #include "graspopt/urdf_hand.hpp"
 
 #include <tinyxml.h>
@@ -284,7 +285,6 @@ class Scanner {
 // ---------------------------------------------------------------------------------------------
 // The numbers graspopt uses, read as urdfdom reads them (urdf::strToDouble, urdf::Vector3::init).
 
-std::string quoted(const std::string& s) { return "'" + s + "'"; }
 std::string shown(const char* value) {
   const std::string v(value);
   return v.size() <= 40 ? v : v.substr(0, 40) + "...";
@@ -355,7 +355,7 @@ void origin(const TiXmlElement& parent, const std::string& owner) {
 void check_link(const TiXmlElement& link, UrdfLinkCounts& counts) {
   const char* name = link.Attribute("name");
   if (!name) refuse(link, "a <link>", "it has no name attribute");
-  const std::string owner = "link " + quoted(name);
+  const std::string owner = "link " + in_quotes(name);
   if (const TiXmlElement* in = link.FirstChildElement("inertial")) {
     const std::string where = owner + " <inertial>";
     origin(*in, where);
@@ -402,7 +402,7 @@ struct JointEdge {
 void check_joint(const TiXmlElement& joint, std::vector<JointEdge>& edges) {
   const char* name = joint.Attribute("name");
   if (!name) refuse(joint, "a <joint>", "it has no name attribute");
-  const std::string owner = "joint " + quoted(name);
+  const std::string owner = "joint " + in_quotes(name);
   origin(joint, owner);
   if (const TiXmlElement* axis = joint.FirstChildElement("axis")) vector3(*axis, "xyz", owner, false);
   const TiXmlElement* limit = joint.FirstChildElement("limit");
@@ -426,13 +426,13 @@ void check_tree(const std::vector<JointEdge>& edges) {
   std::map<std::string, const JointEdge*> parent_of;  // child link -> its joint
   for (const JointEdge& j : edges) {
     if (j.parent.empty() || j.child.empty()) continue;  // urdfdom refuses it, naming the joint
-    const Where where{j.line, "joint " + quoted(j.name)};
+    const Where where{j.line, "joint " + in_quotes(j.name)};
     if (j.parent == j.child)
-      throw UrdfTextError(where.message("link " + quoted(j.child) + " is both its parent and its child"));
+      throw UrdfTextError(where.message("link " + in_quotes(j.child) + " is both its parent and its child"));
     const auto [it, inserted] = parent_of.emplace(j.child, &j);
     if (!inserted)
-      throw UrdfTextError(where.message("link " + quoted(j.child) + " is already the child of joint " +
-                                        quoted(it->second->name) + ": in a URDF each link has one parent"));
+      throw UrdfTextError(where.message("link " + in_quotes(j.child) + " is already the child of joint " +
+                                        in_quotes(it->second->name) + ": in a URDF each link has one parent"));
   }
   constexpr int kFollowing = -1;
   std::map<std::string, int> depth;  // joints between a link and its tree's root
@@ -451,9 +451,9 @@ void check_tree(const std::vector<JointEdge>& edges) {
         // A cycle: the joints from `link` round to it.
         std::string joints;
         const auto first = std::find_if(path.begin(), path.end(), [&](const std::string* l) { return *l == *link; });
-        for (auto l = first; l != path.end(); ++l) joints += (joints.empty() ? "" : ", ") + quoted(parent_of.at(**l)->name);
+        for (auto l = first; l != path.end(); ++l) joints += (joints.empty() ? "" : ", ") + in_quotes(parent_of.at(**l)->name);
         throw UrdfTextError("line " + std::to_string(parent_of.at(**first)->line) + ": joints " + joints +
-                            " form a cycle (link " + quoted(*link) + " is its own ancestor): a URDF is a tree");
+                            " form a cycle (link " + in_quotes(*link) + " is its own ancestor): a URDF is a tree");
       }
       const auto up = parent_of.find(*link);
       if (up == parent_of.end()) {  // a root
@@ -468,8 +468,8 @@ void check_tree(const std::vector<JointEdge>& edges) {
       depth[**l] = ++base;
       if (base > kMaxUrdfChainJoints) {
         const JointEdge& j = *parent_of.at(**l);
-        throw UrdfTextError(Where{j.line, "joint " + quoted(j.name)}.message(
-            "its child link " + quoted(**l) + " is more than " + std::to_string(kMaxUrdfChainJoints) +
+        throw UrdfTextError(Where{j.line, "joint " + in_quotes(j.name)}.message(
+            "its child link " + in_quotes(**l) + " is more than " + std::to_string(kMaxUrdfChainJoints) +
             " joints below the root of its tree: chains that long are refused"));
       }
     }
@@ -507,7 +507,7 @@ void check_urdf_model(const UrdfLinkCounts& counts, const urdf::ModelInterface& 
   for (const auto& [name, collisions] : counts) {
     const urdf::LinkConstSharedPtr link = model.getLink(name);
     if (link && link->collision_array.size() != collisions)
-      throw UrdfTextError("link " + quoted(name) + ": urdfdom could not read one of its <visual> or <collision> elements " +
+      throw UrdfTextError("link " + in_quotes(name) + ": urdfdom could not read one of its <visual> or <collision> elements " +
                           "(its message is on stderr) and kept " + std::to_string(link->collision_array.size()) +
                           " of its " + std::to_string(collisions) + " <collision> shapes");
   }

@@ -1,6 +1,7 @@
 #include "graspopt/urdf_hand.hpp"
 
 #include "graspopt/collision.hpp"
+#include "graspopt/errors.hpp"
 #include "input_file.hpp"
 #include "urdf_checks.hpp"
 
@@ -19,11 +20,9 @@
 namespace graspopt {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument("urdf: " + what); }
 
-std::string in_quotes(const std::string& s) { return "'" + s + "'"; }
 
 Pose to_pose(const urdf::Pose& p) {
   double x, y, z, w;

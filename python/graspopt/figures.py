@@ -31,8 +31,8 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import FancyArrowPatch, Patch, Polygon, Rectangle  # noqa: E402
 
 from . import _core  # noqa: E402
-from .result_json import (clean as _clean, joint_units, point_dim, ratio_objective, rho_unit,  # noqa: E402
-                          split_per_finger)
+from .result_json import (actuator_torques, clean as _clean, couplings, joint_names, joint_units,  # noqa: E402
+                          point_dim, ratio_objective, rho_unit, split_per_finger)
 from .scenario_file import as_loaded  # noqa: E402
 
 FINGER_COLOURS = ["tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink"]
@@ -474,12 +474,26 @@ def _nice(x: float) -> float:
     return max(m * e for m in (1, 2, 5) if m * e <= x * (1 + 1e-12))
 
 
+def actuator_bars(scenario, torques) -> list:
+    """The shared actuators' bars of torque_bars: per coupling across fingers (a <mimic> between two fingers'
+    joints, one actuator), its label and its torque τ_leader + m τ_follower, which ρ bounds; [] for a hand
+    without (docs/decisions.md, "Prismatic and coupled joints")."""
+    names = joint_names(scenario)
+    ratio = ratio_objective(scenario)
+    return [(f"actuator\n{names[c['leader_finger']][c['leader_joint']]}\n+ {c['multiplier']:g} × "
+             f"{names[c['follower_finger']][c['follower_joint']]}",
+             t / scenario.hand.fingers[c["leader_finger"]].effort_limits[c["leader_joint"]] if ratio else t)
+            for c, t in zip(couplings(scenario), actuator_torques(scenario, torques))]
+
+
 def torque_bars(ax, finger_names, torques, rho: float, sym: str, where: str, limits=None, legend_loc="lower right",
-                units=None):
+                units=None, actuators=()):
     """The joint torques at the worst case as bars, one colour per finger, ±ρ
     dashed. torques: per finger, its joints' τ (N·m; a prismatic joint's force, N); units: per finger, per joint,
     "N·m" or "N" (None: all N·m); limits (per finger, per
-    joint τ_max) when the objective is the ratio: then the bars are τ_k / τ_max,k; where: the worst pose's name.
+    joint τ_max) when the objective is the ratio: then the bars are τ_k / τ_max,k; where: the worst pose's name;
+    actuators: (label, torque) of each actuator that drives two fingers' joints (actuator_bars), a grey bar after
+    the joints' (its joints' own bars are what it adds up; ±ρ bounds it, not them).
     Shared by the planar worst_case.png and the spatial grasp.png (figures3d)."""
     ratio = limits is not None
     units = units if units is not None else [["N·m"] * len(ts) for ts in torques]
@@ -493,11 +507,15 @@ def torque_bars(ax, finger_names, torques, rho: float, sym: str, where: str, lim
                           + (f"\nτ_max {limits[i][j]:g} {unit}" if ratio else ""))
             vals.append(t / limits[i][j] if ratio else t)
             cols.append(_colour(i))
+    for label, value in actuators:
+        labels.append(label)
+        vals.append(value)
+        cols.append("0.45")
     ax.bar(range(len(vals)), vals, color=cols)
     grouped = len(vals) > 6  # many joints: number them under each bar, the finger's name once beneath its group
     if grouped:
         labels = [f"{j + 1}" + (" [N]" if mixed and not ratio and units[i][j] == "N" else "")
-                  for i, ts in enumerate(torques) for j in range(len(ts))]
+                  for i, ts in enumerate(torques) for j in range(len(ts))] + ["act."] * len(actuators)
     for k, v in enumerate(vals):
         label = f"{v:+.3f}"
         ax.annotate("0" if label in ("+0.000", "-0.000") else label, (k, v), xytext=(0, 3 if v >= 0 else -3), textcoords="offset points", ha="center",
@@ -544,7 +562,7 @@ def draw_worst_case(loaded, ev, rho: Optional[float] = None):
     limits = ([np.asarray(sc.hand.fingers[i].effort_limits, dtype=float) for i in range(len(torques))]
               if ratio_objective(sc) else None)
     torque_bars(a0, [_finger_name(sc, i) for i in range(len(torques))], torques, rho, sym, f"pose {pose}", limits,
-                units=joint_units(sc))
+                units=joint_units(sc), actuators=actuator_bars(sc, torques))
 
     markers = _draw_grasp(a1, sc, ev, pose, contacts=False)
     verts = np.asarray(sc.object.placed_vertices(sc.poses[pose]))[:, :2]

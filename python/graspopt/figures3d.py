@@ -38,7 +38,7 @@ from matplotlib.patches import Patch  # noqa: E402
 from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
 from . import _core  # noqa: E402
-from .figures import CONTACT_COLOUR, DPI, FINGER_COLOURS, _nice, _num, torque_bars  # noqa: E402
+from .figures import CONTACT_COLOUR, DPI, FINGER_COLOURS, _nice, _num, actuator_bars, torque_bars  # noqa: E402
 from .result_json import joint_units, rho_unit  # noqa: E402
 from .scenario_file import as_loaded  # noqa: E402
 
@@ -93,6 +93,7 @@ class SpatialScene:
     torques: Optional[list] = None         # at the worst case: per finger, (joints,) N·m (a prismatic joint's N)
     rho: Optional[float] = None            # the objective's value (in rho_unit)
     torque_units: Optional[list] = None    # per finger, per joint: "N·m", or "N" for a prismatic joint; None: all N·m
+    actuators: Optional[list] = None       # (label, torque) per actuator that drives two fingers' joints
     rho_unit: str = "N·m"                  # ρ's unit: "N" for a hand of prismatic joints, "N or N·m" for both
     hand_note: str = ""                    # e.g. "links approximated by capsules"
     obstacles: Optional[list] = None       # [pose] → list of (mesh (V, T) in the world, "plane" | "box" | "mesh")
@@ -533,7 +534,7 @@ def draw_grasp(scene: SpatialScene):
         ax = fig.add_subplot(gs[-1])
         torque_bars(ax, [scene.finger_name(i) for i in range(len(scene.torques))], scene.torques, scene.rho, "ρ",
                     scene.pose_name(scene.worst_pose), legend_loc="best",  # clear of the bars' value labels
-                    units=scene.torque_units)
+                    units=scene.torque_units, actuators=scene.actuators or ())
     handles = [Patch(facecolor=mcolors.to_rgba(OBJECT_COLOUR, 0.45), edgecolor=(0.35, 0.25, 0.1), label="object")]
     handles += [Patch(facecolor=finger_colour(i), label=scene.finger_name(i)) for i in range(scene.finger_count)]
     if any(scene.palm):
@@ -659,6 +660,7 @@ def scene_from_evaluation(scenario, ev, name: Optional[str] = None, sides: int =
         finger_names=[f.name or f"finger {i + 1}" for i, f in enumerate(scenario.hand.fingers)],
         pose_names=["B_r"] + [f"pose {p}" for p in range(len(poses) - 1)],
         torques=[list(t) for t in torques], rho=float(ev.rho), obstacles=obstacles, torque_units=joint_units(scenario),
+        actuators=actuator_bars(scenario, torques),
         rho_unit=rho_unit(scenario),
         hand_note=("links: the URDF's collision shapes" if shown.startswith("the URDF") else
                    f"links drawn as capsules on their joint chains (a segment link as {LINK_RADIUS * 1000:g} mm)"))

@@ -7,6 +7,9 @@
 
 namespace graspopt {
 
+/// 'name', as messages quote what a file calls something.
+inline std::string in_quotes(const std::string& s) { return "'" + s + "'"; }
+
 /// \brief A bad argument naming its field (a dotted path such as
 /// `object.candidates[3].normal`). `what()` is "field: detail".
 class FieldError : public std::invalid_argument {

@@ -9,10 +9,15 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
+#include <limits>
 #include <string>
 #include <vector>
 
 namespace graspopt {
+
+/// π, and the infinity that stands for "no limit" (one definition for every source).
+inline constexpr double kPi = 3.141592653589793238462643383279502884;
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Planar (D = 3, d = 2) or spatial (D = 6, d = 3).
 enum class Space { Planar, Spatial };
