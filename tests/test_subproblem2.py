@@ -101,9 +101,11 @@ def cone_rows(space, normal, mu, sides=8, approximation=None):
     return np.array(rows)
 
 
-def paper_form(model, acc, wrench, gravity, sides=8, approximation=None, limits=None):
+def paper_form(model, acc, wrench, gravity, sides=8, approximation=None, limits=None, shared=()):
     """φ of the paper's LP over (τ, f, φ); returns (status, φ, τ, f).
     With ``limits`` (τ_max per joint) φ is max_k |τ_k| / τ_max,k: −τ_max,k φ ≤ τ_k ≤ τ_max,k φ.
+    ``shared``: (leader, follower, m) actuators that drive two joints: |τ_l + m τ_f| ≤ φ (the leader's limit)
+    in place of the two joints' bounds, and q̈_f = m q̈_l with q̈ = M⁻¹(τ − Jᵀ f − g_r) (eq. (7)).
 
     model: dict with space, points, normals, mus, origin, J, M (M_r), B
     (gravity basis, g_r = B g̃), MB (M_B)."""
@@ -124,11 +126,18 @@ def paper_form(model, acc, wrench, gravity, sides=8, approximation=None, limits=
     c = np.zeros(nv)
     c[-1] = 1.0
     # eq. (8) and (9)
-    A_eq = np.zeros((nf + G.shape[0], nv))
+    A_eq = np.zeros((nf + G.shape[0] + len(shared), nv))
     A_eq[:nf, :nj] = A1
     A_eq[:nf, nj:nj + nf] = A2
-    A_eq[nf:, nj:nj + nf] = G
-    b_eq = np.concatenate([G.T @ acc + a, MB @ acc + wrench])
+    A_eq[nf:nf + G.shape[0], nj:nj + nf] = G
+    b_tie = []
+    for t, (lead, follow, m) in enumerate(shared):  # (e_f − m e_l)ᵀ M⁻¹ (τ − Jᵀ f − g_r) = 0
+        e = np.zeros(nj)
+        e[follow], e[lead] = 1.0, -m
+        A_eq[nf + G.shape[0] + t, :nj] = e @ Minv
+        A_eq[nf + G.shape[0] + t, nj:nj + nf] = -e @ Minv @ J.T
+        b_tie.append(e @ Minv @ g_r)
+    b_eq = np.concatenate([G.T @ acc + a, MB @ acc + wrench, b_tie])
     # eq. (10) and −φ ≤ τ ≤ φ
     ub = []
     for i, (nrm, mu) in enumerate(zip(model["normals"], model["mus"])):
@@ -140,6 +149,9 @@ def paper_form(model, acc, wrench, gravity, sides=8, approximation=None, limits=
     tau_rows[:nj, :nj] = np.eye(nj)
     tau_rows[nj:, :nj] = -np.eye(nj)
     tau_rows[:, -1] = -1.0 if limits is None else -np.concatenate([limits, limits])
+    for lead, follow, m in shared:  # the actuator's rows replace the two joints'
+        tau_rows[lead, follow], tau_rows[nj + lead, follow] = m, -m
+        tau_rows[[follow, nj + follow], :] = 0.0
     ub.append(tau_rows)
     A_ub = np.vstack(ub)
     b_ub = np.zeros(A_ub.shape[0])
@@ -741,11 +753,12 @@ def test_low_friction_grasps_against_paper_form(case1, case1_instances, mu):
 
 
 # ============================================================ spatial grasps
-def spatial_finger(angle, radius=0.1, name=""):
+def spatial_finger(angle, radius=0.1, name="", redundant=False):
     """Three links (axes z, y, y), rods of 0.05 along x; mounted on a circle of
-    `radius` about the z axis, pointing at the centre."""
+    `radius` about the z axis, pointing at the centre. `redundant`: a fourth
+    link about x (then J_i, 3 × 4, leaves q̈_i free in the vertex LP)."""
     links = []
-    for axis in ([0, 0, 1.0], [0, 1.0, 0], [0, 1.0, 0]):
+    for axis in ([0, 0, 1.0], [0, 1.0, 0], [0, 1.0, 0]) + (([1.0, 0, 0],) if redundant else ()):
         length = 0.02 if axis[2] == 1.0 else 0.05
         m = 0.025
         inertia = np.diag([1e-7, m * length**2 / 12, m * length**2 / 12])
@@ -758,13 +771,16 @@ def spatial_finger(angle, radius=0.1, name=""):
     return graspopt.Finger(links, mount, name)
 
 
-def spatial_grasp(rng, n_fingers, mu=0.5):
+def spatial_grasp(rng, n_fingers, mu=0.5, redundant=()):
     """Fingertips from joint angles near a pose that reaches the centre; the
-    object origin at their centroid, each normal towards it (tilted a little)."""
-    fingers = [spatial_finger(2 * math.pi * i / n_fingers + rng.uniform(-0.2, 0.2)) for i in range(n_fingers)]
+    object origin at their centroid, each normal towards it (tilted a little).
+    Fingers whose index is in `redundant` have a fourth joint."""
+    fingers = [spatial_finger(2 * math.pi * i / n_fingers + rng.uniform(-0.2, 0.2), redundant=i in redundant)
+               for i in range(n_fingers)]
     qs, tips = [], []
     for f in fingers:
-        q = np.array([rng.uniform(-0.2, 0.2), -0.6 + rng.uniform(-0.2, 0.2), 1.2 + rng.uniform(-0.2, 0.2)])
+        q = np.array([rng.uniform(-0.2, 0.2), -0.6 + rng.uniform(-0.2, 0.2), 1.2 + rng.uniform(-0.2, 0.2)]
+                     + [rng.uniform(-0.3, 0.3)] * (f.joints - 3))
         qs.append(q)
         tips.append(np.asarray(f.link_points(q))[-1])
     origin = np.mean(tips, axis=0) + rng.uniform(-0.005, 0.005, 3)
@@ -819,6 +835,43 @@ def test_spatial_against_paper_form():
                     assert phis[(A.INSCRIBED, si)] >= phis[(A.CIRCUMSCRIBED, sc)] * (1 - 1e-9)
             assert phis[(A.INSCRIBED, 4)] >= phis[(A.INSCRIBED, 8)] * (1 - 1e-9)
     assert counts.get("optimal", 0) >= 100 and counts.get("infeasible", 0) > 0
+
+
+def test_a_shared_actuator_against_paper_form():
+    """Two fingers' joints on one actuator (a <mimic> across fingers, SharedActuator): φ bounds
+    |τ_l + m τ_f| in place of |τ_l| and |τ_f|, and q̈_f = m q̈_l, written here in the paper's (τ, f) form
+    and solved by HiGHS: same φ and feasibility on random spatial grasps and vertices (the coupled fingers'
+    q̈ fixed by r̈_d, or free in the LP: redundant fingers); ours within φ with the tie kept."""
+    rng = np.random.default_rng(25)
+    counts = {}
+    for trial in range(10):
+        # the two coupled fingers' q̈ fixed by r̈_d (trials 0-3), one or both free in the LP (redundant fingers)
+        inst = spatial_grasp(rng, 3, redundant=[(), (0,), (1,), (0, 1)][trial % 4] if trial >= 4 else ())
+        model = instance_model(inst)
+        joints = list(inst.joints)
+        lead, follow = rng.integers(0, joints[0]), joints[0] + rng.integers(0, joints[1])
+        m = float(rng.choice([-1.0, 1.0]) * rng.uniform(0.5, 1.5))
+        inst.shared = [(int(lead), int(follow), m)]
+        assert inst.shared == [(int(lead), int(follow), m)]
+        for _ in range(5):
+            # (each finger's q̈ is fixed by r̈_d here, so an r̈_d ≠ 0 mostly breaks the tie: infeasible)
+            acc = np.concatenate([rng.uniform(-0.5, 0.5, 3), rng.uniform(-2, 2, 3)]) * (rng.uniform() < 0.25)
+            w = np.concatenate([rng.uniform(-3, 3, 3), rng.uniform(-0.01, 0.01, 3)])
+            g = -w[:3] / 0.3
+            inscribed = graspopt.ConeApproximation.INSCRIBED
+            st, phi, tau, _ = paper_form(model, acc, w, g, 8, inscribed, shared=[(int(lead), int(follow), m)])
+            r = graspopt.solve_vertex(inst, acc, w, g, graspopt.ConeModel(8, inscribed))
+            assert_same_phi(r, st, phi, f"trial {trial}")
+            counts[st] = counts.get(st, 0) + 1
+            if st != "optimal":
+                continue
+            t = np.asarray(r.tau)
+            assert abs(t[lead] + m * t[follow]) <= r.phi * (1 + 1e-7) + 1e-9
+            others = [k for k in range(len(t)) if k not in (lead, follow)]
+            assert np.all(np.abs(t[others]) <= r.phi * (1 + 1e-7) + 1e-9)
+            qdd = np.asarray(r.qdd)
+            assert qdd[follow] == pytest.approx(m * qdd[lead], abs=1e-7 * (1 + abs(qdd[lead])))
+    assert counts.get("optimal", 0) >= 15 and counts.get("infeasible", 0) > 0
 
 
 def test_spatial_pyramid_generators_are_the_facet_pyramid():

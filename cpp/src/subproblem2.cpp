@@ -223,11 +223,15 @@ void VertexLp::prepare(Space space, const std::vector<const FingerLpBlocks*>& fi
         throw std::invalid_argument("torque_limits[" + std::to_string(k) + "]: must be positive and finite (N m)");
   }
 
-  // A shared actuator's joints, and which of them are the LP's variables (a determined finger's are not).
-  std::vector<int> free_column(static_cast<size_t>(joints_), -1);
-  for (int i = 0; i < finger_count_; ++i)
-    if (place_[i].free_joint >= 0)
-      for (int k = 0; k < fingers_[i].joints(); ++k) free_column[place_[i].joint + k] = place_[i].free_joint + k;
+  // A shared actuator's joints, and which of them are the LP's variables (a determined finger's are not);
+  // nothing to allocate for a hand without (the search prepares an LP per candidate and pose).
+  std::vector<int> free_column;
+  if (!shared.empty()) {
+    free_column.assign(static_cast<size_t>(joints_), -1);
+    for (int i = 0; i < finger_count_; ++i)
+      if (place_[i].free_joint >= 0)
+        for (int k = 0; k < fingers_[i].joints(); ++k) free_column[place_[i].joint + k] = place_[i].free_joint + k;
+  }
   shared_ = shared;
   tie_rows_.assign(shared_.size(), -1);
   int ties = 0;

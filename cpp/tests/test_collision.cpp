@@ -27,7 +27,6 @@ using Eigen::VectorXd;
 
 namespace {
 
-constexpr double kPi = 3.141592653589793238462643383279502884;
 constexpr double kGjk = 1e-6;  // FCL's GJK tolerance, as collision.hpp states
 const std::string kData = GRASPOPT_TEST_DATA_DIR;
 

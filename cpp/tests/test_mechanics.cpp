@@ -28,7 +28,6 @@ using Eigen::VectorXd;
 
 namespace {
 
-constexpr double kPi = 3.141592653589793238462643383279502884;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 constexpr unsigned kSeed = 20030527u;

@@ -25,7 +25,6 @@ using Eigen::Vector3d;
 
 namespace {
 
-constexpr double kPi = 3.141592653589793;
 
 // A prism: the polygon (x, z), counter-clockwise in (x, z), with the given
 // triangulation of it, extruded over y ∈ [−h, h]; outward triangles.

@@ -27,7 +27,7 @@ using Eigen::Vector3d;
 using graspopt::Rejection;
 using graspopt::Scenario;
 namespace geometry = graspopt::geometry;
-constexpr double kPi = 3.141592653589793;
+using graspopt::kPi;
 
 // A U opening up (+y): outer w × h centred on the origin, a notch nw wide
 // and nd deep. Vertices 4 and 5 (the notch's bottom corners) are reflex.

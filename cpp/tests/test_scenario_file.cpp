@@ -21,7 +21,7 @@
 namespace {
 
 const std::string kExamples = GRASPOPT_EXAMPLES_DIR;
-constexpr double kPi = 3.141592653589793;
+using graspopt::kPi;
 
 std::string read(const std::string& path) {
   std::ifstream in(path);

@@ -25,7 +25,6 @@ using Eigen::Vector3d;
 
 namespace {
 
-constexpr double kPi = 3.141592653589793238462643383279502884;
 
 // The box [lo, hi] as 8 corners and 12 outward triangles, written independently of box_polyhedron.
 TriangleMesh box_mesh(const Vector3d& lo, const Vector3d& hi) {

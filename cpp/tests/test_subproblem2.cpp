@@ -29,7 +29,6 @@ using Eigen::VectorXd;
 
 namespace {
 
-constexpr double kPi = 3.141592653589793238462643383279502884;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kL = 0.05, kM = 0.025, kG = 9.8, kW = 4.0, kMu = 0.5;
 constexpr double kWidth = 0.05, kHeight = 0.10;

@@ -24,7 +24,6 @@ using Eigen::VectorXd;
 
 namespace {
 
-constexpr double kPi = 3.141592653589793238462643383279502884;
 const std::string kHand = std::string(GRASPOPT_TEST_DATA_DIR) + "/three_finger_hand.urdf";
 
 std::mt19937& rng() {

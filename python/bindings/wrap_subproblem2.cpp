@@ -39,7 +39,20 @@ void wrap_subproblem2(py::module_& m) {
       .def_readonly("gravity_basis", &GraspInstance::gravity_basis)
       .def_readonly("object_inertia", &GraspInstance::object_inertia)
       .def_readwrite("torque_limits", &GraspInstance::torque_limits,
-                     "τ_max per joint for the objective max_k |τ_k| / τ_max,k; empty: max_k |τ_k|");
+                     "τ_max per joint for the objective max_k |τ_k| / τ_max,k; empty: max_k |τ_k|")
+      .def_property(
+          "shared",
+          [](const GraspInstance& g) {
+            std::vector<std::tuple<int, int, double>> out;
+            for (const SharedActuator& a : g.shared) out.emplace_back(a.leader, a.follower, a.multiplier);
+            return out;
+          },
+          [](GraspInstance& g, const std::vector<std::tuple<int, int, double>>& shared) {
+            g.shared.clear();
+            for (const auto& [leader, follower, multiplier] : shared) g.shared.push_back({leader, follower, multiplier});
+          },
+          "Actuators that drive two joints of the grasp, (leader, follower, multiplier) by joint index: the LP "
+          "bounds τ_leader + multiplier τ_follower in place of the two and ties q̈_follower = multiplier q̈_leader.");
   m.def(
       "assemble_grasp",
       [](Space s, const std::vector<FingerState>& fingers, const Object& object, const Eigen::Matrix4d& pose) {

@@ -574,6 +574,14 @@ class GraspInstance:
     def object_origin(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         ...
     @property
+    def shared(self) -> list[tuple[int, int, float]]:
+        """
+        Actuators that drive two joints of the grasp, (leader, follower, multiplier) by joint index: the LP bounds τ_leader + multiplier τ_follower in place of the two and ties q̈_follower = multiplier q̈_leader.
+        """
+    @shared.setter
+    def shared(self, arg1: collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]]) -> None:
+        ...
+    @property
     def space(self) -> Space:
         ...
     @property
