@@ -156,3 +156,12 @@ def test_result_json_and_the_summary_say_the_one_actuator(tmp_path, capsys):
     assert [tau_l, tau_r] == pytest.approx([-n_l - M_F * a_y, -n_r + M_F * a_y], abs=1e-7)
     assert "one actuator drives panda_finger_joint1 and panda_finger_joint2 (<mimic>, multiplier 1)" in said
     assert f"= {worst['actuator_torques'][0]:+.4f} N" in said
+
+
+def test_the_readme_quotes_the_examples_figures():
+    """The README's Franka figures are these: ρ as derived, and the candidate count the file makes (21 palm
+    placements × 14 points × 13 for the second finger)."""
+    readme = (REPO / "README.md").read_text()
+    assert f"franka-pinch: ρ = {rho_coupled(TABLE_Z):.6f} N" in readme
+    assert f"{21 * 14 * 13} candidates, 3 feasible" in readme
+    assert f"({rho_coupled(LOWEST):.5f} N at z_c = −6 mm)" in readme
