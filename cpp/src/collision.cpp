@@ -26,7 +26,6 @@
 namespace graspopt {
 namespace {
 
-
 void require_size(double value, const char* shape, const char* what) {
   if (!(std::isfinite(value) && value > 0.0))
     throw std::invalid_argument(std::string(shape) + ": " + what + " must be finite and positive");

@@ -10,7 +10,6 @@
 namespace graspopt {
 namespace {
 
-
 void require_count(int n, int minimum, const char* field) {
   if (n < minimum) throw FieldError(field, "expected an integer >= " + std::to_string(minimum) + ", got " + std::to_string(n));
 }

@@ -17,7 +17,6 @@ namespace {
 
 std::string spec_field(size_t i, const std::string& key) { return "fingers[" + std::to_string(i) + "]." + key; }
 
-
 // The contact's shape of one finger (TipContact::shape): an index into the
 // last link's shapes, or -1 when it has none.
 int choose_contact_shape(const Finger& finger, const std::vector<Shape>& last, const FingerSpec& spec, size_t i) {

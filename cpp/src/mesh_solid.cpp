@@ -17,7 +17,6 @@ namespace geometry {
 
 namespace {
 
-
 struct Interval {
   double lo = kInf, hi = -kInf;
   bool empty() const { return lo > hi; }

@@ -24,7 +24,6 @@ const std::vector<FingerCoupling>& Hand::couplings() const {
   return urdf ? urdf->couplings() : none;
 }
 
-
 Pose palm_pose(const Eigen::Vector3d& position, const Eigen::Matrix3d& rotation) {
   Pose p = Pose::Identity();
   p.linear() = rotation;

@@ -8,7 +8,6 @@
 #include "graspopt/urdf_hand.hpp"
 #include "input_file.hpp"
 
-
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -29,7 +28,6 @@ namespace graspopt {
 
 // ------------------------------------------------------------------------------------------- expressions
 namespace {
-
 
 /// Recursive descent over Python's grammar for + - * / (unary signs bind
 /// tighter than * and /), floats throughout, as the Python reader's ast walk did.

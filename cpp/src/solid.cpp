@@ -24,7 +24,6 @@ namespace graspopt {
 
 namespace {
 
-
 std::string index_text(int i) { return std::to_string(i); }
 
 void require_positive_vector(const Eigen::Vector3d& v, const std::string& name) {

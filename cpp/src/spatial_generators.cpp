@@ -9,7 +9,6 @@ namespace graspopt {
 
 namespace {
 
-
 Eigen::Vector3d unit_axis(const Eigen::Vector3d& axis, const std::string& name) {
   check::finite(axis, name);
   if (axis.norm() < 1e-12) throw FieldError(name, "must not be zero");

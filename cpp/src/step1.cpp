@@ -31,7 +31,6 @@ bool FingerTrack::enveloping() const {
   return false;
 }
 
-
 FingerTrack Step1::track_finger(int finger, const Pose& palm, int point, FingerWorkspace& ws) const {
   FingerTrack t;
   track_finger(finger, palm, point, ws, t);

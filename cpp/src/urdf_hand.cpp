@@ -20,9 +20,7 @@
 namespace graspopt {
 namespace {
 
-
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument("urdf: " + what); }
-
 
 Pose to_pose(const urdf::Pose& p) {
   double x, y, z, w;

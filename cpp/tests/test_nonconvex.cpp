@@ -25,7 +25,6 @@ using Eigen::Vector3d;
 
 namespace {
 
-
 // A prism: the polygon (x, z), counter-clockwise in (x, z), with the given
 // triangulation of it, extruded over y ∈ [−h, h]; outward triangles.
 TriangleMesh extruded(const std::vector<Eigen::Vector2d>& polygon, const std::vector<Eigen::Vector3i>& cap, double h) {

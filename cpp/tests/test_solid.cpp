@@ -25,7 +25,6 @@ using Eigen::Vector3d;
 
 namespace {
 
-
 // The box [lo, hi] as 8 corners and 12 outward triangles, written independently of box_polyhedron.
 TriangleMesh box_mesh(const Vector3d& lo, const Vector3d& hi) {
   TriangleMesh m;

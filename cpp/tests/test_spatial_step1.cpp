@@ -18,7 +18,6 @@ using Eigen::Vector3d;
 
 namespace {
 
-
 // A hand-built spatial scene: a cube of half-side 0.02 at the origin; two
 // two-link fingers (links 0.05) whose joints turn about y, so each moves in
 // a vertical x-z plane, bending down (q2 ∈ [0, π]: rotation about y turns x
