@@ -348,7 +348,7 @@ def test_load_mutated_documents(case):
         _load_checked(_write(Path(tmp), text), text)
 
 
-@fuzz_settings(30)  # each corrupted Allegro file loads its URDF's meshes: ~0.5 s an example
+@fuzz_settings(16)  # each corrupted Allegro file loads its URDF's meshes: ~1 s an example (the long tier: 400)
 @given(corrupted_bytes())
 def test_load_corrupted_bytes(data):
     with tempfile.TemporaryDirectory() as tmp:

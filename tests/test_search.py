@@ -371,10 +371,53 @@ def test_case1_optimum_is_enveloping_case2_is_not(full1, full2):
             assert fp.enveloping == [-1, -1]
 
 
+PIVOT_BASES = {(0.01, -0.065): 0, (-0.02, -0.065): 1}  # base → the finger whose joint is at the pivot
+
+
+def enveloping_tallies(s, base_indices):
+    """Per base (indices into s.search.bases): its candidates with an enveloping contact that pass step 1,
+    counted by the search's own step 1 on that base alone, and the same found one by one with ``evaluate``,
+    each checked: the enveloping finger's first joint is at the pivot exactly at that finger's pivot base,
+    a solvable one is at the pivot, one elsewhere is kinematically incompatible. Returns (searched counts,
+    found counts, at-pivot counts per finger, solvable counts per finger)."""
+    bases = s.search.bases[:, :2]
+    light = go.RequiredSets([[np.zeros(3)] for _ in s.poses], [[s.sets.wrenches[0][16]] for _ in s.poses])
+    per_base = 40 * 39
+    searched, found = [], []
+    solvable_enveloping = {0: 0, 1: 0}
+    at_pivot_bases = {0: 0, 1: 0}
+    for ib in base_indices:
+        one = go.Scenario("base", s.space, s.hand, s.object, s.poses, light,
+                          go.SearchSpace(np.array([bases[ib]]), 0, 0, s.search.enveloping_tolerance,
+                                         s.search.touch_tolerance))
+        searched.append(go.solve(one, threads=2).stats["enveloping"])
+        here = 0
+        for k in range(per_base if searched[-1] else 0):
+            e = go.evaluate(s, s.candidate_at(int(ib) * per_base + k))
+            if e.rejection != "none" or not e.enveloping:
+                continue
+            here += 1
+            env = [i for i, f in enumerate(e.fingers) if f.enveloping]
+            at_pivot = all(joint_at_pivot(e.fingers[i]) for i in env)
+            key = (round(float(bases[ib][0]), 6), round(float(bases[ib][1]), 6))
+            assert at_pivot == (key in PIVOT_BASES and env == [PIVOT_BASES[key]])
+            if at_pivot:
+                at_pivot_bases[env[0]] += 1
+            if e.feasible:
+                assert at_pivot
+                solvable_enveloping[env[0]] += 1
+            elif not at_pivot:
+                assert e.reason.startswith("vertex LP: kinematically_incompatible"), e.reason
+        found.append(here)
+    return searched, found, at_pivot_bases, solvable_enveloping
+
+
+@pytest.mark.long
 def test_case1_enveloping_candidates(case1, full1):
     """Which Case I candidates pass step 1 with an enveloping contact, found
     base by base with the search's own step 1 and then one by one with
-    ``evaluate``.
+    ``evaluate``, over every base (the default run checks the pivot bases
+    and one other: the next test).
 
     A finger whose link 1 exactly touches a vertex at every rotation about
     the pivot must have its first joint on the pivot: base (0.01, -0.065) for
@@ -385,47 +428,35 @@ def test_case1_enveloping_candidates(case1, full1):
     kinematically incompatible. Hence: every candidate whose Subproblem 1 is
     solvable and that has an enveloping contact has the enveloping finger's
     first joint at the pivot, and there are such candidates."""
-    s = case1
-    bases = s.search.bases[:, :2]
-    light = go.RequiredSets([[np.zeros(3)] for _ in s.poses], [[s.sets.wrenches[0][16]] for _ in s.poses])
-    per_base = 40 * 39
-    counts = []
-    for b in bases:
-        one = go.Scenario("base", s.space, s.hand, s.object, s.poses, light,
-                          go.SearchSpace(np.array([b]), 0, 0, s.search.enveloping_tolerance, s.search.touch_tolerance))
-        counts.append(go.solve(one, threads=2).stats["enveloping"])
-    assert sum(counts) == full1.stats["enveloping"] > 0
-    pivot_bases = {(0.01, -0.065): 0, (-0.02, -0.065): 1}  # base → the finger whose joint is at the pivot
-    solvable_enveloping = {0: 0, 1: 0}
-    at_pivot_bases = {0: 0, 1: 0}
-    found = 0
-    for ib in np.nonzero(counts)[0]:
-        here = 0
-        for k in range(per_base):
-            e = go.evaluate(s, s.candidate_at(int(ib) * per_base + k))
-            if e.rejection != "none" or not e.enveloping:
-                continue
-            here += 1
-            env = [i for i, f in enumerate(e.fingers) if f.enveloping]
-            at_pivot = all(joint_at_pivot(e.fingers[i]) for i in env)
-            key = (round(float(bases[ib][0]), 6), round(float(bases[ib][1]), 6))
-            assert at_pivot == (key in pivot_bases and env == [pivot_bases[key]])
-            if at_pivot:
-                at_pivot_bases[env[0]] += 1
-            if e.feasible:
-                assert at_pivot
-                solvable_enveloping[env[0]] += 1
-            elif not at_pivot:
-                assert e.reason.startswith("vertex LP: kinematically_incompatible"), e.reason
-        assert here == counts[ib]
-        found += here
-    assert found == full1.stats["enveloping"]
+    searched, found, at_pivot_bases, solvable_enveloping = enveloping_tallies(case1, range(len(case1.search.bases)))
+    assert searched == found
+    assert sum(found) == full1.stats["enveloping"] > 0
     # Finger 1 at the pivot (base (0.01, -0.065)) has solvable enveloping
     # candidates, the optimum among them. (Finger 2 at the pivot, base
     # (-0.02, -0.065), has none: no candidate point puts its link 1 within δ
     # of the bottom-right vertex.)
     assert at_pivot_bases[0] > 0 and solvable_enveloping[0] > 0
     assert at_pivot_bases[1] == solvable_enveloping[1] == 0
+
+
+def test_case1_enveloping_candidates_at_the_pivot_bases_and_one_other(case1):
+    """The test above on the default run's sample of the bases: the two pivot bases and the first other base
+    with enveloping candidates (the same checks on each; the whole family's count is the long tier's)."""
+    bases = [(round(float(b[0]), 6), round(float(b[1]), 6)) for b in case1.search.bases[:, :2]]
+    pivots = [bases.index(key) for key in PIVOT_BASES]
+    searched, found, at_pivot_bases, solvable_enveloping = enveloping_tallies(case1, pivots)
+    assert searched == found and found[0] > 0
+    assert at_pivot_bases[0] > 0 and solvable_enveloping[0] > 0
+    assert at_pivot_bases[1] == solvable_enveloping[1] == 0
+    for ib in range(len(bases)):  # the first other base whose step 1 finds enveloping candidates: none at the pivot
+        if ib in pivots:
+            continue
+        searched, found, at_pivot, solvable = enveloping_tallies(case1, [ib])
+        if searched[0]:
+            assert found == searched and at_pivot == {0: 0, 1: 0} and solvable == {0: 0, 1: 0}
+            break
+    else:
+        pytest.fail("no base but the pivots has enveloping candidates: the sample checks nothing else")
 
 
 # ---------------------------------------------------------------- Subproblem 1 against HiGHS
